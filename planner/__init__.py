@@ -1,0 +1,34 @@
+"""ACO path planning with a guidance factor on a threat grid, and its yardsticks.
+
+Public API: :class:`Problem`, :class:`PlannerConfig`, :func:`build_graph`, :func:`plan`,
+:class:`PlanResult`, and the cost model in :mod:`planner.cost`.
+"""
+
+from planner.config import ALGORITHMS, PlannerConfig
+from planner.cost import edge_cost, node_threat, path_cost, segment_threat
+from planner.errors import ConfigError, MapFormatError
+from planner.graph import Graph, build_graph
+from planner.movingai import load_map, parse_map
+from planner.problem import Problem
+from planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
+
+__all__ = [
+    "ALGORITHMS",
+    "NO_PATH",
+    "SOLVED",
+    "ConfigError",
+    "Graph",
+    "History",
+    "MapFormatError",
+    "PheromoneSnapshots",
+    "PlanResult",
+    "PlannerConfig",
+    "Problem",
+    "build_graph",
+    "edge_cost",
+    "load_map",
+    "node_threat",
+    "parse_map",
+    "path_cost",
+    "segment_threat",
+]

@@ -1,0 +1,206 @@
+"""The 8-connected graph every planner searches, with usable nodes, edges and their costs.
+
+Rules (fixed, so that results of different algorithms are comparable):
+
+* a node is usable when it is free, its heuristic ``eta = 1 / eps`` (Eq. 5) is not below the
+  critical value ``R``, and it is at least ``safety_radius`` from every threat;
+* an edge joins 8-neighbours; it is usable when both ends are, the segment stays at least
+  ``safety_radius`` from every threat, and a diagonal does not cut the corner of a blocked
+  cell;
+* edge cost is Eq. 1 with the exact threat integral (:mod:`planner.cost`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from planner.cost import edge_cost, node_threat, point_segment_distance, segment_threat
+from planner.errors import ConfigError
+from planner.problem import Problem
+
+#: Neighbour offsets (dc, dr) in the order E, NE, N, NW, W, SW, S, SE; ``OPPOSITE[k]`` is the
+#: reverse direction of ``k``.
+DIRECTIONS = np.array(
+    [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)], dtype=np.int64
+)
+OPPOSITE = np.array([4, 5, 6, 7, 0, 1, 2, 3], dtype=np.int64)
+
+
+@dataclass(frozen=True, eq=False)
+class Graph:
+    """Usable nodes and edges of a :class:`~planner.problem.Problem`.
+
+    Attributes
+    ----------
+    problem : Problem
+        The problem the graph was built from.
+    r_critical : float
+        Critical heuristic value ``R``; nodes with ``eta < R`` are excluded.
+    eps : numpy.ndarray, shape (n,)
+        Node threat cost of Eq. 5 in m^-4.
+    usable : numpy.ndarray of bool, shape (n,)
+        Usable nodes.
+    nbr : numpy.ndarray of int32, shape (n, 8)
+        Neighbour node across each direction of :data:`DIRECTIONS`, -1 when the edge is not
+        usable.
+    length, threat, cost : numpy.ndarray, shape (n, 8)
+        Edge length (m), exact threat integral (m^-3) and Eq. 1 cost; ``inf`` where there is
+        no usable edge.
+    start, goal : int
+        Node numbers of the start and the goal.
+    """
+
+    problem: Problem
+    r_critical: float
+    eps: NDArray[np.float64]
+    usable: NDArray[np.bool_]
+    nbr: NDArray[np.int32]
+    length: NDArray[np.float64]
+    threat: NDArray[np.float64]
+    cost: NDArray[np.float64]
+    start: int
+    goal: int
+
+    @property
+    def n(self) -> int:
+        """Number of nodes (usable or not)."""
+        return self.problem.n
+
+    def node_issue(self, node: int) -> str | None:
+        """Why ``node`` is not usable, or None when it is."""
+        p = self.problem
+        c, r = node % p.nx, node // p.nx
+        if p.blocked[r, c]:
+            return "lies on a blocked cell"
+        xy = p.node_xy(node)
+        if len(p.threats):
+            d = np.hypot(*(p.threats - xy).T)
+            i = int(np.argmin(d))
+            where = f"threat {i + 1} at ({p.threats[i, 0]:g}, {p.threats[i, 1]:g})"
+            if d[i] < p.safety_radius:
+                return f"is {d[i]:.3g} m from {where}, inside map.safety_radius = {p.safety_radius:g} m"
+            eta = 1.0 / self.eps[node] if self.eps[node] > 0 else np.inf
+            if eta < self.r_critical:
+                return (
+                    f"has heuristic eta = {eta:.3g} < planner.r_critical = {self.r_critical:g} "
+                    f"(nearest is {where}, {d[i]:.3g} m away)"
+                )
+        return None
+
+    def edge_index(self, a: int, b: int) -> int:
+        """Direction index of the usable edge a -> b, or -1 when there is none."""
+        hits = np.flatnonzero(self.nbr[a] == b)
+        return int(hits[0]) if len(hits) else -1
+
+    def check_path(self, nodes: NDArray[np.int64] | list[int], max_nodes: int = 0) -> str | None:
+        """Why a node sequence is not a valid path from start to goal, or None when it is.
+
+        A valid path starts at the start, ends at the goal, visits distinct usable nodes joined
+        by usable edges and, when ``max_nodes > 0``, has at most ``max_nodes`` nodes.
+        """
+        nodes = [int(v) for v in nodes]
+        if not nodes or nodes[0] != self.start or nodes[-1] != self.goal:
+            return "does not run from start to goal"
+        if len(set(nodes)) != len(nodes):
+            return "visits a node twice"
+        if max_nodes and len(nodes) > max_nodes:
+            return f"has {len(nodes)} nodes, more than max_nodes = {max_nodes}"
+        for a, b in zip(nodes[:-1], nodes[1:], strict=True):
+            if self.edge_index(a, b) < 0:
+                return f"uses the unusable edge {a} -> {b}"
+        return None
+
+    def path_xy(self, nodes: NDArray[np.int64] | list[int]) -> NDArray[np.float64]:
+        """Waypoints in metres of a node sequence, shape ``(N, 2)``."""
+        return self.problem.node_xy(np.asarray(nodes, dtype=np.int64)).reshape(-1, 2)
+
+
+def build_graph(problem: Problem, r_critical: float = 0.0) -> Graph:
+    """Build the usable graph of a problem.
+
+    Parameters
+    ----------
+    problem : Problem
+        Grid, occupancy, threats, start, goal and weight.
+    r_critical : float
+        Critical value ``R`` of the heuristic ``eta = 1 / eps`` (m^4); nodes with ``eta < R``
+        are excluded. 0 keeps every node.
+
+    Returns
+    -------
+    Graph
+
+    Raises
+    ------
+    ConfigError
+        If the start or the goal node is not usable; the message says why.
+    """
+    if not np.isfinite(r_critical) or r_critical < 0:
+        raise ConfigError("planner.r_critical", f"must be a finite number >= 0, got {r_critical!r}")
+    p = problem
+    nx, ny, n = p.nx, p.ny, p.n
+    ids = np.arange(n, dtype=np.int64)
+    col, row = ids % nx, ids // nx
+    xy = p.node_xy(ids)
+    eps = node_threat(xy, p.threats)
+    with np.errstate(divide="ignore"):
+        eta = np.where(eps > 0.0, 1.0 / eps, np.inf)
+    usable = ~p.blocked.reshape(-1) & (eta >= r_critical)
+    if len(p.threats) and p.safety_radius > 0.0:
+        for tx, ty in p.threats:
+            usable &= np.hypot(xy[:, 0] - tx, xy[:, 1] - ty) >= p.safety_radius
+
+    nbr = np.full((n, 8), -1, dtype=np.int32)
+    length = np.full((n, 8), np.inf)
+    threat = np.full((n, 8), np.inf)
+    blocked = p.blocked
+    for k in range(4):  # E, NE, N, NW; the reverse directions mirror them
+        dc, dr = DIRECTIONS[k]
+        c2, r2 = col + dc, row + dr
+        ok = usable & (c2 >= 0) & (c2 < nx) & (r2 >= 0) & (r2 < ny)
+        src = ids[ok]
+        dst = (c2 + r2 * nx)[ok]
+        keep = usable[dst]
+        if dc != 0 and dr != 0:  # no corner cutting past a blocked cell
+            cs, rs = col[src], row[src]
+            keep &= ~blocked[rs, cs + dc] & ~blocked[rs + dr, cs]
+        src, dst = src[keep], dst[keep]
+        a, b = xy[src], xy[dst]
+        if len(p.threats) and p.safety_radius > 0.0 and len(src):
+            clear = np.ones(len(src), dtype=bool)
+            for t in p.threats:
+                clear &= point_segment_distance(t, a, b) >= p.safety_radius
+            src, dst, a, b = src[clear], dst[clear], a[clear], b[clear]
+        seg_len = np.hypot(*(b - a).T) if len(src) else np.zeros(0)
+        seg_threat = segment_threat(a, b, p.threats) if len(src) else np.zeros(0)
+        kr = OPPOSITE[k]
+        nbr[src, k], nbr[dst, kr] = dst, src
+        length[src, k], length[dst, kr] = seg_len, seg_len
+        threat[src, k], threat[dst, kr] = seg_threat, seg_threat
+    cost = np.where(nbr >= 0, edge_cost(length, threat, p.weight), np.inf)
+
+    g = Graph(
+        problem=p,
+        r_critical=float(r_critical),
+        eps=eps,
+        usable=usable,
+        nbr=nbr,
+        length=length,
+        threat=threat,
+        cost=cost,
+        start=p.node_of(p.start),
+        goal=p.node_of(p.goal),
+    )
+    for name, node in (("start", g.start), ("goal", g.goal)):
+        issue = g.node_issue(node)
+        if issue is not None:
+            x, y = p.node_xy(node)
+            raise ConfigError(f"map.{name}", f"the {name} node ({x:g}, {y:g}) {issue}")
+    if g.start == g.goal:
+        raise ConfigError("map.goal", "start and goal snap to the same grid node")
+    for arr in (eps, usable, nbr, length, threat, cost):
+        arr.setflags(write=False)
+    return g

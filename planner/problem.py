@@ -1,0 +1,163 @@
+"""The planning problem: the grid of Sec. II-A / III-A, the threats, start, goal and weight."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import NDArray
+
+from planner.errors import ConfigError
+
+#: Bytes of planner state per grid node (graph tables, pheromone, colony buffers), used to
+#: refuse grids that will not fit in memory before any work is done.
+BYTES_PER_NODE = 8 * (8 * 8 + 8 * 4 + 8) + 64
+#: Largest estimated planner memory accepted, in bytes.
+MAX_MEMORY_BYTES = 4 * 1024**3
+
+
+def _finite(name: str, value: float) -> float:
+    v = float(value)
+    if not math.isfinite(v):
+        raise ConfigError(name, f"must be a finite number, got {value!r}")
+    return v
+
+
+@dataclass(frozen=True, eq=False)
+class Problem:
+    """A grid path-planning problem over a field of point threats.
+
+    Nodes sit at ``x = xmin + c * grid``, ``y = ymin + r * grid`` for ``c < nx``, ``r < ny``;
+    node number ``c + r * nx`` (Eq. 3 of the paper, counted from 0).
+
+    Parameters
+    ----------
+    xmin, ymin : float
+        Coordinates of node (0, 0) in metres.
+    grid : float
+        Node spacing ``G`` in metres.
+    blocked : numpy.ndarray of bool, shape (ny, nx)
+        Occupancy; ``blocked[r, c]`` for the node in row ``r`` (from the bottom), column ``c``.
+    threats : numpy.ndarray, shape (B, 2)
+        Threat points in metres.
+    start, goal : tuple of float
+        Positions in metres; each is snapped to its nearest node.
+    weight : float
+        ``k`` of Eq. 1 in [0, 1]: ``k * threat + (1 - k) * length``.
+    safety_radius : float
+        No node and no edge closer than this to a threat centre, in metres.
+    """
+
+    xmin: float
+    ymin: float
+    grid: float
+    blocked: NDArray[np.bool_]
+    threats: NDArray[np.float64]
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    weight: float = 0.5
+    safety_radius: float = 0.0
+    nx: int = field(init=False)
+    ny: int = field(init=False)
+
+    def __post_init__(self) -> None:
+        grid = _finite("map.grid", self.grid)
+        if grid <= 0.0:
+            raise ConfigError("map.grid", f"must be > 0 metres, got {self.grid!r}")
+        weight = _finite("cost.weight", self.weight)
+        if not 0.0 <= weight <= 1.0:
+            raise ConfigError("cost.weight", f"must be in [0, 1], got {self.weight!r}")
+        safety = _finite("map.safety_radius", self.safety_radius)
+        if safety < 0.0:
+            raise ConfigError("map.safety_radius", f"must be >= 0 metres, got {safety!r}")
+        blocked = np.asarray(self.blocked, dtype=bool)
+        if blocked.ndim != 2 or min(blocked.shape) < 1:
+            raise ConfigError("map", "the grid must have at least one row and one column")
+        ny, nx = blocked.shape
+        need = BYTES_PER_NODE * nx * ny
+        if need > MAX_MEMORY_BYTES:
+            raise ConfigError(
+                "map.grid",
+                f"{nx} x {ny} = {nx * ny:,} nodes would need about {need / 1024**3:.1f} GiB "
+                f"(limit {MAX_MEMORY_BYTES / 1024**3:.0f} GiB); use a larger grid spacing",
+            )
+        threats = np.asarray(self.threats, dtype=np.float64).reshape(-1, 2)
+        if not np.all(np.isfinite(threats)):
+            raise ConfigError("map.threats", "every threat coordinate must be finite")
+        xmin = _finite("map.bounds", self.xmin)
+        ymin = _finite("map.bounds", self.ymin)
+        for name in ("start", "goal"):
+            p = getattr(self, name)
+            if len(p) != 2:
+                raise ConfigError(f"map.{name}", f"must be [x, y], got {p!r}")
+            x, y = (_finite(f"map.{name}", v) for v in p)
+            xmax = xmin + (nx - 1) * grid
+            ymax = ymin + (ny - 1) * grid
+            tol = 0.5 * grid
+            if not (xmin - tol <= x <= xmax + tol and ymin - tol <= y <= ymax + tol):
+                raise ConfigError(
+                    f"map.{name}",
+                    f"({x:g}, {y:g}) lies outside the map "
+                    f"[{xmin:g}, {xmax:g}] x [{ymin:g}, {ymax:g}] m",
+                )
+            object.__setattr__(self, name, (x, y))
+        blocked.setflags(write=False)
+        threats.setflags(write=False)
+        for k, v in (("grid", grid), ("weight", weight), ("safety_radius", safety),
+                     ("xmin", xmin), ("ymin", ymin), ("blocked", blocked),
+                     ("threats", threats), ("nx", nx), ("ny", ny)):
+            object.__setattr__(self, k, v)
+
+    @classmethod
+    def from_bounds(
+        cls,
+        bounds: tuple[float, float, float, float],
+        grid: float,
+        **kwargs: object,
+    ) -> Problem:
+        """Build an obstacle-free problem over ``bounds = (xmin, ymin, xmax, ymax)`` in metres.
+
+        Both bounds are nodes when the span is a multiple of ``grid``; otherwise the grid stops
+        at the last node inside the bounds.
+        """
+        xmin, ymin, xmax, ymax = (_finite("map.bounds", b) for b in bounds)
+        g = _finite("map.grid", grid)
+        if g <= 0.0:
+            raise ConfigError("map.grid", f"must be > 0 metres, got {grid!r}")
+        if xmax <= xmin or ymax <= ymin:
+            raise ConfigError("map.bounds", f"need xmin < xmax and ymin < ymax, got {bounds!r}")
+        nx = math.floor((xmax - xmin) / g + 1e-9) + 1
+        ny = math.floor((ymax - ymin) / g + 1e-9) + 1
+        if nx * ny * BYTES_PER_NODE > MAX_MEMORY_BYTES:
+            need = nx * ny * BYTES_PER_NODE / 1024**3
+            raise ConfigError(
+                "map.grid",
+                f"{nx} x {ny} = {nx * ny:,} nodes would need about {need:.1f} GiB "
+                f"(limit {MAX_MEMORY_BYTES / 1024**3:.0f} GiB); use a larger grid spacing",
+            )
+        return cls(xmin=xmin, ymin=ymin, grid=g, blocked=np.zeros((ny, nx), bool), **kwargs)
+
+    @property
+    def n(self) -> int:
+        """Number of grid nodes."""
+        return self.nx * self.ny
+
+    @property
+    def bounds(self) -> tuple[float, float, float, float]:
+        """``(xmin, ymin, xmax, ymax)`` of the node lattice in metres."""
+        return (self.xmin, self.ymin, self.xmin + (self.nx - 1) * self.grid,
+                self.ymin + (self.ny - 1) * self.grid)
+
+    def node_of(self, point: tuple[float, float]) -> int:
+        """Number of the node nearest to ``point`` (metres)."""
+        c = int(np.clip(round((point[0] - self.xmin) / self.grid), 0, self.nx - 1))
+        r = int(np.clip(round((point[1] - self.ymin) / self.grid), 0, self.ny - 1))
+        return c + r * self.nx
+
+    def node_xy(self, nodes: NDArray[np.int64] | list[int] | int) -> NDArray[np.float64]:
+        """Coordinates in metres of node numbers, shape ``(..., 2)``."""
+        nodes = np.asarray(nodes, dtype=np.int64)
+        c = nodes % self.nx
+        r = nodes // self.nx
+        return np.stack([self.xmin + c * self.grid, self.ymin + r * self.grid], axis=-1)
