@@ -1,0 +1,8 @@
+"""Scenario files, the runner that wires planner -> controller + sim -> metrics -> recording,
+and the ``antpath`` command line.
+"""
+
+from scenarios.errors import ScenarioError
+from scenarios.loader import Scenario, bundled, load_scenario, resolve
+
+__all__ = ["Scenario", "ScenarioError", "bundled", "load_scenario", "resolve"]

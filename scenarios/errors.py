@@ -1,0 +1,24 @@
+"""The one error a user sees for bad input: file, key, what is wrong and what is allowed."""
+
+from __future__ import annotations
+
+
+class ScenarioError(ValueError):
+    """A scenario (or a command-line override) is invalid.
+
+    Parameters
+    ----------
+    source : str
+        The scenario file (or ``--set``) the value came from.
+    key : str
+        Dotted key, e.g. ``planner.ants``; empty when the whole file is at fault.
+    message : str
+        What is wrong and what is allowed.
+    """
+
+    def __init__(self, source: str, key: str, message: str) -> None:
+        self.source = source
+        self.key = key
+        self.message = message
+        where = f"{source}: {key}" if key else source
+        super().__init__(f"{where}: {message}")

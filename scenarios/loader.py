@@ -1,0 +1,286 @@
+"""Scenario files (TOML): locate, parse, validate and turn into a planning problem.
+
+A scenario has top-level keys ``name``, ``description``, ``seed`` and the tables ``[map]``,
+``[cost]``, ``[planner]``, ``[robot]``, ``[controller]`` and ``[faults]``; every key is
+documented in the README. Bundled scenarios live in ``scenarios/data`` and can be named
+without their path or suffix.
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from controller.config import ControllerConfig
+from planner import ConfigError, MapFormatError, PlannerConfig, Problem, load_map
+from scenarios.errors import ScenarioError
+from scenarios.schema import bind, check_keys, convert, suggest
+from sim.config import FaultConfig, RobotConfig
+
+#: Folder of the bundled scenarios.
+DATA_DIR = Path(__file__).resolve().parent / "data"
+
+
+@dataclass(frozen=True)
+class MapConfig:
+    """The ``[map]`` table: grid, threats, occupancy, start and goal (metres).
+
+    Parameters
+    ----------
+    grid : float
+        Node spacing ``G`` in metres.
+    start, goal : tuple of float
+        Positions in metres (snapped to the nearest node).
+    bounds : tuple of float or None
+        ``(xmin, ymin, xmax, ymax)`` in metres; omit when ``occupancy`` is given.
+    threats : tuple of (float, float)
+        Threat points in metres.
+    threat_radius : float
+        Physical radius of a threat post in the simulation, metres.
+    safety_radius : float
+        No node and no edge closer than this to a threat centre, metres.
+    occupancy : str or None
+        Moving AI ``.map`` file, relative to the scenario file.
+    origin : tuple of float
+        With ``occupancy``: coordinates of map cell (col 0, bottom row), metres.
+    """
+
+    grid: float
+    start: tuple[float, float]
+    goal: tuple[float, float]
+    bounds: tuple[float, float, float, float] | None = None
+    threats: tuple[tuple[float, float], ...] = ()
+    threat_radius: float = 0.3
+    safety_radius: float = 1.0
+    occupancy: str | None = None
+    origin: tuple[float, float] = (0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        if self.grid <= 0:
+            raise ConfigError("map.grid", f"must be > 0 metres, got {self.grid!r}")
+        if self.threat_radius < 0:
+            raise ConfigError("map.threat_radius", f"must be >= 0 metres, got {self.threat_radius!r}")
+        if self.safety_radius < 0:
+            raise ConfigError("map.safety_radius", f"must be >= 0 metres, got {self.safety_radius!r}")
+        if self.threats and self.safety_radius < self.threat_radius:
+            raise ConfigError(
+                "map.safety_radius",
+                f"must be >= map.threat_radius = {self.threat_radius:g} m (paths would cross the "
+                f"posts), got {self.safety_radius:g}",
+            )
+        if self.bounds is None and self.occupancy is None:
+            raise ConfigError("map.bounds", "give map.bounds = [xmin, ymin, xmax, ymax] or map.occupancy")
+        if self.bounds is not None and self.occupancy is not None:
+            raise ConfigError("map.bounds", "omit map.bounds when map.occupancy is given")
+        if self.bounds is not None:
+            xmin, ymin, xmax, ymax = self.bounds
+            if not (xmax > xmin and ymax > ymin):
+                raise ConfigError("map.bounds", f"need xmin < xmax and ymin < ymax, got {list(self.bounds)}")
+
+
+@dataclass(frozen=True)
+class CostConfig:
+    """The ``[cost]`` table.
+
+    Parameters
+    ----------
+    weight : float
+        ``k`` of Eq. 1 in [0, 1]: ``k * threat + (1 - k) * length``.
+    """
+
+    weight: float = 0.5
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.weight <= 1.0:
+            raise ConfigError("cost.weight", f"must be in [0, 1], got {self.weight!r}")
+
+
+#: Scenario tables and the dataclass each binds to.
+TABLES: dict[str, type] = {
+    "map": MapConfig,
+    "cost": CostConfig,
+    "planner": PlannerConfig,
+    "robot": RobotConfig,
+    "controller": ControllerConfig,
+    "faults": FaultConfig,
+}
+TOP_LEVEL = ("name", "description", "seed", *TABLES)
+
+
+@dataclass(frozen=True, eq=False)
+class Scenario:
+    """A validated scenario.
+
+    Attributes
+    ----------
+    name, description : str
+        Identification; ``name`` names the output files.
+    seed : int
+        Seed of the run's ``numpy.random.Generator``.
+    source : pathlib.Path
+        The scenario file.
+    map, cost, planner, robot, controller, faults
+        The bound tables.
+    blocked : numpy.ndarray of bool or None
+        Occupancy mask ``(ny, nx)``, row 0 at the bottom, when ``map.occupancy`` is given.
+    """
+
+    name: str
+    description: str
+    seed: int
+    source: Path
+    map: MapConfig
+    cost: CostConfig
+    planner: PlannerConfig
+    robot: RobotConfig
+    controller: ControllerConfig
+    faults: FaultConfig
+    blocked: NDArray[np.bool_] | None = field(default=None, repr=False)
+
+    def problem(self) -> Problem:
+        """The planning problem of this scenario (raises :class:`ScenarioError`)."""
+        m = self.map
+        kwargs: dict[str, Any] = {
+            "threats": np.array(m.threats, dtype=float).reshape(-1, 2),
+            "start": m.start,
+            "goal": m.goal,
+            "weight": self.cost.weight,
+            "safety_radius": m.safety_radius,
+        }
+        try:
+            if self.blocked is not None:
+                return Problem(xmin=m.origin[0], ymin=m.origin[1], grid=m.grid,
+                               blocked=self.blocked, **kwargs)
+            assert m.bounds is not None  # guaranteed by MapConfig
+            return Problem.from_bounds(m.bounds, m.grid, **kwargs)
+        except ConfigError as exc:
+            raise ScenarioError(str(self.source), exc.field, exc.message) from None
+
+
+def bundled() -> list[Path]:
+    """Paths of the bundled scenario files, sorted by name."""
+    return sorted(DATA_DIR.glob("*.toml"))
+
+
+def resolve(name_or_path: str | Path) -> Path:
+    """Find a scenario file by path, or by the name of a bundled scenario."""
+    p = Path(name_or_path)
+    if p.is_file():
+        return p
+    for cand in (DATA_DIR / f"{p.name}.toml", DATA_DIR / p.name):
+        if cand.is_file():
+            return cand
+    names = [b.stem for b in bundled()]
+    raise ScenarioError(
+        str(name_or_path), "",
+        f"no such file or bundled scenario{suggest(p.stem, names)}; bundled: {', '.join(names)}",
+    )
+
+
+def parse_override(text: str) -> tuple[list[str], Any]:
+    """Split ``--set key=value``; the value is read as TOML, else taken as a string."""
+    if "=" not in text:
+        raise ScenarioError("--set", text, "expected key=value, e.g. planner.ants=64")
+    key, raw = text.split("=", 1)
+    key = key.strip()
+    parts = key.split(".")
+    if not key or any(not s for s in parts):
+        raise ScenarioError("--set", key, "expected a dotted key such as planner.ants")
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw.strip()
+    return parts, value
+
+
+def load_scenario(
+    name_or_path: str | Path,
+    overrides: list[str] | tuple[str, ...] = (),
+    seed: int | None = None,
+) -> Scenario:
+    """Read, override and validate a scenario.
+
+    Parameters
+    ----------
+    name_or_path : str or pathlib.Path
+        A file, or the name of a bundled scenario (``antpath list``).
+    overrides : list of str
+        ``key=value`` strings (``--set``), applied before validation.
+    seed : int, optional
+        Replaces the scenario's ``seed``.
+
+    Returns
+    -------
+    Scenario
+
+    Raises
+    ------
+    ScenarioError
+        For anything invalid, naming the file and the key.
+    """
+    path = resolve(name_or_path)
+    src = str(path)
+    try:
+        data = tomllib.loads(path.read_text(encoding="utf-8"))
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(src, "", f"invalid TOML: {exc}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(src, "", f"cannot read the file ({exc})") from None
+    for text in overrides:
+        parts, value = parse_override(text)
+        node = data
+        for part in parts[:-1]:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise ScenarioError("--set", ".".join(parts), f"'{part}' is not a table")
+        node[parts[-1]] = value
+    if seed is not None:
+        data["seed"] = seed
+    check_keys(data, TOP_LEVEL, "", src)
+    if "map" not in data:
+        raise ScenarioError(src, "map", "missing [map] table (grid, start, goal, bounds or occupancy)")
+    for req in ("grid", "start", "goal"):
+        if isinstance(data["map"], dict) and req not in data["map"]:
+            raise ScenarioError(src, f"map.{req}", "missing required key")
+    name = convert(data.get("name", path.stem), str, "name", src)
+    if not name or any(c in name for c in '/\\:*?"<>|') or name.startswith("."):
+        raise ScenarioError(src, "name", f"must be a plain file-name stem, got {name!r}")
+    seed_v = convert(data.get("seed", 0), int, "seed", src)
+    if not 0 <= seed_v < 2**63:
+        raise ScenarioError(src, "seed", f"must be an integer in [0, 2**63), got {seed_v}")
+    tables = {k: bind(cls, data.get(k, {}), f"{k}.", src) for k, cls in TABLES.items()}
+    blocked = None
+    m: MapConfig = tables["map"]
+    if m.occupancy is not None:
+        map_path = (path.parent / m.occupancy).resolve()
+        try:
+            blocked = load_map(map_path)
+        except MapFormatError as exc:
+            raise ScenarioError(src, "map.occupancy", str(exc)) from None
+    if m.bounds is not None:
+        span = max(m.bounds[2] - m.bounds[0], m.bounds[3] - m.bounds[1])
+        if not math.isfinite(span / m.grid):
+            raise ScenarioError(src, "map.grid", "bounds / grid is not finite")
+    scenario = Scenario(
+        name=name,
+        description=convert(data.get("description", ""), str, "description", src),
+        seed=seed_v,
+        source=path,
+        blocked=blocked,
+        **tables,
+    )
+    return scenario
+
+
+def with_planner(scenario: Scenario, **changes: Any) -> Scenario:
+    """A copy of ``scenario`` with planner fields replaced (validated)."""
+    try:
+        return replace(scenario, planner=replace(scenario.planner, **changes))
+    except ConfigError as exc:
+        raise ScenarioError(str(scenario.source), exc.field, exc.message) from None

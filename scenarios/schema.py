@@ -1,0 +1,139 @@
+"""Bind TOML tables to frozen configuration dataclasses, with messages a user can act on.
+
+Each table of a scenario maps onto one dataclass whose field names are the table's keys. This
+module checks unknown keys (suggesting the near miss), types (int, float, bool, str, optional
+values, fixed-length and variable-length tuples of numbers) and non-finite numbers; range
+checks stay with the dataclass, which raises ``ValueError`` (``ConfigError``) on construction.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import types
+import typing
+from typing import Any, TypeVar
+
+from scenarios.errors import ScenarioError
+
+T = TypeVar("T")
+
+
+def suggest(key: str, allowed: typing.Iterable[str]) -> str:
+    """A ``" (did you mean 'x'?)"`` hint for a misspelt key, or an empty string."""
+    close = difflib.get_close_matches(key, list(allowed), n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+def check_keys(table: dict[str, Any], allowed: typing.Iterable[str], prefix: str, source: str) -> None:
+    """Reject keys of ``table`` not in ``allowed``."""
+    allowed = list(allowed)
+    for key in table:
+        if key not in allowed:
+            raise ScenarioError(
+                source,
+                f"{prefix}{key}",
+                f"unknown key{suggest(key, allowed)}; allowed keys: {', '.join(allowed)}",
+            )
+
+
+def _describe(tp: Any) -> str:
+    origin = typing.get_origin(tp)
+    if tp is float:
+        return "a number"
+    if tp is int:
+        return "an integer"
+    if tp is bool:
+        return "true or false"
+    if tp is str:
+        return "a string"
+    if origin in (typing.Union, types.UnionType):
+        parts = [_describe(a) for a in typing.get_args(tp) if a is not type(None)]
+        return " or ".join(parts)
+    if origin is tuple:
+        args = typing.get_args(tp)
+        if len(args) == 2 and args[1] is Ellipsis:
+            return f"a list of ({_describe(args[0])})"
+        return f"a list of {len(args)} numbers" if all(a is float for a in args) else "a list"
+    return str(tp)
+
+
+def convert(value: Any, tp: Any, key: str, source: str) -> Any:
+    """Convert a TOML value to the annotated type ``tp`` or raise :class:`ScenarioError`."""
+    origin = typing.get_origin(tp)
+    bad = ScenarioError(source, key, f"must be {_describe(tp)}, got {value!r}")
+    if origin in (typing.Union, types.UnionType):
+        args = [a for a in typing.get_args(tp) if a is not type(None)]
+        for a in args:
+            try:
+                return convert(value, a, key, source)
+            except ScenarioError as exc:
+                if len(args) == 1:
+                    raise exc from None
+        raise bad
+    if tp is bool:
+        if isinstance(value, bool):
+            return value
+        raise bad
+    if tp is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+        if isinstance(value, float) and value.is_integer() and math.isfinite(value):
+            return int(value)
+        raise bad
+    if tp is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise bad
+        if not math.isfinite(value):
+            raise ScenarioError(source, key, f"must be a finite number, got {value!r}")
+        return float(value)
+    if tp is str:
+        if isinstance(value, str):
+            return value
+        raise bad
+    if origin is tuple:
+        args = typing.get_args(tp)
+        if not isinstance(value, list | tuple):
+            raise bad
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(convert(v, args[0], f"{key}[{i}]", source) for i, v in enumerate(value))
+        if len(value) != len(args):
+            raise ScenarioError(
+                source, key, f"must be {_describe(tp)}, got {len(value)} values: {value!r}"
+            )
+        return tuple(convert(v, a, key, source) for v, a in zip(value, args, strict=True))
+    raise TypeError(f"unsupported annotation {tp!r} for {key}")
+
+
+def bind(cls: type[T], table: Any, prefix: str, source: str) -> T:
+    """Build dataclass ``cls`` from a TOML table.
+
+    Parameters
+    ----------
+    cls : type
+        A dataclass whose fields (those with ``init=True``) are the allowed keys.
+    table : dict
+        The parsed TOML table (a non-dict is an error).
+    prefix : str
+        Dotted table name with its trailing dot, e.g. ``"planner."``.
+    source : str
+        File name for messages.
+
+    Raises
+    ------
+    ScenarioError
+        Naming the file and the dotted key.
+    """
+    if not isinstance(table, dict):
+        raise ScenarioError(source, prefix.rstrip("."), f"must be a table, got {table!r}")
+    hints = typing.get_type_hints(cls)
+    names = [f.name for f in dataclasses.fields(cls) if f.init]  # type: ignore[arg-type]
+    check_keys(table, names, prefix, source)
+    kwargs = {k: convert(v, hints[k], f"{prefix}{k}", source) for k, v in table.items()}
+    try:
+        return cls(**kwargs)
+    except ValueError as exc:
+        field = getattr(exc, "field", "")
+        message = getattr(exc, "message", str(exc))
+        raise ScenarioError(source, field or prefix.rstrip("."), message) from None
