@@ -4,8 +4,10 @@ Public API: :class:`Problem`, :class:`PlannerConfig`, :func:`build_graph`, :func
 :class:`PlanResult`, and the cost model in :mod:`planner.cost`.
 """
 
+from planner.api import plan
 from planner.config import ALGORITHMS, PlannerConfig
 from planner.cost import edge_cost, node_threat, path_cost, segment_threat
+from planner.dijkstra import ExactResult, solve_exact
 from planner.errors import ConfigError, MapFormatError
 from planner.graph import Graph, build_graph
 from planner.movingai import load_map, parse_map
@@ -17,6 +19,7 @@ __all__ = [
     "NO_PATH",
     "SOLVED",
     "ConfigError",
+    "ExactResult",
     "Graph",
     "History",
     "MapFormatError",
@@ -30,5 +33,7 @@ __all__ = [
     "node_threat",
     "parse_map",
     "path_cost",
+    "plan",
     "segment_threat",
+    "solve_exact",
 ]

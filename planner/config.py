@@ -9,6 +9,12 @@ from planner.errors import ConfigError
 
 #: Algorithms :func:`planner.plan` knows.
 ALGORITHMS = ("aco-gf", "paper", "ant-system", "dijkstra")
+#: Guidance formulations of ``aco-gf`` (``planner.gf_guidance``).
+GUIDANCES = ("progress", "inverse", "none")
+#: Heuristics of ``aco-gf`` (``planner.gf_heuristic``).
+HEURISTICS = ("edge", "node")
+#: Dead-end handling of ``aco-gf`` (``planner.gf_dead_end``).
+DEAD_ENDS = ("backtrack", "die")
 
 
 @dataclass(frozen=True)
@@ -36,6 +42,40 @@ class PlannerConfig:
         ``L_m``: most nodes a track may have, start and goal included; 0 = no limit.
     max_length : float
         Eq. 2 cap on the track length in metres; 0 = none.
+    tau0 : float
+        Initial pheromone ``h`` of ``paper`` and ``ant-system`` (the paper gives no value).
+    tau_min, tau_max : float
+        The interval ``paper`` clips its pheromone to (the paper gives no values; the default
+        keeps a 10^4 ratio around ``tau0``).  ``ant-system`` has no bounds; ``aco-gf`` derives
+        its own from the best cost.
+
+    The keys below are read by ``aco-gf`` only (see ``docs/planner.md`` for the ablation that
+    chose their defaults; none is tuned to one map):
+
+    gf_heuristic : str
+        ``"edge"``: ``eta = 1 / c_e``, the Eq. 1 cost of the candidate edge (default);
+        ``"node"``: the paper's ``eta = 1 / eps_j`` of the candidate node.
+    gf_beta : float
+        Exponent of that heuristic.
+    gf_guidance : str
+        ``"progress"``: ``delta = exp(cos theta)`` with ``cos theta = (d_iD - d_jD) / |ij|``, the
+        step's progress towards the goal per metre, which is scale-free (default);
+        ``"inverse"``: the paper's ``delta = 1 / d_jD``; ``"none"``.
+    gf_gamma : float
+        Exponent of the guidance factor (with ``"progress"``: ``exp(gf_gamma cos theta)``).
+    gf_rho : float
+        Kept fraction of pheromone per iteration in (0, 1): ``tau <- rho tau + (1 - rho) dtau``.
+    gf_tau_ratio : float
+        ``tau_min / tau_max`` in (0, 1]; ``tau_max = q / best cost`` (MAX-MIN ant system).
+    gf_dead_end : str
+        ``"backtrack"``: an ant with no admissible neighbour steps back, the dead node staying
+        tabu (default); ``"die"``: as the paper.
+    gf_lookahead : bool
+        Refuse a step after which the goal cannot be reached within ``max_nodes`` (grid
+        Chebyshev hop bound) or ``max_length`` (straight-line bound).
+    gf_local_search : bool
+        Improve each iteration-best path by shortcuts and one-node re-routes before it
+        deposits.
     """
 
     algorithm: str = "aco-gf"
@@ -49,30 +89,73 @@ class PlannerConfig:
     r_critical: float = 4.0
     max_nodes: int = 30
     max_length: float = 0.0
+    tau0: float = 1.0
+    tau_min: float = 0.01
+    tau_max: float = 100.0
+    gf_heuristic: str = "edge"
+    gf_beta: float = 1.0
+    gf_guidance: str = "progress"
+    gf_gamma: float = 3.0
+    gf_rho: float = 0.95
+    gf_tau_ratio: float = 0.05
+    gf_dead_end: str = "backtrack"
+    gf_lookahead: bool = True
+    gf_local_search: bool = True
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
             raise ConfigError(
-                "planner.algorithm", f"must be one of {', '.join(ALGORITHMS)}; got {self.algorithm!r}"
+                "planner.algorithm",
+                f"must be one of {', '.join(ALGORITHMS)}; got {self.algorithm!r}",
             )
         for name, lo in (("ants", 1), ("iterations", 1)):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or v < lo:
                 raise ConfigError(f"planner.{name}", f"must be an integer >= {lo}, got {v!r}")
-        if isinstance(self.max_nodes, bool) or not isinstance(self.max_nodes, int) or (
-            self.max_nodes != 0 and self.max_nodes < 2
+        if (
+            isinstance(self.max_nodes, bool)
+            or not isinstance(self.max_nodes, int)
+            or (self.max_nodes != 0 and self.max_nodes < 2)
         ):
             raise ConfigError(
-                "planner.max_nodes", f"must be 0 (no limit) or an integer >= 2, got {self.max_nodes!r}"
+                "planner.max_nodes",
+                f"must be 0 (no limit) or an integer >= 2, got {self.max_nodes!r}",
             )
         for f in fields(self):
             v = getattr(self, f.name)
             if isinstance(v, float) and not math.isfinite(v):
                 raise ConfigError(f"planner.{f.name}", f"must be finite, got {v!r}")
-        for name in ("alpha", "beta", "gamma", "r_critical", "max_length"):
+        for name in ("alpha", "beta", "gamma", "r_critical", "max_length", "gf_beta", "gf_gamma"):
             if getattr(self, name) < 0:
                 raise ConfigError(f"planner.{name}", f"must be >= 0, got {getattr(self, name)!r}")
         if not 0.0 < self.rho < 1.0:
             raise ConfigError("planner.rho", f"must be in (0, 1), got {self.rho!r}")
         if self.q <= 0:
             raise ConfigError("planner.q", f"must be > 0, got {self.q!r}")
+        for name, allowed in (
+            ("gf_heuristic", HEURISTICS),
+            ("gf_guidance", GUIDANCES),
+            ("gf_dead_end", DEAD_ENDS),
+        ):
+            if getattr(self, name) not in allowed:
+                raise ConfigError(
+                    f"planner.{name}",
+                    f"must be one of {', '.join(allowed)}; got {getattr(self, name)!r}",
+                )
+        for name in ("gf_lookahead", "gf_local_search"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(
+                    f"planner.{name}", f"must be true or false, got {getattr(self, name)!r}"
+                )
+        if not 0.0 < self.gf_rho < 1.0:
+            raise ConfigError("planner.gf_rho", f"must be in (0, 1), got {self.gf_rho!r}")
+        if not 0.0 < self.gf_tau_ratio <= 1.0:
+            raise ConfigError(
+                "planner.gf_tau_ratio", f"must be in (0, 1], got {self.gf_tau_ratio!r}"
+            )
+        if not 0.0 < self.tau_min <= self.tau0 <= self.tau_max:
+            raise ConfigError(
+                "planner.tau0",
+                f"need 0 < tau_min <= tau0 <= tau_max, got tau_min={self.tau_min!r}, "
+                f"tau0={self.tau0!r}, tau_max={self.tau_max!r}",
+            )

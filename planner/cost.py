@@ -95,7 +95,7 @@ def segment_threat(p0: ArrayLike, p1: ArrayLike, threats: ArrayLike) -> NDArray[
             scale = np.maximum(np.abs(s0), np.abs(s1))
             on_line = a <= _ON_LINE * np.maximum(scale, 1e-300)
             crosses = on_line & (s0 <= 0.0) & (s1 >= 0.0)
-            limit = (np.sign(s1) / (3.0 * np.abs(s0) ** 3) - np.sign(s1) / (3.0 * np.abs(s1) ** 3))
+            limit = np.sign(s1) / (3.0 * np.abs(s0) ** 3) - np.sign(s1) / (3.0 * np.abs(s1) ** 3)
             val = np.where(on_line, np.where(crosses, np.inf, np.abs(limit)), closed)
             out += np.where(length > 0.0, val, 0.0)
     return out

@@ -12,6 +12,7 @@ Rules (fixed, so that results of different algorithms are comparable):
 
 from __future__ import annotations
 
+import itertools
 from dataclasses import dataclass
 
 import numpy as np
@@ -81,7 +82,10 @@ class Graph:
             i = int(np.argmin(d))
             where = f"threat {i + 1} at ({p.threats[i, 0]:g}, {p.threats[i, 1]:g})"
             if d[i] < p.safety_radius:
-                return f"is {d[i]:.3g} m from {where}, inside map.safety_radius = {p.safety_radius:g} m"
+                return (
+                    f"is {d[i]:.3g} m from {where}, inside map.safety_radius = "
+                    f"{p.safety_radius:g} m"
+                )
             eta = 1.0 / self.eps[node] if self.eps[node] > 0 else np.inf
             if eta < self.r_critical:
                 return (
@@ -108,7 +112,7 @@ class Graph:
             return "visits a node twice"
         if max_nodes and len(nodes) > max_nodes:
             return f"has {len(nodes)} nodes, more than max_nodes = {max_nodes}"
-        for a, b in zip(nodes[:-1], nodes[1:], strict=True):
+        for a, b in itertools.pairwise(nodes):
             if self.edge_index(a, b) < 0:
                 return f"uses the unusable edge {a} -> {b}"
         return None

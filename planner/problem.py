@@ -104,9 +104,17 @@ class Problem:
             object.__setattr__(self, name, (x, y))
         blocked.setflags(write=False)
         threats.setflags(write=False)
-        for k, v in (("grid", grid), ("weight", weight), ("safety_radius", safety),
-                     ("xmin", xmin), ("ymin", ymin), ("blocked", blocked),
-                     ("threats", threats), ("nx", nx), ("ny", ny)):
+        for k, v in (
+            ("grid", grid),
+            ("weight", weight),
+            ("safety_radius", safety),
+            ("xmin", xmin),
+            ("ymin", ymin),
+            ("blocked", blocked),
+            ("threats", threats),
+            ("nx", nx),
+            ("ny", ny),
+        ):
             object.__setattr__(self, k, v)
 
     @classmethod
@@ -146,8 +154,12 @@ class Problem:
     @property
     def bounds(self) -> tuple[float, float, float, float]:
         """``(xmin, ymin, xmax, ymax)`` of the node lattice in metres."""
-        return (self.xmin, self.ymin, self.xmin + (self.nx - 1) * self.grid,
-                self.ymin + (self.ny - 1) * self.grid)
+        return (
+            self.xmin,
+            self.ymin,
+            self.xmin + (self.nx - 1) * self.grid,
+            self.ymin + (self.ny - 1) * self.grid,
+        )
 
     def node_of(self, point: tuple[float, float]) -> int:
         """Number of the node nearest to ``point`` (metres)."""

@@ -1,0 +1,195 @@
+"""``plan``: run one planner on a problem and price its path against the exact optimum."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from planner.colony import run_colony
+from planner.config import PlannerConfig
+from planner.cost import path_cost
+from planner.dijkstra import ExactResult, solve_exact
+from planner.graph import Graph, build_graph
+from planner.problem import Problem
+from planner.result import NO_PATH, SOLVED, History, PlanResult
+
+#: Relative tolerance between ``path_cost`` and the sum of the graph's edge costs.
+_PRICE_RTOL = 1e-9
+
+
+def _empty_history() -> History:
+    z = np.zeros(0)
+    return History(z, z.copy(), z.copy())
+
+
+def _priced(graph: Graph, nodes: np.ndarray, edge_sum: float) -> tuple[float, float, float]:
+    """Price ``nodes`` with :func:`planner.cost.path_cost` and check it against the graph."""
+    p = graph.problem
+    cost, length, threat = path_cost(graph.path_xy(nodes), p.threats, p.weight)
+    if not math.isclose(cost, edge_sum, rel_tol=_PRICE_RTOL, abs_tol=1e-12):
+        raise RuntimeError(
+            f"internal error: path_cost gives {cost!r} but the graph's edges sum to {edge_sum!r}"
+        )
+    return cost, length, threat
+
+
+def _gap(cost: float, optimum: float) -> float:
+    if not (math.isfinite(cost) and math.isfinite(optimum)):
+        return math.inf
+    if optimum == 0.0:
+        return 0.0 if cost == 0.0 else math.inf
+    return cost / optimum - 1.0
+
+
+def plan(
+    problem: Problem,
+    config: PlannerConfig,
+    rng: np.random.Generator,
+    *,
+    graph: Graph | None = None,
+    snapshot_every: int = 0,
+    progress: Callable[[int, int], None] | None = None,
+) -> PlanResult:
+    """Plan a path with the algorithm named by ``config.algorithm``.
+
+    Parameters
+    ----------
+    problem : Problem
+        Grid, threats, start, goal and weight.
+    config : PlannerConfig
+        Planner parameters.
+    rng : numpy.random.Generator
+        Randomness of the colony (one 63-bit seed is drawn; unused by ``dijkstra``).
+    graph : Graph, optional
+        A graph already built from ``problem`` with ``config.r_critical`` (built if omitted).
+    snapshot_every : int
+        Record per-node pheromone every k-th iteration (0 = never; colonies only).
+    progress : callable, optional
+        ``progress(done_iterations, total)``, called between chunks of iterations.
+
+    Returns
+    -------
+    PlanResult
+        Status ``"solved"`` or ``"no_path"`` (with a message); ``optimal_cost`` is always the
+        exact optimum of :func:`planner.dijkstra.solve_exact` under ``max_nodes``.
+
+    Raises
+    ------
+    ConfigError
+        If the start or goal node is not usable, or ``snapshot_every`` is negative.
+    """
+    from planner.errors import ConfigError
+
+    if (
+        isinstance(snapshot_every, bool)
+        or int(snapshot_every) != snapshot_every
+        or (snapshot_every < 0)
+    ):
+        raise ConfigError("snapshot_every", f"must be an integer >= 0, got {snapshot_every!r}")
+    if graph is None:
+        graph = build_graph(problem, config.r_critical)
+    elif graph.problem is not problem or graph.r_critical != config.r_critical:
+        raise ValueError("graph was not built from this problem with config.r_critical")
+    t0 = time.perf_counter()
+    exact = solve_exact(graph, config.max_nodes, config.max_length)
+    exact_time = time.perf_counter() - t0
+    optimum = exact.cost if exact.status in ("solved", "max_length_exceeded") else math.inf
+    if config.algorithm == "dijkstra":
+        return _from_exact(graph, config, exact, optimum, exact_time)
+
+    out = run_colony(graph, config, rng, snapshot_every=snapshot_every, progress=progress)
+    extra = {
+        "ant_steps": out.ant_steps,
+        "exact_status": exact.status,
+        "exact_nodes": len(exact.nodes),
+    }
+    common = dict(
+        algorithm=config.algorithm,
+        optimal_cost=optimum,
+        arrival_rate=out.arrival_rate,
+        history=out.history,
+        time_s=out.time_s,
+        pheromone=out.pheromone,
+        extra=extra,
+    )
+    if len(out.nodes) == 0:
+        why = (
+            exact.message
+            if not exact.solved
+            else (
+                f"no ant reached the goal in {config.iterations} iterations of {config.ants} ants "
+                f"(arrival rate 0), although a path exists (optimum {exact.cost:.6g} with "
+                f"{len(exact.nodes)} nodes)"
+            )
+        )
+        return PlanResult(
+            status=NO_PATH,
+            nodes=np.zeros(0, np.int64),
+            waypoints=np.zeros((0, 2)),
+            cost=math.inf,
+            length=math.inf,
+            threat_cost=math.inf,
+            gap=math.inf,
+            best_iteration=0,
+            message=why,
+            **common,
+        )
+    problem_ = graph.check_path(out.nodes, config.max_nodes)
+    if problem_ is not None:
+        raise RuntimeError(f"internal error: the colony's path {problem_}")
+    cost, length, threat = _priced(graph, out.nodes, out.edge_cost)
+    return PlanResult(
+        status=SOLVED,
+        nodes=out.nodes,
+        waypoints=graph.path_xy(out.nodes),
+        cost=cost,
+        length=length,
+        threat_cost=threat,
+        gap=_gap(cost, optimum),
+        best_iteration=out.best_iteration,
+        **common,
+    )
+
+
+def _from_exact(
+    graph: Graph, config: PlannerConfig, exact: ExactResult, optimum: float, elapsed: float
+) -> PlanResult:
+    extra = {"unconstrained_nodes": exact.unconstrained_nodes, "exact_status": exact.status}
+    if not exact.solved:
+        return PlanResult(
+            algorithm="dijkstra",
+            status=NO_PATH,
+            nodes=np.zeros(0, np.int64),
+            waypoints=np.zeros((0, 2)),
+            cost=math.inf,
+            length=math.inf,
+            threat_cost=math.inf,
+            optimal_cost=optimum,
+            gap=math.inf,
+            arrival_rate=0.0,
+            best_iteration=0,
+            history=_empty_history(),
+            time_s=elapsed,
+            message=exact.message,
+            extra=extra,
+        )
+    cost, length, threat = _priced(graph, exact.nodes, exact.cost)
+    return PlanResult(
+        algorithm="dijkstra",
+        status=SOLVED,
+        nodes=exact.nodes,
+        waypoints=graph.path_xy(exact.nodes),
+        cost=cost,
+        length=length,
+        threat_cost=threat,
+        optimal_cost=optimum,
+        gap=0.0,
+        arrival_rate=1.0,
+        best_iteration=0,
+        history=_empty_history(),
+        time_s=elapsed,
+        extra=extra,
+    )

@@ -1,0 +1,289 @@
+"""The three colonies on the planning graph: ``paper``, ``ant-system`` and ``aco-gf``.
+
+All three share the compiled loop of :mod:`planner.colony_kernel`; they differ in the static
+edge weight ``hw = heuristic^beta x guidance^gamma`` of each candidate edge ``i -> j`` and in
+the pheromone rules:
+
+``paper`` (Eq. 6-8 as written)
+    ``eta_j = 1 / eps_j`` (Eq. 5), ``delta_j = 1 / d_jD``, exponents ``beta``/``gamma``; tabu
+    list; an ant next to the goal steps onto it (``delta -> inf``); an ant in a dead end or
+    past ``max_nodes`` is abandoned; ``tau(0) = tau0``; only the iteration-best ant deposits
+    ``Q / L_best``; ``tau <- rho tau + (1 - rho) dtau`` with ``rho`` as written (kept
+    fraction); ``tau`` clipped to ``[tau_min, tau_max]``.
+``ant-system`` (the classical baseline)
+    ``eta_j = 1 / eps_j``, no guidance; every arriving ant deposits ``Q / L_k``;
+    ``tau <- rho tau + sum_k dtau_k``; no bounds.
+``aco-gf`` (the product; keys ``gf_*`` of :class:`~planner.config.PlannerConfig`)
+    ``eta = 1 / c_e`` (edge cost of Eq. 1) and a scale-free progress guidance
+    ``exp(gf_gamma cos theta)``; backtracking out of dead ends with a hop/length lookahead;
+    MAX-MIN bounds ``tau_max = q / best``, ``tau_min = gf_tau_ratio tau_max``; kept fraction
+    ``gf_rho``; the iteration-best path is improved by a local search before it deposits.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from planner import colony_kernel as ck
+from planner.config import PlannerConfig
+from planner.graph import Graph
+from planner.result import History, PheromoneSnapshots
+
+
+@dataclass(frozen=True)
+class ColonyRules:
+    """Switches and constants of one colony run (see ``colony_kernel.run_iterations``)."""
+
+    alpha: float
+    rho: float
+    q: float
+    dep_coef: float
+    deposit_all: bool
+    backtrack: bool
+    lookahead: bool
+    goal_greedy: bool
+    local_search: bool
+    mmas: bool
+    tau_ratio: float
+    tau0: float
+    tau_min: float
+    tau_max: float
+
+
+@dataclass(frozen=True, eq=False)
+class ColonyOutcome:
+    """Raw outcome of a colony: best node sequence (empty if none arrived) and its record."""
+
+    nodes: NDArray[np.int64]
+    edge_cost: float
+    history: History
+    arrival_rate: float
+    best_iteration: int
+    time_s: float
+    ant_steps: int
+    pheromone: PheromoneSnapshots | None
+
+
+def _normalised_exp(logw: NDArray[np.float64], valid: NDArray[np.bool_]) -> NDArray[np.float64]:
+    """exp(logw) scaled so the largest valid entry is 1; 0 on invalid edges."""
+    finite = valid & np.isfinite(logw)
+    shift = logw[finite].max() if finite.any() else 0.0
+    out = np.zeros(logw.shape)
+    out[finite] = np.exp(logw[finite] - shift)
+    return out
+
+
+def _target_log(values: NDArray[np.float64], graph: Graph) -> NDArray[np.float64]:
+    """values[nbr] with -inf where there is no edge."""
+    nbr = graph.nbr
+    return np.where(nbr >= 0, values[np.maximum(nbr, 0)], -np.inf)
+
+
+def _log_inverse(x: NDArray[np.float64]) -> NDArray[np.float64]:
+    """log(1 / x) for x > 0; entries with x = 0 get the largest finite value (uniform limit)."""
+    pos = x > 0.0
+    out = np.zeros(x.shape)
+    with np.errstate(divide="ignore"):
+        out[pos] = -np.log(x[pos])
+    out[~pos] = out[pos].max() if pos.any() else 0.0
+    return out
+
+
+def edge_weights(graph: Graph, config: PlannerConfig) -> NDArray[np.float64]:
+    """Static weight ``heuristic^beta x guidance^gamma`` of every edge, shape (n, 8).
+
+    Weights are normalised (largest = 1): Eq. 6 is invariant to a common factor.
+    """
+    p = graph.problem
+    valid = graph.nbr >= 0
+    xy = p.node_xy(np.arange(graph.n))
+    gxy = p.node_xy(graph.goal)
+    d_goal = np.hypot(xy[:, 0] - gxy[0], xy[:, 1] - gxy[1])  # [m]
+    log_eta_node = _target_log(_log_inverse(graph.eps), graph)  # log(1 / eps_j)
+    algo = config.algorithm
+    if algo == "paper":
+        logw = config.beta * log_eta_node + config.gamma * _target_log(_log_inverse(d_goal), graph)
+    elif algo == "ant-system":
+        logw = config.beta * log_eta_node
+    else:
+        if config.gf_heuristic == "edge":
+            with np.errstate(divide="ignore", invalid="ignore"):
+                log_eta = np.where(valid, -np.log(np.maximum(graph.cost, 1e-300)), -np.inf)
+        else:
+            log_eta = log_eta_node
+        logw = config.gf_beta * log_eta
+        if config.gf_guidance == "progress":
+            with np.errstate(invalid="ignore"):
+                cos = (d_goal[:, None] - _target_log(d_goal, graph)) / graph.length
+            logw = logw + config.gf_gamma * np.where(valid, cos, 0.0)
+        elif config.gf_guidance == "inverse":
+            logw = logw + config.gf_gamma * _target_log(_log_inverse(d_goal), graph)
+    return _normalised_exp(logw, valid)
+
+
+def colony_rules(config: PlannerConfig) -> ColonyRules:
+    """The pheromone and walking rules of ``config.algorithm``."""
+    c = config
+    off = dict(backtrack=False, lookahead=False, local_search=False, mmas=False, tau_ratio=1.0)
+    if c.algorithm == "paper":
+        return ColonyRules(
+            alpha=c.alpha, rho=c.rho, q=c.q, dep_coef=1.0 - c.rho, deposit_all=False,
+            goal_greedy=True, tau0=c.tau0, tau_min=c.tau_min, tau_max=c.tau_max, **off,
+        )  # fmt: skip
+    if c.algorithm == "ant-system":
+        return ColonyRules(
+            alpha=c.alpha, rho=c.rho, q=c.q, dep_coef=1.0, deposit_all=True,
+            goal_greedy=False, tau0=c.tau0, tau_min=0.0, tau_max=np.inf, **off,
+        )  # fmt: skip
+    if c.algorithm == "aco-gf":
+        return ColonyRules(
+            alpha=c.alpha, rho=c.gf_rho, q=c.q, dep_coef=1.0 - c.gf_rho, deposit_all=False,
+            backtrack=c.gf_dead_end == "backtrack", lookahead=c.gf_lookahead, goal_greedy=True,
+            local_search=c.gf_local_search, mmas=True, tau_ratio=c.gf_tau_ratio, tau0=1.0,
+            tau_min=0.0, tau_max=np.inf,
+        )  # fmt: skip
+    raise ValueError(f"{config.algorithm!r} is not a colony")
+
+
+def _snapshot(graph: Graph, tau: NDArray[np.float64], fstate: NDArray[np.float64]) -> NDArray:
+    true = np.clip(tau * fstate[ck.F_SCALE], fstate[ck.F_TMIN], fstate[ck.F_TMAX])
+    per_node = np.where(graph.nbr >= 0, true, 0.0).sum(axis=1)
+    return per_node.reshape(graph.problem.ny, graph.problem.nx).astype(np.float32)
+
+
+def run_colony(
+    graph: Graph,
+    config: PlannerConfig,
+    rng: np.random.Generator,
+    *,
+    snapshot_every: int = 0,
+    progress: Callable[[int, int], None] | None = None,
+) -> ColonyOutcome:
+    """Run the colony named by ``config.algorithm`` on ``graph``.
+
+    Parameters
+    ----------
+    graph : Graph
+        The usable graph.
+    config : PlannerConfig
+        Colony parameters; ``config.algorithm`` is ``"paper"``, ``"ant-system"`` or
+        ``"aco-gf"``.
+    rng : numpy.random.Generator
+        Source of the run's single 63-bit seed (one draw).
+    snapshot_every : int
+        Record per-node pheromone after every k-th iteration (0 = never).
+    progress : callable, optional
+        ``progress(done, total)`` called between chunks of iterations.
+
+    Returns
+    -------
+    ColonyOutcome
+    """
+    t0 = time.perf_counter()
+    rules = colony_rules(config)
+    seed = int(rng.integers(0, 2**63 - 1))
+    hw = edge_weights(graph, config)
+    n = graph.n
+    iters = config.iterations
+    cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
+    tau = np.full((n, 8), rules.tau0)
+    fstate = np.array([1.0, rules.tau_min, rules.tau_max, np.inf])
+    istate = np.zeros(6, dtype=np.int64)
+    hist = [np.full(iters, np.inf), np.full(iters, np.inf), np.zeros(iters)]
+    ints = [np.zeros(n, np.int64), np.zeros(n, np.int64)]
+    bufs = [np.zeros(cap, np.int64) for _ in range(5)]
+    path, pdir, ipath, idir, best = bufs
+    cumlen = np.zeros(cap)
+    m_dep = min(n * 8, config.ants * cap) if rules.deposit_all else 1
+    dtau = np.zeros(n * 8 if rules.deposit_all else 1)
+    dstamp = np.zeros(n * 8 if rules.deposit_all else 1, np.int64)
+    touched = np.zeros(m_dep, np.int64)
+    if snapshot_every > 0:
+        chunk = snapshot_every
+    elif progress is not None:
+        chunk = max(1, -(-iters // 20))
+    else:
+        chunk = iters
+    snaps_it: list[int] = []
+    snaps: list[NDArray[np.float32]] = []
+    nbr = np.ascontiguousarray(graph.nbr)
+    cost = np.ascontiguousarray(graph.cost)
+    length = np.ascontiguousarray(graph.length)
+    done = 0
+    while done < iters:
+        upto = min(iters, done + chunk)
+        ck.run_iterations(
+            nbr,
+            cost,
+            length,
+            hw,
+            graph.problem.nx,
+            graph.problem.grid,
+            graph.start,
+            graph.goal,
+            config.ants,
+            done,
+            upto,
+            seed,
+            float(rules.alpha),
+            float(rules.rho),
+            float(rules.q),
+            float(rules.dep_coef),
+            rules.deposit_all,
+            rules.backtrack,
+            rules.lookahead,
+            rules.goal_greedy,
+            rules.local_search,
+            rules.mmas,
+            float(rules.tau_ratio),
+            config.max_nodes,
+            float(config.max_length),
+            tau,
+            fstate,
+            istate,
+            best,
+            hist[0],
+            hist[1],
+            hist[2],
+            ints[0],
+            ints[1],
+            path,
+            pdir,
+            cumlen,
+            ipath,
+            idir,
+            dtau,
+            dstamp,
+            touched,
+        )
+        done = upto
+        if snapshot_every > 0 and done % snapshot_every == 0:
+            snaps_it.append(done)
+            snaps.append(_snapshot(graph, tau, fstate))
+        if progress is not None:
+            progress(done, iters)
+    elapsed = time.perf_counter() - t0
+    nodes = best[: istate[ck.I_BEST_N]].copy()
+    pher = None
+    if snapshot_every > 0:
+        values = (
+            np.stack(snaps)
+            if snaps
+            else np.zeros((0, graph.problem.ny, graph.problem.nx), np.float32)
+        )
+        pher = PheromoneSnapshots(np.asarray(snaps_it, dtype=np.int64), values)
+    return ColonyOutcome(
+        nodes=nodes,
+        edge_cost=float(fstate[ck.F_BEST]),
+        history=History(hist[0], hist[1], hist[2]),
+        arrival_rate=float(istate[ck.I_ARRIVALS]) / (config.ants * iters),
+        best_iteration=int(istate[ck.I_BEST_IT]),
+        time_s=elapsed,
+        ant_steps=int(istate[ck.I_STEPS]),
+        pheromone=pher,
+    )

@@ -1,0 +1,361 @@
+"""Compiled inner loop shared by the three colonies (``paper``, ``ant-system``, ``aco-gf``).
+
+One kernel runs a range of iterations of any of the colonies; the algorithms differ only in
+the static edge weights ``hw`` (heuristic x guidance, built in :mod:`planner.colony`) and in
+the integer/float switches documented in :func:`run_iterations`.
+
+Pheromone is kept per directed edge ``(node, direction)`` in a *scaled* form: the true value
+is ``clip(stored * scale, tau_min, tau_max)``.  Evaporation of every edge is then one
+multiplication of ``scale`` per iteration, and only the deposited edges are touched, so an
+iteration costs O(ant steps), not O(edges).  Because clipping a monotone decay step by step
+equals clipping the total decay (``max(lo, r * max(lo, x)) = max(lo, r * x)`` for r < 1), the
+scaled form is exact for the recurrence ``tau <- clip(rho * tau + c * dtau)``.
+
+Random numbers come from a counter-based splitmix64 stream per (iteration, ant), derived from
+one 64-bit seed: results do not depend on how the iterations are split into chunks.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+#: Indices into the float state vector ``fstate``.
+F_SCALE, F_TMIN, F_TMAX, F_BEST = 0, 1, 2, 3
+#: Indices into the integer state vector ``istate``.
+I_BEST_N, I_BEST_IT, I_STEPS, I_ARRIVALS, I_STAMP, I_INIT = 0, 1, 2, 3, 4, 5
+
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+_U53 = 1.0 / 9007199254740992.0
+
+
+@njit(cache=True, inline="always")
+def _mix(z):  # pragma: no cover - compiled
+    z = (z ^ (z >> np.uint64(30))) * _M1
+    z = (z ^ (z >> np.uint64(27))) * _M2
+    return z ^ (z >> np.uint64(31))
+
+
+@njit(cache=True, inline="always")
+def _dir_to(a, b, nx, nbr):  # pragma: no cover - compiled
+    """Direction index of the usable edge a -> b, or -1."""
+    dc = b % nx - a % nx
+    dr = b // nx - a // nx
+    if dc < -1 or dc > 1 or dr < -1 or dr > 1 or (dc == 0 and dr == 0):
+        return -1
+    # E, NE, N, NW, W, SW, S, SE as in planner.graph.DIRECTIONS
+    if dr == 0:
+        k = 0 if dc == 1 else 4
+    elif dr == 1:
+        k = 1 if dc == 1 else (2 if dc == 0 else 3)
+    else:
+        k = 7 if dc == 1 else (6 if dc == 0 else 5)
+    return k if nbr[a, k] == b else -1
+
+
+@njit(cache=True)
+def _local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  # pragma: no cover
+    """Improve a path in place by shortcuts (drop a node) and one-node re-routes.
+
+    ``p[:m]`` are the nodes, ``d[i]`` the direction used from ``p[i-1]`` to ``p[i]``.  Moves
+    keep the path simple, on usable edges and within ``max_length`` (> 0).  Returns the new
+    node count.
+    """
+    total_len = 0.0
+    for i in range(1, m):
+        total_len += length[p[i - 1], d[i]]
+    for i in range(m):
+        onpath[p[i]] = stamp
+    changed = True
+    while changed:
+        changed = False
+        i = 0
+        while i + 2 < m:
+            a = p[i]
+            mid = p[i + 1]
+            b = p[i + 2]
+            cur = cost[a, d[i + 1]] + cost[mid, d[i + 2]]
+            cur_len = length[a, d[i + 1]] + length[mid, d[i + 2]]
+            best = cur * (1.0 - 1e-12)
+            move = -2  # -2 none, -1 shortcut, k >= 0: re-route through nbr[a, k]
+            k2 = -1
+            kab = _dir_to(a, b, nx, nbr)
+            if kab >= 0 and cost[a, kab] < best:
+                if max_length <= 0.0 or total_len - cur_len + length[a, kab] <= max_length:
+                    best = cost[a, kab]
+                    move = -1
+            for k in range(8):
+                c = nbr[a, k]
+                if c < 0 or c == mid or onpath[c] == stamp:
+                    continue
+                kcb = _dir_to(c, b, nx, nbr)
+                if kcb < 0:
+                    continue
+                alt = cost[a, k] + cost[c, kcb]
+                if alt < best:
+                    alt_len = length[a, k] + length[c, kcb]
+                    if max_length <= 0.0 or total_len - cur_len + alt_len <= max_length:
+                        best = alt
+                        move = k
+                        k2 = kcb
+            if move == -1:
+                total_len += length[a, kab] - cur_len
+                for t in range(i + 1, m - 1):
+                    p[t] = p[t + 1]
+                    d[t] = d[t + 1]
+                d[i + 1] = kab
+                m -= 1
+                changed = True
+            elif move >= 0:
+                c = nbr[a, move]
+                total_len += length[a, move] + length[c, k2] - cur_len
+                p[i + 1] = c
+                d[i + 1] = move
+                d[i + 2] = k2
+                onpath[c] = stamp
+                changed = True
+                i += 1
+            else:
+                i += 1
+    return m
+
+
+@njit(cache=True)
+def run_iterations(  # pragma: no cover - compiled
+    nbr,
+    cost,
+    length,
+    hw,
+    nx,
+    grid,
+    start,
+    goal,
+    ants,
+    it0,
+    it1,
+    seed,
+    alpha,
+    rho,
+    q,
+    dep_coef,
+    deposit_all,
+    backtrack,
+    lookahead,
+    goal_greedy,
+    local_search,
+    mmas,
+    tau_ratio,
+    max_nodes,
+    max_length,
+    tau,
+    fstate,
+    istate,
+    best_path,
+    hist_best,
+    hist_iter,
+    hist_arr,
+    visited,
+    onpath,
+    path,
+    pdir,
+    cumlen,
+    ipath,
+    idir,
+    dtau,
+    dstamp,
+    touched,
+):
+    """Run iterations ``it0 .. it1-1`` of a colony, updating the state arrays in place.
+
+    Parameters (all arrays are modified in place where they are state)
+    ----------
+    nbr, cost, length : (n, 8) arrays of the graph (``planner.graph.Graph``).
+    hw : (n, 8) float64, static weight of each edge (heuristic^beta x guidance^gamma).
+    alpha : pheromone exponent.  rho : kept fraction per iteration.  q : deposit intensity.
+    dep_coef : factor of the deposit in the update (``1 - rho`` for Eq. 7, 1 for the AS).
+    deposit_all : every arriving ant deposits (AS) instead of the iteration-best only.
+    backtrack : an ant in a dead end steps back (its dead node stays tabu) instead of dying.
+    lookahead : refuse steps after which the goal is out of reach of ``max_nodes`` (grid
+        Chebyshev hop bound) or ``max_length`` (straight-line bound).
+    goal_greedy : an ant next to the goal steps onto it (the limit of ``1 / d_jD``).
+    local_search : improve the iteration-best path (shortcuts and one-node re-routes).
+    mmas : ``tau_max = q / best cost``, ``tau_min = tau_ratio * tau_max`` (else fixed
+        ``fstate`` bounds).
+    max_nodes : most nodes of a path (0 = number of graph nodes).  max_length : metres, 0 =
+        none.
+    """
+    n = nbr.shape[0]
+    cap = max_nodes if max_nodes > 0 else n
+    step_cap = 4 * cap + 16
+    gc = goal % nx
+    gr = goal // nx
+    cum = np.empty(8)
+    for it in range(it0, it1):
+        scale = fstate[F_SCALE]
+        tmin = fstate[F_TMIN]
+        tmax = fstate[F_TMAX]
+        ib_cost = np.inf
+        ib_n = 0
+        arrived = 0
+        nt = 0
+        for a in range(ants):
+            st = _mix(np.uint64(seed) ^ _mix(np.uint64(it * ants + a + 1) * _GOLDEN))
+            istate[I_STAMP] += 1
+            stamp = istate[I_STAMP]
+            path[0] = start
+            cumlen[0] = 0.0
+            visited[start] = stamp
+            m = 1
+            v = start
+            steps = 0
+            ok = False
+            while steps < step_cap:
+                if v == goal:
+                    ok = True
+                    break
+                steps += 1
+                chosen = -1
+                if m < cap:
+                    if goal_greedy:
+                        for k in range(8):
+                            if nbr[v, k] == goal:
+                                chosen = k
+                                if max_length > 0.0 and cumlen[m - 1] + length[v, k] > max_length:
+                                    chosen = -1
+                    if chosen < 0:
+                        total = 0.0
+                        ncand = 0
+                        for k in range(8):
+                            j = nbr[v, k]
+                            w = 0.0
+                            if j >= 0 and visited[j] != stamp:
+                                feasible = True
+                                if lookahead and max_nodes > 0:
+                                    dc = abs(j % nx - gc)
+                                    dr = abs(j // nx - gr)
+                                    if m + 1 + max(dc, dr) > max_nodes:
+                                        feasible = False
+                                if max_length > 0.0:
+                                    rest = 0.0
+                                    if lookahead:
+                                        dc = abs(j % nx - gc)
+                                        dr = abs(j // nx - gr)
+                                        rest = np.sqrt(dc * dc + dr * dr) * grid
+                                    if cumlen[m - 1] + length[v, k] + rest > max_length:
+                                        feasible = False
+                                if feasible:
+                                    ncand += 1
+                                    t = tau[v, k] * scale
+                                    t = min(tmax, max(tmin, t))
+                                    if alpha != 1.0:
+                                        t = t**alpha
+                                    w = t * hw[v, k]
+                            total += w
+                            cum[k] = total
+                        if ncand > 0:
+                            st += _GOLDEN
+                            u = float(_mix(st) >> np.uint64(11)) * _U53
+                            if total > 0.0:
+                                x = u * total
+                                for k in range(8):
+                                    if cum[k] > x:
+                                        chosen = k
+                                        break
+                                if chosen < 0:  # rounding at the top end
+                                    for k in range(7, -1, -1):
+                                        if k == 0 or cum[k] > cum[k - 1]:
+                                            chosen = k
+                                            break
+                            else:  # every weight underflowed: uniform among candidates
+                                pick = min(int(u * ncand), ncand - 1)
+                                for k in range(8):
+                                    j = nbr[v, k]
+                                    if j >= 0 and visited[j] != stamp:
+                                        if pick == 0:
+                                            chosen = k
+                                            break
+                                        pick -= 1
+                if chosen < 0:
+                    if backtrack and m > 1:
+                        m -= 1
+                        v = path[m - 1]
+                        continue
+                    break
+                j = nbr[v, chosen]
+                path[m] = j
+                pdir[m] = chosen
+                cumlen[m] = cumlen[m - 1] + length[v, chosen]
+                m += 1
+                visited[j] = stamp
+                v = j
+            istate[I_STEPS] += steps
+            if not ok:
+                continue
+            arrived += 1
+            c = 0.0
+            for i in range(1, m):
+                c += cost[path[i - 1], pdir[i]]
+            if deposit_all:
+                dep = q / c
+                for i in range(1, m):
+                    e = path[i - 1] * 8 + pdir[i]
+                    if dstamp[e] != it + 1:
+                        dstamp[e] = it + 1
+                        dtau[e] = 0.0
+                        touched[nt] = e
+                        nt += 1
+                    dtau[e] += dep
+            if c < ib_cost:
+                ib_cost = c
+                ib_n = m
+                for i in range(m):
+                    ipath[i] = path[i]
+                    idir[i] = pdir[i]
+        if ib_n > 0 and local_search:
+            istate[I_STAMP] += 1
+            ib_n = _local_search(
+                ipath, idir, ib_n, cost, length, nbr, nx, onpath, istate[I_STAMP], max_length
+            )
+            ib_cost = 0.0
+            for i in range(1, ib_n):
+                ib_cost += cost[ipath[i - 1], idir[i]]
+        if ib_n > 0 and ib_cost < fstate[F_BEST]:
+            fstate[F_BEST] = ib_cost
+            istate[I_BEST_N] = ib_n
+            istate[I_BEST_IT] = it + 1
+            for i in range(ib_n):
+                best_path[i] = ipath[i]
+            if mmas:
+                tmax = q / ib_cost
+                tmin = tau_ratio * tmax
+                if istate[I_INIT] == 0:  # MMAS starts every edge at tau_max
+                    istate[I_INIT] = 1
+                    tau[:, :] = tmax / scale
+        # pheromone update: tau <- clip(rho * tau + dep_coef * dtau)
+        new_scale = scale * rho
+        if deposit_all:
+            for t in range(nt):
+                e = touched[t]
+                v = e // 8
+                k = e % 8
+                old = min(tmax, max(tmin, tau[v, k] * scale))
+                tau[v, k] = min(tmax, max(tmin, rho * old + dep_coef * dtau[e])) / new_scale
+        elif ib_n > 0:
+            dep = q / ib_cost
+            for i in range(1, ib_n):
+                v = ipath[i - 1]
+                k = idir[i]
+                old = min(tmax, max(tmin, tau[v, k] * scale))
+                tau[v, k] = min(tmax, max(tmin, rho * old + dep_coef * dep)) / new_scale
+        if new_scale < 1e-150:
+            tau *= new_scale
+            new_scale = 1.0
+        fstate[F_SCALE] = new_scale
+        fstate[F_TMIN] = tmin
+        fstate[F_TMAX] = tmax
+        istate[I_ARRIVALS] += arrived
+        hist_best[it] = fstate[F_BEST]
+        hist_iter[it] = ib_cost
+        hist_arr[it] = arrived / ants

@@ -1,0 +1,135 @@
+"""``planner.plan``: every algorithm's path is valid, priced by ``path_cost``, reproducible."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from planner import NO_PATH, SOLVED, PlannerConfig, Problem, build_graph, path_cost, plan
+
+TABLE1 = np.array(
+    [[2, 25], [11, 29], [12, 20], [13, 30], [16, 32], [16, 39],
+     [20, 38], [21, 27], [22, 32], [24, 19], [28, 37], [37, 34]], dtype=float,
+)  # fmt: skip
+COLONIES = ("aco-gf", "paper", "ant-system")
+
+
+def table1(weight: float = 0.5) -> Problem:
+    return Problem.from_bounds(
+        (0, 0, 40, 40), 2.0, threats=TABLE1, start=(0, 0), goal=(40, 40), weight=weight,
+        safety_radius=1.0,
+    )  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def t1_graph():
+    p = table1(0.99)
+    return p, build_graph(p, 4.0)
+
+
+@pytest.mark.parametrize("algorithm", [*COLONIES, "dijkstra"])
+def test_paths_are_valid_and_priced(algorithm: str, t1_graph) -> None:
+    p, g = t1_graph
+    # no node limit so that the paper's and the ant system's ants can arrive too
+    cfg = PlannerConfig(algorithm=algorithm, max_nodes=0, iterations=30)
+    res = plan(p, cfg, np.random.default_rng(3), graph=g)
+    assert res.status == SOLVED, res.message
+    assert g.check_path(res.nodes) is None
+    cost, length, threat = path_cost(res.waypoints, p.threats, p.weight)
+    assert (res.cost, res.length, res.threat_cost) == (cost, length, threat)
+    assert res.optimal_cost == pytest.approx(
+        plan(p, PlannerConfig("dijkstra", max_nodes=0), np.random.default_rng(0), graph=g).cost
+    )
+    assert res.gap == pytest.approx(res.cost / res.optimal_cost - 1.0)
+    assert res.gap >= -1e-12  # nothing beats the exact optimum
+    if algorithm != "dijkstra":
+        assert res.history.best_cost.shape == (30,)
+        assert 1 <= res.best_iteration <= 30
+        assert res.history.best_cost[-1] == pytest.approx(res.cost)
+        best = res.history.best_cost[res.best_iteration - 1 :]
+        assert np.all(np.isfinite(best)) and np.all(np.diff(best) <= 0)
+        assert np.all(
+            np.isinf(res.history.best_cost[: res.best_iteration - 1])
+            | (res.history.best_cost[: res.best_iteration - 1] > res.cost)
+        )
+        assert 0.0 < res.arrival_rate <= 1.0
+
+
+def test_aco_gf_meets_the_node_limit_and_is_near_optimal(t1_graph) -> None:
+    p, g = t1_graph
+    res = plan(p, PlannerConfig(), np.random.default_rng(7), graph=g)
+    assert res.solved and len(res.nodes) <= 30
+    assert res.arrival_rate > 0.9
+    assert res.gap < 0.05
+
+
+@pytest.mark.parametrize("algorithm", COLONIES)
+def test_same_seed_same_path(algorithm: str, t1_graph) -> None:
+    p, g = t1_graph
+    cfg = PlannerConfig(algorithm=algorithm, max_nodes=0, iterations=20)
+    a = plan(p, cfg, np.random.default_rng(11), graph=g)
+    b = plan(
+        p, cfg, np.random.default_rng(11), graph=g, snapshot_every=3, progress=lambda i, n: None
+    )
+    assert np.array_equal(a.nodes, b.nodes)
+    assert np.array_equal(a.history.iteration_best_cost, b.history.iteration_best_cost)
+    assert np.array_equal(a.history.arrival_rate, b.history.arrival_rate)
+
+
+def test_different_seeds_different_colonies(t1_graph) -> None:
+    p, g = t1_graph
+    cfg = PlannerConfig(iterations=5, gf_local_search=False)
+    runs = [plan(p, cfg, np.random.default_rng(s), graph=g) for s in range(4)]
+    histories = {tuple(r.history.iteration_best_cost) for r in runs}
+    assert len(histories) > 1
+
+
+def test_pheromone_snapshots_and_progress(t1_graph) -> None:
+    p, g = t1_graph
+    calls = []
+    res = plan(p, PlannerConfig(iterations=20), np.random.default_rng(0), graph=g,
+               snapshot_every=4, progress=lambda i, n: calls.append((i, n)))  # fmt: skip
+    snaps = res.pheromone
+    assert snaps is not None
+    assert snaps.values.shape == (5, p.ny, p.nx) and snaps.values.dtype == np.float32
+    assert snaps.iterations.tolist() == [4, 8, 12, 16, 20]
+    assert calls[-1] == (20, 20) and all(n == 20 for _, n in calls)
+    # unusable nodes carry no pheromone, the path's nodes carry the most
+    assert np.all(snaps.values[-1].reshape(-1)[~g.usable] == 0.0)
+    last = snaps.values[-1].reshape(-1)
+    assert last[res.nodes[:-1]].mean() > 1.1 * last[g.usable].mean()
+    assert plan(p, PlannerConfig(iterations=3), np.random.default_rng(0), graph=g).pheromone is None
+
+
+def test_no_path_is_a_status() -> None:
+    blocked = np.zeros((6, 6), bool)
+    blocked[:, 3] = True
+    p = Problem(
+        xmin=0.0, ymin=0.0, grid=1.0, blocked=blocked, threats=np.zeros((0, 2)),
+        start=(0.0, 0.0), goal=(5.0, 5.0),
+    )  # fmt: skip
+    for algorithm in (*COLONIES, "dijkstra"):
+        res = plan(p, PlannerConfig(algorithm=algorithm, iterations=3), np.random.default_rng(0))
+        assert res.status == NO_PATH
+        assert "cannot be reached" in res.message
+        assert len(res.waypoints) == 0 and math.isinf(res.cost)
+
+
+def test_max_nodes_too_small_is_explained() -> None:
+    p = table1()
+    res = plan(p, PlannerConfig(max_nodes=15, iterations=3), np.random.default_rng(0))
+    assert res.status == NO_PATH
+    assert "planner.max_nodes = 15" in res.message and "21" in res.message
+
+
+def test_paper_as_written_reports_its_arrival_rate(t1_graph) -> None:
+    p, g = t1_graph
+    res = plan(
+        p, PlannerConfig(algorithm="paper", iterations=20), np.random.default_rng(0), graph=g
+    )
+    # the honest figure, whatever it is, is reported
+    assert res.arrival_rate == pytest.approx(res.history.arrival_rate.mean())
+    if not res.solved:
+        assert "no ant reached the goal" in res.message
