@@ -1,0 +1,384 @@
+"""The layers of a recording: static map, colony history (``iteration``), drive (``sim_time``).
+
+Helpers of :mod:`scenarios.recording`; each function sends one group of fixed entities to an
+open :class:`rerun.RecordingStream` with ``send_columns`` (static data with ``log``).
+Images are placed in metres by a ``Transform3D`` on their entity: pixel ``(c, r)`` covers
+node ``(c, r)``, row 0 at the bottom; the static y-flip on ``world`` turns the map upright.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import numpy as np
+import rerun as rr
+from numpy.typing import NDArray
+
+#: Draw order of the layers (higher on top).
+ORDER = {
+    "threat_field": -30.0,
+    "pheromone": -25.0,
+    "occupancy": -20.0,
+    "safety": 10.0,
+    "plan": 20.0,
+    "best_path": 25.0,
+    "trail": 30.0,
+    "threats": 40.0,
+    "ends": 50.0,
+    "robot": 60.0,
+    "lookahead": 70.0,
+}
+#: Decades of the threat field shown below its largest value on a usable node.
+FIELD_DECADES = 6.0
+#: Most points of the robot trail and most trail updates in a recording.
+TRAIL_POINTS, TRAIL_UPDATES = 2000, 400
+
+
+def _place(grid: float, xmin: float, ymin: float, factor: int = 1) -> rr.Transform3D:
+    """Transform putting pixel (c, r) of a ``factor``-downsampled node image on its nodes."""
+    step = grid * factor
+    return rr.Transform3D(
+        translation=[xmin - 0.5 * grid, ymin - 0.5 * grid, 0.0], scale=[step, step, 1.0]
+    )
+
+
+def _circle(center: NDArray[np.float64], radius: float, n: int = 48) -> NDArray[np.float64]:
+    a = np.linspace(0.0, 2.0 * np.pi, n + 1)
+    return np.c_[center[0] + radius * np.cos(a), center[1] + radius * np.sin(a)]
+
+
+def threat_field_image(
+    eps: NDArray[np.float64], usable: NDArray[np.bool_], shape: tuple[int, int]
+) -> tuple[NDArray[np.float32], tuple[float, float]]:
+    """log10 of the Eq. 5 field as a ``(ny, nx)`` image and its display range.
+
+    Parameters
+    ----------
+    eps : numpy.ndarray, shape (n,)
+        Node threat cost in m^-4 (``inf`` on a threat, 0 without threats).
+    usable : numpy.ndarray of bool, shape (n,)
+        Usable nodes; the top of the range is the largest field on one of them, so the
+        excluded rings around the threats saturate.
+    shape : tuple of int
+        ``(ny, nx)``.
+
+    Returns
+    -------
+    image : numpy.ndarray of float32, shape (ny, nx)
+        ``log10(eps)``, clipped to the range.
+    range : tuple of float
+        ``(lo, hi)`` in decades; ``hi - lo <= FIELD_DECADES``.
+    """
+    with np.errstate(divide="ignore"):
+        log_eps = np.log10(eps)
+    finite = np.isfinite(log_eps)
+    if not finite.any():
+        return np.zeros(shape, np.float32), (0.0, 1.0)
+    pick = finite & usable
+    hi = float(log_eps[pick].max() if pick.any() else log_eps[finite].max())
+    lo = max(float(log_eps[finite].min()), hi - FIELD_DECADES)
+    if hi <= lo:
+        lo = hi - 1.0
+    img = np.clip(np.nan_to_num(log_eps, nan=lo, posinf=hi, neginf=lo), lo, hi)
+    return img.reshape(shape).astype(np.float32), (lo, hi)
+
+
+def quantise_pheromone(
+    values: NDArray[Any], max_bytes: int
+) -> tuple[NDArray[np.uint8], int, float]:
+    """Block-max downsample and quantise pheromone snapshots to uint8.
+
+    Parameters
+    ----------
+    values : numpy.ndarray, shape (K, ny, nx)
+        Per-node pheromone at ``K`` iterations.
+    max_bytes : int
+        Budget of the result; the block size grows until ``K * ny' * nx'`` fits.
+
+    Returns
+    -------
+    levels : numpy.ndarray of uint8, shape (K, ny', nx')
+        ``round(255 * tau / tau_max)``; any positive pheromone gets at least level 1.
+    factor : int
+        Block size (1 = full resolution).
+    tau_max : float
+        Pheromone of level 255 (largest value over all snapshots).
+    """
+    v = np.nan_to_num(np.asarray(values, dtype=np.float32), nan=0.0, posinf=0.0, neginf=0.0)
+    k, ny, nx = v.shape
+    f = 1
+    while k * (-(-ny // f)) * (-(-nx // f)) > max_bytes and (f < ny or f < nx):
+        f += 1
+    if f > 1:
+        pad = np.zeros((k, -(-ny // f) * f, -(-nx // f) * f), np.float32)
+        pad[:, :ny, :nx] = v
+        v = pad.reshape(k, pad.shape[1] // f, f, pad.shape[2] // f, f).max(axis=(2, 4))
+    tau_max = float(v.max()) if v.size else 0.0
+    if tau_max <= 0.0:
+        return np.zeros(v.shape, np.uint8), f, 0.0
+    levels = np.rint(np.clip(v, 0.0, None) * (255.0 / tau_max))
+    levels = np.where(v > 0.0, np.maximum(levels, 1.0), 0.0)
+    return levels.astype(np.uint8), f, tau_max
+
+
+def _depth_format(img: NDArray[Any]) -> rr.components.ImageFormat:
+    dtype = "U8" if img.dtype == np.uint8 else "F32"
+    return rr.components.ImageFormat(
+        width=img.shape[-1], height=img.shape[-2], channel_datatype=dtype
+    )
+
+
+def log_world(rec: rr.RecordingStream, scenario: Any, graph: Any, plan: Any) -> None:
+    """Static map entities: threats, safety circles, threat field, occupancy, ends, plan."""
+    p = graph.problem
+    m = scenario.map
+    rec.log("world", rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)
+    threats = np.asarray(p.threats, dtype=np.float64).reshape(-1, 2)
+    if len(threats):
+        rec.log(
+            "world/threats",
+            rr.Points2D(
+                threats,
+                radii=float(m.threat_radius),
+                colors=[220, 40, 40],
+                labels=[f"T{i + 1}" for i in range(len(threats))],
+                show_labels=True,
+                draw_order=ORDER["threats"],
+            ),
+            static=True,
+        )
+        rec.log(
+            "world/safety",
+            rr.LineStrips2D(
+                [_circle(t, float(p.safety_radius)) for t in threats],
+                radii=0.04,
+                colors=[255, 150, 60],
+                draw_order=ORDER["safety"],
+            ),
+            static=True,
+        )
+        img, (lo, hi) = threat_field_image(graph.eps, graph.usable, (p.ny, p.nx))
+        rec.log(
+            "world/threat_field",
+            rr.DepthImage(
+                img, colormap="inferno", depth_range=[lo, hi], draw_order=ORDER["threat_field"]
+            ),
+            _place(p.grid, p.xmin, p.ymin),
+            static=True,
+        )
+    blocked = getattr(scenario, "blocked", None)
+    if blocked is not None:
+        rgba = np.zeros((*np.asarray(blocked).shape, 4), np.uint8)
+        rgba[np.asarray(blocked, dtype=bool)] = (60, 60, 70, 255)
+        rec.log(
+            "world/occupancy",
+            rr.Image(rgba, draw_order=ORDER["occupancy"]),
+            _place(p.grid, p.xmin, p.ymin),
+            static=True,
+        )
+    for name, node, color in (
+        ("start", graph.start, [40, 200, 60]),
+        ("goal", graph.goal, [60, 120, 255]),
+    ):
+        rec.log(
+            f"world/{name}",
+            rr.Points2D(
+                p.node_xy(node).reshape(1, 2),
+                radii=0.5,
+                colors=color,
+                labels=name,
+                show_labels=True,
+                draw_order=ORDER["ends"],
+            ),
+            static=True,
+        )
+    wp = np.asarray(plan.waypoints, dtype=np.float64).reshape(-1, 2)
+    if len(wp) >= 2:
+        rec.log(
+            "world/plan",
+            rr.LineStrips2D(
+                [wp],
+                radii=0.12,
+                colors=[255, 255, 255],
+                labels=f"plan ({plan.algorithm})",
+                draw_order=ORDER["plan"],
+            ),
+            static=True,
+        )
+
+
+def _scalars(
+    rec: rr.RecordingStream,
+    entity: str,
+    index: rr.TimeColumn,
+    values: NDArray[np.float64],
+    names: Sequence[str],
+) -> None:
+    rec.log(entity, rr.SeriesLines(names=list(names)), static=True)
+    rec.send_columns(entity, indexes=[index], columns=rr.Scalars.columns(scalars=values))
+
+
+def log_colony(rec: rr.RecordingStream, graph: Any, plan: Any, max_pheromone_bytes: int) -> None:
+    """Timeline ``iteration``: cost and arrival curves, pheromone, best-so-far path."""
+    h = plan.history
+    for name, label in (
+        ("best_cost", "best so far"),
+        ("iteration_best_cost", "iteration best"),
+        ("arrival_rate", "arrival rate"),
+    ):
+        y = np.asarray(getattr(h, name), dtype=np.float64)
+        it = np.arange(1, len(y) + 1)
+        ok = np.isfinite(y)
+        if ok.any():
+            _scalars(
+                rec,
+                f"plots/aco/{name}",
+                rr.TimeColumn("iteration", sequence=it[ok]),
+                y[ok],
+                [label],
+            )
+    snaps = plan.pheromone
+    if snaps is not None and len(snaps.iterations):
+        p = graph.problem
+        levels, f, tau_max = quantise_pheromone(snaps.values, max_pheromone_bytes)
+        rec.log(
+            "world/aco/pheromone",
+            rr.DepthImage.from_fields(
+                format=_depth_format(levels),
+                colormap="viridis",
+                depth_range=[0.0, 255.0],
+                draw_order=ORDER["pheromone"],
+            ),
+            _place(p.grid, p.xmin, p.ymin, f),
+            rr.AnyValues(tau_max=tau_max, block=f),
+            static=True,
+        )
+        rec.send_columns(
+            "world/aco/pheromone",
+            indexes=[rr.TimeColumn("iteration", sequence=np.asarray(snaps.iterations))],
+            columns=rr.DepthImage.columns(buffer=levels.reshape(len(levels), -1)),
+        )
+    paths = plan.extra.get("best_paths") if isinstance(plan.extra, dict) else None
+    if not paths and plan.best_iteration > 0 and len(plan.waypoints) >= 2:
+        paths = [(plan.best_iteration, plan.waypoints)]
+    if paths:
+        its = np.array([int(i) for i, _ in paths])
+        strips = [np.asarray(w, dtype=np.float64).reshape(-1, 2) for _, w in paths]
+        rec.log(
+            "world/aco/best_path",
+            rr.LineStrips2D.from_fields(
+                radii=0.15, colors=[255, 220, 0], draw_order=ORDER["best_path"]
+            ),
+            static=True,
+        )
+        rec.send_columns(
+            "world/aco/best_path",
+            indexes=[rr.TimeColumn("iteration", sequence=its)],
+            columns=rr.LineStrips2D.columns(strips=strips).partition([1] * len(strips)),
+        )
+
+
+def _field(traj: Any, *names: str) -> NDArray[np.float64] | None:
+    """The first trajectory attribute of ``names`` that exists, as a float array."""
+    for name in names:
+        v = getattr(traj, name, None)
+        if v is not None:
+            return np.asarray(v, dtype=np.float64)
+    return None
+
+
+def _pairs(traj: Any, both: tuple[str, ...], left: str, right: str) -> NDArray[np.float64] | None:
+    v = _field(traj, *both)
+    if v is not None:
+        return v.reshape(len(v), -1)
+    lv, rv = _field(traj, left), _field(traj, right)
+    return None if lv is None or rv is None else np.c_[lv, rv]
+
+
+def _footprint(
+    x: NDArray[Any], y: NDArray[Any], th: NDArray[Any], length: float, width: float
+) -> NDArray[np.float64]:
+    """Closed rectangle outlines, shape ``(N, 5, 2)``: one strip per pose."""
+    corners = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1], [1, 1]]) * [0.5 * length, 0.5 * width]
+    c, s = np.cos(th)[:, None], np.sin(th)[:, None]
+    px = x[:, None] + c * corners[:, 0] - s * corners[:, 1]
+    py = y[:, None] + s * corners[:, 0] + c * corners[:, 1]
+    return np.stack([px, py], axis=-1)
+
+
+def log_drive(rec: rr.RecordingStream, scenario: Any, drive: Any) -> None:
+    """Timeline ``sim_time``: robot pose, trail, lookahead and the tracking plots."""
+    tr = drive.trajectory
+    t, x, y = _field(tr, "t", "time"), _field(tr, "x"), _field(tr, "y")
+    th = _field(tr, "heading", "theta")
+    if t is None or x is None or y is None or th is None:
+        raise ValueError("drive.trajectory needs t, x, y and heading arrays")
+    n = len(t)
+    col = rr.TimeColumn("sim_time", duration=t)
+    robot = scenario.robot
+    length = float(getattr(robot, "length", 0.0) or 0.5)
+    width = float(getattr(robot, "width", 0.0) or getattr(robot, "track_width", 0.0) or 0.4)
+    rec.log(
+        "world/robot",
+        rr.Arrows2D.from_fields(radii=0.05, colors=[0, 230, 255], draw_order=ORDER["robot"]),
+        rr.LineStrips2D.from_fields(radii=0.04, colors=[0, 230, 255], draw_order=ORDER["robot"]),
+        static=True,
+    )
+    heading = np.c_[np.cos(th), np.sin(th)] * length
+    rec.send_columns(
+        "world/robot",
+        indexes=[col],
+        columns=[
+            *rr.Arrows2D.columns(origins=np.c_[x, y], vectors=heading),
+            *rr.LineStrips2D.columns(strips=_footprint(x, y, th, length, width)).partition([1] * n),
+        ],
+    )
+    keep = np.unique(np.linspace(0, n - 1, min(n, TRAIL_POINTS)).astype(np.int64))
+    upd = np.unique(np.linspace(0, len(keep) - 1, min(len(keep), TRAIL_UPDATES)).astype(np.int64))
+    pts = np.c_[x[keep], y[keep]]
+    rec.log(
+        "world/robot/trail",
+        rr.LineStrips2D.from_fields(radii=0.06, colors=[0, 200, 255], draw_order=ORDER["trail"]),
+        static=True,
+    )
+    rec.send_columns(
+        "world/robot/trail",
+        indexes=[rr.TimeColumn("sim_time", duration=t[keep[upd]])],
+        columns=rr.LineStrips2D.columns(strips=[pts[: u + 1] for u in upd]).partition(
+            [1] * len(upd)
+        ),
+    )
+    look = _pairs(tr, ("lookahead",), "lookahead_x", "lookahead_y")
+    if look is not None:
+        rec.log(
+            "world/robot/lookahead",
+            rr.Points2D.from_fields(
+                radii=0.15, colors=[255, 60, 200], draw_order=ORDER["lookahead"]
+            ),
+            static=True,
+        )
+        rec.send_columns(
+            "world/robot/lookahead", indexes=[col], columns=rr.Points2D.columns(positions=look)
+        )
+    cte = _field(tr, "cross_track_error", "cte")
+    if cte is not None:
+        _scalars(rec, "plots/cross_track_error", col, cte, ["cross-track error (m)"])
+    v = _field(tr, "v", "speed")
+    if v is not None:
+        _scalars(rec, "plots/speed", col, v, ["v (m/s)"])
+    ws = _pairs(tr, ("wheel_speed",), "wheel_speed_left", "wheel_speed_right")
+    sp = _pairs(
+        tr,
+        ("wheel_setpoint", "wheel_speed_setpoint"),
+        "wheel_setpoint_left",
+        "wheel_setpoint_right",
+    )
+    if ws is not None:
+        names = ["left", "right"]
+        if sp is not None:
+            ws, names = np.c_[ws, sp], [*names, "left set-point", "right set-point"]
+        _scalars(rec, "plots/wheel_speed", col, ws, names)
+    tq = _pairs(tr, ("motor_torque", "torque"), "torque_left", "torque_right")
+    if tq is not None:
+        _scalars(rec, "plots/motor_torque", col, tq, ["left (N m)", "right (N m)"])
