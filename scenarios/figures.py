@@ -1,0 +1,383 @@
+"""The paper's figures as PNG files, computed with :func:`planner.plan` and the closed loop.
+
+* Fig. 1 -- optimal tracks of the ``aco-gf`` colony under several weight coefficients ``k``
+  of Eq. 1, with the exact (Dijkstra) optimum dashed, over the threat field of Table I.
+* Fig. 2 -- best-so-far cost against iteration, ``aco-gf`` against ``ant-system`` (and
+  ``paper``, Eq. 6-8 as written), median and inter-quartile range over seeds, with the
+  optimum as a horizontal line.
+* Fig. 3 -- the robot's cross-track error over time while it drives the Table I plan.
+
+This module is a composition root like the runner: it runs the planner and the simulation,
+then plots their results. Plotting functions take results as input (``plot_*``); nothing
+here is imported by the planner, controller or simulator. Figures are built on
+:class:`matplotlib.figure.Figure` directly (Agg canvas, no pyplot state), so no display is
+needed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib import patheffects
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+from numpy.typing import NDArray
+
+ProgressFn = Callable[[float, float], None]
+_OUTLINE = patheffects.withStroke(linewidth=2, foreground="white")
+
+#: Weight coefficients of Fig. 1.
+WEIGHTS = (0.5, 0.9, 0.99)
+#: Algorithms compared in Fig. 2, with their legend labels.
+CONVERGENCE = {
+    "aco-gf": "ACO-GF (guided)",
+    "ant-system": "ant system",
+    "paper": "paper, Eq. 6 literal",
+}
+#: Matplotlib resolution of the PNGs, dots per inch.
+DPI = 150
+
+
+def _percent(gap: float) -> str:
+    return "0 %" if abs(gap) < 1e-9 else f"{100 * gap:.2g} %"
+
+
+def _threat_map(ax: Any, graph: Any, scenario: Any) -> Any:
+    """Draw log10 of the Eq. 5 field, the threats and their safety circles on ``ax``."""
+    from scenarios.recording_layers import threat_field_image
+
+    p = graph.problem
+    img, (lo, hi) = threat_field_image(graph.eps, graph.usable, (p.ny, p.nx))
+    g = p.grid
+    extent = (p.xmin - g / 2, p.xmin + (p.nx - 0.5) * g, p.ymin - g / 2, p.ymin + (p.ny - 0.5) * g)
+    im = ax.imshow(
+        img,
+        origin="lower",
+        extent=extent,
+        cmap="inferno",
+        vmin=lo,
+        vmax=hi,
+        interpolation="bilinear",
+        alpha=0.85,
+    )
+    if scenario.blocked is not None:
+        ax.imshow(
+            np.ma.masked_where(~p.blocked, p.blocked),
+            origin="lower",
+            extent=extent,
+            cmap="Greys",
+            vmin=0,
+            vmax=1,
+            interpolation="nearest",
+        )
+    for i, (tx, ty) in enumerate(np.asarray(p.threats).reshape(-1, 2)):
+        ax.add_patch(Circle((tx, ty), p.safety_radius, fill=False, color="tab:orange", lw=0.8))
+        ax.plot(tx, ty, "o", color="tab:red", ms=4)
+        ax.annotate(
+            f"T{i + 1}",
+            (tx, ty),
+            xytext=(4, 4),
+            textcoords="offset points",
+            color="black",
+            fontsize=7,
+            path_effects=[_OUTLINE],
+        )
+    ax.plot(*p.start, "s", color="limegreen", ms=7, label="start", zorder=5)
+    ax.plot(*p.goal, "*", color="deepskyblue", ms=11, label="goal", zorder=5)
+    ax.set_xlim(extent[0], extent[1])
+    ax.set_ylim(extent[2], extent[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    return im
+
+
+def plot_tracks(scenario: Any, runs: Sequence[tuple[float, Any, Any, Any]]) -> Figure:
+    """Fig. 1: one panel per weight with the colony's track and the exact optimum.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        For the occupancy and the title.
+    runs : sequence of (weight, graph, aco, exact)
+        Per weight ``k``: the graph it was planned on, the colony's and Dijkstra's
+        :class:`~planner.result.PlanResult`.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = Figure(figsize=(4.6 * len(runs), 4.9), layout="constrained")
+    axes = fig.subplots(1, len(runs), squeeze=False)
+    im = None
+    for ax, (k, graph, aco, exact) in zip(axes[0], runs, strict=True):
+        im = _threat_map(ax, graph, scenario)
+        if exact.solved:
+            ax.plot(
+                *exact.waypoints.T,
+                "--",
+                color="white",
+                lw=2.2,
+                label=f"exact optimum, cost {exact.cost:.4g}",
+            )
+        if aco.solved:
+            ax.plot(
+                *aco.waypoints.T,
+                "-",
+                color="cyan",
+                lw=1.4,
+                label=f"{aco.algorithm}, cost {aco.cost:.4g} (gap {_percent(aco.gap)})",
+            )
+        else:
+            ax.plot([], [], "-", color="cyan", label=f"{aco.algorithm}: no path")
+        ax.set_title(f"weight k = {k:g}")
+        ax.legend(loc="lower right", fontsize=7, framealpha=0.85)
+    if im is not None:
+        fig.colorbar(
+            im,
+            ax=axes[0].tolist(),
+            shrink=0.8,
+            label=r"threat field $\log_{10}\,\varepsilon$ (m$^{-4}$), Eq. 5",
+        )
+    fig.suptitle(f"Fig. 1 - optimal tracks under different weight coefficients ({scenario.name})")
+    return fig
+
+
+def plot_convergence(
+    curves: dict[str, NDArray[np.float64]],
+    optimum: float,
+    title: str = "",
+    arrival: dict[str, NDArray[np.float64]] | None = None,
+) -> Figure:
+    """Fig. 2: best-so-far cost against iteration, median and inter-quartile range over seeds.
+
+    Parameters
+    ----------
+    curves : dict of str to numpy.ndarray, shape (seeds, iterations)
+        Best-so-far cost per algorithm (``inf`` before the first arrival).
+    optimum : float
+        Exact optimum (Dijkstra) on the same graph.
+    title : str
+        Suffix of the title.
+    arrival : dict of str to numpy.ndarray, shape (seeds, iterations), optional
+        Fraction of the ants that arrived per iteration; drawn as a lower panel (mean over
+        seeds) when given.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    if arrival:
+        fig = Figure(figsize=(7.5, 6.4), layout="constrained")
+        ax, ax2 = fig.subplots(2, 1, sharex=True, height_ratios=[3, 1.3])
+    else:
+        fig = Figure(figsize=(7.5, 4.6), layout="constrained")
+        ax = fig.subplots()
+        ax2 = None
+    colors = {"aco-gf": "tab:blue", "ant-system": "tab:orange", "paper": "tab:green"}
+    for name, c in curves.items():
+        c = np.asarray(c, dtype=np.float64)
+        it = np.arange(1, c.shape[1] + 1)
+        label = CONVERGENCE.get(name, name)
+        found = np.isfinite(c)
+        if not found.any():
+            ax.plot([], [], color=colors.get(name), label=f"{label}: no ant arrived")
+            continue
+        # quantiles over the seeds that have a path; drawn where at least half have one
+        masked = np.where(found, c, np.nan)
+        show = found.mean(axis=0) >= 0.5
+        with np.errstate(all="ignore"):
+            q25, q50, q75 = np.nanpercentile(masked[:, show], [25, 50, 75], axis=0)
+        col = colors.get(name)
+        ax.plot(it[show], q50, color=col, lw=1.8, label=f"{label}, median of {len(c)} seeds")
+        ax.fill_between(
+            it[show], q25, q75, color=col, alpha=0.25, lw=0, label=f"{label}, inter-quartile range"
+        )
+    ax.axhline(optimum, color="black", ls="--", lw=1.2, label=f"exact optimum {optimum:.4g}")
+    ax.set_ylabel("best-so-far track cost, Eq. 1")
+    ax.set_xlim(left=1)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    if ax2 is not None and arrival:
+        for name, a in arrival.items():
+            a = np.asarray(a, dtype=np.float64)
+            ax2.plot(
+                np.arange(1, a.shape[1] + 1),
+                100 * a.mean(axis=0),
+                color=colors.get(name),
+                lw=1.2,
+                label=CONVERGENCE.get(name, name),
+            )
+        ax2.set_ylabel("ants arrived (%)\nmean over seeds")
+        ax2.set_ylim(-5, 105)
+        ax2.grid(alpha=0.3)
+        ax2.legend(fontsize=7, ncol=3, loc="center right")
+    (ax2 if ax2 is not None else ax).set_xlabel("iteration")
+    ax.set_title("Fig. 2 - best cost against iteration" + (f" ({title})" if title else ""))
+    return fig
+
+
+def plot_tracking(
+    t: NDArray[np.float64], error: NDArray[np.float64], metrics: dict[str, Any], title: str = ""
+) -> Figure:
+    """Fig. 3: the robot's cross-track error over time.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Time in seconds.
+    error : numpy.ndarray
+        Cross-track error in metres (signed or not).
+    metrics : dict
+        Tracking metrics (``rms_m``, ``max_m``, ... in metres), shown in the legend.
+    title : str
+        Suffix of the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    fig = Figure(figsize=(7.5, 3.8), layout="constrained")
+    ax = fig.subplots()
+    ax.plot(t, 1000 * np.asarray(error), color="tab:blue", lw=1.0, label="cross-track error")
+    if metrics.get("rms_m") is not None:
+        ax.axhline(
+            1000 * metrics["rms_m"],
+            color="tab:red",
+            ls="--",
+            lw=1,
+            label=f"RMS {1000 * metrics['rms_m']:.1f} mm",
+        )
+    if metrics.get("max_m") is not None:
+        ax.axhline(
+            1000 * metrics["max_m"],
+            color="gray",
+            ls=":",
+            lw=1,
+            label=f"max {1000 * metrics['max_m']:.1f} mm",
+        )
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("cross-track error (mm)")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Fig. 3 - path-tracking error" + (f" ({title})" if title else ""))
+    return fig
+
+
+def _save(fig: Figure, path: Path) -> Path:
+    fig.savefig(path, dpi=DPI)
+    return path
+
+
+def write_figures(
+    out_dir: Path | str,
+    *,
+    seeds: int = 10,
+    progress: ProgressFn | None = None,
+    scenario: str = "paper_table1",
+    iterations: int | None = None,
+    weights: Sequence[float] = WEIGHTS,
+    algorithms: Sequence[str] = tuple(CONVERGENCE),
+    tracking: bool = True,
+) -> list[Path]:
+    """Compute and write the paper's figures as PNG files.
+
+    Parameters
+    ----------
+    out_dir : pathlib.Path or str
+        Folder of the PNGs (created when missing).
+    seeds : int
+        Colony runs per algorithm in Fig. 2 (seeds ``scenario.seed + i``).
+    progress : callable, optional
+        ``progress(done, total)`` over the planner runs and the drive.
+    scenario : str
+        Scenario name or file (default: the paper's Table I).
+    iterations : int, optional
+        Replaces ``planner.iterations`` (e.g. fewer for quick checks).
+    weights : sequence of float
+        Weight coefficients ``k`` of Fig. 1.
+    algorithms : sequence of str
+        Colonies of Fig. 2.
+    tracking : bool
+        Also drive the robot along the scenario's plan and write Fig. 3.
+
+    Returns
+    -------
+    list of pathlib.Path
+        ``fig1_tracks.png``, ``fig2_convergence.png`` and, with ``tracking``,
+        ``fig3_tracking.png``.
+    """
+    import planner
+    from planner import build_graph
+    from scenarios.loader import load_scenario, with_planner
+
+    if seeds < 1:
+        raise ValueError(f"seeds must be >= 1, got {seeds!r}")
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    sc = load_scenario(scenario)
+    if iterations is not None:
+        sc = with_planner(sc, iterations=int(iterations))
+    total = len(weights) * 2 + len(algorithms) * seeds + (1 if tracking else 0)
+    done = 0
+
+    def tick() -> None:
+        nonlocal done
+        done += 1
+        if progress is not None:
+            progress(done, total)
+
+    def rng(i: int) -> np.random.Generator:
+        return np.random.default_rng(np.random.SeedSequence(sc.seed + i))
+
+    runs = []
+    for k in weights:
+        problem = replace(sc.problem(), weight=float(k))
+        graph = build_graph(problem, sc.planner.r_critical)
+        aco = planner.plan(problem, replace(sc.planner, algorithm="aco-gf"), rng(0), graph=graph)
+        tick()
+        exact = planner.plan(
+            problem, replace(sc.planner, algorithm="dijkstra"), rng(0), graph=graph
+        )
+        tick()
+        runs.append((float(k), graph, aco, exact))
+    paths = [_save(plot_tracks(sc, runs), out / "fig1_tracks.png")]
+
+    graph = build_graph(sc.problem(), sc.planner.r_critical)
+    curves: dict[str, NDArray[np.float64]] = {}
+    arrival: dict[str, NDArray[np.float64]] = {}
+    optimum = np.inf
+    for name in algorithms:
+        rows, arr = [], []
+        for i in range(seeds):
+            res = planner.plan(
+                graph.problem, replace(sc.planner, algorithm=name), rng(i), graph=graph
+            )
+            rows.append(res.history.best_cost)
+            arr.append(res.history.arrival_rate)
+            optimum = res.optimal_cost
+            tick()
+        curves[name], arrival[name] = np.vstack(rows), np.vstack(arr)
+    title = f"{sc.name}, k = {sc.cost.weight:g}, {sc.planner.ants} ants"
+    fig = plot_convergence(curves, optimum, title, arrival)
+    paths.append(_save(fig, out / "fig2_convergence.png"))
+
+    if tracking:
+        from scenarios.runner import run_scenario
+
+        run = run_scenario(sc)
+        tick()
+        if run.drive is not None:
+            tr = run.drive.trajectory
+            fig = plot_tracking(
+                np.asarray(tr.t),
+                np.asarray(tr.cross_track_error),
+                run.drive.metrics.to_dict(),
+                f"{sc.name}, {run.plan.algorithm} plan",
+            )
+            paths.append(_save(fig, out / "fig3_tracking.png"))
+    return paths

@@ -1,0 +1,53 @@
+"""The paper's figures: non-empty PNGs from small runs (few seeds and iterations)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from scenarios.figures import plot_convergence, plot_tracking, write_figures
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+def _is_png(path) -> bool:
+    data = path.read_bytes()
+    return data.startswith(PNG) and len(data) > 10_000
+
+
+def test_figures_1_and_2_from_small_runs(tmp_path):
+    calls = []
+    paths = write_figures(
+        tmp_path / "figs",
+        seeds=2,
+        iterations=8,
+        weights=(0.5, 0.99),
+        tracking=False,
+        progress=lambda d, t: calls.append((d, t)),
+    )
+    assert [p.name for p in paths] == ["fig1_tracks.png", "fig2_convergence.png"]
+    assert all(_is_png(p) for p in paths)
+    total = 2 * 2 + 3 * 2
+    assert calls[-1] == (total, total) and len(calls) == total
+
+
+def test_figure_3_with_the_closed_loop(tmp_path):
+    pytest.importorskip("scenarios.closed_loop")
+    paths = write_figures(tmp_path, seeds=1, iterations=8, weights=(0.5,), algorithms=("aco-gf",))
+    assert [p.name for p in paths][-1] == "fig3_tracking.png"
+    assert all(_is_png(p) for p in paths)
+
+
+def test_plot_functions_take_results(tmp_path):
+    curves = {
+        "aco-gf": np.array([[np.inf, 3.0, 2.0], [4.0, 2.5, 2.0]]),
+        "paper": np.full((2, 3), np.inf),
+    }
+    fig = plot_convergence(curves, 2.0, "synthetic", {k: np.ones((2, 3)) for k in curves})
+    fig.savefig(tmp_path / "c.png")
+    t = np.linspace(0, 10, 200)
+    fig = plot_tracking(t, 0.01 * np.sin(t), {"rms_m": 0.007, "max_m": 0.01})
+    fig.savefig(tmp_path / "t.png")
+    assert _is_png(tmp_path / "c.png") and _is_png(tmp_path / "t.png")
+    with pytest.raises(ValueError, match="seeds"):
+        write_figures(tmp_path, seeds=0)
