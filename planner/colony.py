@@ -69,12 +69,14 @@ class ColonyOutcome:
     pheromone: PheromoneSnapshots | None
 
 
-def _normalised_exp(logw: NDArray[np.float64], valid: NDArray[np.bool_]) -> NDArray[np.float64]:
-    """exp(logw) scaled so the largest valid entry is 1; 0 on invalid edges."""
+def _normalised_exp(logw: NDArray[np.float64], valid: NDArray[np.bool_]) -> NDArray[np.float32]:
+    """exp(logw) scaled so the largest valid entry is 1, as float32 (half the memory traffic
+    of the walk); valid edges are floored at 1e-30 so that none underflows to "excluded";
+    0 on invalid edges."""
     finite = valid & np.isfinite(logw)
     shift = logw[finite].max() if finite.any() else 0.0
-    out = np.zeros(logw.shape)
-    out[finite] = np.exp(logw[finite] - shift)
+    out = np.zeros(logw.shape, dtype=np.float32)
+    out[finite] = np.maximum(np.exp(logw[finite] - shift), 1e-30)
     return out
 
 
@@ -94,7 +96,7 @@ def _log_inverse(x: NDArray[np.float64]) -> NDArray[np.float64]:
     return out
 
 
-def edge_weights(graph: Graph, config: PlannerConfig) -> NDArray[np.float64]:
+def edge_weights(graph: Graph, config: PlannerConfig) -> NDArray[np.float32]:
     """Static weight ``heuristic^beta x guidance^gamma`` of every edge, shape (n, 8).
 
     Weights are normalised (largest = 1): Eq. 6 is invariant to a common factor.
@@ -195,7 +197,7 @@ def run_colony(
     fstate = np.array([1.0, rules.tau_min, rules.tau_max, np.inf])
     istate = np.zeros(6, dtype=np.int64)
     hist = [np.full(iters, np.inf), np.full(iters, np.inf), np.zeros(iters)]
-    ints = [np.zeros(n, np.int64), np.zeros(n, np.int64)]
+    ints = [np.zeros(n, np.int32), np.zeros(n, np.int32)]
     bufs = [np.zeros(cap, np.int64) for _ in range(5)]
     path, pdir, ipath, idir, best = bufs
     cumlen = np.zeros(cap)
@@ -212,6 +214,7 @@ def run_colony(
     snaps_it: list[int] = []
     snaps: list[NDArray[np.float32]] = []
     nbr = np.ascontiguousarray(graph.nbr)
+    emask = ((graph.nbr >= 0) << np.arange(8)).sum(axis=1).astype(np.uint8)
     cost = np.ascontiguousarray(graph.cost)
     length = np.ascontiguousarray(graph.length)
     done = 0
@@ -219,6 +222,7 @@ def run_colony(
         upto = min(iters, done + chunk)
         ck.run_iterations(
             nbr,
+            emask,
             cost,
             length,
             hw,

@@ -29,6 +29,8 @@ _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
 _M2 = np.uint64(0x94D049BB133111EB)
 _U53 = 1.0 / 9007199254740992.0
+_DC = np.array([1, 1, 0, -1, -1, -1, 0, 1], dtype=np.int64)  # planner.graph.DIRECTIONS
+_DR = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 
 
 @njit(cache=True, inline="always")
@@ -40,18 +42,27 @@ def _mix(z):  # pragma: no cover - compiled
 
 @njit(cache=True, inline="always")
 def _dir_to(a, b, nx, nbr):  # pragma: no cover - compiled
-    """Direction index of the usable edge a -> b, or -1."""
-    dc = b % nx - a % nx
-    dr = b // nx - a // nx
-    if dc < -1 or dc > 1 or dr < -1 or dr > 1 or (dc == 0 and dr == 0):
-        return -1
+    """Direction index of the usable edge a -> b, or -1 (no integer division)."""
+    d = b - a
     # E, NE, N, NW, W, SW, S, SE as in planner.graph.DIRECTIONS
-    if dr == 0:
-        k = 0 if dc == 1 else 4
-    elif dr == 1:
-        k = 1 if dc == 1 else (2 if dc == 0 else 3)
+    if d == 1:
+        k = 0
+    elif d == nx + 1:
+        k = 1
+    elif d == nx:
+        k = 2
+    elif d == nx - 1:
+        k = 3
+    elif d == -1:
+        k = 4
+    elif d == -nx - 1:
+        k = 5
+    elif d == -nx:
+        k = 6
+    elif d == -nx + 1:
+        k = 7
     else:
-        k = 7 if dc == 1 else (6 if dc == 0 else 5)
+        return -1
     return k if nbr[a, k] == b else -1
 
 
@@ -125,6 +136,7 @@ def _local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  #
 @njit(cache=True)
 def run_iterations(  # pragma: no cover - compiled
     nbr,
+    emask,
     cost,
     length,
     hw,
@@ -172,7 +184,8 @@ def run_iterations(  # pragma: no cover - compiled
     Parameters (all arrays are modified in place where they are state)
     ----------
     nbr, cost, length : (n, 8) arrays of the graph (``planner.graph.Graph``).
-    hw : (n, 8) float64, static weight of each edge (heuristic^beta x guidance^gamma).
+    emask : (n,) uint8, bit k set when edge k of the node is usable.
+    hw : (n, 8) float32, static weight of each edge (heuristic^beta x guidance^gamma).
     alpha : pheromone exponent.  rho : kept fraction per iteration.  q : deposit intensity.
     dep_coef : factor of the deposit in the update (``1 - rho`` for Eq. 7, 1 for the AS).
     deposit_all : every arriving ant deposits (AS) instead of the iteration-best only.
@@ -192,6 +205,11 @@ def run_iterations(  # pragma: no cover - compiled
     gc = goal % nx
     gr = goal // nx
     cum = np.empty(8)
+    # neighbour offsets: with the usable-edge bit mask ``emask`` (one byte per node) the walk
+    # reads no row of nbr
+    off = np.empty(8, dtype=np.int64)
+    for k in range(8):
+        off[k] = _DC[k] + _DR[k] * nx
     for it in range(it0, it1):
         scale = fstate[F_SCALE]
         tmin = fstate[F_TMIN]
@@ -209,6 +227,8 @@ def run_iterations(  # pragma: no cover - compiled
             visited[start] = stamp
             m = 1
             v = start
+            vc = start % nx
+            vr = start // nx
             steps = 0
             ok = False
             while steps < step_cap:
@@ -218,30 +238,31 @@ def run_iterations(  # pragma: no cover - compiled
                 steps += 1
                 chosen = -1
                 if m < cap:
-                    if goal_greedy:
-                        for k in range(8):
-                            if nbr[v, k] == goal:
-                                chosen = k
-                                if max_length > 0.0 and cumlen[m - 1] + length[v, k] > max_length:
-                                    chosen = -1
+                    em = emask[v]
+                    if goal_greedy and abs(vc - gc) <= 1 and abs(vr - gr) <= 1:
+                        k = _dir_to(v, goal, nx, nbr)
+                        if k >= 0:
+                            chosen = k
+                            if max_length > 0.0 and cumlen[m - 1] + length[v, k] > max_length:
+                                chosen = -1
                     if chosen < 0:
                         total = 0.0
                         ncand = 0
                         for k in range(8):
-                            j = nbr[v, k]
                             w = 0.0
-                            if j >= 0 and visited[j] != stamp:
+                            j = v + off[k]
+                            if (em >> k) & 1 and visited[j] != stamp:
                                 feasible = True
                                 if lookahead and max_nodes > 0:
-                                    dc = abs(j % nx - gc)
-                                    dr = abs(j // nx - gr)
+                                    dc = abs(vc + _DC[k] - gc)
+                                    dr = abs(vr + _DR[k] - gr)
                                     if m + 1 + max(dc, dr) > max_nodes:
                                         feasible = False
                                 if max_length > 0.0:
                                     rest = 0.0
                                     if lookahead:
-                                        dc = abs(j % nx - gc)
-                                        dr = abs(j // nx - gr)
+                                        dc = abs(vc + _DC[k] - gc)
+                                        dr = abs(vr + _DR[k] - gr)
                                         rest = np.sqrt(dc * dc + dr * dr) * grid
                                     if cumlen[m - 1] + length[v, k] + rest > max_length:
                                         feasible = False
@@ -271,8 +292,8 @@ def run_iterations(  # pragma: no cover - compiled
                             else:  # every weight underflowed: uniform among candidates
                                 pick = min(int(u * ncand), ncand - 1)
                                 for k in range(8):
-                                    j = nbr[v, k]
-                                    if j >= 0 and visited[j] != stamp:
+                                    j = v + off[k]
+                                    if (em >> k) & 1 and visited[j] != stamp:
                                         if pick == 0:
                                             chosen = k
                                             break
@@ -280,16 +301,22 @@ def run_iterations(  # pragma: no cover - compiled
                 if chosen < 0:
                     if backtrack and m > 1:
                         m -= 1
+                        k = pdir[m]
+                        vc -= _DC[k]
+                        vr -= _DR[k]
                         v = path[m - 1]
                         continue
                     break
-                j = nbr[v, chosen]
+                j = v + off[chosen]
                 path[m] = j
                 pdir[m] = chosen
-                cumlen[m] = cumlen[m - 1] + length[v, chosen]
+                if max_length > 0.0:
+                    cumlen[m] = cumlen[m - 1] + length[v, chosen]
                 m += 1
                 visited[j] = stamp
                 v = j
+                vc += _DC[chosen]
+                vr += _DR[chosen]
             istate[I_STEPS] += steps
             if not ok:
                 continue
