@@ -2,11 +2,103 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
+
+from controller.errors import ConfigError
+
+
+def _check(field: str, value: float, lo: float, hi: float, *, lo_open: bool = False) -> None:
+    """Raise :class:`ConfigError` unless ``lo (<)<= value <= hi`` and finite."""
+    ok = math.isfinite(value) and (value > lo if lo_open else value >= lo) and value <= hi
+    if not ok:
+        left = "(" if lo_open else "["
+        raise ConfigError(field, f"must be in {left}{lo:g}, {hi:g}], got {value!r}")
 
 
 @dataclass(frozen=True)
 class ControllerConfig:
-    """Pure pursuit + wheel PID parameters. Placeholder: extended by the controller work."""
+    """Regulated pure pursuit and wheel-PI parameters, the ``[controller]`` table.
+
+    Parameters
+    ----------
+    cruise_speed : float
+        Speed on straight stretches, m/s, (0, 5].
+    control_rate : float
+        Pure-pursuit rate in Hz, [5, 1000]; the wheel PI runs at the physics rate.
+    lookahead_time : float
+        Lookahead distance per unit speed, s, [0, 10]: ``L = clamp(t * |v|, min, max)``.
+    lookahead_min, lookahead_max : float
+        Bounds of the lookahead distance, m; ``0 < min <= max <= 20``.
+    min_turn_radius : float
+        Below this path radius (from the pure-pursuit curvature) the speed is scaled by
+        ``radius / min_turn_radius``, m, [0, 100].
+    corner_angle : float
+        Corners turning at least this much (rad) are taken stop-and-turn: the robot slows
+        onto the vertex, turns in place and goes on; gentler corners are only slowed to
+        ``cruise * (1 - turn / corner_angle)``. (0, pi].
+    accel, decel : float
+        Longitudinal acceleration and braking used by the speed profile, m/s^2, (0, 20].
+    creep_speed : float
+        Least speed while approaching a stop (corner or goal), m/s, (0, 1].
+    goal_tolerance : float
+        Along-path distance to a stop vertex at which the robot stops, m, (0, 1].
+    max_yaw_rate : float
+        Largest commanded yaw rate, rad/s, (0, 20].
+    yaw_accel : float
+        Angular acceleration of the turn-in-place profile, rad/s^2, (0, 100].
+    heading_tolerance : float
+        Turn-in-place ends when the heading error is below this, rad, (0, 0.5].
+    wheel_phase_margin : float
+        Phase margin the wheel-PI design aims for, degrees, [30, 85].
+    wheel_kp, wheel_ki : float
+        Explicit PI gains (duty per rad/s, duty per rad); 0 and 0 use the design.
+    time_limit_factor : float
+        The run ends unfinished after ``factor * (length / cruise + corners * 2 s) + 10 s``,
+        [1, 100].
+    """
 
     cruise_speed: float = 1.0  # [m/s]
+    control_rate: float = 60.0  # [Hz]
+    lookahead_time: float = 0.5  # [s]
+    lookahead_min: float = 0.25  # [m]
+    lookahead_max: float = 0.8  # [m]
+    min_turn_radius: float = 1.0  # [m]
+    corner_angle: float = 0.35  # [rad] about 20 degrees
+    accel: float = 1.0  # [m/s^2]
+    decel: float = 1.0  # [m/s^2]
+    creep_speed: float = 0.04  # [m/s]
+    goal_tolerance: float = 0.004  # [m]
+    max_yaw_rate: float = 2.5  # [rad/s]
+    yaw_accel: float = 6.0  # [rad/s^2]
+    heading_tolerance: float = 0.01  # [rad]
+    wheel_phase_margin: float = 70.0  # [deg]
+    wheel_kp: float = 0.0  # [duty s/rad] 0 -> designed
+    wheel_ki: float = 0.0  # [duty/rad] 0 -> designed
+    time_limit_factor: float = 3.0  # [-]
+
+    def __post_init__(self) -> None:
+        _check("controller.cruise_speed", self.cruise_speed, 0.0, 5.0, lo_open=True)
+        _check("controller.control_rate", self.control_rate, 5.0, 1000.0)
+        _check("controller.lookahead_time", self.lookahead_time, 0.0, 10.0)
+        _check("controller.lookahead_min", self.lookahead_min, 0.0, 20.0, lo_open=True)
+        _check("controller.lookahead_max", self.lookahead_max, self.lookahead_min, 20.0)
+        _check("controller.min_turn_radius", self.min_turn_radius, 0.0, 100.0)
+        _check("controller.corner_angle", self.corner_angle, 0.0, math.pi, lo_open=True)
+        _check("controller.accel", self.accel, 0.0, 20.0, lo_open=True)
+        _check("controller.decel", self.decel, 0.0, 20.0, lo_open=True)
+        _check("controller.creep_speed", self.creep_speed, 0.0, 1.0, lo_open=True)
+        _check("controller.goal_tolerance", self.goal_tolerance, 0.0, 1.0, lo_open=True)
+        _check("controller.max_yaw_rate", self.max_yaw_rate, 0.0, 20.0, lo_open=True)
+        _check("controller.yaw_accel", self.yaw_accel, 0.0, 100.0, lo_open=True)
+        _check("controller.heading_tolerance", self.heading_tolerance, 0.0, 0.5, lo_open=True)
+        _check("controller.wheel_phase_margin", self.wheel_phase_margin, 30.0, 85.0)
+        _check("controller.wheel_kp", self.wheel_kp, 0.0, 1e3)
+        _check("controller.wheel_ki", self.wheel_ki, 0.0, 1e5)
+        if (self.wheel_kp == 0.0) != (self.wheel_ki == 0.0):
+            raise ConfigError("controller.wheel_kp", "give both wheel_kp and wheel_ki, or neither")
+        _check("controller.time_limit_factor", self.time_limit_factor, 1.0, 100.0)
+
+    def lookahead(self, speed: float) -> float:
+        """Lookahead distance in metres at ``speed`` (m/s)."""
+        return min(max(self.lookahead_time * abs(speed), self.lookahead_min), self.lookahead_max)
