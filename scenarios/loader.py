@@ -65,9 +65,13 @@ class MapConfig:
         if self.grid <= 0:
             raise ConfigError("map.grid", f"must be > 0 metres, got {self.grid!r}")
         if self.threat_radius < 0:
-            raise ConfigError("map.threat_radius", f"must be >= 0 metres, got {self.threat_radius!r}")
+            raise ConfigError(
+                "map.threat_radius", f"must be >= 0 metres, got {self.threat_radius!r}"
+            )
         if self.safety_radius < 0:
-            raise ConfigError("map.safety_radius", f"must be >= 0 metres, got {self.safety_radius!r}")
+            raise ConfigError(
+                "map.safety_radius", f"must be >= 0 metres, got {self.safety_radius!r}"
+            )
         if self.threats and self.safety_radius < self.threat_radius:
             raise ConfigError(
                 "map.safety_radius",
@@ -75,13 +79,17 @@ class MapConfig:
                 f"posts), got {self.safety_radius:g}",
             )
         if self.bounds is None and self.occupancy is None:
-            raise ConfigError("map.bounds", "give map.bounds = [xmin, ymin, xmax, ymax] or map.occupancy")
+            raise ConfigError(
+                "map.bounds", "give map.bounds = [xmin, ymin, xmax, ymax] or map.occupancy"
+            )
         if self.bounds is not None and self.occupancy is not None:
             raise ConfigError("map.bounds", "omit map.bounds when map.occupancy is given")
         if self.bounds is not None:
             xmin, ymin, xmax, ymax = self.bounds
             if not (xmax > xmin and ymax > ymin):
-                raise ConfigError("map.bounds", f"need xmin < xmax and ymin < ymax, got {list(self.bounds)}")
+                raise ConfigError(
+                    "map.bounds", f"need xmin < xmax and ymin < ymax, got {list(self.bounds)}"
+                )
 
 
 @dataclass(frozen=True)
@@ -155,8 +163,9 @@ class Scenario:
         }
         try:
             if self.blocked is not None:
-                return Problem(xmin=m.origin[0], ymin=m.origin[1], grid=m.grid,
-                               blocked=self.blocked, **kwargs)
+                return Problem(
+                    xmin=m.origin[0], ymin=m.origin[1], grid=m.grid, blocked=self.blocked, **kwargs
+                )
             assert m.bounds is not None  # guaranteed by MapConfig
             return Problem.from_bounds(m.bounds, m.grid, **kwargs)
         except ConfigError as exc:
@@ -178,7 +187,8 @@ def resolve(name_or_path: str | Path) -> Path:
             return cand
     names = [b.stem for b in bundled()]
     raise ScenarioError(
-        str(name_or_path), "",
+        str(name_or_path),
+        "",
         f"no such file or bundled scenario{suggest(p.stem, names)}; bundled: {', '.join(names)}",
     )
 
@@ -244,7 +254,9 @@ def load_scenario(
         data["seed"] = seed
     check_keys(data, TOP_LEVEL, "", src)
     if "map" not in data:
-        raise ScenarioError(src, "map", "missing [map] table (grid, start, goal, bounds or occupancy)")
+        raise ScenarioError(
+            src, "map", "missing [map] table (grid, start, goal, bounds or occupancy)"
+        )
     for req in ("grid", "start", "goal"):
         if isinstance(data["map"], dict) and req not in data["map"]:
             raise ScenarioError(src, f"map.{req}", "missing required key")

@@ -86,8 +86,8 @@ def threat_field_image(
 
 def quantise_pheromone(
     values: NDArray[Any], max_bytes: int
-) -> tuple[NDArray[np.uint8], int, float]:
-    """Block-max downsample and quantise pheromone snapshots to uint8.
+) -> tuple[NDArray[np.uint8], int, tuple[float, float]]:
+    """Block-max downsample and quantise pheromone snapshots to uint8, on one scale.
 
     Parameters
     ----------
@@ -99,11 +99,13 @@ def quantise_pheromone(
     Returns
     -------
     levels : numpy.ndarray of uint8, shape (K, ny', nx')
-        ``round(255 * tau / tau_max)``; any positive pheromone gets at least level 1.
+        0 where there is no pheromone, else ``1 + round(254 (tau - tau_min) / (tau_max -
+        tau_min))``: the range of positive values over all snapshots is stretched over
+        1..255, so weak differences on top of the initial pheromone still show.
     factor : int
         Block size (1 = full resolution).
-    tau_max : float
-        Pheromone of level 255 (largest value over all snapshots).
+    tau_range : tuple of float
+        ``(tau_min, tau_max)``: pheromone of levels 1 and 255.
     """
     v = np.nan_to_num(np.asarray(values, dtype=np.float32), nan=0.0, posinf=0.0, neginf=0.0)
     k, ny, nx = v.shape
@@ -114,12 +116,13 @@ def quantise_pheromone(
         pad = np.zeros((k, -(-ny // f) * f, -(-nx // f) * f), np.float32)
         pad[:, :ny, :nx] = v
         v = pad.reshape(k, pad.shape[1] // f, f, pad.shape[2] // f, f).max(axis=(2, 4))
-    tau_max = float(v.max()) if v.size else 0.0
-    if tau_max <= 0.0:
-        return np.zeros(v.shape, np.uint8), f, 0.0
-    levels = np.rint(np.clip(v, 0.0, None) * (255.0 / tau_max))
-    levels = np.where(v > 0.0, np.maximum(levels, 1.0), 0.0)
-    return levels.astype(np.uint8), f, tau_max
+    pos = v > 0.0
+    if not pos.any():
+        return np.zeros(v.shape, np.uint8), f, (0.0, 0.0)
+    lo, hi = float(v[pos].min()), float(v[pos].max())
+    scale = 254.0 / (hi - lo) if hi > lo else 0.0
+    levels = np.where(pos, 1.0 + np.rint((v - lo) * scale), 0.0)
+    return levels.astype(np.uint8), f, (lo, hi)
 
 
 def _depth_format(img: NDArray[Any]) -> rr.components.ImageFormat:
@@ -241,7 +244,7 @@ def log_colony(rec: rr.RecordingStream, graph: Any, plan: Any, max_pheromone_byt
     snaps = plan.pheromone
     if snaps is not None and len(snaps.iterations):
         p = graph.problem
-        levels, f, tau_max = quantise_pheromone(snaps.values, max_pheromone_bytes)
+        levels, f, (tau_min, tau_max) = quantise_pheromone(snaps.values, max_pheromone_bytes)
         rec.log(
             "world/aco/pheromone",
             rr.DepthImage.from_fields(
@@ -251,7 +254,7 @@ def log_colony(rec: rr.RecordingStream, graph: Any, plan: Any, max_pheromone_byt
                 draw_order=ORDER["pheromone"],
             ),
             _place(p.grid, p.xmin, p.ymin, f),
-            rr.AnyValues(tau_max=tau_max, block=f),
+            rr.AnyValues(tau_min=tau_min, tau_max=tau_max, block=f),
             static=True,
         )
         rec.send_columns(

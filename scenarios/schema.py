@@ -26,7 +26,9 @@ def suggest(key: str, allowed: typing.Iterable[str]) -> str:
     return f" (did you mean '{close[0]}'?)" if close else ""
 
 
-def check_keys(table: dict[str, Any], allowed: typing.Iterable[str], prefix: str, source: str) -> None:
+def check_keys(
+    table: dict[str, Any], allowed: typing.Iterable[str], prefix: str, source: str
+) -> None:
     """Reject keys of ``table`` not in ``allowed``."""
     allowed = list(allowed)
     for key in table:

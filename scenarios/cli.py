@@ -1,0 +1,216 @@
+"""The ``antpath`` command line.
+
+Exit codes: 0 success, 2 bad input (one line naming file and key), 3 no path found, 4 a
+regression check failed.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+
+from scenarios.errors import ScenarioError
+from scenarios.io import write_json
+from scenarios.loader import Scenario, bundled, load_scenario
+from scenarios.progress import Progress
+
+EXIT_BAD_INPUT = 2
+EXIT_NO_PATH = 3
+EXIT_REGRESSION = 4
+
+
+def _add_scenario_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", help="scenario file or bundled name (see 'antpath list')")
+    p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override one key, e.g. --set planner.ants=64 (repeatable)",
+    )
+
+
+def _parser() -> argparse.ArgumentParser:
+    ap = argparse.ArgumentParser(
+        prog="antpath",
+        description="ACO path planning with a guidance factor, tracked by a simulated robot.",
+    )
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    sub.add_parser("list", help="list the bundled scenarios")
+
+    p = sub.add_parser("plan", help="plan a scenario and print the plan figures")
+    _add_scenario_args(p)
+    p.add_argument("--json", type=Path, default=None, metavar="PATH", help="write the plan as JSON")
+
+    p = sub.add_parser("run", help="plan, simulate headless, write recording and JSON")
+    _add_scenario_args(p)
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path("recordings"),
+        metavar="DIR",
+        help="output folder (default: recordings)",
+    )
+    p.add_argument(
+        "--json", type=Path, default=None, metavar="PATH", help="also write the JSON summary here"
+    )
+    p.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
+
+    p = sub.add_parser("tune", help="print the wheel-PID design and its measured step response")
+    p.add_argument("scenario", help="scenario file or bundled name")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+
+    p = sub.add_parser("figures", help="write the paper's figures as PNG files")
+    p.add_argument("--out", type=Path, default=Path("figures"), metavar="DIR")
+    p.add_argument("--seeds", type=int, default=10, help="seeds per curve (default 10)")
+
+    p = sub.add_parser("baseline", help="check (or --update) the tracking-regression baselines")
+    p.add_argument("--update", action="store_true", help="rewrite the baselines on purpose")
+    p.add_argument("names", nargs="*", help="bundled scenarios (default: all)")
+    return ap
+
+
+def _load(args: argparse.Namespace) -> Scenario:
+    return load_scenario(args.scenario, args.overrides, seed=getattr(args, "seed", None))
+
+
+def _display(path: Path) -> str:
+    try:
+        return str(path.resolve().relative_to(Path.cwd()))
+    except ValueError:
+        return str(path)
+
+
+def _cmd_list(args: argparse.Namespace) -> int:
+    from scenarios.report import table
+
+    rows = []
+    for path in bundled():
+        s = load_scenario(path)
+        rows.append((path.stem, s.description))
+    print(table(rows, ("scenario", "description")))
+    return 0
+
+
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from scenarios.report import plan_rows
+    from scenarios.runner import plan_scenario
+
+    scenario = _load(args)
+    bar = Progress("planning")
+    _, result = plan_scenario(scenario, progress=bar)
+    bar.close()
+    print(f"scenario {scenario.name} (seed {scenario.seed})")
+    print(plan_rows([result]))
+    if not result.solved:
+        print(f"no path: {result.message}", file=sys.stderr)
+    if args.json is not None:
+        data = {
+            "scenario": {
+                "name": scenario.name,
+                "seed": scenario.seed,
+                "source": str(scenario.source),
+            },
+            "plan": result.to_dict(),
+        }
+        write_json(args.json, data)
+        print(f"wrote {_display(args.json)}")
+    return 0 if result.solved else EXIT_NO_PATH
+
+
+def _cmd_run(args: argparse.Namespace) -> int:
+    from scenarios.report import plan_rows, tracking_rows
+    from scenarios.runner import run_scenario
+
+    scenario = _load(args)
+    plan_bar, drive_bar = Progress("planning"), Progress("driving")
+    try:
+        run = run_scenario(scenario, plan_progress=plan_bar, drive_progress=drive_bar)
+    finally:
+        plan_bar.close()
+        drive_bar.close()
+    print(f"scenario {scenario.name} (seed {scenario.seed})")
+    print(plan_rows([run.plan]))
+    if not run.plan.solved:
+        print(f"no path: {run.plan.message}; nothing written", file=sys.stderr)
+        return EXIT_NO_PATH
+    print()
+    print(tracking_rows(run.drive.metrics.to_dict()))
+    written = []
+    if not args.no_record:
+        from scenarios.recording import write_recording
+
+        rrd = args.out / f"{scenario.name}.rrd"
+        write_recording(rrd, scenario, run.graph, run.plan, run.drive)
+        written.append(rrd)
+    data = run.to_dict()
+    written.append(write_json(args.out / f"{scenario.name}.json", data))
+    if args.json is not None:
+        written.append(write_json(args.json, data))
+    print()
+    for path in written:
+        print(f"wrote {_display(path)}")
+    if not args.no_record:
+        print(f"open the recording with: rerun {_display(written[0])}")
+    return 0
+
+
+def _cmd_tune(args: argparse.Namespace) -> int:
+    from scenarios.tuning import format_tune, tune_report
+
+    scenario = load_scenario(args.scenario, args.overrides)
+    print(format_tune(tune_report(scenario)))
+    return 0
+
+
+def _cmd_figures(args: argparse.Namespace) -> int:
+    from scenarios.figures import write_figures
+
+    if args.seeds < 1:
+        raise ScenarioError("--seeds", "", f"must be >= 1, got {args.seeds}")
+    bar = Progress("figures")
+    try:
+        paths = write_figures(args.out, seeds=args.seeds, progress=bar)
+    finally:
+        bar.close()
+    for path in paths:
+        print(f"wrote {_display(path)}")
+    return 0
+
+
+def _cmd_baseline(args: argparse.Namespace) -> int:
+    from scenarios.baseline import run_baseline_command
+
+    return run_baseline_command(args.names, update=args.update)
+
+
+COMMANDS = {
+    "list": _cmd_list,
+    "plan": _cmd_plan,
+    "run": _cmd_run,
+    "tune": _cmd_tune,
+    "figures": _cmd_figures,
+    "baseline": _cmd_baseline,
+}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``antpath`` command; returns the exit code."""
+    args = _parser().parse_args(argv)
+    try:
+        return COMMANDS[args.command](args)
+    except ScenarioError as exc:
+        print(f"antpath: error: {exc}", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except KeyboardInterrupt:
+        print("antpath: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,80 @@
+"""Plain-text summaries of plans and tracking runs, for the terminal."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+from planner import PlanResult
+
+
+def table(rows: Sequence[Sequence[Any]], header: Sequence[str]) -> str:
+    """Left-aligned text table with a rule under the header."""
+    cells = [[str(h) for h in header]] + [[str(c) for c in r] for r in rows]
+    widths = [max(len(r[i]) for r in cells) for i in range(len(header))]
+    lines = ["  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip() for r in cells]
+    lines.insert(1, "  ".join("-" * w for w in widths))
+    return "\n".join(lines)
+
+
+def _f(x: float | None, fmt: str) -> str:
+    return "-" if x is None or x != x or x in (float("inf"), float("-inf")) else format(x, fmt)
+
+
+def plan_rows(plans: Sequence[PlanResult]) -> str:
+    """Table of plans: algorithm, cost, length, threat cost, optimum, gap, arrival, time."""
+    rows = [
+        (
+            p.algorithm,
+            p.status,
+            _f(p.cost, ".4f"),
+            _f(p.length, ".2f"),
+            _f(p.threat_cost, ".4g"),
+            _f(p.optimal_cost, ".4f"),
+            _f(100 * p.gap, ".2f") if p.solved else "-",
+            f"{100 * p.arrival_rate:.1f}",
+            p.best_iteration,
+            f"{1000 * p.time_s:.1f}",
+        )
+        for p in plans
+    ]
+    header = (
+        "algorithm",
+        "status",
+        "cost",
+        "length_m",
+        "threat",
+        "optimum",
+        "gap_%",
+        "arrival_%",
+        "best_iter",
+        "time_ms",
+    )
+    return table(rows, header)
+
+
+def tracking_rows(metrics: dict[str, Any]) -> str:
+    """Two-column table of the tracking figures (``TrackingMetrics.to_dict()``)."""
+    labels = {
+        "rms_m": ("cross-track RMS", 1000, "mm"),
+        "max_m": ("cross-track max", 1000, "mm"),
+        "steady_state_m": ("steady-state error", 1000, "mm"),
+        "final_error_m": ("final position error", 1000, "mm"),
+        "time_to_goal_s": ("time to goal", 1, "s"),
+        "distance_m": ("distance driven", 1, "m"),
+        "energy_j": ("motor energy", 1, "J"),
+        "min_clearance_m": ("min clearance to a post", 1, "m"),
+        "contacts": ("contacts", 1, ""),
+        "reached_goal": ("goal reached", 1, ""),
+    }
+    rows = []
+    for key, value in metrics.items():
+        label, scale, unit = labels.get(key, (key, 1, ""))
+        if isinstance(value, bool) or value is None:
+            text = str(value).lower() if value is not None else "-"
+        elif isinstance(value, int):
+            text = str(value)
+        else:
+            text = f"{value * scale:.3f}"
+        rows.append((label, text, unit))
+    return table(rows, ("tracking", "value", "unit"))

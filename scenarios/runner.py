@@ -1,0 +1,132 @@
+"""The composition root: scenario -> planner -> controller + sim -> metrics -> outputs.
+
+This is the only module that wires the packages together; each library package stays
+ignorant of the others' internals (the planner knows nothing of pymunk or rerun, the
+controller sees robot states, not bodies).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+import planner
+from planner import ConfigError, Graph, PlanResult, build_graph
+from scenarios.errors import ScenarioError
+from scenarios.loader import Scenario
+
+ProgressFn = Callable[[float, float], None]
+
+#: Most pheromone snapshots a run keeps for its recording.
+MAX_SNAPSHOTS = 100
+
+
+def rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
+    """The run's two independent generators (planner, simulation) from the scenario seed."""
+    plan_seq, sim_seq = np.random.SeedSequence(seed).spawn(2)
+    return np.random.default_rng(plan_seq), np.random.default_rng(sim_seq)
+
+
+def snapshot_interval(iterations: int, most: int = MAX_SNAPSHOTS) -> int:
+    """Every how many iterations to keep a pheromone snapshot so at most ``most`` are kept."""
+    return max(1, -(-iterations // most))
+
+
+def build_scenario_graph(scenario: Scenario) -> Graph:
+    """The planning graph of a scenario, with graph errors named by file and key."""
+    problem = scenario.problem()
+    try:
+        return build_graph(problem, scenario.planner.r_critical)
+    except ConfigError as exc:
+        raise ScenarioError(str(scenario.source), exc.field, exc.message) from None
+
+
+def plan_scenario(
+    scenario: Scenario,
+    *,
+    graph: Graph | None = None,
+    snapshots: bool = False,
+    progress: ProgressFn | None = None,
+) -> tuple[Graph, PlanResult]:
+    """Plan a scenario with its own seed.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A validated scenario.
+    graph : Graph, optional
+        A graph already built for this scenario.
+    snapshots : bool
+        Keep pheromone snapshots (at most :data:`MAX_SNAPSHOTS`) for a recording.
+    progress : callable, optional
+        ``progress(done_iterations, total)``.
+
+    Returns
+    -------
+    graph : Graph
+    plan : PlanResult
+    """
+    graph = graph if graph is not None else build_scenario_graph(scenario)
+    plan_rng, _ = rngs(scenario.seed)
+    every = snapshot_interval(scenario.planner.iterations) if snapshots else 0
+    result = planner.plan(
+        graph.problem,
+        scenario.planner,
+        plan_rng,
+        graph=graph,
+        snapshot_every=every,
+        progress=progress,
+    )
+    return graph, result
+
+
+@dataclass(frozen=True, eq=False)
+class RunResult:
+    """Everything one run produced.
+
+    Attributes
+    ----------
+    scenario : Scenario
+    graph : Graph
+    plan : PlanResult
+    drive : DriveResult or None
+        The closed-loop simulation (None when the plan has no path or simulation was off).
+    """
+
+    scenario: Scenario
+    graph: Graph
+    plan: PlanResult
+    drive: Any = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary: scenario identification, plan and tracking figures."""
+        s = self.scenario
+        out: dict[str, Any] = {
+            "scenario": {"name": s.name, "seed": s.seed, "source": str(s.source)},
+            "plan": self.plan.to_dict(),
+        }
+        if self.drive is not None:
+            out["tracking"] = self.drive.metrics.to_dict()
+        return out
+
+
+def run_scenario(
+    scenario: Scenario,
+    *,
+    simulate: bool = True,
+    snapshots: bool = True,
+    plan_progress: ProgressFn | None = None,
+    drive_progress: ProgressFn | None = None,
+) -> RunResult:
+    """Plan and (when a path exists) drive the robot along it, headless."""
+    graph, result = plan_scenario(scenario, snapshots=snapshots, progress=plan_progress)
+    drive = None
+    if simulate and result.solved:
+        from scenarios.closed_loop import drive as drive_fn
+
+        _, sim_rng = rngs(scenario.seed)
+        drive = drive_fn(scenario, result.waypoints, sim_rng, progress=drive_progress)
+    return RunResult(scenario=scenario, graph=graph, plan=result, drive=drive)
