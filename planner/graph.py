@@ -18,8 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from planner.cost import edge_cost, node_threat, point_segment_distance, segment_threat
+from planner.cost import edge_cost, node_threat
 from planner.errors import ConfigError
+from planner.graph_kernels import edge_geometry
 from planner.problem import Problem
 
 #: Neighbour offsets (dc, dr) in the order E, NE, N, NW, W, SW, S, SE; ``OPPOSITE[k]`` is the
@@ -161,6 +162,7 @@ def build_graph(problem: Problem, r_critical: float = 0.0) -> Graph:
     length = np.full((n, 8), np.inf)
     threat = np.full((n, 8), np.inf)
     blocked = p.blocked
+    threats = np.ascontiguousarray(p.threats, dtype=np.float64).reshape(-1, 2)
     for k in range(4):  # E, NE, N, NW; the reverse directions mirror them
         dc, dr = DIRECTIONS[k]
         c2, r2 = col + dc, row + dr
@@ -173,13 +175,17 @@ def build_graph(problem: Problem, r_critical: float = 0.0) -> Graph:
             keep &= ~blocked[rs, cs + dc] & ~blocked[rs + dr, cs]
         src, dst = src[keep], dst[keep]
         a, b = xy[src], xy[dst]
-        if len(p.threats) and p.safety_radius > 0.0 and len(src):
-            clear = np.ones(len(src), dtype=bool)
-            for t in p.threats:
-                clear &= point_segment_distance(t, a, b) >= p.safety_radius
-            src, dst, a, b = src[clear], dst[clear], a[clear], b[clear]
+        seg_threat, clearance = edge_geometry(a, b, threats)
+        if len(threats) and p.safety_radius > 0.0:
+            clear = clearance >= p.safety_radius
+            src, dst, a, b, seg_threat = (
+                src[clear],
+                dst[clear],
+                a[clear],
+                b[clear],
+                seg_threat[clear],
+            )
         seg_len = np.hypot(*(b - a).T) if len(src) else np.zeros(0)
-        seg_threat = segment_threat(a, b, p.threats) if len(src) else np.zeros(0)
         kr = OPPOSITE[k]
         nbr[src, k], nbr[dst, kr] = dst, src
         length[src, k], length[dst, kr] = seg_len, seg_len
