@@ -6,7 +6,8 @@ Plant, duty ``u`` to wheel speed ``w`` (rad/s) of one wheel carrying half the ch
 
     G(s) = T_s / (tau J s^2 + J s + T_s / w0)
 
-discretised with a zero-order hold at the physics step ``Ts``. The PI
+discretised as the simulator integrates it (:meth:`MotorModel.discrete_plant`) at the physics
+step ``Ts``. The PI
 ``C(z) = kp + ki Ts / (z - 1)`` places its zero on the slow (mechanical) pole,
 ``ki / kp = p_slow``, and ``kp`` is found by bisection so the loop has the requested phase
 margin. Predicted figures come from the closed loop ``C G / (1 + C G)``.
@@ -64,7 +65,27 @@ class MotorModel:
         return ct.tf([ts_], [tau * j, j, ts_ / self.no_load_speed])
 
     def discrete_plant(self) -> ct.TransferFunction:
-        """``G`` with a zero-order hold at ``ts``."""
+        """``G`` discretised the way the simulator integrates it, at ``ts``.
+
+        The torque lag is advanced exactly over the step from the torque target at the start
+        of the step (``a = 1 - exp(-ts / lag)``) and the speed by semi-implicit Euler (pymunk's
+        integrator), with ``x_k = [w_k, T_(k-1)]``::
+
+            T_k     = (1 - a) T_(k-1) + a T_s (u_k - w_k / w0)
+            w_(k+1) = w_k + ts / J * T_k
+        """
+        a = 1.0 - math.exp(-self.ts / self.lag)
+        c = self.ts / self.inertia
+        g = a * self.stall_torque
+        k = g / self.no_load_speed
+        sys = ct.ss(
+            [[1.0 - c * k, c * (1.0 - a)], [-k, 1.0 - a]], [[c * g], [g]], [[1.0, 0.0]], [[0.0]],
+            self.ts,
+        )
+        return ct.ss2tf(sys)
+
+    def zoh_plant(self) -> ct.TransferFunction:
+        """``G`` with an ideal zero-order hold at ``ts`` (for comparison)."""
         return ct.sample_system(self.plant(), self.ts, method="zoh")
 
 

@@ -25,6 +25,7 @@ from sim.drive import (
     S_SPIN,
     S_TORQUE,
     drive_buffer,
+    encoder,
     fused_step,
     wheel_forces,
 )
@@ -211,6 +212,12 @@ class Simulator:
                 body.torque = tq
                 self.space.step(self.dt)
         self.steps += n
+
+    def wheel_speeds(self) -> tuple[float, float]:
+        """Encoder reading now, ``(left, right)`` in rad/s."""
+        b = self.body
+        v = b.velocity
+        return encoder(b.angle, v.x, v.y, b.angular_velocity, self.buf)
 
     def pose(self) -> tuple[float, float, float]:
         """``(x, y, heading)`` in metres and radians."""
