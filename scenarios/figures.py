@@ -375,7 +375,7 @@ def write_figures(
             tr = run.drive.trajectory
             fig = plot_tracking(
                 np.asarray(tr.t),
-                np.asarray(tr.cross_track_error),
+                np.asarray(tr.cross_track),
                 run.drive.metrics.to_dict(),
                 f"{sc.name}, {run.plan.algorithm} plan",
             )

@@ -86,8 +86,11 @@ def threat_field_image(
 
 def quantise_pheromone(
     values: NDArray[Any], max_bytes: int
-) -> tuple[NDArray[np.uint8], int, tuple[float, float]]:
-    """Block-max downsample and quantise pheromone snapshots to uint8, on one scale.
+) -> tuple[NDArray[np.uint8], int, NDArray[np.float64]]:
+    """Block-max downsample and quantise pheromone snapshots to uint8.
+
+    Evaporation shrinks all pheromone over the iterations, so each snapshot is scaled by its
+    own largest value: the picture shows where the colony concentrates, not the decay.
 
     Parameters
     ----------
@@ -99,15 +102,15 @@ def quantise_pheromone(
     Returns
     -------
     levels : numpy.ndarray of uint8, shape (K, ny', nx')
-        0 where there is no pheromone, else ``1 + round(254 (tau - tau_min) / (tau_max -
-        tau_min))``: the range of positive values over all snapshots is stretched over
-        1..255, so weak differences on top of the initial pheromone still show.
+        ``round(255 tau / tau_max[k])``; 0 only where there is no pheromone (any positive
+        value gets at least level 1).
     factor : int
         Block size (1 = full resolution).
-    tau_range : tuple of float
-        ``(tau_min, tau_max)``: pheromone of levels 1 and 255.
+    tau_max : numpy.ndarray, shape (K,)
+        Pheromone of level 255 in each snapshot.
     """
     v = np.nan_to_num(np.asarray(values, dtype=np.float32), nan=0.0, posinf=0.0, neginf=0.0)
+    v = np.clip(v, 0.0, None)
     k, ny, nx = v.shape
     f = 1
     while k * (-(-ny // f)) * (-(-nx // f)) > max_bytes and (f < ny or f < nx):
@@ -116,13 +119,10 @@ def quantise_pheromone(
         pad = np.zeros((k, -(-ny // f) * f, -(-nx // f) * f), np.float32)
         pad[:, :ny, :nx] = v
         v = pad.reshape(k, pad.shape[1] // f, f, pad.shape[2] // f, f).max(axis=(2, 4))
-    pos = v > 0.0
-    if not pos.any():
-        return np.zeros(v.shape, np.uint8), f, (0.0, 0.0)
-    lo, hi = float(v[pos].min()), float(v[pos].max())
-    scale = 254.0 / (hi - lo) if hi > lo else 0.0
-    levels = np.where(pos, 1.0 + np.rint((v - lo) * scale), 0.0)
-    return levels.astype(np.uint8), f, (lo, hi)
+    tau_max = v.reshape(k, -1).max(axis=1).astype(np.float64) if v.size else np.zeros(k)
+    scale = np.divide(255.0, tau_max, out=np.zeros(k), where=tau_max > 0)[:, None, None]
+    levels = np.where(v > 0.0, np.maximum(np.rint(v * scale), 1.0), 0.0)
+    return levels.astype(np.uint8), f, tau_max
 
 
 def _depth_format(img: NDArray[Any]) -> rr.components.ImageFormat:
@@ -244,7 +244,7 @@ def log_colony(rec: rr.RecordingStream, graph: Any, plan: Any, max_pheromone_byt
     snaps = plan.pheromone
     if snaps is not None and len(snaps.iterations):
         p = graph.problem
-        levels, f, (tau_min, tau_max) = quantise_pheromone(snaps.values, max_pheromone_bytes)
+        levels, f, tau_max = quantise_pheromone(snaps.values, max_pheromone_bytes)
         rec.log(
             "world/aco/pheromone",
             rr.DepthImage.from_fields(
@@ -254,13 +254,16 @@ def log_colony(rec: rr.RecordingStream, graph: Any, plan: Any, max_pheromone_byt
                 draw_order=ORDER["pheromone"],
             ),
             _place(p.grid, p.xmin, p.ymin, f),
-            rr.AnyValues(tau_min=tau_min, tau_max=tau_max, block=f),
+            rr.AnyValues(block=f),
             static=True,
         )
         rec.send_columns(
             "world/aco/pheromone",
             indexes=[rr.TimeColumn("iteration", sequence=np.asarray(snaps.iterations))],
-            columns=rr.DepthImage.columns(buffer=levels.reshape(len(levels), -1)),
+            columns=[
+                *rr.DepthImage.columns(buffer=levels.reshape(len(levels), -1)),
+                *rr.AnyValues.columns(tau_max=tau_max),
+            ],
         )
     paths = plan.extra.get("best_paths") if isinstance(plan.extra, dict) else None
     if not paths and plan.best_iteration > 0 and len(plan.waypoints) >= 2:
@@ -282,19 +285,14 @@ def log_colony(rec: rr.RecordingStream, graph: Any, plan: Any, max_pheromone_byt
         )
 
 
-def _field(traj: Any, *names: str) -> NDArray[np.float64] | None:
-    """The first trajectory attribute of ``names`` that exists, as a float array."""
-    for name in names:
-        v = getattr(traj, name, None)
-        if v is not None:
-            return np.asarray(v, dtype=np.float64)
-    return None
+def _field(traj: Any, name: str) -> NDArray[np.float64] | None:
+    """A trajectory attribute as a float array, or None when the trajectory lacks it."""
+    v = getattr(traj, name, None)
+    return None if v is None else np.asarray(v, dtype=np.float64)
 
 
-def _pairs(traj: Any, both: tuple[str, ...], left: str, right: str) -> NDArray[np.float64] | None:
-    v = _field(traj, *both)
-    if v is not None:
-        return v.reshape(len(v), -1)
+def _pairs(traj: Any, left: str, right: str) -> NDArray[np.float64] | None:
+    """Two trajectory attributes side by side, shape ``(N, 2)``, or None if one is missing."""
     lv, rv = _field(traj, left), _field(traj, right)
     return None if lv is None or rv is None else np.c_[lv, rv]
 
@@ -313,8 +311,7 @@ def _footprint(
 def log_drive(rec: rr.RecordingStream, scenario: Any, drive: Any) -> None:
     """Timeline ``sim_time``: robot pose, trail, lookahead and the tracking plots."""
     tr = drive.trajectory
-    t, x, y = _field(tr, "t", "time"), _field(tr, "x"), _field(tr, "y")
-    th = _field(tr, "heading", "theta")
+    t, x, y, th = (_field(tr, k) for k in ("t", "x", "y", "heading"))
     if t is None or x is None or y is None or th is None:
         raise ValueError("drive.trajectory needs t, x, y and heading arrays")
     n = len(t)
@@ -352,7 +349,7 @@ def log_drive(rec: rr.RecordingStream, scenario: Any, drive: Any) -> None:
             [1] * len(upd)
         ),
     )
-    look = _pairs(tr, ("lookahead",), "lookahead_x", "lookahead_y")
+    look = _pairs(tr, "lookahead_x", "lookahead_y")
     if look is not None:
         rec.log(
             "world/robot/lookahead",
@@ -364,24 +361,19 @@ def log_drive(rec: rr.RecordingStream, scenario: Any, drive: Any) -> None:
         rec.send_columns(
             "world/robot/lookahead", indexes=[col], columns=rr.Points2D.columns(positions=look)
         )
-    cte = _field(tr, "cross_track_error", "cte")
+    cte = _field(tr, "cross_track")
     if cte is not None:
         _scalars(rec, "plots/cross_track_error", col, cte, ["cross-track error (m)"])
-    v = _field(tr, "v", "speed")
+    v = _field(tr, "v")
     if v is not None:
         _scalars(rec, "plots/speed", col, v, ["v (m/s)"])
-    ws = _pairs(tr, ("wheel_speed",), "wheel_speed_left", "wheel_speed_right")
-    sp = _pairs(
-        tr,
-        ("wheel_setpoint", "wheel_speed_setpoint"),
-        "wheel_setpoint_left",
-        "wheel_setpoint_right",
-    )
+    ws = _pairs(tr, "wheel_left", "wheel_right")
     if ws is not None:
-        names = ["left", "right"]
+        names = ["left (rad/s)", "right (rad/s)"]
+        sp = _pairs(tr, "setpoint_left", "setpoint_right")
         if sp is not None:
             ws, names = np.c_[ws, sp], [*names, "left set-point", "right set-point"]
         _scalars(rec, "plots/wheel_speed", col, ws, names)
-    tq = _pairs(tr, ("motor_torque", "torque"), "torque_left", "torque_right")
+    tq = _pairs(tr, "torque_left", "torque_right")
     if tq is not None:
         _scalars(rec, "plots/motor_torque", col, tq, ["left (N m)", "right (N m)"])

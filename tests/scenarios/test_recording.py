@@ -12,6 +12,7 @@ import pytest
 import planner
 import scenarios.recording as recording
 from planner import History, PheromoneSnapshots, PlanResult, build_graph, load_map
+from scenarios import closed_loop
 from scenarios.loader import load_scenario
 from scenarios.recording import ENTITIES, read_recording_summary, write_recording
 from scenarios.recording_layers import quantise_pheromone, threat_field_image
@@ -41,13 +42,17 @@ def synthetic_drive(waypoints: np.ndarray, n: int = 4000, rate: float = 240.0):
         heading=np.arctan2(np.gradient(y), np.gradient(x)),
         v=np.full(n, 1.0),
         omega=np.zeros(n),
-        cross_track_error=e,
-        wheel_speed=np.ones((n, 2)),
-        wheel_setpoint=np.ones((n, 2)),
-        motor_torque=np.zeros((n, 2)),
-        lookahead=np.c_[x, y],
+        cross_track=e,
+        wheel_left=np.ones(n),
+        wheel_right=np.ones(n),
+        setpoint_left=np.ones(n),
+        setpoint_right=np.ones(n),
+        torque_left=np.zeros(n),
+        torque_right=np.zeros(n),
+        lookahead_x=x,
+        lookahead_y=y,
     )
-    return SimpleNamespace(trajectory=traj, metrics=_Metrics(e))
+    return SimpleNamespace(trajectory=traj, metrics=_Metrics(e), goal_index=n - 1)
 
 
 @pytest.fixture(scope="module")
@@ -65,7 +70,7 @@ def table1():
 @pytest.fixture(scope="module")
 def table1_rrd(table1, tmp_path_factory):
     sc, graph, plan = table1
-    drive = synthetic_drive(plan.waypoints)
+    drive = closed_loop.drive(sc, plan.waypoints, np.random.default_rng(1))
     path = write_recording(
         tmp_path_factory.mktemp("rec") / "paper_table1.rrd", sc, graph, plan, drive
     )
@@ -97,9 +102,11 @@ def test_entities_and_timelines(table1_rrd):
 def test_logged_cross_track_error_gives_the_metrics_rms(table1_rrd):
     path, drive, _ = table1_rrd
     t, e = read_recording_summary(path)["cross_track_error"]
+    assert len(t) > 100
     np.testing.assert_allclose(t, drive.trajectory.t, atol=1e-9)
-    rms = float(np.sqrt(np.mean(e**2)))
-    assert rms == pytest.approx(drive.metrics.to_dict()["rms_m"], rel=1e-12)
+    # the metrics count the samples up to the goal (the robot then stops)
+    rms = float(np.sqrt(np.mean(e[: drive.goal_index + 1] ** 2)))
+    assert rms == pytest.approx(drive.metrics.to_dict()["rms_m"], rel=1e-9)
 
 
 def test_logged_best_cost_is_the_history(table1_rrd):
@@ -144,7 +151,7 @@ def test_a_failure_mid_write_leaves_no_file(table1, tmp_path, monkeypatch):
 def test_bad_data_raises_instead_of_warning(table1, tmp_path):
     sc, graph, plan = table1
     drive = synthetic_drive(plan.waypoints)
-    drive.trajectory.lookahead = np.zeros((3, 7))  # wrong shape
+    drive.trajectory.lookahead_x = np.zeros(3)  # wrong length
     with pytest.raises(Exception):  # noqa: B017 - rerun's own error type
         write_recording(tmp_path / "bad.rrd", sc, graph, plan, drive)
     assert list(tmp_path.iterdir()) == []
@@ -201,12 +208,14 @@ def test_threat_field_image_range():
     np.testing.assert_allclose(img[0], [-2.0, -2.0, -2.0, -8.0, -8.0])
 
 
-def test_pheromone_quantised_and_downsampled_to_budget():
+def test_pheromone_quantised_per_snapshot_and_downsampled_to_budget():
     v = np.zeros((4, 10, 10), np.float32)
-    v[:, 3, 4] = 2.0
-    v[1, 0, 0] = 1e-6  # tiny but present: level 1, not 0
+    v[:, 3, 4] = [2.0, 1.0, 0.5, 0.25]  # evaporating peak: level 255 in every snapshot
+    v[:, 0, 0] = 1e-6  # tiny but present: level 1, not 0
     levels, f, tau_max = quantise_pheromone(v, max_bytes=10_000)
-    assert (f, tau_max, levels.dtype) == (1, 2.0, np.uint8)
-    assert levels[0, 3, 4] == 255 and levels[1, 0, 0] == 1 and levels[0, 0, 0] == 0
+    assert (f, levels.dtype) == (1, np.uint8)
+    np.testing.assert_allclose(tau_max, [2.0, 1.0, 0.5, 0.25])
+    assert (levels[:, 3, 4] == 255).all() and (levels[:, 0, 0] == 1).all()
+    assert levels[0, 5, 5] == 0
     levels, f, _ = quantise_pheromone(v, max_bytes=4 * 25)
-    assert f == 2 and levels.shape == (4, 5, 5) and levels[0, 1, 2] == 255
+    assert f == 2 and levels.shape == (4, 5, 5) and (levels[:, 1, 2] == 255).all()
