@@ -1,0 +1,133 @@
+"""The ``antpath`` command line on bundled scenarios: tables, JSON, exit codes, outputs."""
+
+from __future__ import annotations
+
+import json
+import re
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from scenarios.cli import main
+from scenarios.keys import readme_with_reference, undocumented
+from scenarios.loader import bundled, load_scenario
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_list_shows_every_bundled_scenario(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["list"]) == 0
+    out = capsys.readouterr().out
+    names = [p.stem for p in bundled()]
+    assert len(names) >= 3
+    for name in names:
+        assert re.search(rf"^{name}\s+\S", out, re.M), name
+
+
+def test_bundled_scenarios_load() -> None:
+    for path in bundled():
+        s = load_scenario(path)
+        assert s.name == path.stem
+
+
+def test_plan_json_has_the_contract_keys(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "plan.json"
+    code = main(["plan", "paper_table1", "--set", "planner.iterations=20", "--json", str(out)])
+    assert code == 0
+    table = capsys.readouterr().out
+    assert "aco-gf" in table and "optimum" in table
+    plan = json.loads(out.read_text())["plan"]
+    for key in (
+        "algorithm",
+        "waypoints",
+        "cost",
+        "length",
+        "threat_cost",
+        "optimal_cost",
+        "gap",
+        "arrival_rate",
+        "best_iteration",
+        "history",
+        "time_s",
+    ):
+        assert key in plan, key
+    assert plan["waypoints"][0] == [0.0, 0.0] and plan["waypoints"][-1] == [40.0, 40.0]
+    assert plan["cost"] >= plan["optimal_cost"] * (1 - 1e-12)
+    assert plan["gap"] == pytest.approx(plan["cost"] / plan["optimal_cost"] - 1)
+    assert len(plan["history"]["best_cost"]) == 20
+
+
+def test_plan_seed_and_set_change_the_run(tmp_path: Path) -> None:
+    a, b, c = (tmp_path / f"{k}.json" for k in "abc")
+    base = ["plan", "paper_table1", "--set", "planner.iterations=3", "--set", "cost.weight=0.99"]
+    assert main([*base, "--seed", "5", "--json", str(a)]) == 0
+    assert main([*base, "--seed", "5", "--json", str(b)]) == 0
+    assert main([*base, "--seed", "6", "--json", str(c)]) == 0
+    pa, pb, pc = (json.loads(p.read_text())["plan"] for p in (a, b, c))
+    assert pa["waypoints"] == pb["waypoints"] and pa["history"] == pb["history"]
+    assert pa["history"] != pc["history"]
+
+
+def test_no_path_exits_3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    # the goal's cell is walled in by blocked cells (no diagonal corner cutting either)
+    (tmp_path / "m.map").write_text(
+        "type octile\nheight 5\nwidth 5\nmap\n.....\n.@@@.\n.@.@.\n.@@@.\n.....\n"
+    )
+    (tmp_path / "s.toml").write_text(
+        textwrap.dedent("""
+        [map]
+        occupancy = "m.map"
+        grid = 1.0
+        start = [0, 0]
+        goal = [2, 2]
+        [planner]
+        iterations = 3
+        max_nodes = 0
+    """)
+    )
+    out = tmp_path / "out"
+    assert main(["run", str(tmp_path / "s.toml"), "--out", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert "no path" in err
+    assert not out.exists() or not any(out.iterdir())
+
+
+def test_readme_documents_every_key() -> None:
+    assert undocumented() == []
+    readme = (ROOT / "README.md").read_text()
+    assert readme_with_reference(readme) == readme, (
+        "run: python -m scenarios.keys --write README.md"
+    )
+
+
+def test_readme_commands_are_the_ci_commands() -> None:
+    readme = (ROOT / "README.md").read_text()
+    ci = (ROOT / ".ci" / "run").read_text().strip().splitlines()[-1]
+    assert ci in readme
+
+
+def test_run_writes_recording_and_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", "paper_table1", "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "cross-track RMS" in out and "rerun " in out
+    rrd, js = tmp_path / "paper_table1.rrd", tmp_path / "paper_table1.json"
+    assert rrd.stat().st_size > 0
+    data = json.loads(js.read_text())
+    for key in (
+        "rms_m",
+        "max_m",
+        "steady_state_m",
+        "final_error_m",
+        "time_to_goal_s",
+        "distance_m",
+        "energy_j",
+        "min_clearance_m",
+        "contacts",
+        "reached_goal",
+    ):
+        assert key in data["tracking"], key
+    assert data["tracking"]["reached_goal"] is True
+    assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
