@@ -1,7 +1,8 @@
 """The scenario-key reference, generated from the configuration dataclasses' docstrings.
 
 The README's "Scenario keys" section is this module's output (a test keeps them equal), so a
-key is documented exactly where it is defined. Regenerate with ``python -m scenarios.keys --write README.md``.
+key is documented exactly where it is defined. Regenerate it with
+``python -m scenarios.keys --write README.md``.
 """
 
 from __future__ import annotations
