@@ -79,7 +79,10 @@ class MotorModel:
         g = a * self.stall_torque
         k = g / self.no_load_speed
         sys = ct.ss(
-            [[1.0 - c * k, c * (1.0 - a)], [-k, 1.0 - a]], [[c * g], [g]], [[1.0, 0.0]], [[0.0]],
+            [[1.0 - c * k, c * (1.0 - a)], [-k, 1.0 - a]],
+            [[c * g], [g]],
+            [[1.0, 0.0]],
+            [[0.0]],
             self.ts,
         )
         return ct.ss2tf(sys)
@@ -143,7 +146,7 @@ def predict(model: MotorModel, gains: PIGains, horizon: float = 1.0) -> dict[str
     t = np.arange(n) * model.ts
     resp = ct.step_response(closed, T=t)
     y = np.asarray(resp.outputs).reshape(-1)
-    info = ct.step_info(y, t, SettlingTimeThreshold=SETTLING_BAND)
+    info = ct.step_info(y, t, yfinal=1.0, SettlingTimeThreshold=SETTLING_BAND)
     return {
         "plant": plant_text(model),
         "kp": gains.kp,

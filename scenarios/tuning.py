@@ -110,8 +110,11 @@ def format_tune(report: dict[str, Any]) -> str:
         "",
         f"{'figure':<18}{'predicted':>12}{'measured':>12}{'deviation':>12}",
     ]
-    names = {"rise_time_s": ("rise time", "s"), "settling_time_s": ("settling time", "s"),
-             "overshoot_pct": ("overshoot", "%")}
+    names = {
+        "rise_time_s": ("rise time", "s"),
+        "settling_time_s": ("settling time", "s"),
+        "overshoot_pct": ("overshoot", "%"),
+    }
     for k in FIGURES:
         label, unit = names[k]
         dev = r["deviation_pct"][k]

@@ -11,7 +11,8 @@ Model, per wheel at lateral offset ``+-b`` (left ``+b``) with normal load ``N = 
   clamped to the torque limit; electrical power is ``duty * T * w0`` (ideal DC motor,
   ``k_t = k_e``), energy counts only power drawn (no regeneration);
 * lateral grip: the force that cancels the sideways velocity in one step, shared by the two
-  wheels and clamped to ``mu N`` each; traction gets the rest of the friction circle;
+  wheels and clamped to ``mu N`` each; traction gets the rest of the friction circle (no
+  sideways sliding while grip lasts);
 * traction: while the wheel rolls (locked to the ground) it transmits ``T / r``; beyond the
   friction limit it slips, transmits ``+-mu N`` and its spin integrates on its own inertia until
   rim and ground speed meet again;
@@ -132,14 +133,19 @@ def wheel_forces(
     """
     c, sn = math.cos(heading), math.sin(heading)
     u = c * vx + sn * vy
-    lat = -sn * vx + c * vy
+    # Chipmunk moves the body with this step's new velocity only in the next step, while
+    # the heading turns by omega dt per step: the grip cancels the sideways velocity along
+    # the heading at the middle of that next move, so a steady turn stays on its circle.
+    hg = heading + 1.5 * omega * p[P_DT]
+    cg, sg = math.cos(hg), math.sin(hg)
+    lat = -sg * vx + cg * vy
     b = p[P_B]
     t = p[B_TIME]
     p[B_TIME] = t + p[P_DT]
     push_x = push_y = 0.0
     if p[B_PUSH_T0] <= t < p[B_PUSH_T1]:
         push_x, push_y = p[B_PUSH_FX], p[B_PUSH_FY]
-    push_lat = -sn * push_x + c * push_y
+    push_lat = -sg * push_x + cg * push_y
     need = -p[P_MASS] * lat / p[P_DT] - push_lat
     f_lat = min(max(0.5 * need, -p[P_MU_N]), p[P_MU_N])
     dl = min(max(duty_l, -1.0), 1.0)
@@ -150,8 +156,8 @@ def wheel_forces(
     fr = _wheel(1, vgr, dr, f_lat, p) - p[P_CRR_N] * math.tanh(vgr / V_SMOOTH)
     f_long = fl + fr
     f_side = 2.0 * f_lat
-    fx = c * f_long - sn * f_side + push_x
-    fy = sn * f_long + c * f_side + push_y
+    fx = c * f_long - sg * f_side + push_x
+    fy = sn * f_long + cg * f_side + push_y
     return fx, fy, b * (fr - fl)
 
 

@@ -1,0 +1,107 @@
+"""The closed loop on the simulated robot: goal reached, determinism, faults, the wheel step."""
+
+from __future__ import annotations
+
+import hashlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from scenarios.closed_loop import drive
+from scenarios.loader import load_scenario
+from scenarios.tuning import format_tune, tune_report
+
+GRID_PATH = np.array([[0, 0], [4, 0], [4, 4], [8, 8], [8, 12], [12, 12]], dtype=float)
+
+
+def digest(result) -> str:
+    h = hashlib.sha256()
+    for name, arr in result.trajectory.arrays().items():
+        h.update(name.encode())
+        h.update(np.ascontiguousarray(arr).tobytes())
+    return h.hexdigest()
+
+
+def test_reaches_the_goal_of_a_grid_path_without_contact() -> None:
+    sc = load_scenario("paper_table1")
+    res = drive(sc, GRID_PATH, np.random.default_rng(0))
+    m = res.metrics
+    assert m.reached_goal and m.contacts == 0
+    assert m.final_error_m <= 0.010
+    assert m.max_m <= 0.150 and m.rms_m <= 0.030 and m.steady_state_m <= 0.002
+    t = res.trajectory
+    assert len(t.t) == len(t.x) == len(t.cross_track) and t.t[0] == 0.0
+    assert np.all(np.diff(t.t) > 0)
+    assert abs(t.v[-1]) < 1e-3  # stopped
+
+
+def test_progress_is_reported_with_the_time_limit() -> None:
+    calls = []
+    sc = load_scenario("paper_table1")
+    res = drive(
+        sc, GRID_PATH[:3], np.random.default_rng(0), progress=lambda t, T: calls.append((t, T))
+    )
+    assert len(calls) >= 3 and all(T == res.time_limit_s for _, T in calls)
+    assert calls[-1][0] <= res.time_limit_s
+
+
+def test_same_seed_same_trajectory_and_noise_depends_on_the_seed() -> None:
+    sc = load_scenario("paper_table1", overrides=["faults.position_noise=0.005"])
+    a = drive(sc, GRID_PATH[:3], np.random.default_rng(7))
+    b = drive(sc, GRID_PATH[:3], np.random.default_rng(7))
+    c = drive(sc, GRID_PATH[:3], np.random.default_rng(8))
+    assert digest(a) == digest(b) != digest(c)
+
+
+def test_a_robot_that_cannot_move_hits_the_time_limit() -> None:
+    sc = load_scenario("paper_table1", overrides=["faults.torque_scale=0.01"])
+    res = drive(sc, GRID_PATH[:2], np.random.default_rng(0))
+    assert not res.metrics.reached_goal
+    assert res.trajectory.t[-1] >= res.time_limit_s - 0.1
+    assert np.isnan(res.metrics.time_to_goal_s)
+
+
+def test_wheel_step_on_the_pymunk_robot_matches_the_design() -> None:
+    r = tune_report(load_scenario("paper_table1"))
+    assert r["phase_margin_deg"] >= 45.0 and r["predicted"]["overshoot_pct"] <= 5.0
+    for k in ("rise_time_s", "settling_time_s"):
+        assert r["measured"][k] == pytest.approx(r["predicted"][k], rel=0.10)
+    assert abs(r["measured"]["overshoot_pct"] - r["predicted"]["overshoot_pct"]) < 2.0
+    assert "phase margin" in format_tune(r)
+
+
+@pytest.mark.slow
+def test_trajectory_is_identical_across_processes() -> None:
+    code = (
+        "import hashlib, numpy as np\n"
+        "from scenarios.closed_loop import drive\n"
+        "from scenarios.loader import load_scenario\n"
+        "sc = load_scenario('paper_table1', overrides=['faults.heading_noise=0.01'])\n"
+        "p = np.array([[0, 0], [4, 0], [4, 4], [8, 8]], float)\n"
+        "r = drive(sc, p, np.random.default_rng(3))\n"
+        "h = hashlib.sha256()\n"
+        "[h.update(a.tobytes()) for a in r.trajectory.arrays().values()]\n"
+        "print(h.hexdigest())\n"
+    )
+    out = {
+        subprocess.run(
+            [sys.executable, "-c", code], capture_output=True, text=True, check=True
+        ).stdout.strip()
+        for _ in range(2)
+    }
+    assert len(out) == 1
+
+
+@pytest.mark.slow
+def test_bundled_scenario_plan_is_tracked_without_contact() -> None:
+    from scenarios.runner import plan_scenario, rngs
+
+    sc = load_scenario("paper_table1", overrides=["cost.weight=0.99"])
+    _, plan = plan_scenario(sc)
+    res = drive(sc, plan.waypoints, rngs(sc.seed)[1])
+    m = res.metrics
+    assert m.reached_goal and m.contacts == 0
+    assert m.rms_m <= 0.030 and m.max_m <= 0.150 and m.steady_state_m <= 0.002
+    assert m.final_error_m <= 0.010
