@@ -57,7 +57,10 @@ class ColonyRules:
 
 @dataclass(frozen=True, eq=False)
 class ColonyOutcome:
-    """Raw outcome of a colony: best node sequence (empty if none arrived) and its record."""
+    """Raw outcome of a colony: best node sequence (empty if none arrived) and its record.
+
+    ``time_s`` is the whole colony (weights, buffers, kernel); ``kernel_s`` the compiled loop.
+    """
 
     nodes: NDArray[np.int64]
     edge_cost: float
@@ -65,33 +68,16 @@ class ColonyOutcome:
     arrival_rate: float
     best_iteration: int
     time_s: float
+    kernel_s: float
     ant_steps: int
     pheromone: PheromoneSnapshots | None
-
-
-def _normalised_exp(logw: NDArray[np.float64], valid: NDArray[np.bool_]) -> NDArray[np.float32]:
-    """exp(logw) scaled so the largest valid entry is 1, as float32 (half the memory traffic
-    of the walk); valid edges are floored at 1e-30 so that none underflows to "excluded";
-    0 on invalid edges."""
-    finite = valid & np.isfinite(logw)
-    shift = logw[finite].max() if finite.any() else 0.0
-    out = np.zeros(logw.shape, dtype=np.float32)
-    out[finite] = np.maximum(np.exp(logw[finite] - shift), 1e-30)
-    return out
-
-
-def _target_log(values: NDArray[np.float64], graph: Graph) -> NDArray[np.float64]:
-    """values[nbr] with -inf where there is no edge."""
-    nbr = graph.nbr
-    return np.where(nbr >= 0, values[np.maximum(nbr, 0)], -np.inf)
 
 
 def _log_inverse(x: NDArray[np.float64]) -> NDArray[np.float64]:
     """log(1 / x) for x > 0; entries with x = 0 get the largest finite value (uniform limit)."""
     pos = x > 0.0
     out = np.zeros(x.shape)
-    with np.errstate(divide="ignore"):
-        out[pos] = -np.log(x[pos])
+    out[pos] = -np.log(x[pos])
     out[~pos] = out[pos].max() if pos.any() else 0.0
     return out
 
@@ -99,33 +85,36 @@ def _log_inverse(x: NDArray[np.float64]) -> NDArray[np.float64]:
 def edge_weights(graph: Graph, config: PlannerConfig) -> NDArray[np.float32]:
     """Static weight ``heuristic^beta x guidance^gamma`` of every edge, shape (n, 8).
 
-    Weights are normalised (largest = 1): Eq. 6 is invariant to a common factor.
+    Weights are normalised (largest = 1; Eq. 6 is invariant to a common factor) and stored as
+    float32 (half the memory traffic of the walk); valid edges are floored at 1e-30 so that
+    none underflows to "excluded"; 0 where there is no edge.
     """
     p = graph.problem
-    valid = graph.nbr >= 0
     xy = p.node_xy(np.arange(graph.n))
     gxy = p.node_xy(graph.goal)
     d_goal = np.hypot(xy[:, 0] - gxy[0], xy[:, 1] - gxy[1])  # [m]
-    log_eta_node = _target_log(_log_inverse(graph.eps), graph)  # log(1 / eps_j)
-    algo = config.algorithm
-    if algo == "paper":
-        logw = config.beta * log_eta_node + config.gamma * _target_log(_log_inverse(d_goal), graph)
-    elif algo == "ant-system":
-        logw = config.beta * log_eta_node
+    b_node = b_edge = g_inv = g_prog = 0.0
+    if config.algorithm == "paper":
+        b_node, g_inv = config.beta, config.gamma
+    elif config.algorithm == "ant-system":
+        b_node = config.beta
     else:
         if config.gf_heuristic == "edge":
-            with np.errstate(divide="ignore", invalid="ignore"):
-                log_eta = np.where(valid, -np.log(np.maximum(graph.cost, 1e-300)), -np.inf)
+            b_edge = config.gf_beta
         else:
-            log_eta = log_eta_node
-        logw = config.gf_beta * log_eta
+            b_node = config.gf_beta
         if config.gf_guidance == "progress":
-            with np.errstate(invalid="ignore"):
-                cos = (d_goal[:, None] - _target_log(d_goal, graph)) / graph.length
-            logw = logw + config.gf_gamma * np.where(valid, cos, 0.0)
+            g_prog = config.gf_gamma
         elif config.gf_guidance == "inverse":
-            logw = logw + config.gf_gamma * _target_log(_log_inverse(d_goal), graph)
-    return _normalised_exp(logw, valid)
+            g_inv = config.gf_gamma
+    logw = ck.log_edge_weights(
+        np.ascontiguousarray(graph.nbr), np.ascontiguousarray(graph.cost),
+        np.ascontiguousarray(graph.length), _log_inverse(graph.eps), _log_inverse(d_goal),
+        d_goal, b_node, b_edge, g_inv, g_prog,
+    )  # fmt: skip
+    out = np.exp(logw).astype(np.float32)
+    np.maximum(out, np.float32(1e-30), out=out, where=graph.nbr >= 0)
+    return out
 
 
 def colony_rules(config: PlannerConfig) -> ColonyRules:
@@ -218,8 +207,10 @@ def run_colony(
     cost = np.ascontiguousarray(graph.cost)
     length = np.ascontiguousarray(graph.length)
     done = 0
+    kernel_s = 0.0
     while done < iters:
         upto = min(iters, done + chunk)
+        tk = time.perf_counter()
         ck.run_iterations(
             nbr,
             emask,
@@ -265,6 +256,7 @@ def run_colony(
             dstamp,
             touched,
         )
+        kernel_s += time.perf_counter() - tk
         done = upto
         if snapshot_every > 0 and done % snapshot_every == 0:
             snaps_it.append(done)
@@ -288,6 +280,7 @@ def run_colony(
         arrival_rate=float(istate[ck.I_ARRIVALS]) / (config.ants * iters),
         best_iteration=int(istate[ck.I_BEST_IT]),
         time_s=elapsed,
+        kernel_s=kernel_s,
         ant_steps=int(istate[ck.I_STEPS]),
         pheromone=pher,
     )

@@ -386,3 +386,39 @@ def run_iterations(  # pragma: no cover - compiled
         hist_best[it] = fstate[F_BEST]
         hist_iter[it] = ib_cost
         hist_arr[it] = arrived / ants
+
+
+@njit(cache=True)
+def log_edge_weights(
+    nbr, cost, length, log_eta, log_inv_d, d_goal, b_node, b_edge, g_inv, g_prog
+):  # pragma: no cover
+    """Log of the static edge weight, shifted so that the largest valid entry is 0.
+
+    ``log w = b_node log(1/eps_j) + b_edge log(1/c_e) + g_inv log(1/d_jD) + g_prog cos theta``
+    with ``cos theta = (d_iD - d_jD) / |ij|``; ``-inf`` where there is no edge.
+    """
+    n = nbr.shape[0]
+    out = np.full((n, 8), -np.inf)
+    top = -np.inf
+    for v in range(n):
+        for k in range(8):
+            j = nbr[v, k]
+            if j < 0:
+                continue
+            w = 0.0
+            if b_node != 0.0:
+                w += b_node * log_eta[j]
+            if b_edge != 0.0:
+                w -= b_edge * np.log(max(cost[v, k], 1e-300))
+            if g_inv != 0.0:
+                w += g_inv * log_inv_d[j]
+            if g_prog != 0.0:
+                w += g_prog * (d_goal[v] - d_goal[j]) / length[v, k]
+            out[v, k] = w
+            if w > top:
+                top = w
+    if top > -np.inf:
+        for v in range(n):
+            for k in range(8):
+                out[v, k] -= top
+    return out

@@ -95,7 +95,7 @@ class PlannerConfig:
     gf_heuristic: str = "edge"
     gf_beta: float = 1.0
     gf_guidance: str = "progress"
-    gf_gamma: float = 3.0
+    gf_gamma: float = 6.0
     gf_rho: float = 0.95
     gf_tau_ratio: float = 0.05
     gf_dead_end: str = "backtrack"

@@ -1,0 +1,78 @@
+"""Ablation of the ``aco-gf`` design choices: why the defaults are what they are.
+
+Run ``python benchmarks/bench_ablation.py [--quick]``. Each row changes one key of the
+default ``aco-gf`` configuration and reports, per case, the success rate, median / worst gap
+to the exact optimum and the mean arrival rate. Cases: Table I at weights 0.5 / 0.9 / 0.99
+with the paper budget, and two shared maps (see ``cases.py``) with 32 ants x 300 iterations.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from cases import map_case, table1
+
+from planner import PlannerConfig, plan
+
+VARIANTS: list[tuple[str, dict]] = [
+    ("default", {}),
+    ("guidance = inverse 1/d (gamma 1)", {"gf_guidance": "inverse", "gf_gamma": 1.0}),
+    ("guidance = inverse 1/d (gamma 0.25)", {"gf_guidance": "inverse", "gf_gamma": 0.25}),
+    ("guidance = none", {"gf_guidance": "none"}),
+    ("progress gamma = 1", {"gf_gamma": 1.0}),
+    ("progress gamma = 3", {"gf_gamma": 3.0}),
+    ("progress gamma = 10", {"gf_gamma": 10.0}),
+    ("heuristic = node 1/eps_j", {"gf_heuristic": "node"}),
+    ("heuristic beta = 0", {"gf_beta": 0.0}),
+    ("dead end = die", {"gf_dead_end": "die"}),
+    ("no lookahead", {"gf_lookahead": False}),
+    ("no local search", {"gf_local_search": False}),
+    ("rho = 0.15 (as written)", {"gf_rho": 0.15}),
+    ("rho = 0.8", {"gf_rho": 0.8}),
+    ("rho = 0.98", {"gf_rho": 0.98}),
+    ("tau ratio = 0.005", {"gf_tau_ratio": 0.005}),
+    ("tau ratio = 0.5", {"gf_tau_ratio": 0.5}),
+    ("no local search, rho = 0.98", {"gf_local_search": False, "gf_rho": 0.98}),
+]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="fewer seeds")
+    args = ap.parse_args()
+    t0 = time.perf_counter()
+    seeds_t1, seeds_map = (5, 2) if args.quick else (20, 5)
+    cases = [(table1(w), seeds_t1) for w in (0.5, 0.9, 0.99)]
+    cases += [(map_case(m), seeds_map) for m in ("arena.map", "random-64-64-20.map")]
+    head = " | ".join(c.name for c, _ in cases)
+    print(
+        f"cell = success, median gap / worst gap, mean arrival; seeds: Table I {seeds_t1}, "
+        f"maps {seeds_map}\n"
+    )
+    print(f"| variant | {head} |")
+    print("|---|" + "---|" * len(cases))
+    for label, change in VARIANTS:
+        cells = []
+        for case, seeds in cases:
+            cfg = PlannerConfig(**{**case.config.__dict__, "algorithm": "aco-gf", **change})
+            res = [
+                plan(case.problem, cfg, np.random.default_rng(s), graph=case.graph)
+                for s in range(seeds)
+            ]
+            gaps = np.array([r.gap for r in res if r.solved])
+            arr = 100 * np.mean([r.arrival_rate for r in res])
+            if len(gaps):
+                cells.append(
+                    f"{len(gaps)}/{seeds}, {100 * np.median(gaps):.2f} / "
+                    f"{100 * gaps.max():.2f} %, {arr:.0f} %"
+                )
+            else:
+                cells.append(f"0/{seeds}, -, {arr:.0f} %")
+        print(f"| {label} | " + " | ".join(cells) + " |")
+    print(f"\ntotal {time.perf_counter() - t0:.0f} s")
+
+
+if __name__ == "__main__":
+    main()
