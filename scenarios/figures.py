@@ -37,7 +37,12 @@ CONVERGENCE = {
     "aco-gf": "ACO-GF (guided)",
     "ant-system": "ant system",
     "paper": "paper, Eq. 6 literal",
+    "ant-system/no-limit": "ant system, no L_m",
+    "paper/no-limit": "paper, Eq. 6 literal, no L_m",
 }
+#: Planner overrides of the Fig. 2 variants (``name/variant``): the same colony with the track
+#: node limit L_m lifted, to show whether ants that cannot arrive within L_m arrive at all.
+VARIANTS: dict[str, dict[str, Any]] = {"no-limit": {"max_nodes": 0}}
 #: Matplotlib resolution of the PNGs, dots per inch.
 DPI = 150
 
@@ -179,6 +184,11 @@ def plot_convergence(
         ax = fig.subplots()
         ax2 = None
     colors = {"aco-gf": "tab:blue", "ant-system": "tab:orange", "paper": "tab:green"}
+    colors |= {f"{k}/{v}": c for k, c in list(colors.items()) for v in VARIANTS}
+    finite = [np.asarray(c)[np.isfinite(c)] for c in curves.values()]
+    top = max((float(f.max()) for f in finite if f.size), default=optimum)
+    if top > 3 * optimum > 0:  # costs spanning more than 3x read better on a log axis
+        ax.set_yscale("log")
     for name, c in curves.items():
         c = np.asarray(c, dtype=np.float64)
         it = np.arange(1, c.shape[1] + 1)
@@ -193,7 +203,8 @@ def plot_convergence(
         with np.errstate(all="ignore"):
             q25, q50, q75 = np.nanpercentile(masked[:, show], [25, 50, 75], axis=0)
         col = colors.get(name)
-        ax.plot(it[show], q50, color=col, lw=1.8, label=f"{label}, median of {len(c)} seeds")
+        ls = "--" if "/" in name else "-"
+        ax.plot(it[show], q50, color=col, ls=ls, lw=1.8, label=f"{label}, median of {len(c)} seeds")
         ax.fill_between(
             it[show], q25, q75, color=col, alpha=0.25, lw=0, label=f"{label}, inter-quartile range"
         )
@@ -209,13 +220,14 @@ def plot_convergence(
                 np.arange(1, a.shape[1] + 1),
                 100 * a.mean(axis=0),
                 color=colors.get(name),
+                ls="--" if "/" in name else "-",
                 lw=1.2,
                 label=CONVERGENCE.get(name, name),
             )
         ax2.set_ylabel("ants arrived (%)\nmean over seeds")
         ax2.set_ylim(-5, 105)
         ax2.grid(alpha=0.3)
-        ax2.legend(fontsize=7, ncol=3, loc="center right")
+        ax2.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0))
     (ax2 if ax2 is not None else ax).set_xlabel("iteration")
     ax.set_title("Fig. 2 - best cost against iteration" + (f" ({title})" if title else ""))
     return fig
@@ -354,9 +366,9 @@ def write_figures(
     for name in algorithms:
         rows, arr = [], []
         for i in range(seeds):
-            res = planner.plan(
-                graph.problem, replace(sc.planner, algorithm=name), rng(i), graph=graph
-            )
+            algorithm, _, variant = name.partition("/")
+            config = replace(sc.planner, algorithm=algorithm, **VARIANTS.get(variant, {}))
+            res = planner.plan(graph.problem, config, rng(i), graph=graph)
             rows.append(res.history.best_cost)
             arr.append(res.history.arrival_rate)
             optimum = res.optimal_cost
