@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from scenarios.figures import plot_convergence, plot_tracking, write_figures
+from scenarios.figures import CONVERGENCE, plot_convergence, plot_tracking, write_figures
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -27,7 +27,7 @@ def test_figures_1_and_2_from_small_runs(tmp_path):
     )
     assert [p.name for p in paths] == ["fig1_tracks.png", "fig2_convergence.png"]
     assert all(_is_png(p) for p in paths)
-    total = 2 * 2 + 3 * 2
+    total = 2 * 2 + len(CONVERGENCE) * 2  # (fig. 1 runs) + (fig. 2 curves x seeds)
     assert calls[-1] == (total, total) and len(calls) == total
 
 
