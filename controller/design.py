@@ -15,6 +15,7 @@ margin. Predicted figures come from the closed loop ``C G / (1 + C G)``.
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from dataclasses import dataclass
@@ -111,6 +112,7 @@ def plant_text(model: MotorModel) -> str:
     return f"{num:.4g} / ({a:.4g} s^2 + {b:.4g} s + {c:.4g})"
 
 
+@functools.lru_cache(maxsize=64)
 def design_pi(model: MotorModel, phase_margin: float = 60.0) -> PIGains:
     """PI gains with the requested phase margin (degrees); see the module docstring."""
     poles = np.sort(np.abs(np.real(ct.poles(model.plant()))))

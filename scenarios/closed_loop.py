@@ -104,8 +104,9 @@ class DriveResult:
         Contacts begun per obstacle kind (``post``, ``box``, ``wall``).
     gains : PIGains
         Wheel-PI gains used.
-    wall_time_s : float
-        Host time of the loop (not part of the deterministic result).
+    wall_time_s, cpu_time_s : float
+        Host wall-clock and process CPU time of the loop (not part of the deterministic
+        result; on a shared machine the CPU time is the steadier figure).
     """
 
     trajectory: Trajectory
@@ -116,12 +117,19 @@ class DriveResult:
     contacts: dict[str, int] = field(default_factory=dict)
     gains: PIGains | None = None
     wall_time_s: float = 0.0
+    cpu_time_s: float = 0.0
 
     @property
     def real_time_factor(self) -> float:
-        """Simulated seconds per host second."""
+        """Simulated seconds per wall-clock second."""
         t = self.trajectory.t
         return float(t[-1] - t[0]) / self.wall_time_s if self.wall_time_s > 0 else math.inf
+
+    @property
+    def cpu_real_time_factor(self) -> float:
+        """Simulated seconds per second of process CPU time."""
+        t = self.trajectory.t
+        return float(t[-1] - t[0]) / self.cpu_time_s if self.cpu_time_s > 0 else math.inf
 
 
 def motor_model(robot: RobotConfig) -> MotorModel:
@@ -206,7 +214,7 @@ def drive(
     sig_p, sig_h = faults.position_noise, faults.heading_noise
     noisy = sig_p > 0.0 or sig_h > 0.0
     goal_k, next_report = -1, 0.0
-    wall0 = time.perf_counter()
+    wall0, cpu0 = time.perf_counter(), time.process_time()
     k = 0
     for k in range(n_max):
         s = sim.state()
@@ -246,7 +254,7 @@ def drive(
         elif s.t >= limit:
             break
         sim.advance(substeps, pi_step, cbuf)
-    wall = time.perf_counter() - wall0
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     if progress is not None:
         progress(min(rec[0, k], limit), limit)
     rec = rec[:, : k + 1]
@@ -292,4 +300,5 @@ def drive(
         contacts=dict(sim.contacts),
         gains=gains,
         wall_time_s=wall,
+        cpu_time_s=cpu,
     )

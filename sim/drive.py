@@ -173,6 +173,12 @@ def encoder(
     return wl, wr
 
 
+@numba.njit(cache=True)
+def hold_duty(cbuf: NDArray[np.float64], w_left: float, w_right: float) -> tuple[float, float]:
+    """The trivial wheel controller: duties ``cbuf[0]``, ``cbuf[1]`` whatever the speeds."""
+    return cbuf[0], cbuf[1]
+
+
 @functools.cache
 def fused_step(wheel_controller: Callable[..., tuple[float, float]]) -> Callable[..., Any]:
     """A compiled step that runs ``wheel_controller`` and then :func:`wheel_forces`.

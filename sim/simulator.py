@@ -12,7 +12,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 import pymunk
@@ -27,7 +26,7 @@ from sim.drive import (
     drive_buffer,
     encoder,
     fused_step,
-    wheel_forces,
+    hold_duty,
 )
 from sim.world import BOX, POST, ROBOT, WALL, WorldGeometry, add_static
 
@@ -148,7 +147,7 @@ class Simulator:
         wheel_left, wheel_right : float
             Wheel spin speeds after the step's motor update, rad/s.
         """
-        self._advance(1, wheel_forces, duty_left, duty_right)
+        self._advance(1, fused_step(hold_duty), np.array([duty_left, duty_right], dtype=float))
         return self.buf[S_SPIN], self.buf[S_SPIN + 1]
 
     def advance(
@@ -173,22 +172,14 @@ class Simulator:
         wheel_left, wheel_right : float
             Wheel spin speeds after the last step, rad/s.
         """
-        self._advance(n, fused_step(wheel_controller), cbuf, None)
+        self._advance(n, fused_step(wheel_controller), cbuf)
         return self.buf[S_SPIN], self.buf[S_SPIN + 1]
 
     def _advance(
-        self, n: int, kernel: Callable[..., tuple[float, float, float]], a: Any, c: Any
+        self, n: int, kernel: Callable[..., tuple[float, float, float]], cbuf: NDArray[np.float64]
     ) -> None:
+        """``n`` steps of ``kernel(heading, vx, vy, omega, buf, cbuf) -> (fx, fy, torque)``."""
         buf = self.buf
-        if c is None:  # fused controller step: kernel(heading, vx, vy, omega, buf, cbuf)
-
-            def forces(h: float, vx: float, vy: float, w: float) -> tuple[float, float, float]:
-                return kernel(h, vx, vy, w, buf, a)
-        else:  # plain duties: kernel(heading, vx, vy, omega, duty_l, duty_r, buf)
-
-            def forces(h: float, vx: float, vy: float, w: float) -> tuple[float, float, float]:
-                return kernel(h, vx, vy, w, a, c, buf)
-
         if self._fast:
             b, sp, dt = self._b, self._s, self.dt
             get_v, get_a, get_w = (
@@ -199,7 +190,7 @@ class Simulator:
             set_f, set_t, step = _cp.cpBodySetForce, _cp.cpBodySetTorque, _cp.cpSpaceStep
             for _ in range(n):
                 v = get_v(b)
-                fx, fy, tq = forces(get_a(b), v.x, v.y, get_w(b))
+                fx, fy, tq = kernel(get_a(b), v.x, v.y, get_w(b), buf, cbuf)
                 set_f(b, (fx, fy))
                 set_t(b, tq)
                 step(sp, dt)
@@ -207,7 +198,7 @@ class Simulator:
             body = self.body
             for _ in range(n):
                 v = body.velocity
-                fx, fy, tq = forces(body.angle, v.x, v.y, body.angular_velocity)
+                fx, fy, tq = kernel(body.angle, v.x, v.y, body.angular_velocity, buf, cbuf)
                 body.force = (fx, fy)
                 body.torque = tq
                 self.space.step(self.dt)
