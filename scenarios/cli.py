@@ -42,6 +42,7 @@ def _parser() -> argparse.ArgumentParser:
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     sub.add_parser("list", help="list the bundled scenarios")
+    sub.add_parser("warmup", help="compile the numba kernels once (the last installation step)")
 
     p = sub.add_parser("plan", help="plan a scenario and print the plan figures")
     _add_scenario_args(p)
@@ -94,6 +95,15 @@ def _cmd_list(args: argparse.Namespace) -> int:
         s = load_scenario(path)
         rows.append((path.stem, s.description))
     print(table(rows, ("scenario", "description")))
+    return 0
+
+
+def _cmd_warmup(args: argparse.Namespace) -> int:
+    from scenarios.warmup import warm_up
+
+    print("compiling the numba kernels (cached for later runs) ...", flush=True)
+    times = warm_up()
+    print(", ".join(f"{k} {v:.1f} s" for k, v in times.items()))
     return 0
 
 
@@ -191,6 +201,7 @@ def _cmd_baseline(args: argparse.Namespace) -> int:
 
 COMMANDS = {
     "list": _cmd_list,
+    "warmup": _cmd_warmup,
     "plan": _cmd_plan,
     "run": _cmd_run,
     "tune": _cmd_tune,

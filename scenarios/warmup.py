@@ -1,0 +1,35 @@
+"""Compile every numba kernel once, so that later runs load them from numba's disk cache.
+
+Numba compiles on first use and caches the machine code beside the sources (``__pycache__``);
+the first run after installing (or after a code change) pays that cost, every later run does
+not. ``antpath warmup`` pays it up front, as the last step of installation.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from planner.warmup import warm_up as warm_up_planner
+from scenarios.loader import load_scenario
+
+
+def warm_up() -> dict[str, float]:
+    """Compile (or load) the planner, controller and simulator kernels.
+
+    Returns
+    -------
+    dict of str to float
+        Wall time in seconds per part (``planner``, ``closed_loop``) and ``total``.
+    """
+    t0 = time.perf_counter()
+    planner_s = warm_up_planner()
+    t1 = time.perf_counter()
+    from scenarios.closed_loop import drive
+
+    scenario = load_scenario("paper_table1")
+    waypoints = np.array([[0.0, 0.0], [2.0, 2.0], [4.0, 2.0]])
+    drive(scenario, waypoints, np.random.default_rng(0))
+    t2 = time.perf_counter()
+    return {"planner": planner_s, "closed_loop": t2 - t1, "total": t2 - t0}
