@@ -109,13 +109,18 @@ def main(argv: list[str] | None = None) -> int:
         plans[name] = plan.waypoints
         m, rtf, n = run(sc, plan.waypoints)
         print(row(name, m, rtf, n))
-    rtfs = []
-    wp = next(iter(plans.values()))
+    wall, cpu = [], []
+    _, sim_rng = rngs(base.seed)
+    wp = plans["Table I, weight 0.99"]
     for _ in range(5):
-        rtfs.append(run(base, wp)[1])
+        res = drive(base, wp, sim_rng)
+        wall.append(res.real_time_factor)
+        cpu.append(res.cpu_real_time_factor)
     print(
-        f"\nreal-time factor, Table I w=0.5, 5 runs: median {statistics.median(rtfs):.0f}x "
-        f"(min {min(rtfs):.0f}, max {max(rtfs):.0f}); physics 240 Hz, pure pursuit 60 Hz"
+        f"\nreal-time factor, Table I w=0.99 plan, 5 runs (physics 240 Hz, pure pursuit 60 Hz): "
+        f"wall clock median {statistics.median(wall):.0f}x (min {min(wall):.0f}, max "
+        f"{max(wall):.0f}); per CPU second median {statistics.median(cpu):.0f}x "
+        f"(min {min(cpu):.0f}, max {max(cpu):.0f})"
     )
     if args.quick:
         return 0
@@ -149,15 +154,15 @@ def main(argv: list[str] | None = None) -> int:
         "grip x0.1": ["faults.grip_scale=0.1"],
         "torque x0.5": ["faults.torque_scale=0.5"],
         "torque x0.2": ["faults.torque_scale=0.2"],
-        "push 40 N x 0.25 s at 20 s": [
+        "sideways push 100 N x 0.3 s at 20 s": [
             "faults.push_time=20.0",
-            "faults.push_force=[0.0, 40.0]",
-            "faults.push_duration=0.25",
+            "faults.push_force=[70.7, -70.7]",
+            "faults.push_duration=0.3",
         ],
-        "push 150 N x 0.25 s at 20 s": [
+        "sideways push 250 N x 0.3 s at 20 s": [
             "faults.push_time=20.0",
-            "faults.push_force=[0.0, 150.0]",
-            "faults.push_duration=0.25",
+            "faults.push_force=[176.8, -176.8]",
+            "faults.push_duration=0.3",
         ],
     }
     for name, ov in faults.items():
