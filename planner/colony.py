@@ -17,7 +17,9 @@ the pheromone rules:
     ``eta = 1 / c_e`` (edge cost of Eq. 1) and a scale-free progress guidance
     ``exp(gf_gamma cos theta)``; backtracking out of dead ends with a hop/length lookahead;
     MAX-MIN bounds ``tau_max = q / best``, ``tau_min = gf_tau_ratio tau_max``; kept fraction
-    ``gf_rho``; the iteration-best path is improved by a local search before it deposits.
+    ``gf_rho``; the iteration-best path is improved by a local search before it deposits
+    (shortcuts, one-node re-routes, then re-routing of windows of ``WINDOW`` path nodes over
+    the nodes the ants have walked).
 """
 
 from __future__ import annotations
@@ -33,6 +35,9 @@ from planner import colony_kernel as ck
 from planner.config import PlannerConfig
 from planner.graph import Graph
 from planner.result import History, PheromoneSnapshots
+
+#: Path nodes per window of the ``aco-gf`` window re-routing (see ``docs/planner.md``).
+WINDOW = 64
 
 
 @dataclass(frozen=True)
@@ -53,6 +58,7 @@ class ColonyRules:
     tau0: float
     tau_min: float
     tau_max: float
+    window: int = 0
 
 
 @dataclass(frozen=True, eq=False)
@@ -136,7 +142,7 @@ def colony_rules(config: PlannerConfig) -> ColonyRules:
             alpha=c.alpha, rho=c.gf_rho, q=c.q, dep_coef=1.0 - c.gf_rho, deposit_all=False,
             backtrack=c.gf_dead_end == "backtrack", lookahead=c.gf_lookahead, goal_greedy=True,
             local_search=c.gf_local_search, mmas=True, tau_ratio=c.gf_tau_ratio, tau0=1.0,
-            tau_min=0.0, tau_max=np.inf,
+            tau_min=0.0, tau_max=np.inf, window=WINDOW if c.gf_local_search else 0,
         )  # fmt: skip
     raise ValueError(f"{config.algorithm!r} is not a colony")
 
@@ -183,8 +189,8 @@ def run_colony(
     iters = config.iterations
     cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
     tau = np.full((n, 8), rules.tau0)
-    fstate = np.array([1.0, rules.tau_min, rules.tau_max, np.inf])
-    istate = np.zeros(6, dtype=np.int64)
+    fstate = np.array([1.0, rules.tau_min, rules.tau_max, np.inf, -1.0])
+    istate = np.zeros(8, dtype=np.int64)
     hist = [np.full(iters, np.inf), np.full(iters, np.inf), np.zeros(iters)]
     ints = [np.zeros(n, np.int32), np.zeros(n, np.int32)]
     bufs = [np.zeros(cap, np.int64) for _ in range(5)]
@@ -194,6 +200,15 @@ def run_colony(
     dtau = np.zeros(n * 8 if rules.deposit_all else 1)
     dstamp = np.zeros(n * 8 if rules.deposit_all else 1, np.int64)
     touched = np.zeros(m_dep, np.int64)
+    seen = np.zeros(n, np.uint8)
+    lab = np.zeros(n if rules.window > 0 else 1, np.int64)
+    lcount = np.zeros(1, np.int64)
+    dist = np.empty(len(lab))
+    par = np.empty(len(lab), np.int64)
+    pdk = np.empty(len(lab), np.int64)
+    seg = np.empty(cap if rules.window > 0 else 1, np.int64)
+    rpath = np.empty(len(seg), np.int64)
+    rdir = np.empty(len(seg), np.int64)
     if snapshot_every > 0:
         chunk = snapshot_every
     elif progress is not None:
@@ -255,6 +270,11 @@ def run_colony(
             dtau,
             dstamp,
             touched,
+            rules.window,
+            seen,
+            (lab, lcount, dist, par, pdk, seg),
+            rpath,
+            rdir,
         )
         kernel_s += time.perf_counter() - tk
         done = upto

@@ -21,12 +21,15 @@ import numpy as np
 from numba import njit
 
 from planner.local_search import dir_to as _dir_to
+from planner.local_search import edge_sum as _edge_sum
 from planner.local_search import local_search as _local_search
+from planner.local_search import window_search as _window_search
 
 #: Indices into the float state vector ``fstate``.
-F_SCALE, F_TMIN, F_TMAX, F_BEST = 0, 1, 2, 3
+F_SCALE, F_TMIN, F_TMAX, F_BEST, F_LAST_IN = 0, 1, 2, 3, 4
 #: Indices into the integer state vector ``istate``.
 I_BEST_N, I_BEST_IT, I_STEPS, I_ARRIVALS, I_STAMP, I_INIT = 0, 1, 2, 3, 4, 5
+I_LAST_N, I_REF_N = 6, 7
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -88,6 +91,11 @@ def run_iterations(  # pragma: no cover - compiled
     dtau,
     dstamp,
     touched,
+    window,
+    seen,
+    ws,
+    rpath,
+    rdir,
 ):
     """Run iterations ``it0 .. it1-1`` of a colony, updating the state arrays in place.
 
@@ -108,6 +116,11 @@ def run_iterations(  # pragma: no cover - compiled
         ``fstate`` bounds).
     max_nodes : most nodes of a path (0 = number of graph nodes).  max_length : metres, 0 =
         none.
+    window : path nodes per window of ``local_search.window_search`` run after the local
+        search (0 = none).  seen : (n,) uint8, set for every node an ant has walked (the
+        window search uses only those).  ws : its scratch ``(lab, lcount, dist, par, pdk,
+        seg)``.  rpath, rdir : the last refined path (reused when the next iteration-best
+        has the same cost and node count).
     """
     n = nbr.shape[0]
     cap = max_nodes if max_nodes > 0 else n
@@ -133,6 +146,7 @@ def run_iterations(  # pragma: no cover - compiled
             istate[I_STAMP] += 1
             stamp = istate[I_STAMP]
             path[0] = start
+            seen[start] = 1
             cumlen[0] = 0.0
             visited[start] = stamp
             m = 1
@@ -224,6 +238,7 @@ def run_iterations(  # pragma: no cover - compiled
                     cumlen[m] = cumlen[m - 1] + length[v, chosen]
                 m += 1
                 visited[j] = stamp
+                seen[j] = 1
                 v = j
                 vc += _DC[chosen]
                 vr += _DR[chosen]
@@ -255,9 +270,25 @@ def run_iterations(  # pragma: no cover - compiled
             ib_n = _local_search(
                 ipath, idir, ib_n, cost, length, nbr, nx, onpath, istate[I_STAMP], max_length
             )
-            ib_cost = 0.0
-            for i in range(1, ib_n):
-                ib_cost += cost[ipath[i - 1], idir[i]]
+            if window > 0:
+                c_in = _edge_sum(ipath, idir, 0, ib_n - 1, cost)
+                if c_in == fstate[F_LAST_IN] and ib_n == istate[I_LAST_N]:
+                    # the same cost as the last path refined: reuse its refinement
+                    ib_n = istate[I_REF_N]
+                    ipath[:ib_n] = rpath[:ib_n]
+                    idir[:ib_n] = rdir[:ib_n]
+                else:
+                    fstate[F_LAST_IN] = c_in
+                    istate[I_LAST_N] = ib_n
+                    g = (cost, length, nbr, nx)
+                    ib_n = _window_search(
+                        ipath, idir, ib_n, g, seen, onpath, istate[I_STAMP], window, cap,
+                        max_length, ws,
+                    )  # fmt: skip
+                    istate[I_REF_N] = ib_n
+                    rpath[:ib_n] = ipath[:ib_n]
+                    rdir[:ib_n] = idir[:ib_n]
+            ib_cost = _edge_sum(ipath, idir, 0, ib_n - 1, cost)
         if ib_n > 0 and ib_cost < fstate[F_BEST]:
             fstate[F_BEST] = ib_cost
             istate[I_BEST_N] = ib_n

@@ -1,12 +1,18 @@
-"""Local improvement of a grid path: shortcuts (drop a node) and one-node re-routes.
+"""Local improvement of a grid path: shortcuts, one-node re-routes, window re-routing.
 
-Used by ``aco-gf`` on each iteration-best path before it deposits (``gf_local_search``); it
-moves only along usable grid edges, keeps the path simple, and never looks at the exact
-solver.  Compiled with numba and called from :mod:`planner.colony_kernel`.
+Used by ``aco-gf`` on each iteration-best path before it deposits (``gf_local_search``).
+:func:`local_search` drops nodes and re-routes single nodes; :func:`window_search` replaces
+windows of the path by their cheapest route *through nodes the ants have walked* inside the
+window's bounding box (a large-neighbourhood move: the colony's exploration decides which
+corridors are available, the search only straightens what the ants found).  Moves go along
+usable grid edges, keep the path simple and within the node and length limits, and never look
+at the exact solver or a cost-to-go.  Compiled with numba and called from
+:mod:`planner.colony_kernel`.
 """
 
 from __future__ import annotations
 
+import numpy as np
 from numba import njit
 
 
@@ -100,4 +106,170 @@ def local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  # 
                 i += 1
             else:
                 i += 1
+    return m
+
+
+@njit(cache=True)
+def _heap_push(hk, hv, size, key, val):  # pragma: no cover - compiled
+    i = size
+    hk[i] = key
+    hv[i] = val
+    while i > 0:
+        par = (i - 1) >> 1
+        if hk[par] <= hk[i]:
+            break
+        hk[i], hk[par] = hk[par], hk[i]
+        hv[i], hv[par] = hv[par], hv[i]
+        i = par
+    return size + 1
+
+
+@njit(cache=True)
+def _heap_pop(hk, hv, size):  # pragma: no cover - compiled
+    key = hk[0]
+    val = hv[0]
+    size -= 1
+    hk[0] = hk[size]
+    hv[0] = hv[size]
+    i = 0
+    while True:
+        lo = 2 * i + 1
+        if lo >= size:
+            break
+        if lo + 1 < size and hk[lo + 1] < hk[lo]:
+            lo += 1
+        if hk[i] <= hk[lo]:
+            break
+        hk[i], hk[lo] = hk[lo], hk[i]
+        hv[i], hv[lo] = hv[lo], hv[i]
+        i = lo
+    return key, val, size
+
+
+@njit(cache=True)
+def edge_sum(p, d, lo, hi, w):  # pragma: no cover - compiled
+    """Sum of the edge values ``w[p[t - 1], d[t]]`` for ``t`` in ``lo + 1 .. hi``."""
+    s = 0.0
+    for t in range(lo + 1, hi + 1):
+        s += w[p[t - 1], d[t]]
+    return s
+
+
+@njit(cache=True)
+def _reroute(
+    p, d, m, i, j, g, seen, onpath, stamp, margin, cap, max_length, ws
+):  # pragma: no cover
+    """Cheapest re-route of ``p[i..j]`` inside its bounding box (+ ``margin`` cells).
+
+    ``g = (cost, length, nbr, nx)``; ``ws = (lab, lcount, dist, par, pdk, seg)`` is scratch.
+    Only nodes some ant has walked (``seen``) and not elsewhere on the path are used.  The
+    segment is replaced in place when strictly cheaper and the path stays within ``cap``
+    nodes and ``max_length``.  Returns the new node count.
+    """
+    cost, length, nbr, nx = g
+    lab, lcount, dist, par, pdk, seg = ws
+    c0 = c1 = p[i] % nx
+    r0 = r1 = p[i] // nx
+    for t in range(i + 1, j + 1):
+        c0 = min(c0, p[t] % nx)
+        c1 = max(c1, p[t] % nx)
+        r0 = min(r0, p[t] // nx)
+        r1 = max(r1, p[t] // nx)
+    c0, c1, r0, r1 = c0 - margin, c1 + margin, r0 - margin, r1 + margin
+    old = edge_sum(p, d, i, j, cost)
+    for t in range(i + 1, j):
+        onpath[p[t]] = stamp - 1  # the segment's own nodes are free to reuse
+    src = p[i]
+    dst = p[j]
+    lcount[0] += 1
+    ls = lcount[0]
+    area = (c1 - c0 + 1) * (r1 - r0 + 1)
+    hk = np.empty(8 * area + 8)
+    hv = np.empty(8 * area + 8, dtype=np.int64)
+    lab[src] = ls
+    dist[src] = 0.0
+    par[src] = -1
+    size = _heap_push(hk, hv, 0, 0.0, src)
+    found = False
+    while size > 0:
+        key, v, size = _heap_pop(hk, hv, size)
+        if key >= old:
+            break
+        if key > dist[v]:
+            continue
+        if v == dst:
+            found = True
+            break
+        for k in range(8):
+            w = nbr[v, k]
+            if w < 0 or seen[w] == 0 or (onpath[w] == stamp and w != dst):
+                continue
+            c = w % nx
+            r = w // nx
+            if c < c0 or c > c1 or r < r0 or r > r1:
+                continue
+            nd = key + cost[v, k]
+            if lab[w] != ls or nd < dist[w]:
+                lab[w] = ls
+                dist[w] = nd
+                par[w] = v
+                pdk[w] = k
+                size = _heap_push(hk, hv, size, nd, w)
+    ns = 0
+    new_len = 0.0
+    improved = found and dist[dst] < old * (1.0 - 1e-12)
+    if improved:
+        v = dst
+        while v != src:
+            seg[ns] = v
+            new_len += length[par[v], pdk[v]]
+            ns += 1
+            v = par[v]
+        if m - (j - i) + ns > cap:
+            improved = False
+        elif max_length > 0.0:
+            total = edge_sum(p, d, 0, m - 1, length)
+            improved = total - edge_sum(p, d, i, j, length) + new_len <= max_length
+    if not improved:
+        for t in range(i + 1, j):
+            onpath[p[t]] = stamp
+        return m
+    shift = ns - (j - i)
+    if shift > 0:
+        for t in range(m - 1, j, -1):
+            p[t + shift] = p[t]
+            d[t + shift] = d[t]
+    elif shift < 0:
+        for t in range(j + 1, m):
+            p[t + shift] = p[t]
+            d[t + shift] = d[t]
+    for s in range(ns):
+        v = seg[ns - 1 - s]
+        p[i + 1 + s] = v
+        d[i + 1 + s] = pdk[v]
+        onpath[v] = stamp
+    return m + shift
+
+
+@njit(cache=True)
+def window_search(p, d, m, g, seen, onpath, stamp, window, cap, max_length, ws):  # pragma: no cover
+    """Iterated window re-routing of a path over the nodes the ants have walked.
+
+    Windows of ``window`` path nodes, half-overlapping, are each replaced by the cheapest
+    route between their end nodes inside their bounding box grown by ``window // 4`` cells,
+    through nodes marked in ``seen`` and off the rest of the path; passes repeat until one
+    changes nothing (at most 4).  ``g = (cost, length, nbr, nx)``; ``ws = (lab, lcount, dist,
+    par, pdk, seg)`` scratch with ``lab <= lcount[0]`` everywhere.  ``onpath`` must hold
+    ``stamp`` for the path's nodes and less for all others.  Returns the new node count.
+    """
+    margin = max(2, window // 4)
+    for _ in range(4):
+        before = edge_sum(p, d, 0, m - 1, g[0])
+        i = 0
+        while i + 2 <= m - 1:
+            j = min(i + window, m - 1)
+            m = _reroute(p, d, m, i, j, g, seen, onpath, stamp, margin, cap, max_length, ws)
+            i += max(1, window // 2)
+        if not edge_sum(p, d, 0, m - 1, g[0]) < before * (1.0 - 1e-12):
+            break
     return m

@@ -133,3 +133,31 @@ def test_paper_as_written_reports_its_arrival_rate(t1_graph) -> None:
     assert res.arrival_rate == pytest.approx(res.history.arrival_rate.mean())
     if not res.solved:
         assert "no ant reached the goal" in res.message
+
+
+def test_aco_gf_finds_the_optimum_corridor_on_a_cluttered_map() -> None:
+    """On random-64-64-20 the greedy colony settled in a corridor 1.8-2.3 % worse.
+
+    Before the window re-routing every seed ended 1.81-2.33 % above the optimum (12 ants x 80
+    iterations); with it they end within 0.7 %.
+    """
+    from pathlib import Path
+
+    from planner import load_map
+
+    blocked = load_map(
+        Path(__file__).resolve().parents[2] / "scenarios/data/maps/random-64-64-20.map"
+    )
+    threats = np.array(
+        [[60.625, 53.125], [51.875, 56.875], [21.875, 69.375], [49.375, 61.875],
+         [13.125, 25.625], [49.375, 10.625], [4.375, 31.875], [33.125, 30.625],
+         [49.375, 66.875], [38.125, 3.125]],
+    )  # fmt: skip
+    p = Problem(
+        xmin=0.0, ymin=0.0, grid=1.25, blocked=blocked, threats=threats, start=(6.25, 6.25),
+        goal=(73.75, 73.75), weight=0.9, safety_radius=1.0,
+    )  # fmt: skip
+    g = build_graph(p, 4.0)
+    cfg = PlannerConfig(ants=12, iterations=80, max_nodes=0)
+    gaps = [plan(p, cfg, np.random.default_rng(s), graph=g).gap for s in range(4)]
+    assert max(gaps) < 0.01, gaps
