@@ -105,6 +105,7 @@ def plan(
         "ant_steps": out.ant_steps,
         "exact_status": exact.status,
         "exact_nodes": len(exact.nodes),
+        "best_paths": [(it, graph.path_xy(nodes)) for it, nodes in out.improvements],
     }
     common = dict(
         algorithm=config.algorithm,

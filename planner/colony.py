@@ -66,6 +66,8 @@ class ColonyOutcome:
     """Raw outcome of a colony: best node sequence (empty if none arrived) and its record.
 
     ``time_s`` is the whole colony (weights, buffers, kernel); ``kernel_s`` the compiled loop.
+    ``improvements`` lists ``(iteration, nodes)`` each time the best path improved (the last
+    one is ``nodes``).
     """
 
     nodes: NDArray[np.int64]
@@ -77,6 +79,7 @@ class ColonyOutcome:
     kernel_s: float
     ant_steps: int
     pheromone: PheromoneSnapshots | None
+    improvements: list[tuple[int, NDArray[np.int64]]]
 
 
 def _log_inverse(x: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -190,7 +193,7 @@ def run_colony(
     cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
     tau = np.full((n, 8), rules.tau0)
     fstate = np.array([1.0, rules.tau_min, rules.tau_max, np.inf, -1.0])
-    istate = np.zeros(8, dtype=np.int64)
+    istate = np.zeros(10, dtype=np.int64)
     hist = [np.full(iters, np.inf), np.full(iters, np.inf), np.zeros(iters)]
     ints = [np.zeros(n, np.int32), np.zeros(n, np.int32)]
     bufs = [np.zeros(cap, np.int64) for _ in range(5)]
@@ -209,6 +212,8 @@ def run_colony(
     seg = np.empty(cap if rules.window > 0 else 1, np.int64)
     rpath = np.empty(len(seg), np.int64)
     rdir = np.empty(len(seg), np.int64)
+    imp_log = np.zeros((iters, 3), np.int64)
+    imp_nodes = np.empty(2 * cap, np.int64)  # grown on demand
     if snapshot_every > 0:
         chunk = snapshot_every
     elif progress is not None:
@@ -226,7 +231,7 @@ def run_colony(
     while done < iters:
         upto = min(iters, done + chunk)
         tk = time.perf_counter()
-        ck.run_iterations(
+        reached = ck.run_iterations(
             nbr,
             emask,
             cost,
@@ -275,9 +280,15 @@ def run_colony(
             (lab, lcount, dist, par, pdk, seg),
             rpath,
             rdir,
+            imp_log,
+            imp_nodes,
         )
         kernel_s += time.perf_counter() - tk
-        done = upto
+        if reached < upto:  # the improvement log is full
+            imp_nodes = np.concatenate([imp_nodes, np.empty(len(imp_nodes) + cap, np.int64)])
+        done = reached
+        if done < upto:
+            continue
         if snapshot_every > 0 and done % snapshot_every == 0:
             snaps_it.append(done)
             snaps.append(_snapshot(graph, tau, fstate))
@@ -303,4 +314,7 @@ def run_colony(
         kernel_s=kernel_s,
         ant_steps=int(istate[ck.I_STEPS]),
         pheromone=pher,
+        improvements=[
+            (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
+        ],
     )

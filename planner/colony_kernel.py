@@ -29,7 +29,7 @@ from planner.local_search import window_search as _window_search
 F_SCALE, F_TMIN, F_TMAX, F_BEST, F_LAST_IN = 0, 1, 2, 3, 4
 #: Indices into the integer state vector ``istate``.
 I_BEST_N, I_BEST_IT, I_STEPS, I_ARRIVALS, I_STAMP, I_INIT = 0, 1, 2, 3, 4, 5
-I_LAST_N, I_REF_N = 6, 7
+I_LAST_N, I_REF_N, I_NIMP, I_IMPLEN = 6, 7, 8, 9
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -96,6 +96,8 @@ def run_iterations(  # pragma: no cover - compiled
     ws,
     rpath,
     rdir,
+    imp_log,
+    imp_nodes,
 ):
     """Run iterations ``it0 .. it1-1`` of a colony, updating the state arrays in place.
 
@@ -120,7 +122,12 @@ def run_iterations(  # pragma: no cover - compiled
         search (0 = none).  seen : (n,) uint8, set for every node an ant has walked (the
         window search uses only those).  ws : its scratch ``(lab, lcount, dist, par, pdk,
         seg)``.  rpath, rdir : the last refined path (reused when the next iteration-best
-        has the same cost and node count).
+        has the same cost and node count).  imp_log : (iterations, 3) int64, one row
+        ``(iteration, offset, node count)`` per improvement of the best path, whose nodes are
+        ``imp_nodes[offset : offset + count]``.
+
+    Returns the iteration after the last one run: ``it1``, or earlier when ``imp_nodes`` has
+    less than ``cap + 1`` free entries (grow it and call again from there).
     """
     n = nbr.shape[0]
     cap = max_nodes if max_nodes > 0 else n
@@ -134,6 +141,8 @@ def run_iterations(  # pragma: no cover - compiled
     for k in range(8):
         off[k] = _DC[k] + _DR[k] * nx
     for it in range(it0, it1):
+        if imp_nodes.shape[0] - istate[I_IMPLEN] < cap + 1:
+            return it  # the improvement log is full: the caller grows it and resumes here
         scale = fstate[F_SCALE]
         tmin = fstate[F_TMIN]
         tmax = fstate[F_TMAX]
@@ -295,6 +304,13 @@ def run_iterations(  # pragma: no cover - compiled
             istate[I_BEST_IT] = it + 1
             for i in range(ib_n):
                 best_path[i] = ipath[i]
+            at = istate[I_IMPLEN]
+            imp_nodes[at : at + ib_n] = ipath[:ib_n]
+            imp_log[istate[I_NIMP], 0] = it + 1
+            imp_log[istate[I_NIMP], 1] = at
+            imp_log[istate[I_NIMP], 2] = ib_n
+            istate[I_NIMP] += 1
+            istate[I_IMPLEN] = at + ib_n
             if mmas:
                 tmax = q / ib_cost
                 tmin = tau_ratio * tmax
@@ -327,6 +343,7 @@ def run_iterations(  # pragma: no cover - compiled
         hist_best[it] = fstate[F_BEST]
         hist_iter[it] = ib_cost
         hist_arr[it] = arrived / ants
+    return it1
 
 
 @njit(cache=True)

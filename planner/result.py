@@ -131,5 +131,16 @@ class PlanResult:
                 "arrival_rate": [float(v) for v in self.history.arrival_rate],
             },
             "time_s": float(self.time_s),
-            "extra": {k: v for k, v in self.extra.items()},
+            "extra": {k: _plain(v) for k, v in self.extra.items()},
         }
+
+
+def _plain(v: Any) -> Any:
+    """``v`` with arrays and tuples turned into (nested) lists, for JSON."""
+    if isinstance(v, np.ndarray):
+        return v.tolist()
+    if isinstance(v, (list, tuple)):
+        return [_plain(x) for x in v]
+    if isinstance(v, np.generic):
+        return v.item()
+    return v

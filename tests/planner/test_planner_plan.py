@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -161,3 +162,18 @@ def test_aco_gf_finds_the_optimum_corridor_on_a_cluttered_map() -> None:
     cfg = PlannerConfig(ants=12, iterations=80, max_nodes=0)
     gaps = [plan(p, cfg, np.random.default_rng(s), graph=g).gap for s in range(4)]
     assert max(gaps) < 0.01, gaps
+
+
+def test_best_paths_record_every_improvement(t1_graph) -> None:
+    p, g = t1_graph
+    res = plan(p, PlannerConfig(), np.random.default_rng(5), graph=g)
+    paths = res.extra["best_paths"]
+    assert len(paths) >= 2  # enough to grow the improvement log (L_m = 30: 62 entries)
+    its = [it for it, _ in paths]
+    costs = [path_cost(w, p.threats, p.weight)[0] for _, w in paths]
+    assert its == sorted(set(its)) and its[-1] == res.best_iteration
+    assert all(b < a for a, b in itertools.pairwise(costs))
+    assert all(w.ndim == 2 and w.shape[1] == 2 for _, w in paths)
+    np.testing.assert_array_equal(paths[-1][1], res.waypoints)
+    chunked = plan(p, PlannerConfig(), np.random.default_rng(5), graph=g, progress=lambda *_: 0)
+    assert [it for it, _ in chunked.extra["best_paths"]] == its
