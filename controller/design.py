@@ -119,7 +119,7 @@ def design_pi(model: MotorModel, phase_margin: float = 60.0) -> PIGains:
     ratio = float(poles[0])  # ki / kp: cancel the slow pole
     gd = model.discrete_plant()
     lo, hi = 1e-4, 100.0
-    for _ in range(60):  # phase margin falls as kp rises
+    for _ in range(24):  # phase margin falls as kp rises; 24 halvings: kp to 1e-5 relative
         kp = math.sqrt(lo * hi)
         _, pm, _, _ = _margin(pi_tf(PIGains(kp, kp * ratio, model.ts)) * gd)
         if not math.isfinite(pm) or pm > phase_margin:

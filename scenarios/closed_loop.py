@@ -18,6 +18,7 @@ import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
+import numba
 import numpy as np
 from numpy.typing import NDArray
 
@@ -41,6 +42,7 @@ from controller.pursuit import (
 )
 from scenarios.loader import Scenario
 from sim import RobotConfig, Simulator, WorldGeometry, world_geometry
+from sim.drive import encoder, wheel_forces
 
 ProgressFn = Callable[[float, float], None]
 
@@ -130,6 +132,21 @@ class DriveResult:
         """Simulated seconds per second of process CPU time."""
         t = self.trajectory.t
         return float(t[-1] - t[0]) / self.cpu_time_s if self.cpu_time_s > 0 else math.inf
+
+
+@numba.njit(cache=True)
+def pi_drive_step(
+    heading: float,
+    vx: float,
+    vy: float,
+    omega: float,
+    p: NDArray[np.float64],
+    cbuf: NDArray[np.float64],
+) -> tuple[float, float, float]:
+    """One physics step of wheel PI + drive (cacheable, for :meth:`Simulator.run_kernel`)."""
+    wl, wr = encoder(heading, vx, vy, omega, p)
+    dl, dr = pi_step(cbuf, wl, wr)
+    return wheel_forces(heading, vx, vy, omega, dl, dr, p)
 
 
 def motor_model(robot: RobotConfig) -> MotorModel:
@@ -253,7 +270,7 @@ def drive(
                 break
         elif s.t >= limit:
             break
-        sim.advance(substeps, pi_step, cbuf)
+        sim.run_kernel(substeps, pi_drive_step, cbuf)
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     if progress is not None:
         progress(min(rec[0, k], limit), limit)

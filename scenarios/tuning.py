@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 
 from controller.design import predict, step_figures
-from controller.pid import C_SP_L, C_SP_R, pi_step
-from scenarios.closed_loop import motor_model, wheel_gains
+from controller.pid import C_SP_L, C_SP_R
+from scenarios.closed_loop import motor_model, pi_drive_step, wheel_gains
 from scenarios.loader import Scenario
 from sim import FaultConfig, Simulator, world_geometry
 
@@ -40,7 +40,7 @@ def measure_step(scenario: Scenario) -> dict[str, Any]:
     w0 = BASE_SPEED / robot.wheel_radius
     w1 = (BASE_SPEED + STEP_SPEED) / robot.wheel_radius
     cbuf[C_SP_L] = cbuf[C_SP_R] = w0
-    sim.advance(round(SETTLE / robot.dt), pi_step, cbuf)
+    sim.run_kernel(round(SETTLE / robot.dt), pi_drive_step, cbuf)
     y0 = float(np.mean(sim.wheel_speeds()))
     cbuf[C_SP_L] = cbuf[C_SP_R] = w1
     n = round(HORIZON / robot.dt) + 1
@@ -48,7 +48,7 @@ def measure_step(scenario: Scenario) -> dict[str, Any]:
     y[0] = y0
     peak_torque = 0.0
     for i in range(1, n):
-        sim.advance(1, pi_step, cbuf)
+        sim.run_kernel(1, pi_drive_step, cbuf)
         y[i] = float(np.mean(sim.wheel_speeds()))
         s = sim.state()
         peak_torque = max(peak_torque, abs(s.torque_left), abs(s.torque_right))

@@ -163,7 +163,9 @@ class Simulator:
         n : int
             Number of physics steps.
         wheel_controller : numba dispatcher
-            ``wheel_controller(cbuf, w_left, w_right) -> (duty_left, duty_right)``.
+            ``wheel_controller(cbuf, w_left, w_right) -> (duty_left, duty_right)``; it is
+            fused with the drive kernel by :func:`sim.drive.fused_step` (compiled once per
+            process; :meth:`run_kernel` takes an already fused, cacheable kernel).
         cbuf : numpy.ndarray
             The controller's buffer (set-points, gains, state), updated in place.
 
@@ -172,7 +174,26 @@ class Simulator:
         wheel_left, wheel_right : float
             Wheel spin speeds after the last step, rad/s.
         """
-        self._advance(n, fused_step(wheel_controller), cbuf)
+        return self.run_kernel(n, fused_step(wheel_controller), cbuf)
+
+    def run_kernel(
+        self,
+        n: int,
+        kernel: Callable[..., tuple[float, float, float]],
+        cbuf: NDArray[np.float64],
+    ) -> tuple[float, float]:
+        """Advance ``n`` physics steps with a compiled step kernel.
+
+        ``kernel(heading, vx, vy, omega, buf, cbuf) -> (fx, fy, torque)`` must end in
+        :func:`sim.drive.wheel_forces` on ``buf`` (the drive buffer), as
+        :func:`sim.drive.fused_step` builds it.
+
+        Returns
+        -------
+        wheel_left, wheel_right : float
+            Wheel spin speeds after the last step, rad/s.
+        """
+        self._advance(n, kernel, cbuf)
         return self.buf[S_SPIN], self.buf[S_SPIN + 1]
 
     def _advance(
