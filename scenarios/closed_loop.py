@@ -2,7 +2,7 @@
 
 The robot starts on ``waypoints[0]`` facing ``waypoints[1]``. Pure pursuit runs at
 ``controller.control_rate`` on the pose (plus the configured sensor noise), the wheel PI at
-the physics rate inside :meth:`sim.Simulator.advance`. A run ends when the robot has stopped
+the physics rate inside :meth:`sim.Simulator.run_kernel`. A run ends when the robot has stopped
 at the goal or at the time limit ::
 
     time_limit = time_limit_factor * (path_length / cruise_speed + 2 s * stops) + 10 s

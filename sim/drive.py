@@ -21,10 +21,7 @@ Model, per wheel at lateral offset ``+-b`` (left ``+b``) with normal load ``N = 
 
 from __future__ import annotations
 
-import functools
 import math
-from collections.abc import Callable
-from typing import Any
 
 import numba
 import numpy as np
@@ -174,39 +171,17 @@ def encoder(
 
 
 @numba.njit(cache=True)
-def hold_duty(cbuf: NDArray[np.float64], w_left: float, w_right: float) -> tuple[float, float]:
-    """The trivial wheel controller: duties ``cbuf[0]``, ``cbuf[1]`` whatever the speeds."""
-    return cbuf[0], cbuf[1]
+def duty_step(
+    heading: float,
+    vx: float,
+    vy: float,
+    omega: float,
+    p: NDArray[np.float64],
+    cbuf: NDArray[np.float64],
+) -> tuple[float, float, float]:
+    """Step kernel for :meth:`sim.Simulator.run_kernel` with fixed duties ``cbuf[0:2]``.
 
-
-@functools.cache
-def fused_step(wheel_controller: Callable[..., tuple[float, float]]) -> Callable[..., Any]:
-    """A compiled step that runs ``wheel_controller`` and then :func:`wheel_forces`.
-
-    Parameters
-    ----------
-    wheel_controller : numba dispatcher
-        ``wheel_controller(cbuf, w_left, w_right) -> (duty_left, duty_right)``, compiled with
-        ``numba.njit``; ``cbuf`` is its own float buffer (gains, set-points, state).
-
-    Returns
-    -------
-    callable
-        ``step(heading, vx, vy, omega, p, cbuf) -> (fx, fy, torque)``; one call per physics
-        step, so the controller runs at the physics rate without an extra crossing.
+    A closed-loop kernel has the same signature: it reads the wheel speeds with
+    :func:`encoder`, runs its wheel controller on ``cbuf`` and ends in :func:`wheel_forces`.
     """
-
-    @numba.njit
-    def step(
-        heading: float,
-        vx: float,
-        vy: float,
-        omega: float,
-        p: NDArray[np.float64],
-        cbuf: NDArray[np.float64],
-    ) -> tuple[float, float, float]:
-        wl, wr = encoder(heading, vx, vy, omega, p)
-        dl, dr = wheel_controller(cbuf, wl, wr)
-        return wheel_forces(heading, vx, vy, omega, dl, dr, p)
-
-    return step
+    return wheel_forces(heading, vx, vy, omega, cbuf[0], cbuf[1], p)

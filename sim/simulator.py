@@ -24,9 +24,8 @@ from sim.drive import (
     S_SPIN,
     S_TORQUE,
     drive_buffer,
+    duty_step,
     encoder,
-    fused_step,
-    hold_duty,
 )
 from sim.world import BOX, POST, ROBOT, WALL, WorldGeometry, add_static
 
@@ -147,34 +146,8 @@ class Simulator:
         wheel_left, wheel_right : float
             Wheel spin speeds after the step's motor update, rad/s.
         """
-        self._advance(1, fused_step(hold_duty), np.array([duty_left, duty_right], dtype=float))
+        self._advance(1, duty_step, np.array([duty_left, duty_right], dtype=float))
         return self.buf[S_SPIN], self.buf[S_SPIN + 1]
-
-    def advance(
-        self,
-        n: int,
-        wheel_controller: Callable[..., tuple[float, float]],
-        cbuf: NDArray[np.float64],
-    ) -> tuple[float, float]:
-        """Advance ``n`` physics steps with a wheel controller running at every step.
-
-        Parameters
-        ----------
-        n : int
-            Number of physics steps.
-        wheel_controller : numba dispatcher
-            ``wheel_controller(cbuf, w_left, w_right) -> (duty_left, duty_right)``; it is
-            fused with the drive kernel by :func:`sim.drive.fused_step` (compiled once per
-            process; :meth:`run_kernel` takes an already fused, cacheable kernel).
-        cbuf : numpy.ndarray
-            The controller's buffer (set-points, gains, state), updated in place.
-
-        Returns
-        -------
-        wheel_left, wheel_right : float
-            Wheel spin speeds after the last step, rad/s.
-        """
-        return self.run_kernel(n, fused_step(wheel_controller), cbuf)
 
     def run_kernel(
         self,
@@ -184,9 +157,10 @@ class Simulator:
     ) -> tuple[float, float]:
         """Advance ``n`` physics steps with a compiled step kernel.
 
-        ``kernel(heading, vx, vy, omega, buf, cbuf) -> (fx, fy, torque)`` must end in
-        :func:`sim.drive.wheel_forces` on ``buf`` (the drive buffer), as
-        :func:`sim.drive.fused_step` builds it.
+        ``kernel(heading, vx, vy, omega, buf, cbuf) -> (fx, fy, torque)``, compiled with
+        numba, must end in :func:`sim.drive.wheel_forces` on ``buf`` (the drive buffer); a
+        wheel controller reads :func:`sim.drive.encoder` and keeps its gains, set-points and
+        state in ``cbuf`` (see :func:`sim.drive.duty_step`). One call per physics step.
 
         Returns
         -------
