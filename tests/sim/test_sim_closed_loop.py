@@ -105,3 +105,11 @@ def test_bundled_scenario_plan_is_tracked_without_contact() -> None:
     assert m.reached_goal and m.contacts == 0
     assert m.rms_m <= 0.030 and m.max_m <= 0.150 and m.steady_state_m <= 0.002
     assert m.final_error_m <= 0.010
+
+
+@pytest.mark.slow
+def test_closed_loop_runs_at_least_300x_real_time_per_cpu_second() -> None:
+    sc = load_scenario("paper_table1")
+    drive(sc, GRID_PATH[:3], np.random.default_rng(0))  # load the compiled kernels
+    res = drive(sc, GRID_PATH, np.random.default_rng(0))
+    assert res.cpu_real_time_factor >= 300.0
