@@ -48,10 +48,14 @@ def table1(weight: float) -> Case:
     return Case(f"table1 w={weight}", p, build_graph(p, cfg.r_critical), cfg)
 
 
-def map_case(name: str, n_threats: int = 15, weight: float = 0.9, seed: int = 2026) -> Case:
+def map_case(
+    name: str, n_threats: int = 15, weight: float = 0.9, seed: int = 2026, corner: int = 0
+) -> Case:
     """A shared map with ``n_threats`` threats on free cells (seeded), grid 1 m.
 
-    Budget: 32 ants x 300 iterations, no node limit (``max_nodes = 0``), R = 4, safety 1 m.
+    Start and goal: free cells nearest opposite corners, the diagonal ``corner`` (0: bottom
+    left to top right, 1: top left to bottom right) tried first.  Budget: 32 ants x 300
+    iterations, no node limit (``max_nodes = 0``), R = 4, safety 1 m.
     """
     blocked = load_map(ROOT / "scenarios/data/maps" / name)
     ny, nx = blocked.shape
@@ -62,7 +66,7 @@ def map_case(name: str, n_threats: int = 15, weight: float = 0.9, seed: int = 20
     cfg = PlannerConfig(ants=32, iterations=300, max_nodes=0, r_critical=4.0)
     cols, rows = free % nx, free // nx
     corners = [((0, 0), (nx - 1, ny - 1)), ((0, ny - 1), (nx - 1, 0))]
-    for a, b in corners:
+    for a, b in corners[corner:] + corners[:corner]:
         s = free[np.argmin(np.hypot(cols - a[0], rows - a[1]) + 1e9 * _near(cols, rows, threats))]
         g = free[np.argmin(np.hypot(cols - b[0], rows - b[1]) + 1e9 * _near(cols, rows, threats))]
         p = Problem(
@@ -72,7 +76,10 @@ def map_case(name: str, n_threats: int = 15, weight: float = 0.9, seed: int = 20
         )  # fmt: skip
         graph = build_graph(p, cfg.r_critical)
         if solve_exact(graph).solved:
-            return Case(name.removesuffix(".map"), p, graph, cfg)
+            label = name.removesuffix(".map")
+            if seed != 2026 or corner:
+                label += f" (threats {seed}, corner {corner})"
+            return Case(label, p, graph, cfg)
     raise RuntimeError(f"{name}: no reachable corner pair")
 
 

@@ -277,6 +277,7 @@ def run_colony(
             touched,
             rules.window,
             seen,
+            (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-9),
             (lab, lcount, dist, par, pdk, seg),
             rpath,
             rdir,

@@ -93,6 +93,7 @@ def run_iterations(  # pragma: no cover - compiled
     touched,
     window,
     seen,
+    lb_step,
     ws,
     rpath,
     rdir,
@@ -120,11 +121,12 @@ def run_iterations(  # pragma: no cover - compiled
         none.
     window : path nodes per window of ``local_search.window_search`` run after the local
         search (0 = none).  seen : (n,) uint8, set for every node an ant has walked (the
-        window search uses only those).  ws : its scratch ``(lab, lcount, dist, par, pdk,
-        seg)``.  rpath, rdir : the last refined path (reused when the next iteration-best
-        has the same cost and node count).  imp_log : (iterations, 3) int64, one row
-        ``(iteration, offset, node count)`` per improvement of the best path, whose nodes are
-        ``imp_nodes[offset : offset + count]``.
+        window search uses only those).  lb_step : lower bound of the cost of one
+        straight grid step (``(1 - weight) grid`` shrunk by 1e-9).  ws : its scratch
+        ``(lab, lcount, dist, par, pdk, seg)``.  rpath, rdir : the last refined path (reused
+        when the next iteration-best has the same cost and node count).
+    imp_log : (iterations, 3) int64, one row ``(iteration, offset, node count)`` per
+        improvement of the best path, whose nodes are ``imp_nodes[offset : offset + count]``.
 
     Returns the iteration after the last one run: ``it1``, or earlier when ``imp_nodes`` has
     less than ``cap + 1`` free entries (grow it and call again from there).
@@ -289,7 +291,7 @@ def run_iterations(  # pragma: no cover - compiled
                 else:
                     fstate[F_LAST_IN] = c_in
                     istate[I_LAST_N] = ib_n
-                    g = (cost, length, nbr, nx)
+                    g = (cost, length, nbr, nx, lb_step)
                     ib_n = _window_search(
                         ipath, idir, ib_n, g, seen, onpath, istate[I_STAMP], window, cap,
                         max_length, ws,

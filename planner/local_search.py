@@ -155,18 +155,28 @@ def edge_sum(p, d, lo, hi, w):  # pragma: no cover - compiled
     return s
 
 
+@njit(cache=True, inline="always")
+def _octile(v, gc, gr, nx, lb):  # pragma: no cover - compiled
+    """``lb`` x the octile step distance from node ``v`` to cell ``(gc, gr)``."""
+    dc = abs(v % nx - gc)
+    dr = abs(v // nx - gr)
+    return lb * (max(dc, dr) + 0.41421356237309503 * min(dc, dr))
+
+
 @njit(cache=True)
 def _reroute(
     p, d, m, i, j, g, seen, onpath, stamp, margin, cap, max_length, ws
 ):  # pragma: no cover
     """Cheapest re-route of ``p[i..j]`` inside its bounding box (+ ``margin`` cells).
 
-    ``g = (cost, length, nbr, nx)``; ``ws = (lab, lcount, dist, par, pdk, seg)`` is scratch.
+    ``g = (cost, length, nbr, nx, lb)``, ``lb`` a lower bound of the cost per grid step
+    (``(1 - weight) grid``: the search is A* towards the window's end node with the octile
+    distance, which only prunes); ``ws = (lab, lcount, dist, par, pdk, seg)`` is scratch.
     Only nodes some ant has walked (``seen``) and not elsewhere on the path are used.  The
     segment is replaced in place when strictly cheaper and the path stays within ``cap``
     nodes and ``max_length``.  Returns the new node count.
     """
-    cost, length, nbr, nx = g
+    cost, length, nbr, nx, lb = g
     lab, lcount, dist, par, pdk, seg = ws
     c0 = c1 = p[i] % nx
     r0 = r1 = p[i] // nx
@@ -189,14 +199,16 @@ def _reroute(
     lab[src] = ls
     dist[src] = 0.0
     par[src] = -1
-    size = _heap_push(hk, hv, 0, 0.0, src)
+    dc0 = dst % nx
+    dr0 = dst // nx
+    size = _heap_push(hk, hv, 0, _octile(src, dc0, dr0, nx, lb), src)
     found = False
     while size > 0:
         key, v, size = _heap_pop(hk, hv, size)
         if key >= old:
             break
-        if key > dist[v]:
-            continue
+        if key > dist[v] + _octile(v, dc0, dr0, nx, lb):
+            continue  # stale entry
         if v == dst:
             found = True
             break
@@ -208,13 +220,13 @@ def _reroute(
             r = w // nx
             if c < c0 or c > c1 or r < r0 or r > r1:
                 continue
-            nd = key + cost[v, k]
+            nd = dist[v] + cost[v, k]
             if lab[w] != ls or nd < dist[w]:
                 lab[w] = ls
                 dist[w] = nd
                 par[w] = v
                 pdk[w] = k
-                size = _heap_push(hk, hv, size, nd, w)
+                size = _heap_push(hk, hv, size, nd + _octile(w, dc0, dr0, nx, lb), w)
     ns = 0
     new_len = 0.0
     improved = found and dist[dst] < old * (1.0 - 1e-12)
@@ -258,7 +270,7 @@ def window_search(p, d, m, g, seen, onpath, stamp, window, cap, max_length, ws):
     Windows of ``window`` path nodes, half-overlapping, are each replaced by the cheapest
     route between their end nodes inside their bounding box grown by ``window // 4`` cells,
     through nodes marked in ``seen`` and off the rest of the path; passes repeat until one
-    changes nothing (at most 4).  ``g = (cost, length, nbr, nx)``; ``ws = (lab, lcount, dist,
+    changes nothing (at most 4).  ``g = (cost, length, nbr, nx, lb)``; ``ws = (lab, lcount, dist,
     par, pdk, seg)`` scratch with ``lab <= lcount[0]`` everywhere.  ``onpath`` must hold
     ``stamp`` for the path's nodes and less for all others.  Returns the new node count.
     """
