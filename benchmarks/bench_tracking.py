@@ -2,7 +2,9 @@
 factor of the closed loop, a lookahead x cruise-speed sweep and the faults of issue 5.
 
 Run ``python benchmarks/bench_tracking.py`` (``--quick`` skips the sweep and the faults).
-The plans come from ``planner.plan`` with each scenario's own seed (the runner's generators).
+The plans come from ``planner.plan`` with each scenario's own seed (the runner's generators);
+the cases are Table I at two weights, every other bundled scenario, and two extra map
+scenarios on a 1 m grid written here.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from scenarios.closed_loop import drive
-from scenarios.loader import DATA_DIR, Scenario, load_scenario
+from scenarios.loader import DATA_DIR, Scenario, bundled, load_scenario
 from scenarios.runner import plan_scenario, rngs
 
 TARGETS = {"rms_m": 0.030, "max_m": 0.150, "steady_state_m": 0.002, "final_error_m": 0.010}
@@ -96,6 +98,7 @@ def main(argv: list[str] | None = None) -> int:
         ("Table I, weight 0.5", base),
         ("Table I, weight 0.99", load_scenario("paper_table1", overrides=["cost.weight=0.99"])),
     ]
+    cases += [(f"bundled {p.stem}", load_scenario(p)) for p in bundled() if p.stem != base.name]
     cases += [(f"map {n}", map_scenario(tmp, n)) for n in MAP_SCENARIOS]
     print("## Figures (cruise 1.0 m/s, defaults)\n")
     print(HEADER)
