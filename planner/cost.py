@@ -118,9 +118,12 @@ def edge_cost(length: ArrayLike, threat: ArrayLike, weight: float) -> NDArray[np
     numpy.ndarray
         ``k * threat + (1 - k) * length``.
     """
-    return weight * np.asarray(threat, dtype=np.float64) + (1.0 - weight) * np.asarray(
-        length, dtype=np.float64
-    )
+    threat = np.asarray(threat, dtype=np.float64)
+    length = np.asarray(length, dtype=np.float64)
+    # k = 0 ignores threats entirely (0 * inf would be NaN), k = 1 ignores length
+    threat_term = weight * threat if weight > 0.0 else np.zeros_like(threat)
+    length_term = (1.0 - weight) * length if weight < 1.0 else np.zeros_like(length)
+    return threat_term + length_term
 
 
 def path_cost(

@@ -5,8 +5,8 @@ Rules (fixed, so that results of different algorithms are comparable):
 * a node is usable when it is free, its heuristic ``eta = 1 / eps`` (Eq. 5) is not below the
   critical value ``R``, and it is at least ``safety_radius`` from every threat;
 * an edge joins 8-neighbours; it is usable when both ends are, the segment stays at least
-  ``safety_radius`` from every threat, and a diagonal does not cut the corner of a blocked
-  cell;
+  ``safety_radius`` from every threat (and never through a threat point, where the threat
+  integral is infinite), and a diagonal does not cut the corner of a blocked cell;
 * edge cost is Eq. 1 with the exact threat integral (:mod:`planner.cost`).
 """
 
@@ -176,8 +176,12 @@ def build_graph(problem: Problem, r_critical: float = 0.0) -> Graph:
         src, dst = src[keep], dst[keep]
         a, b = xy[src], xy[dst]
         seg_threat, clearance = edge_geometry(a, b, threats)
+        # a segment through a threat point has an infinite threat integral: never usable
+        # (this also keeps 0 * inf out of the cost when the weight is 0)
+        clear = np.isfinite(seg_threat)
         if len(threats) and p.safety_radius > 0.0:
-            clear = clearance >= p.safety_radius
+            clear &= clearance >= p.safety_radius
+        if not clear.all():
             src, dst, a, b, seg_threat = (
                 src[clear],
                 dst[clear],

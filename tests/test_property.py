@@ -146,8 +146,8 @@ def test_exact_solver_matches_reachability_and_colonies_never_fake_a_path(case) 
         assert exc.field in ("map.start", "map.goal")
         return
     assert_edges_obey_the_rules(graph)
-    # An edge through a threat centre (safety_radius 0) is usable but costs inf (or NaN with
-    # weight 0, see the xfail below); a path of infinite cost is no path, so BFS skips them.
+    # An edge through a threat centre is never usable (its threat integral is infinite); the
+    # BFS still skips non-finite costs so that a regression shows as a disagreement.
     finite = np.where(np.isfinite(graph.cost), graph.nbr, -1)
     need = bfs_nodes(finite, graph.start, graph.goal)
     reachable = need > 0 and (max_nodes == 0 or need <= max_nodes)
@@ -335,12 +335,9 @@ def test_certainly_invalid_number_gives_a_scenario_error_naming_the_key() -> Non
     assert len(NUMERIC) > 50  # the key list really comes from the dataclasses
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="planner: with cost.weight = 0 a usable edge into a threat centre costs 0 * inf = NaN "
-    "(safety_radius 0, r_critical 0), so Dijkstra silently skips it and misses the optimum",
-)
-def test_usable_edges_have_a_number_as_cost() -> None:
+def test_usable_edges_have_a_finite_cost() -> None:
+    # with cost.weight = 0 an edge into a threat centre used to cost 0 * inf = NaN
+    # (safety_radius 0, r_critical 0) and Dijkstra silently skipped it
     problem = Problem(
         xmin=0.0, ymin=0.0, grid=1.0, blocked=np.zeros((3, 3), bool),
         threats=np.array([[1.0, 1.0]]), start=(0.0, 0.0), goal=(2.0, 2.0), weight=0.0,
@@ -348,7 +345,8 @@ def test_usable_edges_have_a_number_as_cost() -> None:
     )  # fmt: skip
     with np.errstate(invalid="ignore"):
         graph = build_graph(problem, 0.0)
-    assert not np.isnan(graph.cost[graph.nbr >= 0]).any()
+    assert np.isfinite(graph.cost[graph.nbr >= 0]).all()
+    assert graph.nbr[graph.start].max() >= 0  # the start still has usable edges
 
 
 @pytest.mark.xfail(
