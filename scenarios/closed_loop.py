@@ -48,7 +48,7 @@ ProgressFn = Callable[[float, float], None]
 
 STOPPED_SPEED = 1e-3  # [m/s] and [rad/s] below which the robot counts as stopped
 SETTLE_TIME = 2.0  # [s] longest wait for the robot to stop after reaching the goal
-WHEEL_SPEED_FRACTION = 0.9  # [-] of top speed usable by the set-points
+WHEEL_SPEED_FRACTION = 0.9  # [-] of top speed usable by the set-points (PI headroom)
 PROGRESS_EVERY = 1.0  # [s] of simulated time between progress calls
 
 

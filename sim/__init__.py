@@ -1,11 +1,13 @@
 """Top-down pymunk simulation of a differential-drive robot among posts, boxes and walls.
 
 Public API: :class:`RobotConfig`, :class:`FaultConfig`, :class:`Simulator`,
-:class:`RobotState`, :func:`world_geometry`, :class:`WorldGeometry`, :func:`merge_cells` and
-:class:`ConfigError`.
+:class:`RobotState`, :func:`world_geometry`, :class:`WorldGeometry`, :func:`merge_cells`,
+the step-kernel parts for :meth:`Simulator.run_kernel` (:func:`duty_step`, :func:`encoder`,
+:func:`wheel_forces`) and :class:`ConfigError`.
 """
 
 from sim.config import FaultConfig, RobotConfig
+from sim.drive import duty_step, encoder, wheel_forces
 from sim.errors import ConfigError
 from sim.simulator import RobotState, Simulator
 from sim.world import WorldGeometry, merge_cells, world_geometry
@@ -17,6 +19,9 @@ __all__ = [
     "RobotState",
     "Simulator",
     "WorldGeometry",
+    "duty_step",
+    "encoder",
     "merge_cells",
+    "wheel_forces",
     "world_geometry",
 ]
