@@ -11,8 +11,6 @@ Open a recording with ``rerun recordings/<name>.rrd`` (see ``docs/recording.md``
 
 from __future__ import annotations
 
-import os
-import tempfile
 import uuid
 from pathlib import Path
 from typing import Any
@@ -23,6 +21,7 @@ import rerun.blueprint as rrb
 from numpy.typing import NDArray
 from rerun.error_utils import catch_and_log_exceptions
 
+from scenarios.io import atomic_path
 from scenarios.recording_layers import log_colony, log_drive, log_world
 
 #: Every entity a recording may hold, with what it shows. ``world/occupancy`` only appears
@@ -131,31 +130,18 @@ def write_recording(
         kept).
     """
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".part", dir=path.parent)
-    os.close(fd)
-    tmp = Path(tmp_name)
-    rec: rr.RecordingStream | None = None
-    try:
+    with atomic_path(path) as tmp:
         rec = rr.RecordingStream(app_id, recording_id=str(uuid.uuid4()), send_properties=False)
-        rec.save(tmp, default_blueprint=default_blueprint())
-        with catch_and_log_exceptions("antpath recording", strict=True):
-            rec.send_recording_name(f"{scenario.name} (seed {scenario.seed})")
-            log_world(rec, scenario, graph, plan)
-            log_colony(rec, graph, plan, max_pheromone_bytes)
-            if drive is not None:
-                log_drive(rec, scenario, drive)
-        rec.disconnect()  # writes the footer
-        rec = None
-        os.replace(tmp, path)
-    except BaseException:
-        if rec is not None:
-            try:
-                rec.disconnect()
-            except Exception:
-                pass
-        tmp.unlink(missing_ok=True)
-        raise
+        try:
+            rec.save(tmp, default_blueprint=default_blueprint())
+            with catch_and_log_exceptions("antpath recording", strict=True):
+                rec.send_recording_name(f"{scenario.name} (seed {scenario.seed})")
+                log_world(rec, scenario, graph, plan)
+                log_colony(rec, graph, plan, max_pheromone_bytes)
+                if drive is not None:
+                    log_drive(rec, scenario, drive)
+        finally:
+            rec.disconnect()  # writes the footer; atomic_path renames only on success
     return path
 
 
