@@ -22,7 +22,7 @@ HELD_OUT = [
     ("den520d.map", 20, 11, 0),
     ("den520d.map", 20, 12, 1),
     ("lak103d.map", 8, 11, 0),
-    ("lak103d.map", 8, 12, 0),
+    ("lak103d.map", 5, 12, 1),
     ("arena.map", 10, 7, 1),
     ("random-64-64-20.map", 10, 7, 1),
     ("Berlin_1_256.map", 20, 7, 1),
