@@ -39,6 +39,11 @@ _DC = np.array([1, 1, 0, -1, -1, -1, 0, 1], dtype=np.int64)  # planner.graph.DIR
 _DR = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 
 
+#: Smallest path cost a deposit divides by: with ``cost.weight = 1`` and no threats every
+#: path costs 0, and ``Q / L`` would divide by zero (the deposit is then just very large).
+COST_FLOOR = 1e-12
+
+
 @njit(cache=True, inline="always")
 def _mix(z):  # pragma: no cover - compiled
     z = (z ^ (z >> np.uint64(30))) * _M1
@@ -261,7 +266,7 @@ def run_iterations(  # pragma: no cover - compiled
             for i in range(1, m):
                 c += cost[path[i - 1], pdir[i]]
             if deposit_all:
-                dep = q / c
+                dep = q / max(c, COST_FLOOR)
                 for i in range(1, m):
                     e = path[i - 1] * 8 + pdir[i]
                     if dstamp[e] != it + 1:
@@ -314,7 +319,7 @@ def run_iterations(  # pragma: no cover - compiled
             istate[I_NIMP] += 1
             istate[I_IMPLEN] = at + ib_n
             if mmas:
-                tmax = q / ib_cost
+                tmax = q / max(ib_cost, COST_FLOOR)
                 tmin = tau_ratio * tmax
                 if istate[I_INIT] == 0:  # MMAS starts every edge at tau_max
                     istate[I_INIT] = 1
@@ -329,7 +334,7 @@ def run_iterations(  # pragma: no cover - compiled
                 old = min(tmax, max(tmin, tau[v, k] * scale))
                 tau[v, k] = min(tmax, max(tmin, rho * old + dep_coef * dtau[e])) / new_scale
         elif ib_n > 0:
-            dep = q / ib_cost
+            dep = q / max(ib_cost, COST_FLOOR)
             for i in range(1, ib_n):
                 v = ipath[i - 1]
                 k = idir[i]

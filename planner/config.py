@@ -74,8 +74,10 @@ class PlannerConfig:
         Refuse a step after which the goal cannot be reached within ``max_nodes`` (grid
         Chebyshev hop bound) or ``max_length`` (straight-line bound).
     gf_local_search : bool
-        Improve each iteration-best path by shortcuts and one-node re-routes before it
-        deposits.
+        Improve each iteration-best path before it deposits: shortcuts, one-node re-routes,
+        then windowed re-routing (each 64-node window replaced by its cheapest route over
+        the cells the ants of this run have walked; never the exact solver, never a
+        cost-to-go from the goal). ``false`` runs the bare guided colony.
     """
 
     algorithm: str = "aco-gf"

@@ -78,7 +78,7 @@ def segment_threat(p0: ArrayLike, p1: ArrayLike, threats: ArrayLike) -> NDArray[
     uy = d[..., 1] / safe_len
     out = np.zeros(length.shape, dtype=np.float64)
     t = np.asarray(threats, dtype=np.float64).reshape(-1, 2)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         for tx, ty in t:
             rx = a0[..., 0] - tx
             ry = a0[..., 1] - ty

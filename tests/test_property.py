@@ -62,12 +62,11 @@ def problems(draw: st.DrawFn) -> tuple[Problem, float, int]:
     goal = draw(coord.filter(lambda g: g != start))
     blocked[start[1], start[0]] = blocked[goal[1], goal[0]] = False  # threats may still bar them
     weight = draw(st.sampled_from([0.0, 0.5, 0.9, 1.0]))
-    # weight 1 without threats makes every path cost 0, which the colonies cannot handle yet:
-    # see test_zero_cost_paths_do_not_crash_the_colonies (xfail) below.
+    # weight 1 without threats makes every path cost 0 (test_zero_cost_paths_... below)
     threats = draw(
         st.lists(
             st.tuples(st.floats(-0.5, nx - 0.5), st.floats(-0.5, ny - 0.5)),
-            min_size=1 if weight == 1.0 else 0,
+            min_size=0,
             max_size=3,
         )
     )
@@ -349,14 +348,10 @@ def test_usable_edges_have_a_finite_cost() -> None:
     assert graph.nbr[graph.start].max() >= 0  # the start still has usable edges
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=ZeroDivisionError,
-    reason="planner: with cost.weight = 1 and no threats every path costs 0 and the colonies "
-    "divide by the path cost (ZeroDivisionError instead of a plan)",
-)
 @pytest.mark.parametrize("algorithm", [a for a in ALGORITHMS if a != "dijkstra"])
 def test_zero_cost_paths_do_not_crash_the_colonies(algorithm: str) -> None:
+    # with cost.weight = 1 and no threats every path costs 0; the colonies used to divide by
+    # the path cost (ZeroDivisionError instead of a plan)
     problem = Problem.from_bounds(
         (0.0, 0.0, 3.0, 3.0), 1.0, threats=np.zeros((0, 2)), start=(0.0, 0.0), goal=(3.0, 3.0),
         weight=1.0,
