@@ -35,6 +35,14 @@ VARIANTS: list[tuple[str, dict]] = [
     ("tau ratio = 0.005", {"gf_tau_ratio": 0.005}),
     ("tau ratio = 0.5", {"gf_tau_ratio": 0.5}),
     ("no local search, rho = 0.98", {"gf_local_search": False, "gf_rho": 0.98}),
+    # the bare colony: without the local search, which otherwise masks the other choices
+    (
+        "bare: guidance = inverse 1/d (gamma 0.25)",
+        {"gf_local_search": False, "gf_guidance": "inverse", "gf_gamma": 0.25},
+    ),
+    ("bare: guidance = none", {"gf_local_search": False, "gf_guidance": "none"}),
+    ("bare: progress gamma = 3", {"gf_local_search": False, "gf_gamma": 3.0}),
+    ("bare: dead end = die", {"gf_local_search": False, "gf_dead_end": "die"}),
 ]
 
 
@@ -48,7 +56,8 @@ def main() -> None:
     cases += [(map_case(m), seeds_map) for m in ("arena.map", "random-64-64-20.map")]
     head = " | ".join(c.name for c, _ in cases)
     print(
-        f"cell = success, median gap / worst gap, mean arrival; seeds: Table I {seeds_t1}, "
+        f"cell = success, median gap / worst gap, mean arrival, share of usable nodes walked; "
+        f"seeds: Table I {seeds_t1}, "
         f"maps {seeds_map}\n"
     )
     print(f"| variant | {head} |")
@@ -63,10 +72,11 @@ def main() -> None:
             ]
             gaps = np.array([r.gap for r in res if r.solved])
             arr = 100 * np.mean([r.arrival_rate for r in res])
+            walked = 100 * np.mean([r.extra["walked_fraction"] for r in res])
             if len(gaps):
                 cells.append(
                     f"{len(gaps)}/{seeds}, {100 * np.median(gaps):.2f} / "
-                    f"{100 * gaps.max():.2f} %, {arr:.0f} %"
+                    f"{100 * gaps.max():.2f} %, {arr:.0f} %, walked {walked:.0f} %"
                 )
             else:
                 cells.append(f"0/{seeds}, -, {arr:.0f} %")

@@ -103,6 +103,7 @@ def plan(
     out = run_colony(graph, config, rng, snapshot_every=snapshot_every, progress=progress)
     extra = {
         "ant_steps": out.ant_steps,
+        "walked_fraction": out.walked_fraction,
         "exact_status": exact.status,
         "exact_nodes": len(exact.nodes),
         "best_paths": [(it, graph.path_xy(nodes)) for it, nodes in out.improvements],

@@ -67,7 +67,8 @@ class ColonyOutcome:
 
     ``time_s`` is the whole colony (weights, buffers, kernel); ``kernel_s`` the compiled loop.
     ``improvements`` lists ``(iteration, nodes)`` each time the best path improved (the last
-    one is ``nodes``).
+    one is ``nodes``). ``walked_fraction`` is the share of usable nodes any ant of the run
+    stepped on: the subgraph the window re-routing may search.
     """
 
     nodes: NDArray[np.int64]
@@ -78,6 +79,7 @@ class ColonyOutcome:
     time_s: float
     kernel_s: float
     ant_steps: int
+    walked_fraction: float
     pheromone: PheromoneSnapshots | None
     improvements: list[tuple[int, NDArray[np.int64]]]
 
@@ -314,6 +316,7 @@ def run_colony(
         time_s=elapsed,
         kernel_s=kernel_s,
         ant_steps=int(istate[ck.I_STEPS]),
+        walked_fraction=float(seen.sum()) / max(int(graph.usable.sum()), 1),
         pheromone=pher,
         improvements=[
             (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]

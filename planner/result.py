@@ -81,7 +81,9 @@ class PlanResult:
     pheromone : PheromoneSnapshots or None
         Snapshots when requested.
     extra : dict
-        Algorithm-specific figures (documented by each algorithm).
+        Algorithm-specific figures. Colonies: ``ant_steps`` (steps taken by all ants),
+        ``walked_fraction`` (share of usable nodes any ant stepped on), ``exact_status``,
+        ``exact_nodes`` and ``best_paths`` (``(iteration, waypoints)`` at each improvement).
     """
 
     algorithm: str
