@@ -99,10 +99,27 @@ def pi_tf(gains: PIGains) -> ct.TransferFunction:
 
 
 def _margin(loop: ct.TransferFunction) -> tuple[float, float, float, float]:
+    """Gain margin, phase margin (deg), phase- and gain-crossover frequencies (rad/s).
+
+    python-control reports a "phase crossover" at exactly 0 rad/s for a loop with an
+    integrator (its response is unbounded there), which would read as a gain margin of
+    about -140 dB; crossovers at 0 rad/s are therefore dropped. It also misses a crossover
+    exactly at the Nyquist frequency (``z = -1``), which is checked here. A loop whose phase
+    never reaches -180 degrees has an infinite gain margin.
+    """
     with warnings.catch_warnings():  # python-control notes its fallback to the FRD method
         warnings.simplefilter("ignore", UserWarning)
-        gm, pm, wg, wc = ct.margin(loop)
-    return float(gm), float(pm), float(wg), float(wc)
+        gms, pms, _, wgs, wcs, _ = ct.stability_margins(loop, returnall=True)
+    real = [(float(g), float(w)) for g, w in zip(gms, wgs, strict=True) if w > 1e-9]
+    if loop.dt:  # a sampled loop may reach -180 degrees exactly at the Nyquist frequency
+        nyq = complex(loop(-1.0))
+        if nyq.real < 0.0 and abs(nyq.imag) <= 1e-9 * abs(nyq):
+            real.append((1.0 / abs(nyq), math.pi / float(loop.dt)))
+    gm, wg = min(real) if real else (math.inf, math.nan)
+    if len(pms) == 0:
+        return gm, math.inf, wg, math.nan
+    i = int(np.argmin(pms))
+    return gm, float(pms[i]), wg, float(wcs[i])
 
 
 def plant_text(model: MotorModel) -> str:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from controller.design import MotorModel, design_pi, predict, step_figures
+from controller.design import MotorModel, design_pi, pi_tf, predict, step_figures
 from controller.pid import C_I_L, C_SP_L, C_SP_R, PIGains, pi_step
 
 MODEL = MotorModel(stall_torque=4.0, no_load_speed=18.75, lag=0.01, inertia=0.032, ts=1 / 240)
@@ -61,3 +61,15 @@ def test_anti_windup_holds_the_integrator_in_saturation() -> None:
     for _ in range(100):
         u, _ = pi_step(c, 0.0, 0.0)
     assert u < 1.0
+
+
+def test_gain_margin_is_the_nyquist_crossover_worked_by_hand() -> None:
+    # The sampled loop reaches -180 degrees only at z = -1 (the Nyquist frequency); there the
+    # gain margin is 1 / |C(-1) P(-1)|. python-control alone reports a spurious crossover at
+    # 0 rad/s (the integrator), about -140 dB.
+    gains = design_pi(MODEL, 70.0)
+    loop = pi_tf(gains) * MODEL.discrete_plant()
+    by_hand = 1.0 / abs(complex(loop(-1.0)))
+    r = predict(MODEL, gains)
+    assert r["gain_margin_db"] == pytest.approx(20.0 * np.log10(by_hand), abs=1e-6)
+    assert r["gain_margin_db"] > 6.0
