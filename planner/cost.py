@@ -24,7 +24,7 @@ from numpy.typing import ArrayLike, NDArray
 
 #: Below this perpendicular distance, relative to the distance along the line, a threat is
 #: treated as lying on the segment's line and the 1/s^4 limit of the integral is used.
-_ON_LINE = 1e-7
+ON_LINE = 1e-7
 
 
 def node_threat(points: ArrayLike, threats: ArrayLike) -> NDArray[np.float64]:
@@ -93,7 +93,7 @@ def segment_threat(p0: ArrayLike, p1: ArrayLike, threats: ArrayLike) -> NDArray[
                 2.0 * a2 * a
             )
             scale = np.maximum(np.abs(s0), np.abs(s1))
-            on_line = a <= _ON_LINE * np.maximum(scale, 1e-300)
+            on_line = a <= ON_LINE * np.maximum(scale, 1e-300)
             crosses = on_line & (s0 <= 0.0) & (s1 >= 0.0)
             limit = np.sign(s1) / (3.0 * np.abs(s0) ** 3) - np.sign(s1) / (3.0 * np.abs(s1) ** 3)
             val = np.where(on_line, np.where(crosses, np.inf, np.abs(limit)), closed)

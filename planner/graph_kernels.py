@@ -11,8 +11,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit, prange
 
-#: Must equal ``planner.cost._ON_LINE`` (checked by the tests).
-ON_LINE = 1e-7
+from planner.cost import ON_LINE  # the same on-line test as segment_threat
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

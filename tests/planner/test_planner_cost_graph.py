@@ -81,7 +81,6 @@ def test_edge_cost_weights() -> None:
 
 
 def test_compiled_threat_matches_cost_module() -> None:
-    assert graph_kernels.ON_LINE == cost_mod._ON_LINE
     rng = np.random.default_rng(5)
     a = rng.uniform(-50, 50, (4000, 2))
     b = a + rng.choice([-2.0, 0.0, 2.0], size=(4000, 2))
