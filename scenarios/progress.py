@@ -26,6 +26,7 @@ class Progress:
         self.enabled = self.stream.isatty() if enabled is None else enabled
         self._last = 0.0
         self._shown = False
+        self._done = False
 
     def __call__(self, done: float, total: float) -> None:
         """Report that ``done`` of ``total`` units are finished."""
@@ -36,6 +37,7 @@ class Progress:
             return
         self._last = now
         frac = 0.0 if total <= 0 else min(max(done / total, 0.0), 1.0)
+        self._done = frac >= 1.0
         width = 30
         bar = "#" * int(frac * width) + "-" * (width - int(frac * width))
         self.stream.write(f"\r{self.label:<12} [{bar}] {100 * frac:5.1f}%")
@@ -43,7 +45,11 @@ class Progress:
         self._shown = True
 
     def close(self) -> None:
-        """Finish the line (only if something was drawn)."""
+        """Finish the line (only if something was drawn), showing 100 % for work that ended
+        early (a robot reaching its goal before its time limit)."""
+        if self._shown and not self._done:
+            self._last = 0.0
+            self(1.0, 1.0)
         if self._shown:
             self.stream.write("\n")
             self.stream.flush()
