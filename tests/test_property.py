@@ -172,6 +172,10 @@ def test_exact_solver_matches_reachability_and_colonies_never_fake_a_path(case) 
         res = plan(problem, cfg, np.random.default_rng(seed), graph=graph)
         if not exact.solved:
             assert not res.solved, f"{algorithm} returned a path the exact solver rules out"
+        elif algorithm == "aco-gf" and max_nodes == 0:
+            # backtracking out of dead ends (dead nodes stay tabu) is a depth-first search, so
+            # without a node limit every aco-gf ant reaches a reachable goal
+            assert res.solved and res.arrival_rate == 1.0, res.message
         if res.solved:
             assert graph.check_path(res.nodes, max_nodes) is None
             assert res.cost >= exact.cost * (1 - 1e-9)
