@@ -45,7 +45,7 @@ def node_threat(points: ArrayLike, threats: ArrayLike) -> NDArray[np.float64]:
     p = np.asarray(points, dtype=np.float64)
     t = np.asarray(threats, dtype=np.float64).reshape(-1, 2)
     out = np.zeros(p.shape[:-1], dtype=np.float64)
-    with np.errstate(divide="ignore"):
+    with np.errstate(divide="ignore", over="ignore"):
         for tx, ty in t:
             d2 = (p[..., 0] - tx) ** 2 + (p[..., 1] - ty) ** 2
             out += 1.0 / (d2 * d2)
