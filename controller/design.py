@@ -150,6 +150,15 @@ def design_pi(model: MotorModel, phase_margin: float = 60.0) -> PIGains:
 def predict(model: MotorModel, gains: PIGains, horizon: float = 1.0) -> dict[str, Any]:
     """Design figures of a PI on the model.
 
+    Parameters
+    ----------
+    model : MotorModel
+        The wheel plant (duty to wheel speed) at the physics step.
+    gains : PIGains
+        The discrete PI.
+    horizon : float
+        Length of the predicted unit step in seconds.
+
     Returns
     -------
     dict
@@ -182,7 +191,22 @@ def predict(model: MotorModel, gains: PIGains, horizon: float = 1.0) -> dict[str
 
 
 def step_figures(t: np.ndarray, y: np.ndarray, y0: float, y1: float) -> dict[str, float]:
-    """Rise (10-90 %), settling (2 %) time and overshoot of a measured step from y0 to y1."""
+    """Rise (10-90 %), settling (2 %) time and overshoot of a measured step from y0 to y1.
+
+    Parameters
+    ----------
+    t : numpy.ndarray
+        Sample times in seconds, starting at the step.
+    y : numpy.ndarray
+        Measured response (e.g. wheel speed in rad/s).
+    y0, y1 : float
+        Value before the step and its target.
+
+    Returns
+    -------
+    dict
+        ``rise_time_s``, ``settling_time_s`` (s) and ``overshoot_pct`` (% of the step).
+    """
     yn = (np.asarray(y, dtype=float) - y0) / (y1 - y0)
     info = ct.step_info(
         yn, np.asarray(t, dtype=float) - t[0], yfinal=1.0, SettlingTimeThreshold=SETTLING_BAND

@@ -289,6 +289,24 @@ def wheel_setpoints(
 
     Both are scaled down together when a rim speed ``v -+ omega * half_track`` would exceed
     ``v_wheel_max`` (m/s), so the curvature is kept.
+
+    Parameters
+    ----------
+    v : float
+        Body forward speed in m/s.
+    omega : float
+        Yaw rate in rad/s (positive counter-clockwise).
+    half_track : float
+        Half the distance between the wheels in metres.
+    radius : float
+        Wheel radius in metres.
+    v_wheel_max : float
+        Largest rim speed allowed in m/s.
+
+    Returns
+    -------
+    tuple of float
+        Left and right wheel speeds in rad/s.
     """
     vl, vr = v - omega * half_track, v + omega * half_track
     peak = max(abs(vl), abs(vr))
