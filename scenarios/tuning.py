@@ -6,6 +6,10 @@ m/s); the mean wheel speed is sampled at every physics step for ``HORIZON`` seco
 from a moving robot keeps rolling resistance constant across the step (the integrator has
 already absorbed it), so the linear design and the measurement see the same loop. Both use
 python-control's ``step_info`` (rise 10-90 %, settling 2 %, overshoot).
+
+A second step, turning in place (set-points ``-w`` and ``+w``, half their difference
+measured), checks the design where its model is not exact: the design lumps half the
+chassis mass on each wheel, while a turn loads the wheels with the yaw inertia instead.
 """
 
 from __future__ import annotations
@@ -29,8 +33,22 @@ HORIZON = 1.0  # [s] recorded after the step
 FIGURES = ("rise_time_s", "settling_time_s", "overshoot_pct")
 
 
-def measure_step(scenario: Scenario) -> dict[str, Any]:
-    """Step response of the wheel loop on the simulated robot (see the module docstring)."""
+def measure_step(scenario: Scenario, turn: bool = False) -> dict[str, Any]:
+    """Step response of the wheel loop on the simulated robot (see the module docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Supplies ``[robot]`` and ``[controller]`` (gains).
+    turn : bool
+        Step the wheels in opposite directions (turn in place) instead of driving straight.
+
+    Returns
+    -------
+    dict
+        ``rise_time_s``, ``settling_time_s``, ``overshoot_pct``, the normalised step ``t`` /
+        ``y`` and ``peak_torque_nm``.
+    """
     robot = scenario.robot
     gains = wheel_gains(robot, scenario.controller)
     length = 2.0 * (SETTLE + HORIZON) * (BASE_SPEED + STEP_SPEED) + 10.0
@@ -39,17 +57,23 @@ def measure_step(scenario: Scenario) -> dict[str, Any]:
     cbuf = gains.buffer()
     w0 = BASE_SPEED / robot.wheel_radius
     w1 = (BASE_SPEED + STEP_SPEED) / robot.wheel_radius
-    cbuf[C_SP_L] = cbuf[C_SP_R] = w0
+    sign = -1.0 if turn else 1.0
+
+    def speed() -> float:  # mean rim-speed magnitude over the two wheels, rad/s
+        wl, wr = sim.wheel_speeds()
+        return 0.5 * (sign * wl + wr)
+
+    cbuf[C_SP_L], cbuf[C_SP_R] = sign * w0, w0
     sim.run_kernel(round(SETTLE / robot.dt), pi_drive_step, cbuf)
-    y0 = float(np.mean(sim.wheel_speeds()))
-    cbuf[C_SP_L] = cbuf[C_SP_R] = w1
+    y0 = speed()
+    cbuf[C_SP_L], cbuf[C_SP_R] = sign * w1, w1
     n = round(HORIZON / robot.dt) + 1
     y = np.empty(n)
     y[0] = y0
     peak_torque = 0.0
     for i in range(1, n):
         sim.run_kernel(1, pi_drive_step, cbuf)
-        y[i] = float(np.mean(sim.wheel_speeds()))
+        y[i] = speed()
         s = sim.state()
         peak_torque = max(peak_torque, abs(s.torque_left), abs(s.torque_right))
     t = np.arange(n) * robot.dt
@@ -67,20 +91,25 @@ def tune_report(scenario: Scenario) -> dict[str, Any]:
         ``plant``, ``kp``, ``ki``, ``gain_margin_db``, ``phase_margin_deg``,
         ``crossover_rad_s``, ``step_rad_s``, ``predicted`` and ``measured`` (each with
         ``rise_time_s``, ``settling_time_s``, ``overshoot_pct``), and ``deviation_pct``
-        (measured vs predicted, per figure; overshoot in percentage points).
+        (measured vs predicted, per figure; overshoot in percentage points); the same for
+        the turn-in-place step as ``measured_turn`` and ``deviation_turn_pct``.
     """
     robot = scenario.robot
     model = motor_model(robot)
     gains = wheel_gains(robot, scenario.controller)
     pred = predict(model, gains, horizon=HORIZON)
     meas = measure_step(scenario)
-    dev = {}
-    for k in FIGURES:
-        p, m = pred[k], meas[k]
-        if k == "overshoot_pct":
-            dev[k] = m - p
-        else:
-            dev[k] = 100.0 * (m - p) / p if p > 0 else math.nan
+    turn = measure_step(scenario, turn=True)
+
+    def deviation(m: dict[str, Any]) -> dict[str, float]:
+        dev = {}
+        for k in FIGURES:
+            if k == "overshoot_pct":
+                dev[k] = m[k] - pred[k]
+            else:
+                dev[k] = 100.0 * (m[k] - pred[k]) / pred[k] if pred[k] > 0 else math.nan
+        return dev
+
     return {
         "plant": pred["plant"],
         "kp": gains.kp,
@@ -91,7 +120,9 @@ def tune_report(scenario: Scenario) -> dict[str, Any]:
         "step_rad_s": STEP_SPEED / robot.wheel_radius,
         "predicted": {k: pred[k] for k in FIGURES},
         "measured": {k: meas[k] for k in FIGURES},
-        "deviation_pct": dev,
+        "deviation_pct": deviation(meas),
+        "measured_turn": {k: turn[k] for k in FIGURES},
+        "deviation_turn_pct": deviation(turn),
         "peak_torque_nm": meas["peak_torque_nm"],
     }
 
@@ -105,10 +136,11 @@ def format_tune(report: dict[str, Any]) -> str:
         f"(C(z) = kp + ki Ts / (z - 1))",
         f"gain margin {r['gain_margin_db']:.1f} dB, phase margin {r['phase_margin_deg']:.1f} deg, "
         f"crossover {r['crossover_rad_s']:.1f} rad/s",
-        f"step: +{r['step_rad_s']:.3g} rad/s on both wheels of the pymunk robot "
+        f"step: +{r['step_rad_s']:.3g} rad/s on the wheels of the pymunk robot "
         f"(peak torque {r['peak_torque_nm']:.2f} N m)",
         "",
-        f"{'figure':<18}{'predicted':>12}{'measured':>12}{'deviation':>12}",
+        f"{'figure':<18}{'predicted':>12}{'straight':>12}{'deviation':>12}"
+        f"{'turning':>12}{'deviation':>12}",
     ]
     names = {
         "rise_time_s": ("rise time", "s"),
@@ -117,10 +149,11 @@ def format_tune(report: dict[str, Any]) -> str:
     }
     for k in FIGURES:
         label, unit = names[k]
-        dev = r["deviation_pct"][k]
-        dev_s = f"{dev:+.1f} pt" if k == "overshoot_pct" else f"{dev:+.1f} %"
-        lines.append(
-            f"{label + ' [' + unit + ']':<18}{r['predicted'][k]:>12.4g}{r['measured'][k]:>12.4g}"
-            f"{dev_s:>12}"
-        )
+        row = f"{label + ' [' + unit + ']':<18}{r['predicted'][k]:>12.4g}"
+        for meas, dev in (("measured", "deviation_pct"), ("measured_turn", "deviation_turn_pct")):
+            d = r[dev][k]
+            d_s = f"{d:+.1f} pt" if k == "overshoot_pct" else f"{d:+.1f} %"
+            row += f"{r[meas][k]:>12.4g}{d_s:>12}"
+        lines.append(row)
+    lines.append("straight: both wheels step together (the design's model); turning: in place")
     return "\n".join(lines)

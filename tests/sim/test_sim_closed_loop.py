@@ -70,6 +70,12 @@ def test_wheel_step_on_the_pymunk_robot_matches_the_design() -> None:
         assert r["measured"][k] == pytest.approx(r["predicted"][k], rel=0.10)
     assert abs(r["measured"]["overshoot_pct"] - r["predicted"]["overshoot_pct"]) < 2.0
     assert "phase margin" in format_tune(r)
+    # Turning in place the wheels carry the yaw inertia, I / (2 (track/2)^2) = 4.27 kg each,
+    # not the 5 kg of the design's straight-line model, so the loop rises faster than predicted.
+    robot = load_scenario("paper_table1").robot
+    inertia = robot.mass * (robot.length**2 + robot.width**2) / 12.0
+    lighter = inertia / (2.0 * (robot.track / 2.0) ** 2) < robot.mass / 2.0
+    assert lighter and r["measured_turn"]["rise_time_s"] < r["predicted"]["rise_time_s"]
 
 
 @pytest.mark.slow
