@@ -19,7 +19,9 @@ the pheromone rules:
     MAX-MIN bounds ``tau_max = q / best``, ``tau_min = gf_tau_ratio tau_max``; kept fraction
     ``gf_rho``; the iteration-best path is improved by a local search before it deposits
     (shortcuts, one-node re-routes, then re-routing of windows of ``WINDOW`` path nodes over
-    the nodes the ants have walked).
+    the nodes the ants have walked); a share ``gf_explore_fraction`` of each iteration's ants
+    walk with the weaker guidance exponent ``gf_explore_gamma``, so that other corridors are
+    walked and available to that re-routing.
 """
 
 from __future__ import annotations
@@ -93,12 +95,15 @@ def _log_inverse(x: NDArray[np.float64]) -> NDArray[np.float64]:
     return out
 
 
-def edge_weights(graph: Graph, config: PlannerConfig) -> NDArray[np.float32]:
+def edge_weights(
+    graph: Graph, config: PlannerConfig, gamma: float | None = None
+) -> NDArray[np.float32]:
     """Static weight ``heuristic^beta x guidance^gamma`` of every edge, shape (n, 8).
 
     Weights are normalised (largest = 1; Eq. 6 is invariant to a common factor) and stored as
     float32 (half the memory traffic of the walk); valid edges are floored at 1e-30 so that
-    none underflows to "excluded"; 0 where there is no edge.
+    none underflows to "excluded"; 0 where there is no edge. ``gamma`` replaces
+    ``config.gf_gamma`` (``aco-gf`` only; the explorer ants' weights).
     """
     p = graph.problem
     xy = p.node_xy(np.arange(graph.n))
@@ -114,10 +119,11 @@ def edge_weights(graph: Graph, config: PlannerConfig) -> NDArray[np.float32]:
             b_edge = config.gf_beta
         else:
             b_node = config.gf_beta
+        g = config.gf_gamma if gamma is None else gamma
         if config.gf_guidance == "progress":
-            g_prog = config.gf_gamma
+            g_prog = g
         elif config.gf_guidance == "inverse":
-            g_inv = config.gf_gamma
+            g_inv = g
     logw = ck.log_edge_weights(
         np.ascontiguousarray(graph.nbr), np.ascontiguousarray(graph.cost),
         np.ascontiguousarray(graph.length), _log_inverse(graph.eps), _log_inverse(d_goal),
@@ -126,6 +132,13 @@ def edge_weights(graph: Graph, config: PlannerConfig) -> NDArray[np.float32]:
     out = np.exp(logw).astype(np.float32)
     np.maximum(out, np.float32(1e-30), out=out, where=graph.nbr >= 0)
     return out
+
+
+def explorers(config: PlannerConfig) -> int:
+    """Ants per iteration that walk with ``gf_explore_gamma`` (``aco-gf``; 0 otherwise)."""
+    if config.algorithm != "aco-gf" or config.gf_explore_fraction <= 0.0:
+        return 0
+    return min(config.ants, max(1, round(config.gf_explore_fraction * config.ants)))
 
 
 def colony_rules(config: PlannerConfig) -> ColonyRules:
@@ -190,6 +203,8 @@ def run_colony(
     rules = colony_rules(config)
     seed = int(rng.integers(0, 2**63 - 1))
     hw = edge_weights(graph, config)
+    n_explore = explorers(config)
+    hw_explore = edge_weights(graph, config, config.gf_explore_gamma) if n_explore > 0 else hw
     n = graph.n
     iters = config.iterations
     cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
@@ -285,6 +300,8 @@ def run_colony(
             rdir,
             imp_log,
             imp_nodes,
+            hw_explore,
+            n_explore,
         )
         kernel_s += time.perf_counter() - tk
         if reached < upto:  # the improvement log is full

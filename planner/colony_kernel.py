@@ -104,6 +104,8 @@ def run_iterations(  # pragma: no cover - compiled
     rdir,
     imp_log,
     imp_nodes,
+    hw_explore,
+    n_explore,
 ):
     """Run iterations ``it0 .. it1-1`` of a colony, updating the state arrays in place.
 
@@ -132,6 +134,9 @@ def run_iterations(  # pragma: no cover - compiled
         when the next iteration-best has the same cost and node count).
     imp_log : (iterations, 3) int64, one row ``(iteration, offset, node count)`` per
         improvement of the best path, whose nodes are ``imp_nodes[offset : offset + count]``.
+    hw_explore : (n, 8) float32, the static weights of the explorer ants (weaker guidance).
+    n_explore : the first ``n_explore`` ants of each iteration walk with ``hw_explore``
+        instead of ``hw`` (0 = none).
 
     Returns the iteration after the last one run: ``it1``, or earlier when ``imp_nodes`` has
     less than ``cap + 1`` free entries (grow it and call again from there).
@@ -159,6 +164,7 @@ def run_iterations(  # pragma: no cover - compiled
         nt = 0
         for a in range(ants):
             st = _mix(np.uint64(seed) ^ _mix(np.uint64(it * ants + a + 1) * _GOLDEN))
+            hwa = hw_explore if a < n_explore else hw
             istate[I_STAMP] += 1
             stamp = istate[I_STAMP]
             path[0] = start
@@ -212,7 +218,7 @@ def run_iterations(  # pragma: no cover - compiled
                                     t = min(tmax, max(tmin, t))
                                     if alpha != 1.0:
                                         t = t**alpha
-                                    w = t * hw[v, k]
+                                    w = t * hwa[v, k]
                             total += w
                             cum[k] = total
                         if ncand > 0:

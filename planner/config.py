@@ -78,6 +78,12 @@ class PlannerConfig:
         then windowed re-routing (each 64-node window replaced by its cheapest route over
         the cells the ants of this run have walked; never the exact solver, never a
         cost-to-go from the goal). ``false`` runs the bare guided colony.
+    gf_explore_fraction : float
+        Share in [0, 1] of each iteration's ants (rounded, at least one when > 0) that walk
+        with the weaker guidance exponent ``gf_explore_gamma``: they walk other corridors,
+        which the window re-routing may then use. 0 = every ant uses ``gf_gamma``.
+    gf_explore_gamma : float
+        Guidance exponent of those explorer ants (>= 0).
     """
 
     algorithm: str = "aco-gf"
@@ -103,6 +109,8 @@ class PlannerConfig:
     gf_dead_end: str = "backtrack"
     gf_lookahead: bool = True
     gf_local_search: bool = True
+    gf_explore_fraction: float = 0.25
+    gf_explore_gamma: float = 2.0
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -127,7 +135,16 @@ class PlannerConfig:
             v = getattr(self, f.name)
             if isinstance(v, float) and not math.isfinite(v):
                 raise ConfigError(f"planner.{f.name}", f"must be finite, got {v!r}")
-        for name in ("alpha", "beta", "gamma", "r_critical", "max_length", "gf_beta", "gf_gamma"):
+        for name in (
+            "alpha",
+            "beta",
+            "gamma",
+            "r_critical",
+            "max_length",
+            "gf_beta",
+            "gf_gamma",
+            "gf_explore_gamma",
+        ):
             if getattr(self, name) < 0:
                 raise ConfigError(f"planner.{name}", f"must be >= 0, got {getattr(self, name)!r}")
         if not 0.0 < self.rho < 1.0:
@@ -149,6 +166,11 @@ class PlannerConfig:
                 raise ConfigError(
                     f"planner.{name}", f"must be true or false, got {getattr(self, name)!r}"
                 )
+        if not 0.0 <= self.gf_explore_fraction <= 1.0:
+            raise ConfigError(
+                "planner.gf_explore_fraction",
+                f"must be in [0, 1], got {self.gf_explore_fraction!r}",
+            )
         if not 0.0 < self.gf_rho < 1.0:
             raise ConfigError("planner.gf_rho", f"must be in (0, 1), got {self.gf_rho!r}")
         if not 0.0 < self.gf_tau_ratio <= 1.0:

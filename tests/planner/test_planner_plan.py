@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 from planner import NO_PATH, SOLVED, PlannerConfig, Problem, build_graph, path_cost, plan
+from planner.colony import explorers
 
 TABLE1 = np.array(
     [[2, 25], [11, 29], [12, 20], [13, 30], [16, 32], [16, 39],
@@ -177,3 +178,29 @@ def test_best_paths_record_every_improvement(t1_graph) -> None:
     np.testing.assert_array_equal(paths[-1][1], res.waypoints)
     chunked = plan(p, PlannerConfig(), np.random.default_rng(5), graph=g, progress=lambda *_: 0)
     assert [it for it, _ in chunked.extra["best_paths"]] == its
+
+
+@pytest.mark.parametrize("threat", [(35.63, 39.62), (32.12, 33.43)])
+def test_aco_gf_replans_around_a_new_threat_near_the_goal(threat) -> None:
+    # a threat dropped on the Table I plan near the goal (bench_adapt): the optimum (27 nodes)
+    # passes it on the side the greedy guidance does not lead to first; without explorer ants
+    # (gf_explore_fraction = 0) 3 of these 8 seeds ended 1.8-6.2 % above it
+    p = Problem.from_bounds(
+        (0, 0, 40, 40), 2.0, threats=np.vstack([TABLE1, threat]), start=(0, 0),
+        goal=(40, 40), weight=0.99, safety_radius=1.0,
+    )  # fmt: skip
+    g = build_graph(p, 4.0)
+    gaps = [plan(p, PlannerConfig(), np.random.default_rng(s), graph=g).gap for s in range(8)]
+    assert max(gaps) < 0.005, gaps
+
+
+def test_explorer_ants() -> None:
+    assert explorers(PlannerConfig()) == 3  # 25 % of 12 ants
+    assert explorers(PlannerConfig(gf_explore_fraction=0.0)) == 0
+    assert explorers(PlannerConfig(gf_explore_fraction=0.01)) == 1
+    assert explorers(PlannerConfig(gf_explore_fraction=1.0)) == 12
+    assert explorers(PlannerConfig(algorithm="paper")) == 0
+    for bad in ({"gf_explore_fraction": -0.1}, {"gf_explore_fraction": 1.5},
+                {"gf_explore_gamma": -1.0}):  # fmt: skip
+        with pytest.raises(ValueError, match=f"planner.{next(iter(bad))}"):
+            PlannerConfig(**bad)
