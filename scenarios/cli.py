@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -76,6 +77,26 @@ def _parser() -> argparse.ArgumentParser:
     return ap
 
 
+def _check_folder(path: Path, option: str) -> None:
+    """Create the output folder and check it is writable, before any work is done."""
+    if path.exists() and not path.is_dir():
+        raise ScenarioError(option, "", f"{path} is a file, not a folder")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=path).close()
+    except OSError as exc:
+        raise ScenarioError(option, "", f"cannot write to {path} ({exc.strerror})") from None
+
+
+def _check_file(path: Path | None, option: str) -> None:
+    """Refuse an output file path that is a folder or lies in an unwritable folder."""
+    if path is None:
+        return
+    if path.is_dir():
+        raise ScenarioError(option, "", f"{path} is a folder; give a file name such as run.json")
+    _check_folder(path.parent, option)
+
+
 def _load(args: argparse.Namespace) -> Scenario:
     return load_scenario(args.scenario, args.overrides, seed=getattr(args, "seed", None))
 
@@ -112,6 +133,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     from scenarios.runner import plan_scenario
 
     scenario = _load(args)
+    _check_file(args.json, "--json")
     bar = Progress("planning")
     _, result = plan_scenario(scenario, progress=bar)
     bar.close()
@@ -138,6 +160,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
     from scenarios.runner import run_scenario
 
     scenario = _load(args)
+    _check_folder(args.out, "--out")
+    _check_file(args.json, "--json")
     plan_bar, drive_bar = Progress("planning"), Progress("driving")
     try:
         run = run_scenario(scenario, plan_progress=plan_bar, drive_progress=drive_bar)
@@ -183,6 +207,7 @@ def _cmd_figures(args: argparse.Namespace) -> int:
 
     if args.seeds < 1:
         raise ScenarioError("--seeds", "", f"must be >= 1, got {args.seeds}")
+    _check_folder(args.out, "--out")
     bar = Progress("figures")
     try:
         paths = write_figures(args.out, seeds=args.seeds, progress=bar)
@@ -218,6 +243,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ScenarioError as exc:
         print(f"antpath: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except OSError as exc:  # the disk, not the input: say what failed, no traceback
+        print(f"antpath: error: cannot write output: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print("antpath: interrupted", file=sys.stderr)
         return 130

@@ -191,3 +191,26 @@ def test_cli_bad_input_exit_code_and_no_output(
 def test_cli_unknown_scenario(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["plan", "paper_tabel1"]) == 2
     assert "did you mean 'paper_table1'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    ("argv", "what"),
+    [
+        (["run", "paper_table1", "--out", "{file}"], "--out: "),
+        (["plan", "paper_table1", "--json", "{dir}"], "--json: "),
+        (["figures", "--out", "{file}"], "--out: "),
+    ],
+    ids=["out-is-a-file", "json-is-a-folder", "figures-out-is-a-file"],
+)
+def test_unusable_output_paths_are_refused_before_work(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], argv: list[str], what: str
+) -> None:
+    a_file = tmp_path / "a_file"
+    a_file.write_text("keep me")
+    argv = [a.format(file=a_file, dir=tmp_path) for a in argv]
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert captured.out == ""  # refused before planning: no table printed
+    err = captured.err.strip().splitlines()
+    assert len(err) == 1 and what in err[0]
+    assert a_file.read_text() == "keep me"
