@@ -39,7 +39,9 @@ class PlannerConfig:
     r_critical : float
         Critical value ``R`` (m^4): nodes whose heuristic ``1 / eps`` is below it are excluded.
     max_nodes : int
-        ``L_m``: most nodes a track may have, start and goal included; 0 = no limit.
+        ``L_m``: most nodes a track may have, start and goal included; 0 = no limit (the
+        default: a node limit only makes sense for a given map; the paper uses 30 on
+        Table I, which ``paper_table1`` sets).
     max_length : float
         Eq. 2 cap on the track length in metres; 0 = none.
     tau0 : float
@@ -95,7 +97,7 @@ class PlannerConfig:
     rho: float = 0.15
     q: float = 50.0
     r_critical: float = 4.0
-    max_nodes: int = 30
+    max_nodes: int = 0
     max_length: float = 0.0
     tau0: float = 1.0
     tau_min: float = 0.01

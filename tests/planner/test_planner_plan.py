@@ -61,7 +61,7 @@ def test_paths_are_valid_and_priced(algorithm: str, t1_graph) -> None:
 
 def test_aco_gf_meets_the_node_limit_and_is_near_optimal(t1_graph) -> None:
     p, g = t1_graph
-    res = plan(p, PlannerConfig(), np.random.default_rng(7), graph=g)
+    res = plan(p, PlannerConfig(max_nodes=30), np.random.default_rng(7), graph=g)
     assert res.solved and len(res.nodes) <= 30
     assert res.arrival_rate > 0.9
     assert res.gap < 0.05
@@ -167,7 +167,7 @@ def test_aco_gf_finds_the_optimum_corridor_on_a_cluttered_map() -> None:
 
 def test_best_paths_record_every_improvement(t1_graph) -> None:
     p, g = t1_graph
-    res = plan(p, PlannerConfig(), np.random.default_rng(5), graph=g)
+    res = plan(p, PlannerConfig(max_nodes=30), np.random.default_rng(5), graph=g)
     paths = res.extra["best_paths"]
     assert len(paths) >= 2  # enough to grow the improvement log (L_m = 30: 62 entries)
     its = [it for it, _ in paths]
@@ -176,7 +176,7 @@ def test_best_paths_record_every_improvement(t1_graph) -> None:
     assert all(b < a for a, b in itertools.pairwise(costs))
     assert all(w.ndim == 2 and w.shape[1] == 2 for _, w in paths)
     np.testing.assert_array_equal(paths[-1][1], res.waypoints)
-    chunked = plan(p, PlannerConfig(), np.random.default_rng(5), graph=g, progress=lambda *_: 0)
+    chunked = plan(p, PlannerConfig(max_nodes=30), np.random.default_rng(5), graph=g, progress=lambda *_: 0)
     assert [it for it, _ in chunked.extra["best_paths"]] == its
 
 
@@ -190,12 +190,12 @@ def test_aco_gf_replans_around_a_new_threat_near_the_goal(threat) -> None:
         goal=(40, 40), weight=0.99, safety_radius=1.0,
     )  # fmt: skip
     g = build_graph(p, 4.0)
-    gaps = [plan(p, PlannerConfig(), np.random.default_rng(s), graph=g).gap for s in range(8)]
+    gaps = [plan(p, PlannerConfig(max_nodes=30), np.random.default_rng(s), graph=g).gap for s in range(8)]
     assert max(gaps) < 0.005, gaps
 
 
 def test_explorer_ants() -> None:
-    assert explorers(PlannerConfig()) == 3  # 25 % of 12 ants
+    assert explorers(PlannerConfig(max_nodes=30)) == 3  # 25 % of 12 ants
     assert explorers(PlannerConfig(gf_explore_fraction=0.0)) == 0
     assert explorers(PlannerConfig(gf_explore_fraction=0.01)) == 1
     assert explorers(PlannerConfig(gf_explore_fraction=1.0)) == 12
