@@ -176,7 +176,9 @@ def test_best_paths_record_every_improvement(t1_graph) -> None:
     assert all(b < a for a, b in itertools.pairwise(costs))
     assert all(w.ndim == 2 and w.shape[1] == 2 for _, w in paths)
     np.testing.assert_array_equal(paths[-1][1], res.waypoints)
-    chunked = plan(p, PlannerConfig(max_nodes=30), np.random.default_rng(5), graph=g, progress=lambda *_: 0)
+    chunked = plan(
+        p, PlannerConfig(max_nodes=30), np.random.default_rng(5), graph=g, progress=lambda *_: 0
+    )
     assert [it for it, _ in chunked.extra["best_paths"]] == its
 
 
@@ -190,7 +192,10 @@ def test_aco_gf_replans_around_a_new_threat_near_the_goal(threat) -> None:
         goal=(40, 40), weight=0.99, safety_radius=1.0,
     )  # fmt: skip
     g = build_graph(p, 4.0)
-    gaps = [plan(p, PlannerConfig(max_nodes=30), np.random.default_rng(s), graph=g).gap for s in range(8)]
+    gaps = [
+        plan(p, PlannerConfig(max_nodes=30), np.random.default_rng(s), graph=g).gap
+        for s in range(8)
+    ]
     assert max(gaps) < 0.005, gaps
 
 
