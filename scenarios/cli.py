@@ -7,6 +7,7 @@ regression check failed.
 from __future__ import annotations
 
 import argparse
+import shutil
 import sys
 import tempfile
 from collections.abc import Sequence
@@ -108,6 +109,14 @@ def _display(path: Path) -> str:
         return str(path)
 
 
+def _rerun_command() -> str:
+    """How to call the rerun viewer: ``rerun`` when on PATH, else the one beside Python."""
+    if shutil.which("rerun"):
+        return "rerun"
+    beside = Path(sys.executable).parent / "rerun"
+    return _display(beside) if beside.exists() else "rerun"
+
+
 def _cmd_list(args: argparse.Namespace) -> int:
     from scenarios.report import table
 
@@ -190,7 +199,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     for path in written:
         print(f"wrote {_display(path)}")
     if not args.no_record:
-        print(f"open the recording with: rerun {_display(written[0])}")
+        print(f"open the recording with: {_rerun_command()} {_display(written[0])}")
     return 0
 
 
