@@ -61,7 +61,7 @@ def main() -> None:
                              1000 * m.max_m, 1000 * m.steady_state_m, 1000 * m.final_error_m,
                              m.time_to_goal_s, m.energy_j, m.contacts))  # fmt: skip
             if not rows:
-                print(f"| {weight} | {label} | 0/{len(seeds)} | - | - | - | - | - | - | - | - | - |")
+                print(f"| {weight} | {label} | 0/{len(seeds)} |" + " - |" * 9)
                 continue
             med = np.median(np.array(rows, dtype=float), axis=0)
             print(
