@@ -231,15 +231,19 @@ def _reroute(
     new_len = 0.0
     improved = found and dist[dst] < old * (1.0 - 1e-12)
     if improved:
+        # the new segment may hold at most this many nodes (the path stays within cap nodes,
+        # and seg has room for it); a longer cheaper route is refused, not written past seg
+        room = min(cap - (m - (j - i)), seg.shape[0])
         v = dst
         while v != src:
+            if ns >= room:
+                improved = False
+                break
             seg[ns] = v
             new_len += length[par[v], pdk[v]]
             ns += 1
             v = par[v]
-        if m - (j - i) + ns > cap:
-            improved = False
-        elif max_length > 0.0:
+        if improved and max_length > 0.0:
             total = edge_sum(p, d, 0, m - 1, length)
             improved = total - edge_sum(p, d, i, j, length) + new_len <= max_length
     if not improved:

@@ -17,6 +17,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numba
 import numpy as np
@@ -40,9 +41,17 @@ from controller.pursuit import (
     tracker_state,
     wheel_setpoints,
 )
+from planner import ensure_fresh_cache
 from scenarios.loader import Scenario
 from sim import RobotConfig, Simulator, WorldGeometry, world_geometry
 from sim.drive import encoder, wheel_forces
+
+# The closed-loop step kernel below embeds sim's and controller's compiled functions; keep
+# their numba caches coherent with all three sources (see planner.kernel_cache).
+_ROOT = Path(__file__).resolve().parents[1]
+ensure_fresh_cache(
+    [_ROOT / "scenarios", _ROOT / "sim", _ROOT / "controller"], "antpath-closed-loop.sha256"
+)
 
 ProgressFn = Callable[[float, float], None]
 

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from collections.abc import Iterator
@@ -34,8 +35,24 @@ def atomic_path(target: Path) -> Iterator[Path]:
             tmp.unlink()
 
 
+def json_ready(data: Any) -> Any:
+    """``data`` with every non-finite float (inf, nan) replaced by None (JSON null).
+
+    JSON has no infinity: a figure that is infinite or undefined (the clearance to threat posts
+    on a map without any, the cost of a missing path) is written as null.
+    """
+    if isinstance(data, float):
+        return data if math.isfinite(data) else None
+    if isinstance(data, dict):
+        return {k: json_ready(v) for k, v in data.items()}
+    if isinstance(data, list | tuple):
+        return [json_ready(v) for v in data]
+    return data
+
+
 def write_json(target: Path, data: Any) -> Path:
-    """Write ``data`` as indented JSON atomically; returns ``target``."""
+    """Write ``data`` as indented JSON atomically (non-finite floats as null); returns it."""
+    text = json.dumps(json_ready(data), indent=2, allow_nan=False) + "\n"
     with atomic_path(target) as tmp:
-        tmp.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+        tmp.write_text(text, encoding="utf-8")
     return Path(target)

@@ -209,3 +209,37 @@ def test_explorer_ants() -> None:
                 {"gf_explore_gamma": -1.0}):  # fmt: skip
         with pytest.raises(ValueError, match=f"planner.{next(iter(bad))}"):
             PlannerConfig(**bad)
+
+
+def test_window_reroute_refuses_a_detour_longer_than_the_node_budget() -> None:
+    # 5 x 3 grid, axis moves only; the path runs along the middle row, whose edges cost 10,
+    # and the cheaper detour over the top row needs 6 new nodes where the budget leaves 4.
+    # The re-route must be refused without writing past its scratch buffer (it once did,
+    # corrupting the heap at cost.weight = 1 on Table I); py_func runs it with bounds checks.
+    from planner import local_search
+
+    nx, n = 5, 15
+    nbr = np.full((n, 8), -1, np.int32)
+    cost = np.full((n, 8), np.inf)
+    length = np.ones((n, 8))
+    for v in range(n):
+        c, r = v % nx, v // nx
+        for k, (dc, dr) in ((0, (1, 0)), (2, (0, 1)), (4, (-1, 0)), (6, (0, -1))):
+            if 0 <= c + dc < nx and 0 <= r + dr < 3:
+                nbr[v, k] = v + dc + dr * nx
+                cost[v, k] = 10.0 if r == 1 and dr == 0 else 1.0
+    p = np.zeros(8, np.int64)
+    d = np.zeros(8, np.int64)
+    p[:5] = [5, 6, 7, 8, 9]  # middle row, moving east (direction 0)
+    onpath = np.zeros(n, np.int64)
+    onpath[p[:5]] = 2
+    ws = (np.zeros(n, np.int64), np.zeros(1, np.int64), np.empty(n), np.empty(n, np.int64),
+          np.empty(n, np.int64), np.empty(5, np.int64))  # fmt: skip
+    g = (cost, length, nbr, nx, 0.0)
+    seen = np.ones(n, np.uint8)
+    m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 5, 0.0, ws)
+    assert m == 5 and list(p[:5]) == [5, 6, 7, 8, 9]
+    # with room for the detour it is taken: 7 nodes over the top row
+    ws = (*ws[:5], np.empty(8, np.int64))
+    m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 7, 0.0, ws)
+    assert m == 7 and list(p[:7]) == [5, 10, 11, 12, 13, 14, 9]

@@ -131,3 +131,12 @@ def test_run_writes_recording_and_json(tmp_path: Path, capsys: pytest.CaptureFix
         assert key in data["tracking"], key
     assert data["tracking"]["reached_goal"] is True
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
+
+
+def test_run_without_threats_writes_null_clearance(tmp_path: Path) -> None:
+    # no threat posts: the clearance is infinite, which JSON cannot hold; it is written as null
+    assert main(["run", "paper_table1", "--set", "map.threats=[]", "--set",
+                 "planner.iterations=10", "--no-record", "--out", str(tmp_path)]) == 0  # fmt: skip
+    data = json.loads((tmp_path / "paper_table1.json").read_text())
+    assert data["tracking"]["min_clearance_m"] is None
+    assert data["tracking"]["reached_goal"] is True
