@@ -24,6 +24,25 @@ def _finite(name: str, value: float) -> float:
     return v
 
 
+def _grid(value: float) -> float:
+    """The node spacing, checked: finite and > 0 metres."""
+    g = _finite("map.grid", value)
+    if g <= 0.0:
+        raise ConfigError("map.grid", f"must be > 0 metres, got {value!r}")
+    return g
+
+
+def _check_memory(nx: int, ny: int) -> None:
+    """Refuse a lattice whose planner state would not fit (estimate in the message)."""
+    need = BYTES_PER_NODE * nx * ny
+    if need > MAX_MEMORY_BYTES:
+        raise ConfigError(
+            "map.grid",
+            f"{nx} x {ny} = {nx * ny:,} nodes would need about {need / 1024**3:.1f} GiB "
+            f"(limit {MAX_MEMORY_BYTES / 1024**3:.0f} GiB); use a larger grid spacing",
+        )
+
+
 @dataclass(frozen=True, eq=False)
 class Problem:
     """A grid path-planning problem over a field of point threats.
@@ -62,9 +81,7 @@ class Problem:
     ny: int = field(init=False)
 
     def __post_init__(self) -> None:
-        grid = _finite("map.grid", self.grid)
-        if grid <= 0.0:
-            raise ConfigError("map.grid", f"must be > 0 metres, got {self.grid!r}")
+        grid = _grid(self.grid)
         weight = _finite("cost.weight", self.weight)
         if not 0.0 <= weight <= 1.0:
             raise ConfigError("cost.weight", f"must be in [0, 1], got {self.weight!r}")
@@ -75,13 +92,7 @@ class Problem:
         if blocked.ndim != 2 or min(blocked.shape) < 1:
             raise ConfigError("map", "the grid must have at least one row and one column")
         ny, nx = blocked.shape
-        need = BYTES_PER_NODE * nx * ny
-        if need > MAX_MEMORY_BYTES:
-            raise ConfigError(
-                "map.grid",
-                f"{nx} x {ny} = {nx * ny:,} nodes would need about {need / 1024**3:.1f} GiB "
-                f"(limit {MAX_MEMORY_BYTES / 1024**3:.0f} GiB); use a larger grid spacing",
-            )
+        _check_memory(nx, ny)
         threats = np.asarray(self.threats, dtype=np.float64).reshape(-1, 2)
         if not np.all(np.isfinite(threats)):
             raise ConfigError("map.threats", "every threat coordinate must be finite")
@@ -130,20 +141,12 @@ class Problem:
         at the last node inside the bounds.
         """
         xmin, ymin, xmax, ymax = (_finite("map.bounds", b) for b in bounds)
-        g = _finite("map.grid", grid)
-        if g <= 0.0:
-            raise ConfigError("map.grid", f"must be > 0 metres, got {grid!r}")
+        g = _grid(grid)
         if xmax <= xmin or ymax <= ymin:
             raise ConfigError("map.bounds", f"need xmin < xmax and ymin < ymax, got {bounds!r}")
         nx = math.floor((xmax - xmin) / g + 1e-9) + 1
         ny = math.floor((ymax - ymin) / g + 1e-9) + 1
-        if nx * ny * BYTES_PER_NODE > MAX_MEMORY_BYTES:
-            need = nx * ny * BYTES_PER_NODE / 1024**3
-            raise ConfigError(
-                "map.grid",
-                f"{nx} x {ny} = {nx * ny:,} nodes would need about {need:.1f} GiB "
-                f"(limit {MAX_MEMORY_BYTES / 1024**3:.0f} GiB); use a larger grid spacing",
-            )
+        _check_memory(nx, ny)  # before allocating the (ny, nx) mask
         return cls(xmin=xmin, ymin=ymin, grid=g, blocked=np.zeros((ny, nx), bool), **kwargs)
 
     @property
