@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 
@@ -34,6 +35,20 @@ def _priced(graph: Graph, nodes: np.ndarray, edge_sum: float) -> tuple[float, fl
             f"internal error: path_cost gives {cost!r} but the graph's edges sum to {edge_sum!r}"
         )
     return cost, length, threat
+
+
+def _path_fields(graph: Graph, nodes: np.ndarray, edge_sum: float) -> dict[str, Any]:
+    """The ``PlanResult`` fields of a found path, priced by :func:`_priced`."""
+    cost, length, threat = _priced(graph, nodes, edge_sum)
+    return {"status": SOLVED, "nodes": nodes, "waypoints": graph.path_xy(nodes), "cost": cost,
+            "length": length, "threat_cost": threat}  # fmt: skip
+
+
+def _no_path_fields(message: str) -> dict[str, Any]:
+    """The ``PlanResult`` fields when there is no path, with the reason."""
+    return {"status": NO_PATH, "nodes": np.zeros(0, np.int64), "waypoints": np.zeros((0, 2)),
+            "cost": math.inf, "length": math.inf, "threat_cost": math.inf, "gap": math.inf,
+            "best_iteration": 0, "message": message}  # fmt: skip
 
 
 def _gap(cost: float, optimum: float) -> float:
@@ -127,32 +142,13 @@ def plan(
                 f"{len(exact.nodes)} nodes)"
             )
         )
-        return PlanResult(
-            status=NO_PATH,
-            nodes=np.zeros(0, np.int64),
-            waypoints=np.zeros((0, 2)),
-            cost=math.inf,
-            length=math.inf,
-            threat_cost=math.inf,
-            gap=math.inf,
-            best_iteration=0,
-            message=why,
-            **common,
-        )
+        return PlanResult(**_no_path_fields(why), **common)
     problem_ = graph.check_path(out.nodes, config.max_nodes)
     if problem_ is not None:
         raise RuntimeError(f"internal error: the colony's path {problem_}")
-    cost, length, threat = _priced(graph, out.nodes, out.edge_cost)
+    found = _path_fields(graph, out.nodes, out.edge_cost)
     return PlanResult(
-        status=SOLVED,
-        nodes=out.nodes,
-        waypoints=graph.path_xy(out.nodes),
-        cost=cost,
-        length=length,
-        threat_cost=threat,
-        gap=_gap(cost, optimum),
-        best_iteration=out.best_iteration,
-        **common,
+        **found, gap=_gap(found["cost"], optimum), best_iteration=out.best_iteration, **common
     )
 
 
@@ -160,38 +156,11 @@ def _from_exact(
     graph: Graph, config: PlannerConfig, exact: ExactResult, optimum: float, elapsed: float
 ) -> PlanResult:
     extra = {"unconstrained_nodes": exact.unconstrained_nodes, "exact_status": exact.status}
+    common = dict(algorithm="dijkstra", optimal_cost=optimum, history=_empty_history(),
+                  time_s=elapsed, extra=extra)  # fmt: skip
     if not exact.solved:
-        return PlanResult(
-            algorithm="dijkstra",
-            status=NO_PATH,
-            nodes=np.zeros(0, np.int64),
-            waypoints=np.zeros((0, 2)),
-            cost=math.inf,
-            length=math.inf,
-            threat_cost=math.inf,
-            optimal_cost=optimum,
-            gap=math.inf,
-            arrival_rate=0.0,
-            best_iteration=0,
-            history=_empty_history(),
-            time_s=elapsed,
-            message=exact.message,
-            extra=extra,
-        )
-    cost, length, threat = _priced(graph, exact.nodes, exact.cost)
+        return PlanResult(**_no_path_fields(exact.message), arrival_rate=0.0, **common)
     return PlanResult(
-        algorithm="dijkstra",
-        status=SOLVED,
-        nodes=exact.nodes,
-        waypoints=graph.path_xy(exact.nodes),
-        cost=cost,
-        length=length,
-        threat_cost=threat,
-        optimal_cost=optimum,
-        gap=0.0,
-        arrival_rate=1.0,
-        best_iteration=0,
-        history=_empty_history(),
-        time_s=elapsed,
-        extra=extra,
-    )
+        **_path_fields(graph, exact.nodes, exact.cost), gap=0.0, arrival_rate=1.0,
+        best_iteration=0, **common,
+    )  # fmt: skip
