@@ -51,13 +51,10 @@ from typing import Any
 import numpy as np
 
 import scenarios
-from scenarios.errors import ScenarioError
+from scenarios.errors import EXIT_BAD_INPUT, EXIT_REGRESSION, ScenarioError
 from scenarios.io import write_json
 from scenarios.loader import Scenario, bundled, load_scenario
 from scenarios.report import table
-
-#: Exit code of ``antpath baseline`` when a figure regressed (``scenarios.cli.EXIT_REGRESSION``).
-EXIT_REGRESSION = 4
 
 #: Tracking figure -> (relative tolerance, absolute floor in the figure's unit); see above.
 TOLERANCES: dict[str, tuple[float, float]] = {
@@ -347,7 +344,7 @@ def run_baseline_command(names: list[str] | tuple[str, ...], update: bool = Fals
             lines += [str(f) for f in found]
     except BaselineError as exc:
         print(f"antpath: error: {exc}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     print(table(rows, _HEADER))
     for line in lines:
         print(line)

@@ -13,14 +13,11 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
-from scenarios.errors import ScenarioError
+from scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, ScenarioError
+from scenarios.errors import EXIT_REGRESSION as EXIT_REGRESSION  # re-exported: antpath baseline
 from scenarios.io import write_json
 from scenarios.loader import Scenario, bundled, load_scenario
 from scenarios.progress import Progress
-
-EXIT_BAD_INPUT = 2
-EXIT_NO_PATH = 3
-EXIT_REGRESSION = 4
 
 
 def _add_scenario_args(p: argparse.ArgumentParser) -> None:
@@ -139,27 +136,19 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
 
 def _cmd_plan(args: argparse.Namespace) -> int:
     from scenarios.report import plan_rows
-    from scenarios.runner import plan_scenario
+    from scenarios.runner import RunResult, plan_scenario
 
     scenario = _load(args)
     _check_file(args.json, "--json")
     bar = Progress("planning")
-    _, result = plan_scenario(scenario, progress=bar)
+    graph, result = plan_scenario(scenario, progress=bar)
     bar.close()
     print(f"scenario {scenario.name} (seed {scenario.seed})")
     print(plan_rows([result]))
     if not result.solved:
         print(f"no path: {result.message}", file=sys.stderr)
     if args.json is not None:
-        data = {
-            "scenario": {
-                "name": scenario.name,
-                "seed": scenario.seed,
-                "source": str(scenario.source),
-            },
-            "plan": result.to_dict(),
-        }
-        write_json(args.json, data)
+        write_json(args.json, RunResult(scenario, graph, result).to_dict())
         print(f"wrote {_display(args.json)}")
     return 0 if result.solved else EXIT_NO_PATH
 

@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+#: Exit codes of the ``antpath`` command: bad input, no path found, a baseline regressed.
+EXIT_BAD_INPUT = 2
+EXIT_NO_PATH = 3
+EXIT_REGRESSION = 4
+
 
 class ScenarioError(ValueError):
     """A scenario (or a command-line override) is invalid.
