@@ -12,9 +12,8 @@ import argparse
 import time
 
 import numpy as np
+from antpath.planner import PlannerConfig, plan
 from cases import map_case, table1
-
-from planner import PlannerConfig, plan
 
 VARIANTS: list[tuple[str, dict]] = [
     ("default", {}),

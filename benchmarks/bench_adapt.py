@@ -22,10 +22,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from planner import build_graph, plan  # noqa: E402
-from planner.cost import point_segment_distance  # noqa: E402
-from planner.warmup import warm_up  # noqa: E402
-from scenarios.loader import load_scenario  # noqa: E402
+from antpath.planner import build_graph, plan  # noqa: E402
+from antpath.planner.cost import point_segment_distance  # noqa: E402
+from antpath.planner.warmup import warm_up  # noqa: E402
+from antpath.scenarios.loader import load_scenario  # noqa: E402
 
 
 def trial(name: str, weight: float | None, seed: int) -> dict[str, float]:

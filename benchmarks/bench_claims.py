@@ -20,9 +20,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from scenarios.closed_loop import drive  # noqa: E402
-from scenarios.loader import load_scenario  # noqa: E402
-from scenarios.runner import plan_scenario  # noqa: E402
+from antpath.scenarios.closed_loop import drive  # noqa: E402
+from antpath.scenarios.loader import load_scenario  # noqa: E402
+from antpath.scenarios.runner import plan_scenario  # noqa: E402
 
 PLANNERS = [
     ("aco-gf", ["planner.algorithm=aco-gf"]),

@@ -13,10 +13,8 @@ import argparse
 import time
 
 import numpy as np
+from antpath.planner import colony, plan
 from cases import map_case
-
-import planner.colony
-from planner import plan
 
 HELD_OUT = [
     ("den520d.map", 20, 11, 0),
@@ -35,9 +33,9 @@ def main() -> None:
     ap.add_argument("--window", type=int, default=None, help="override the window (0 = off)")
     args = ap.parse_args()
     if args.window is not None:
-        planner.colony.WINDOW = args.window
+        colony.WINDOW = args.window
     t0 = time.perf_counter()
-    print(f"window {planner.colony.WINDOW}, {args.seeds} seeds, 32 ants x 300 iterations\n")
+    print(f"window {colony.WINDOW}, {args.seeds} seeds, 32 ants x 300 iterations\n")
     print("| case | size | optimum nodes | success | median gap | worst gap | s/plan |")
     print("|---|---|---|---|---|---|---|")
     for name, n_threats, seed, corner in HELD_OUT:

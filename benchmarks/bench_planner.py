@@ -17,10 +17,9 @@ import argparse
 import time
 
 import numpy as np
+from antpath.planner import PlannerConfig, Problem, build_graph, plan
+from antpath.planner.colony import run_colony
 from cases import MAPS, Case, map_case, table1
-
-from planner import PlannerConfig, Problem, build_graph, plan
-from planner.colony import run_colony
 
 COLONIES = ("aco-gf", "paper", "ant-system")
 
@@ -137,7 +136,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="fewer seeds and runs")
     args = ap.parse_args()
     t0 = time.perf_counter()
-    from planner.warmup import warm_up
+    from antpath.planner.warmup import warm_up
 
     print(f"JIT warm-up (compile or load cache): {warm_up():.2f} s")
     seeds = 5 if args.quick else 20

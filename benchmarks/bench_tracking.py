@@ -17,10 +17,9 @@ import time
 from pathlib import Path
 
 import numpy as np
-
-from scenarios.closed_loop import drive
-from scenarios.loader import DATA_DIR, Scenario, bundled, load_scenario
-from scenarios.runner import plan_scenario, rngs
+from antpath.scenarios.closed_loop import drive
+from antpath.scenarios.loader import DATA_DIR, Scenario, bundled, load_scenario
+from antpath.scenarios.runner import plan_scenario, rngs
 
 TARGETS = {"rms_m": 0.030, "max_m": 0.150, "steady_state_m": 0.002, "final_error_m": 0.010}
 

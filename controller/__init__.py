@@ -7,12 +7,12 @@ Public API: :class:`ControllerConfig`, :class:`TrackPath`, :func:`pursue`,
 :func:`cross_track` and :class:`ConfigError`. Never imports pymunk or :mod:`sim`.
 """
 
-from controller.config import ControllerConfig
-from controller.design import MotorModel, design_pi, predict, step_figures
-from controller.errors import ConfigError
-from controller.metrics import TrackingMetrics, cross_track, tracking_metrics
-from controller.pid import PIGains, pi_step
-from controller.pursuit import (
+from antpath.controller.config import ControllerConfig
+from antpath.controller.design import MotorModel, design_pi, predict, step_figures
+from antpath.controller.errors import ConfigError
+from antpath.controller.metrics import TrackingMetrics, cross_track, tracking_metrics
+from antpath.controller.pid import PIGains, pi_step
+from antpath.controller.pursuit import (
     TrackPath,
     curvature,
     pursue,

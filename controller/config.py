@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from controller.errors import ConfigError
+from antpath.controller.errors import ConfigError
 
 
 def _check(field: str, value: float, lo: float, hi: float, *, lo_open: bool = False) -> None:

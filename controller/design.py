@@ -23,8 +23,7 @@ from typing import Any
 
 import control as ct
 import numpy as np
-
-from controller.pid import PIGains
+from antpath.controller.pid import PIGains
 
 #: Settling band of the step-response figures (python-control's default).
 SETTLING_BAND = 0.02  # [-]

@@ -20,9 +20,8 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
+from antpath.controller.pursuit import turn_angles
 from numpy.typing import ArrayLike, NDArray
-
-from controller.pursuit import turn_angles
 
 #: Smallest heading change (rad) that makes a vertex a corner.
 CORNER_EPS = 1e-6

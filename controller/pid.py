@@ -15,11 +15,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-import numba
 import numpy as np
+from antpath.controller.errors import ConfigError
 from numpy.typing import NDArray
 
-from controller.errors import ConfigError
+from antpath._numba import njit
 
 # Layout of the PI buffer.
 C_KP, C_KI, C_TS, C_UMIN, C_UMAX, C_SP_L, C_SP_R, C_I_L, C_I_R = range(9)
@@ -66,7 +66,7 @@ class PIGains:
         return c
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _one(c: NDArray[np.float64], k: int, sp: float, y: float) -> float:
     e = sp - y
     u = c[C_KP] * e + c[C_I_L + k]
@@ -76,7 +76,7 @@ def _one(c: NDArray[np.float64], k: int, sp: float, y: float) -> float:
     return min(max(u, lo), hi)
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def pi_step(c: NDArray[np.float64], w_left: float, w_right: float) -> tuple[float, float]:
     """One PI step for both wheels.
 

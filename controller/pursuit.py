@@ -24,11 +24,11 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numba
 import numpy as np
+from antpath.controller.config import ControllerConfig
 from numpy.typing import NDArray
 
-from controller.config import ControllerConfig
+from antpath._numba import njit
 
 TRACK, ROTATE, DONE = 0.0, 1.0, 2.0  # phases
 # Parameter vector layout.
@@ -131,7 +131,7 @@ def pursuit_params(cfg: ControllerConfig) -> NDArray[np.float64]:
     return p
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def curvature(x: float, y: float, heading: float, tx: float, ty: float) -> float:
     """Pure-pursuit curvature ``2 sin(alpha) / d`` towards target ``(tx, ty)``, 1/m."""
     dx, dy = tx - x, ty - y
@@ -142,12 +142,12 @@ def curvature(x: float, y: float, heading: float, tx: float, ty: float) -> float
     return 2.0 * lat / d2
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _rotate(err: float, w_prev: float, p: NDArray[np.float64]) -> float:
     """Yaw-rate command of the turn-in-place profile for heading error ``err``."""
     mag = min(p[K_YAW], math.sqrt(2.0 * p[K_YACC] * abs(err)), 6.0 * abs(err))
@@ -156,7 +156,7 @@ def _rotate(err: float, w_prev: float, p: NDArray[np.float64]) -> float:
     return min(max(w, w_prev - step), w_prev + step)
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def pursue(
     pts: NDArray[np.float64],
     cum: NDArray[np.float64],

@@ -4,22 +4,15 @@ Public API: :class:`Problem`, :class:`PlannerConfig`, :func:`build_graph`, :func
 :class:`PlanResult`, and the cost model in :mod:`planner.cost`.
 """
 
-from pathlib import Path as _Path
-
-from planner.api import plan
-from planner.config import ALGORITHMS, PlannerConfig
-from planner.cost import edge_cost, node_threat, path_cost, segment_threat
-from planner.dijkstra import ExactResult, solve_exact
-from planner.errors import ConfigError, MapFormatError
-from planner.graph import Graph, build_graph
-from planner.kernel_cache import ensure_fresh_cache
-from planner.movingai import load_map, parse_map
-from planner.problem import Problem
-from planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
-
-# Before any compiled planner function is first called (numba loads its cache then, not at
-# import): drop cached kernels compiled from other sources of this package.
-ensure_fresh_cache([_Path(__file__).resolve().parent], "antpath-planner-kernels.sha256")
+from antpath.planner.api import plan
+from antpath.planner.config import ALGORITHMS, PlannerConfig
+from antpath.planner.cost import edge_cost, node_threat, path_cost, segment_threat
+from antpath.planner.dijkstra import ExactResult, solve_exact
+from antpath.planner.errors import ConfigError, MapFormatError
+from antpath.planner.graph import Graph, build_graph
+from antpath.planner.movingai import load_map, parse_map
+from antpath.planner.problem import Problem
+from antpath.planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
 
 __all__ = [
     "ALGORITHMS",
@@ -36,7 +29,6 @@ __all__ = [
     "Problem",
     "build_graph",
     "edge_cost",
-    "ensure_fresh_cache",
     "load_map",
     "node_threat",
     "parse_map",

@@ -8,14 +8,13 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-
-from planner.colony import run_colony
-from planner.config import PlannerConfig
-from planner.cost import path_cost
-from planner.dijkstra import ExactResult, solve_exact
-from planner.graph import Graph, build_graph
-from planner.problem import Problem
-from planner.result import NO_PATH, SOLVED, History, PlanResult
+from antpath.planner.colony import run_colony
+from antpath.planner.config import PlannerConfig
+from antpath.planner.cost import path_cost
+from antpath.planner.dijkstra import ExactResult, solve_exact
+from antpath.planner.graph import Graph, build_graph
+from antpath.planner.problem import Problem
+from antpath.planner.result import NO_PATH, SOLVED, History, PlanResult
 
 #: Relative tolerance between ``path_cost`` and the sum of the graph's edge costs.
 _PRICE_RTOL = 1e-9
@@ -96,7 +95,7 @@ def plan(
     ConfigError
         If the start or goal node is not usable, or ``snapshot_every`` is negative.
     """
-    from planner.errors import ConfigError
+    from antpath.planner.errors import ConfigError
 
     if (
         isinstance(snapshot_every, bool)

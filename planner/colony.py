@@ -31,12 +31,11 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from antpath.planner import colony_kernel as ck
+from antpath.planner.config import PlannerConfig
+from antpath.planner.graph import Graph
+from antpath.planner.result import History, PheromoneSnapshots
 from numpy.typing import NDArray
-
-from planner import colony_kernel as ck
-from planner.config import PlannerConfig
-from planner.graph import Graph
-from planner.result import History, PheromoneSnapshots
 
 #: Path nodes per window of the ``aco-gf`` window re-routing (see ``docs/planner.md``).
 WINDOW = 64

@@ -18,12 +18,12 @@ one 64-bit seed: results do not depend on how the iterations are split into chun
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+from antpath.planner.local_search import dir_to as _dir_to
+from antpath.planner.local_search import edge_sum as _edge_sum
+from antpath.planner.local_search import local_search as _local_search
+from antpath.planner.local_search import window_search as _window_search
 
-from planner.local_search import dir_to as _dir_to
-from planner.local_search import edge_sum as _edge_sum
-from planner.local_search import local_search as _local_search
-from planner.local_search import window_search as _window_search
+from antpath._numba import njit
 
 #: Indices into the float state vector ``fstate``.
 F_SCALE, F_TMIN, F_TMAX, F_BEST, F_LAST_IN = 0, 1, 2, 3, 4

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, fields
 
-from planner.errors import ConfigError
+from antpath.planner.errors import ConfigError
 
 #: Algorithms :func:`planner.plan` knows.
 ALGORITHMS = ("aco-gf", "paper", "ant-system", "dijkstra")

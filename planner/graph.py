@@ -16,12 +16,11 @@ import itertools
 from dataclasses import dataclass
 
 import numpy as np
+from antpath.planner.cost import edge_cost, node_threat
+from antpath.planner.errors import ConfigError
+from antpath.planner.graph_kernels import edge_geometry
+from antpath.planner.problem import Problem
 from numpy.typing import NDArray
-
-from planner.cost import edge_cost, node_threat
-from planner.errors import ConfigError
-from planner.graph_kernels import edge_geometry
-from planner.problem import Problem
 
 #: Neighbour offsets (dc, dr) in the order E, NE, N, NW, W, SW, S, SE; ``OPPOSITE[k]`` is the
 #: reverse direction of ``k``.

@@ -9,9 +9,10 @@ threat: a 512 x 512 map with 30 threats builds in well under a second.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit, prange
+from antpath.planner.cost import ON_LINE  # the same on-line test as segment_threat
+from numba import prange
 
-from planner.cost import ON_LINE  # the same on-line test as segment_threat
+from antpath._numba import njit
 
 
 @njit(cache=True, parallel=True, error_model="numpy")

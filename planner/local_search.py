@@ -13,7 +13,8 @@ at the exact solver or a cost-to-go.  Compiled with numba and called from
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from antpath._numba import njit
 
 
 @njit(cache=True, inline="always")

@@ -10,8 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-
-from planner.errors import MapFormatError
+from antpath.planner.errors import MapFormatError
 
 #: Characters that count as passable; every other character is blocked.
 FREE_CHARS = frozenset(".GS")

@@ -6,9 +6,8 @@ import math
 from dataclasses import dataclass, field
 
 import numpy as np
+from antpath.planner.errors import ConfigError
 from numpy.typing import NDArray
-
-from planner.errors import ConfigError
 
 #: Bytes of planner state per grid node (graph tables, pheromone, colony buffers), used to
 #: refuse grids that will not fit in memory before any work is done.

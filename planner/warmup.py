@@ -5,10 +5,9 @@ from __future__ import annotations
 import time
 
 import numpy as np
-
-from planner.api import plan
-from planner.config import ALGORITHMS, PlannerConfig
-from planner.problem import Problem
+from antpath.planner.api import plan
+from antpath.planner.config import ALGORITHMS, PlannerConfig
+from antpath.planner.problem import Problem
 
 
 def warm_up() -> float:

@@ -2,7 +2,7 @@
 and the ``antpath`` command line.
 """
 
-from scenarios.errors import ScenarioError
-from scenarios.loader import Scenario, bundled, load_scenario, resolve
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.loader import Scenario, bundled, load_scenario, resolve
 
 __all__ = ["Scenario", "ScenarioError", "bundled", "load_scenario", "resolve"]

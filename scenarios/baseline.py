@@ -49,12 +49,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_REGRESSION, ScenarioError
+from antpath.scenarios.io import write_json
+from antpath.scenarios.loader import Scenario, bundled, load_scenario
+from antpath.scenarios.report import table
 
-import scenarios
-from scenarios.errors import EXIT_BAD_INPUT, EXIT_REGRESSION, ScenarioError
-from scenarios.io import write_json
-from scenarios.loader import Scenario, bundled, load_scenario
-from scenarios.report import table
+from antpath import scenarios
 
 #: Tracking figure -> (relative tolerance, absolute floor in the figure's unit); see above.
 TOLERANCES: dict[str, tuple[float, float]] = {
@@ -154,7 +154,7 @@ def versions() -> dict[str, str]:
 
 def measure(scenario: Scenario) -> dict[str, Any]:
     """Run ``scenario`` headless (no recording, no snapshots) and collect its baseline figures."""
-    from scenarios.runner import run_scenario
+    from antpath.scenarios.runner import run_scenario
 
     run = run_scenario(scenario, simulate=True, snapshots=False)
     p = run.plan

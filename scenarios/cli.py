@@ -13,11 +13,13 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
-from scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, ScenarioError
-from scenarios.errors import EXIT_REGRESSION as EXIT_REGRESSION  # re-exported: antpath baseline
-from scenarios.io import write_json
-from scenarios.loader import Scenario, bundled, load_scenario
-from scenarios.progress import Progress
+from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, ScenarioError
+from antpath.scenarios.errors import (
+    EXIT_REGRESSION as EXIT_REGRESSION,  # re-exported: antpath baseline
+)
+from antpath.scenarios.io import write_json
+from antpath.scenarios.loader import Scenario, bundled, load_scenario
+from antpath.scenarios.progress import Progress
 
 
 def _add_scenario_args(p: argparse.ArgumentParser) -> None:
@@ -115,7 +117,7 @@ def _rerun_command() -> str:
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
-    from scenarios.report import table
+    from antpath.scenarios.report import table
 
     rows = []
     for path in bundled():
@@ -126,7 +128,7 @@ def _cmd_list(args: argparse.Namespace) -> int:
 
 
 def _cmd_warmup(args: argparse.Namespace) -> int:
-    from scenarios.warmup import warm_up
+    from antpath.scenarios.warmup import warm_up
 
     print("compiling the numba kernels (cached for later runs) ...", flush=True)
     times = warm_up()
@@ -135,8 +137,8 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
-    from scenarios.report import plan_rows
-    from scenarios.runner import RunResult, plan_scenario
+    from antpath.scenarios.report import plan_rows
+    from antpath.scenarios.runner import RunResult, plan_scenario
 
     scenario = _load(args)
     _check_file(args.json, "--json")
@@ -154,8 +156,8 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from scenarios.report import plan_rows, tracking_rows
-    from scenarios.runner import run_scenario
+    from antpath.scenarios.report import plan_rows, tracking_rows
+    from antpath.scenarios.runner import run_scenario
 
     scenario = _load(args)
     _check_folder(args.out, "--out")
@@ -175,7 +177,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     print(tracking_rows(run.drive.metrics.to_dict()))
     written = []
     if not args.no_record:
-        from scenarios.recording import write_recording
+        from antpath.scenarios.recording import write_recording
 
         rrd = args.out / f"{scenario.name}.rrd"
         write_recording(rrd, scenario, run.graph, run.plan, run.drive)
@@ -193,7 +195,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_tune(args: argparse.Namespace) -> int:
-    from scenarios.tuning import format_tune, tune_report
+    from antpath.scenarios.tuning import format_tune, tune_report
 
     scenario = load_scenario(args.scenario, args.overrides)
     print(format_tune(tune_report(scenario)))
@@ -201,7 +203,7 @@ def _cmd_tune(args: argparse.Namespace) -> int:
 
 
 def _cmd_figures(args: argparse.Namespace) -> int:
-    from scenarios.figures import write_figures
+    from antpath.scenarios.figures import write_figures
 
     if args.seeds < 1:
         raise ScenarioError("--seeds", "", f"must be >= 1, got {args.seeds}")
@@ -217,7 +219,7 @@ def _cmd_figures(args: argparse.Namespace) -> int:
 
 
 def _cmd_baseline(args: argparse.Namespace) -> int:
-    from scenarios.baseline import run_baseline_command
+    from antpath.scenarios.baseline import run_baseline_command
 
     return run_baseline_command(args.names, update=args.update)
 

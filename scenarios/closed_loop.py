@@ -17,17 +17,13 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from pathlib import Path
 
-import numba
 import numpy as np
-from numpy.typing import NDArray
-
-from controller.config import ControllerConfig
-from controller.design import MotorModel, design_pi
-from controller.metrics import TrackingMetrics, cross_track, tracking_metrics
-from controller.pid import C_SP_L, C_SP_R, PIGains, pi_step
-from controller.pursuit import (
+from antpath.controller.config import ControllerConfig
+from antpath.controller.design import MotorModel, design_pi
+from antpath.controller.metrics import TrackingMetrics, cross_track, tracking_metrics
+from antpath.controller.pid import C_SP_L, C_SP_R, PIGains, pi_step
+from antpath.controller.pursuit import (
     DONE,
     K_DT,
     O_LX,
@@ -41,17 +37,12 @@ from controller.pursuit import (
     tracker_state,
     wheel_setpoints,
 )
-from planner import ensure_fresh_cache
-from scenarios.loader import Scenario
-from sim import RobotConfig, Simulator, WorldGeometry, world_geometry
-from sim.drive import encoder, wheel_forces
+from antpath.scenarios.loader import Scenario
+from antpath.sim import RobotConfig, Simulator, WorldGeometry, world_geometry
+from antpath.sim.drive import encoder, wheel_forces
+from numpy.typing import NDArray
 
-# The closed-loop step kernel below embeds sim's and controller's compiled functions; keep
-# their numba caches coherent with all three sources (see planner.kernel_cache).
-_ROOT = Path(__file__).resolve().parents[1]
-ensure_fresh_cache(
-    [_ROOT / "scenarios", _ROOT / "sim", _ROOT / "controller"], "antpath-closed-loop.sha256"
-)
+from antpath._numba import njit
 
 ProgressFn = Callable[[float, float], None]
 
@@ -143,7 +134,7 @@ class DriveResult:
         return float(t[-1] - t[0]) / self.cpu_time_s if self.cpu_time_s > 0 else math.inf
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def pi_drive_step(
     heading: float,
     vx: float,

@@ -53,7 +53,7 @@ def _percent(gap: float) -> str:
 
 def _threat_map(ax: Any, graph: Any, scenario: Any) -> Any:
     """Draw log10 of the Eq. 5 field, the threats and their safety circles on ``ax``."""
-    from scenarios.recording_layers import threat_field_image
+    from antpath.scenarios.recording_layers import threat_field_image
 
     p = graph.problem
     img, (lo, hi) = threat_field_image(graph.eps, graph.usable, (p.ny, p.nx))
@@ -323,9 +323,10 @@ def write_figures(
         ``fig1_tracks.png``, ``fig2_convergence.png`` and, with ``tracking``,
         ``fig3_tracking.png``.
     """
-    import planner
-    from planner import build_graph
-    from scenarios.loader import load_scenario, with_planner
+    from antpath.planner import build_graph
+    from antpath.scenarios.loader import load_scenario, with_planner
+
+    from antpath import planner
 
     if seeds < 1:
         raise ValueError(f"seeds must be >= 1, got {seeds!r}")
@@ -379,7 +380,7 @@ def write_figures(
     paths.append(_save(fig, out / "fig2_convergence.png"))
 
     if tracking:
-        from scenarios.runner import run_scenario
+        from antpath.scenarios.runner import run_scenario
 
         run = run_scenario(sc)
         tick()

@@ -11,7 +11,7 @@ import dataclasses
 import inspect
 import re
 
-from scenarios.loader import TABLES
+from antpath.scenarios.loader import TABLES
 
 _TOP = [
     ("name", "file stem", "Names the output files (`recordings/<name>.rrd`, `.json`)."),

@@ -15,13 +15,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from antpath.controller.config import ControllerConfig
+from antpath.planner import ConfigError, MapFormatError, PlannerConfig, Problem, load_map
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.schema import bind, check_keys, convert, suggest
+from antpath.sim.config import FaultConfig, RobotConfig
 from numpy.typing import NDArray
-
-from controller.config import ControllerConfig
-from planner import ConfigError, MapFormatError, PlannerConfig, Problem, load_map
-from scenarios.errors import ScenarioError
-from scenarios.schema import bind, check_keys, convert, suggest
-from sim.config import FaultConfig, RobotConfig
 
 #: Folder of the bundled scenarios.
 DATA_DIR = Path(__file__).resolve().parent / "data"

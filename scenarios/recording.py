@@ -18,11 +18,10 @@ from typing import Any
 import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
+from antpath.scenarios.io import atomic_path
+from antpath.scenarios.recording_layers import log_colony, log_drive, log_world
 from numpy.typing import NDArray
 from rerun.error_utils import catch_and_log_exceptions
-
-from scenarios.io import atomic_path
-from scenarios.recording_layers import log_colony, log_drive, log_world
 
 #: Every entity a recording may hold, with what it shows. ``world/occupancy`` only appears
 #: for maps with an occupancy grid, ``world/threat_field`` only with threats, and the

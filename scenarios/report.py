@@ -5,7 +5,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
-from planner import PlanResult
+from antpath.planner import PlanResult
 
 
 def table(rows: Sequence[Sequence[Any]], header: Sequence[str]) -> str:

@@ -12,11 +12,11 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from antpath.planner import ConfigError, Graph, PlanResult, build_graph
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.loader import Scenario
 
-import planner
-from planner import ConfigError, Graph, PlanResult, build_graph
-from scenarios.errors import ScenarioError
-from scenarios.loader import Scenario
+from antpath import planner
 
 ProgressFn = Callable[[float, float], None]
 
@@ -125,7 +125,7 @@ def run_scenario(
     graph, result = plan_scenario(scenario, snapshots=snapshots, progress=plan_progress)
     drive = None
     if simulate and result.solved:
-        from scenarios.closed_loop import drive as drive_fn
+        from antpath.scenarios.closed_loop import drive as drive_fn
 
         _, sim_rng = rngs(scenario.seed)
         drive = drive_fn(scenario, result.waypoints, sim_rng, progress=drive_progress)

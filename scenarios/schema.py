@@ -15,7 +15,7 @@ import types
 import typing
 from typing import Any, TypeVar
 
-from scenarios.errors import ScenarioError
+from antpath.scenarios.errors import ScenarioError
 
 T = TypeVar("T")
 

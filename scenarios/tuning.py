@@ -18,12 +18,11 @@ import math
 from typing import Any
 
 import numpy as np
-
-from controller.design import predict, step_figures
-from controller.pid import C_SP_L, C_SP_R
-from scenarios.closed_loop import motor_model, pi_drive_step, wheel_gains
-from scenarios.loader import Scenario
-from sim import FaultConfig, Simulator, world_geometry
+from antpath.controller.design import predict, step_figures
+from antpath.controller.pid import C_SP_L, C_SP_R
+from antpath.scenarios.closed_loop import motor_model, pi_drive_step, wheel_gains
+from antpath.scenarios.loader import Scenario
+from antpath.sim import FaultConfig, Simulator, world_geometry
 
 BASE_SPEED = 0.5  # [m/s] rim speed before the step
 STEP_SPEED = 0.1  # [m/s] size of the step (small enough not to saturate duty or torque)

@@ -10,9 +10,8 @@ from __future__ import annotations
 import time
 
 import numpy as np
-
-from planner.warmup import warm_up as warm_up_planner
-from scenarios.loader import load_scenario
+from antpath.planner.warmup import warm_up as warm_up_planner
+from antpath.scenarios.loader import load_scenario
 
 
 def warm_up() -> dict[str, float]:
@@ -26,7 +25,7 @@ def warm_up() -> dict[str, float]:
     t0 = time.perf_counter()
     planner_s = warm_up_planner()
     t1 = time.perf_counter()
-    from scenarios.closed_loop import drive
+    from antpath.scenarios.closed_loop import drive
 
     scenario = load_scenario("paper_table1")
     waypoints = np.array([[0.0, 0.0], [2.0, 2.0], [4.0, 2.0]])

@@ -6,11 +6,11 @@ the step-kernel parts for :meth:`Simulator.run_kernel` (:func:`duty_step`, :func
 :func:`wheel_forces`) and :class:`ConfigError`.
 """
 
-from sim.config import FaultConfig, RobotConfig
-from sim.drive import duty_step, encoder, wheel_forces
-from sim.errors import ConfigError
-from sim.simulator import RobotState, Simulator
-from sim.world import WorldGeometry, merge_cells, world_geometry
+from antpath.sim.config import FaultConfig, RobotConfig
+from antpath.sim.drive import duty_step, encoder, wheel_forces
+from antpath.sim.errors import ConfigError
+from antpath.sim.simulator import RobotState, Simulator
+from antpath.sim.world import WorldGeometry, merge_cells, world_geometry
 
 __all__ = [
     "ConfigError",

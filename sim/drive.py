@@ -23,11 +23,11 @@ from __future__ import annotations
 
 import math
 
-import numba
 import numpy as np
+from antpath.sim.config import FaultConfig, RobotConfig
 from numpy.typing import NDArray
 
-from sim.config import FaultConfig, RobotConfig
+from antpath._numba import njit
 
 G = 9.81  # [m/s^2]
 V_SMOOTH = 0.01  # [m/s] speed scale that smooths rolling resistance through zero
@@ -66,7 +66,7 @@ def drive_buffer(robot: RobotConfig, faults: FaultConfig) -> NDArray[np.float64]
     return p
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def _wheel(i: int, v_g: float, duty: float, f_lat: float, p: NDArray[np.float64]) -> float:
     """Advance wheel ``i`` one step; returns its traction force on the chassis (N)."""
     r = p[P_R]
@@ -99,7 +99,7 @@ def _wheel(i: int, v_g: float, duty: float, f_lat: float, p: NDArray[np.float64]
     return f
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def wheel_forces(
     heading: float,
     vx: float,
@@ -158,7 +158,7 @@ def wheel_forces(
     return fx, fy, b * (fr - fl)
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def encoder(
     heading: float, vx: float, vy: float, omega: float, p: NDArray[np.float64]
 ) -> tuple[float, float]:
@@ -170,7 +170,7 @@ def encoder(
     return wl, wr
 
 
-@numba.njit(cache=True)
+@njit(cache=True)
 def duty_step(
     heading: float,
     vx: float,

@@ -15,10 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import pymunk
-from numpy.typing import NDArray
-
-from sim.config import FaultConfig, RobotConfig
-from sim.drive import (
+from antpath.sim.config import FaultConfig, RobotConfig
+from antpath.sim.drive import (
     S_ENERGY,
     S_SLIP,
     S_SPIN,
@@ -27,7 +25,8 @@ from sim.drive import (
     duty_step,
     encoder,
 )
-from sim.world import BOX, POST, ROBOT, WALL, WorldGeometry, add_static
+from antpath.sim.world import BOX, POST, ROBOT, WALL, WorldGeometry, add_static
+from numpy.typing import NDArray
 
 try:  # the C functions behind pymunk's Body and Space (same library, fewer layers)
     from pymunk._chipmunk import lib as _cp

@@ -7,7 +7,7 @@ import inspect
 
 import pytest
 
-PACKAGES = ("planner", "sim", "controller", "scenarios")
+PACKAGES = ("antpath", "antpath.planner", "antpath.sim", "antpath.controller", "antpath.scenarios")
 
 
 @pytest.mark.parametrize("name", PACKAGES)

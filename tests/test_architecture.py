@@ -26,10 +26,19 @@ def _imports(path: Path) -> set[str]:
     names: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
-            names |= {a.name.split(".")[0] for a in node.names}
+            names |= {_top(a.name) for a in node.names}
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names.add(node.module.split(".")[0])
+            if node.module == "antpath":  # from antpath import planner
+                names |= {a.name for a in node.names}
+            else:
+                names.add(_top(node.module))
     return names
+
+
+def _top(module: str) -> str:
+    """The package an import names: ``antpath.planner.cost`` -> ``planner``."""
+    parts = module.split(".")
+    return parts[1] if parts[0] == "antpath" and len(parts) > 1 else parts[0]
 
 
 @pytest.mark.parametrize("package", sorted(FORBIDDEN))
@@ -43,5 +52,26 @@ def test_package_imports_nothing_downstream(package: str) -> None:
 
 def test_the_architecture_check_can_fail(tmp_path: Path) -> None:
     bad = tmp_path / "x.py"
-    bad.write_text("import pymunk\nfrom rerun import log\n")
-    assert _imports(bad) == {"pymunk", "rerun"}
+    bad.write_text(
+        "import pymunk\nfrom rerun import log\n"
+        "from antpath.sim import x\nfrom antpath import planner\n"
+    )
+    assert _imports(bad) == {"pymunk", "rerun", "sim", "planner"}
+
+
+def test_every_import_goes_through_the_antpath_namespace() -> None:
+    # Installed, the packages exist only as antpath.<name>; a bare `import sim` would pick up
+    # whatever else is called `sim` (or, from a clone, the folder by accident).
+    bare = {"planner", "sim", "controller", "scenarios"}
+    for path in sorted(ROOT.glob("*/**/*.py")):
+        if ".venv" in path.parts or "build" in path.parts:
+            continue
+        tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+        for node in ast.walk(tree):
+            mods = []
+            if isinstance(node, ast.Import):
+                mods = [a.name for a in node.names]
+            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+                mods = [node.module]
+            for mod in mods:
+                assert mod.split(".")[0] not in bare, f"{path.relative_to(ROOT)} imports {mod}"

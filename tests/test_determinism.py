@@ -14,9 +14,8 @@ import sys
 
 import numpy as np
 import pytest
-
-from scenarios.loader import load_scenario
-from scenarios.runner import plan_scenario
+from antpath.scenarios.loader import load_scenario
+from antpath.scenarios.runner import plan_scenario
 
 CHEAP = ["planner.iterations=10"]
 NOISY = [*CHEAP, "faults.position_noise=0.01", "faults.heading_noise=0.01"]
@@ -27,9 +26,8 @@ def fingerprint(name: str, overrides: list[str], seed: int | None = None) -> dic
     import hashlib
 
     import numpy as np
-
-    from scenarios.loader import load_scenario
-    from scenarios.runner import run_scenario
+    from antpath.scenarios.loader import load_scenario
+    from antpath.scenarios.runner import run_scenario
 
     def sha(a: object) -> str:
         a = np.asarray(a)

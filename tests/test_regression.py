@@ -12,10 +12,10 @@ import json
 from pathlib import Path
 
 import pytest
+from antpath.scenarios import baseline as bl
+from antpath.scenarios.loader import bundled, load_scenario
 
-import scenarios
-from scenarios import baseline as bl
-from scenarios.loader import bundled, load_scenario
+from antpath import scenarios
 
 BASELINES = Path(__file__).parent / "baselines"
 FILES = sorted(BASELINES.glob("*.json"))
@@ -166,6 +166,6 @@ def test_missing_baselines_folder_is_a_clear_error(tmp_path, monkeypatch, capsys
 
 
 def test_cli_exit_code_constant_matches() -> None:
-    from scenarios.cli import EXIT_REGRESSION
+    from antpath.scenarios.cli import EXIT_REGRESSION
 
     assert bl.EXIT_REGRESSION == EXIT_REGRESSION

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
-from controller.design import MotorModel, design_pi, pi_tf, predict, step_figures
-from controller.pid import C_I_L, C_SP_L, C_SP_R, PIGains, pi_step
+from antpath.controller.design import MotorModel, design_pi, pi_tf, predict, step_figures
+from antpath.controller.pid import C_I_L, C_SP_L, C_SP_R, PIGains, pi_step
 
 MODEL = MotorModel(stall_torque=4.0, no_load_speed=18.75, lag=0.01, inertia=0.032, ts=1 / 240)
 

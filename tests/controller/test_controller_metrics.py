@@ -6,8 +6,7 @@ import math
 
 import numpy as np
 import pytest
-
-from controller.metrics import (
+from antpath.controller.metrics import (
     corner_points,
     cross_track,
     min_clearance,

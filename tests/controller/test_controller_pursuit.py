@@ -6,12 +6,9 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
-from hypothesis import strategies as st
-
-from controller.config import ControllerConfig
-from controller.errors import ConfigError
-from controller.pursuit import (
+from antpath.controller.config import ControllerConfig
+from antpath.controller.errors import ConfigError
+from antpath.controller.pursuit import (
     DONE,
     O_LX,
     O_LY,
@@ -27,6 +24,8 @@ from controller.pursuit import (
     turn_angles,
     wheel_setpoints,
 )
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 finite = st.floats(-50, 50, allow_nan=False)
 

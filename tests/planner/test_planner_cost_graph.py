@@ -6,9 +6,7 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import quad
-
-from planner import (
+from antpath.planner import (
     ConfigError,
     Problem,
     build_graph,
@@ -18,8 +16,9 @@ from planner import (
     path_cost,
     segment_threat,
 )
-from planner import cost as cost_mod
-from planner.graph import OPPOSITE
+from antpath.planner import cost as cost_mod
+from antpath.planner.graph import OPPOSITE
+from scipy.integrate import quad
 
 NO_THREATS = np.zeros((0, 2))
 

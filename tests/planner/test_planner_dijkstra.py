@@ -6,9 +6,13 @@ import math
 
 import numpy as np
 import pytest
-
-from planner import Problem, build_graph, solve_exact
-from planner.dijkstra import EXACT_TOO_FEW_NODES, EXACT_TOO_LONG, EXACT_UNREACHABLE, path_edge_sums
+from antpath.planner import Problem, build_graph, solve_exact
+from antpath.planner.dijkstra import (
+    EXACT_TOO_FEW_NODES,
+    EXACT_TOO_LONG,
+    EXACT_UNREACHABLE,
+    path_edge_sums,
+)
 
 
 def _brute_force(graph, max_nodes: int = 0) -> tuple[float, list[int]]:

@@ -7,9 +7,8 @@ import math
 
 import numpy as np
 import pytest
-
-from planner import NO_PATH, SOLVED, PlannerConfig, Problem, build_graph, path_cost, plan
-from planner.colony import explorers
+from antpath.planner import NO_PATH, SOLVED, PlannerConfig, Problem, build_graph, path_cost, plan
+from antpath.planner.colony import explorers
 
 TABLE1 = np.array(
     [[2, 25], [11, 29], [12, 20], [13, 30], [16, 32], [16, 39],
@@ -145,7 +144,7 @@ def test_aco_gf_finds_the_optimum_corridor_on_a_cluttered_map() -> None:
     """
     from pathlib import Path
 
-    from planner import load_map
+    from antpath.planner import load_map
 
     blocked = load_map(
         Path(__file__).resolve().parents[2] / "scenarios/data/maps/random-64-64-20.map"
@@ -216,7 +215,7 @@ def test_window_reroute_refuses_a_detour_longer_than_the_node_budget() -> None:
     # and the cheaper detour over the top row needs 6 new nodes where the budget leaves 4.
     # The re-route must be refused without writing past its scratch buffer (it once did,
     # corrupting the heap at cost.weight = 1 on Table I); py_func runs it with bounds checks.
-    from planner import local_search
+    from antpath.planner import local_search
 
     nx, n = 5, 15
     nbr = np.full((n, 8), -1, np.int32)

@@ -10,11 +10,10 @@ import textwrap
 from pathlib import Path
 
 import pytest
-
-from scenarios.cli import main
-from scenarios.errors import ScenarioError
-from scenarios.loader import load_scenario
-from scenarios.runner import build_scenario_graph
+from antpath.scenarios.cli import main
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.loader import load_scenario
+from antpath.scenarios.runner import build_scenario_graph
 
 BASE = textwrap.dedent(
     """

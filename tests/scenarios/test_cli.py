@@ -8,10 +8,9 @@ import textwrap
 from pathlib import Path
 
 import pytest
-
-from scenarios.cli import main
-from scenarios.keys import readme_with_reference, undocumented
-from scenarios.loader import bundled, load_scenario
+from antpath.scenarios.cli import main
+from antpath.scenarios.keys import readme_with_reference, undocumented
+from antpath.scenarios.loader import bundled, load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 

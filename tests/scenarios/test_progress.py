@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import io
 
-from scenarios.progress import Progress
+from antpath.scenarios.progress import Progress
 
 
 class _Tty(io.StringIO):

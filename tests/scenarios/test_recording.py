@@ -8,14 +8,14 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+from antpath.planner import History, PheromoneSnapshots, PlanResult, build_graph, load_map
+from antpath.scenarios import closed_loop
+from antpath.scenarios import recording as recording
+from antpath.scenarios.loader import load_scenario
+from antpath.scenarios.recording import ENTITIES, read_recording_summary, write_recording
+from antpath.scenarios.recording_layers import quantise_pheromone, threat_field_image
 
-import planner
-import scenarios.recording as recording
-from planner import History, PheromoneSnapshots, PlanResult, build_graph, load_map
-from scenarios import closed_loop
-from scenarios.loader import load_scenario
-from scenarios.recording import ENTITIES, read_recording_summary, write_recording
-from scenarios.recording_layers import quantise_pheromone, threat_field_image
+from antpath import planner
 
 SIM_ENTITIES = {e for e in ENTITIES if "robot" in e or (e.startswith("plots/") and "aco" not in e)}
 

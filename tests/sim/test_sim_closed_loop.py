@@ -8,10 +8,9 @@ import sys
 
 import numpy as np
 import pytest
-
-from scenarios.closed_loop import drive
-from scenarios.loader import load_scenario
-from scenarios.tuning import format_tune, tune_report
+from antpath.scenarios.closed_loop import drive
+from antpath.scenarios.loader import load_scenario
+from antpath.scenarios.tuning import format_tune, tune_report
 
 GRID_PATH = np.array([[0, 0], [4, 0], [4, 4], [8, 8], [8, 12], [12, 12]], dtype=float)
 
@@ -102,7 +101,7 @@ def test_trajectory_is_identical_across_processes() -> None:
 
 @pytest.mark.slow
 def test_bundled_scenario_plan_is_tracked_without_contact() -> None:
-    from scenarios.runner import plan_scenario, rngs
+    from antpath.scenarios.runner import plan_scenario, rngs
 
     sc = load_scenario("paper_table1", overrides=["cost.weight=0.99"])
     _, plan = plan_scenario(sc)

@@ -6,12 +6,18 @@ import math
 
 import numpy as np
 import pytest
+from antpath.sim import (
+    ConfigError,
+    FaultConfig,
+    RobotConfig,
+    Simulator,
+    merge_cells,
+    world_geometry,
+)
+from antpath.sim.drive import drive_buffer, wheel_forces
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
-
-from sim import ConfigError, FaultConfig, RobotConfig, Simulator, merge_cells, world_geometry
-from sim.drive import drive_buffer, wheel_forces
 
 
 def open_world() -> object:

@@ -1,0 +1,39 @@
+"""antpath: ACO path planning with a guidance factor, tracked by a simulated robot.
+
+The one import package. Its parts are subpackages, imported only when used:
+
+* :mod:`antpath.planner` - the grid graph, the Eq. 1-5 cost model, the colonies and the
+  exact solver (knows nothing of pymunk or rerun);
+* :mod:`antpath.controller` - pure pursuit, the wheel PI and its design, tracking metrics;
+* :mod:`antpath.sim` - the pymunk differential-drive robot;
+* :mod:`antpath.scenarios` - scenario files, the runner (the one place that wires the others
+  together), recordings and the ``antpath`` command line.
+
+The top-level API, for scripts and notebooks::
+
+    import antpath
+
+    scenario = antpath.load_scenario("paper_table1", overrides=["cost.weight=0.99"])
+    plan = antpath.plan(scenario)          # -> PlanResult
+    run = antpath.run(scenario)            # -> RunResult (plan + drive + metrics)
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING, Any
+
+__version__ = "0.2.0"
+
+if TYPE_CHECKING:  # pragma: no cover
+    from antpath.api import load_scenario, plan, run
+
+__all__ = ["__version__", "load_scenario", "plan", "run"]
+
+
+def __getattr__(name: str) -> Any:
+    # Lazy: `import antpath` (and so `antpath --help`) stays free of numpy, numba and pymunk.
+    if name in ("load_scenario", "plan", "run"):
+        from antpath import api
+
+        return getattr(api, name)
+    raise AttributeError(f"module 'antpath' has no attribute {name!r}")

@@ -1,0 +1,169 @@
+"""Where antpath's compiled kernels are cached: a per-user folder keyed by version and sources.
+
+Numba's own ``cache=True`` writes beside the sources (``__pycache__``), which fails on a
+read-only install, is ignored by other users and outlives ``pip uninstall``; and it keys a
+cached function on its own file only, although a kernel embeds the compiled code of the
+kernels it calls in other modules. Here every antpath kernel is cached under
+
+    <root>/<version>-<sha256 of every antpath source, first 12 hex digits>/
+
+where ``<root>`` is ``$NUMBA_CACHE_DIR/antpath`` when that variable is set, else the user's
+cache folder (``platformdirs.user_cache_dir("antpath")``, e.g. ``~/.cache/antpath``), else a
+folder of the user's own in the system's temporary directory. A new version or any edited
+source means a new folder, so nothing is ever deleted at import and no stale kernel is loaded.
+When no folder is writable at all, kernels are compiled in memory on every run (slow, but
+working). Kernel modules use :func:`njit` from here instead of ``numba.njit``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import importlib.util
+import os
+import sys
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+import numba
+from numba.core import caching
+
+_PACKAGE_DIRS = ("antpath", "planner", "sim", "controller", "scenarios")
+_ROOT: Path | None = None
+_RESOLVED = False
+_NOTICE_SHOWN = False
+
+
+def _source_dirs() -> list[Path]:
+    """The folders of the installed ``antpath`` packages (wheel or editable layout)."""
+    import antpath
+
+    dirs = [Path(antpath.__file__).resolve().parent]
+    for name in ("planner", "sim", "controller", "scenarios"):
+        spec = importlib.util.find_spec(f"antpath.{name}")
+        if spec is not None and spec.submodule_search_locations:
+            dirs.append(Path(next(iter(spec.submodule_search_locations))).resolve())
+    return dirs
+
+
+def source_key() -> str:
+    """``<version>-<hash>``: the cache key of this installation's kernel sources.
+
+    Returns
+    -------
+    str
+        The package version and the first 12 hex digits of a sha256 over the names and
+        bytes of every ``*.py`` file of the antpath packages.
+    """
+    from antpath import __version__
+
+    h = hashlib.sha256()
+    for folder in _source_dirs():
+        for src in sorted(folder.glob("*.py")):
+            h.update(f"{folder.name}/{src.name}".encode())
+            h.update(src.read_bytes())
+    return f"{__version__}-{h.hexdigest()[:12]}"
+
+
+def _candidates() -> list[Path]:
+    env = os.environ.get("NUMBA_CACHE_DIR")
+    if env:
+        return [Path(env) / "antpath"]
+    out: list[Path] = []
+    try:
+        import platformdirs
+
+        out.append(Path(platformdirs.user_cache_dir("antpath", appauthor=False)))
+    except Exception:  # pragma: no cover - platformdirs is a dependency
+        pass
+    uid = os.getuid() if hasattr(os, "getuid") else os.getpid()
+    out.append(Path(tempfile.gettempdir()) / f"antpath-cache-{uid}")
+    return out
+
+
+def _writable(folder: Path) -> bool:
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=folder).close()
+    except OSError:
+        return False
+    return True
+
+
+def cache_dir() -> Path | None:
+    """The folder this process caches compiled kernels in, or None when none is writable.
+
+    Returns
+    -------
+    pathlib.Path or None
+        ``<root>/<version>-<hash>`` (see the module docstring); created on first call.
+    """
+    global _ROOT, _RESOLVED
+    if not _RESOLVED:
+        _RESOLVED = True
+        key = source_key()
+        for root in _candidates():
+            folder = root / key
+            existed = folder.is_dir()
+            if _writable(folder):
+                _ROOT = folder
+                if not existed:
+                    _notice(folder)
+                break
+    return _ROOT
+
+
+def _notice(folder: Path) -> None:
+    global _NOTICE_SHOWN
+    if not _NOTICE_SHOWN and os.environ.get("ANTPATH_QUIET_COMPILE") != "1":
+        _NOTICE_SHOWN = True
+        print(
+            f"antpath: first use of this version - compiling kernels into {folder} "
+            "(about 30 s, once)",
+            file=sys.stderr,
+        )
+
+
+class AntpathCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):
+    """Numba cache locator for antpath's own kernels (see the module docstring)."""
+
+    def __init__(self, py_func: Any, py_file: str) -> None:
+        self._py_file = py_file
+        self._lineno = py_func.__code__.co_firstlineno
+        root = cache_dir()
+        assert root is not None  # from_function checks first
+        self._cache_path = str(root / self.get_suitable_cache_subpath(py_file))
+
+    def get_cache_path(self) -> str:
+        """The folder of this function's cache files."""
+        return self._cache_path
+
+    @classmethod
+    def from_function(cls, py_func: Any, py_file: str) -> AntpathCacheLocator | None:
+        """A locator for ``py_func`` when it is an antpath kernel and a folder is writable."""
+        if not getattr(py_func, "__module__", "").startswith("antpath.") or cache_dir() is None:
+            return None
+        return super().from_function(py_func, py_file)
+
+
+if AntpathCacheLocator not in caching.CacheImpl._locator_classes:
+    caching.CacheImpl._locator_classes.insert(0, AntpathCacheLocator)
+
+
+def njit(*args: Any, **kwargs: Any) -> Callable[..., Any]:
+    """``numba.njit``, caching into :func:`cache_dir` (or not at all when none is writable).
+
+    Parameters
+    ----------
+    *args, **kwargs
+        As for ``numba.njit``.
+
+    Returns
+    -------
+    callable
+        The decorator, or the compiled dispatcher when called on a function.
+    """
+    if kwargs.get("cache") and cache_dir() is None:
+        kwargs["cache"] = False
+    return numba.njit(*args, **kwargs)
