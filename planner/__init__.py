@@ -4,15 +4,22 @@ Public API: :class:`Problem`, :class:`PlannerConfig`, :func:`build_graph`, :func
 :class:`PlanResult`, and the cost model in :mod:`planner.cost`.
 """
 
-from antpath.planner.api import plan
-from antpath.planner.config import ALGORITHMS, PlannerConfig
-from antpath.planner.cost import edge_cost, node_threat, path_cost, segment_threat
-from antpath.planner.dijkstra import ExactResult, solve_exact
-from antpath.planner.errors import ConfigError, MapFormatError
-from antpath.planner.graph import Graph, build_graph
-from antpath.planner.movingai import load_map, parse_map
-from antpath.planner.problem import Problem
-from antpath.planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from antpath._lazy import lazy_exports
+
+if TYPE_CHECKING:  # pragma: no cover
+    from antpath.planner.api import plan
+    from antpath.planner.config import ALGORITHMS, PlannerConfig
+    from antpath.planner.cost import edge_cost, node_threat, path_cost, segment_threat
+    from antpath.planner.dijkstra import ExactResult, solve_exact
+    from antpath.planner.errors import ConfigError, MapFormatError
+    from antpath.planner.graph import Graph, build_graph
+    from antpath.planner.movingai import load_map, parse_map
+    from antpath.planner.problem import Problem
+    from antpath.planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
 
 __all__ = [
     "ALGORITHMS",
@@ -37,3 +44,30 @@ __all__ = [
     "segment_threat",
     "solve_exact",
 ]
+
+# Each name is imported from its submodule on first use (see antpath._lazy): importing the
+# package loads no numba, pymunk or python-control.
+_WHERE = {
+    "ALGORITHMS": "config",
+    "NO_PATH": "result",
+    "SOLVED": "result",
+    "ConfigError": "errors",
+    "ExactResult": "dijkstra",
+    "Graph": "graph",
+    "History": "result",
+    "MapFormatError": "errors",
+    "PheromoneSnapshots": "result",
+    "PlanResult": "result",
+    "PlannerConfig": "config",
+    "Problem": "problem",
+    "build_graph": "graph",
+    "edge_cost": "cost",
+    "load_map": "movingai",
+    "node_threat": "cost",
+    "parse_map": "movingai",
+    "path_cost": "cost",
+    "plan": "api",
+    "segment_threat": "cost",
+    "solve_exact": "dijkstra",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _WHERE)

@@ -1,23 +1,10 @@
-"""Errors raised by the planner package."""
+"""Errors raised by the planner package (:class:`ConfigError` is the shared one)."""
 
 from __future__ import annotations
 
+from antpath.errors import ConfigError
 
-class ConfigError(ValueError):
-    """A configuration or problem value is out of range.
-
-    Parameters
-    ----------
-    field : str
-        Name of the offending field, as it is spelt in the scenario file.
-    message : str
-        What is wrong and what is allowed.
-    """
-
-    def __init__(self, field: str, message: str) -> None:
-        super().__init__(f"{field}: {message}")
-        self.field = field
-        self.message = message
+__all__ = ["ConfigError", "MapFormatError"]
 
 
 class MapFormatError(ValueError):

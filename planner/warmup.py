@@ -1,13 +1,57 @@
-"""Compile (or load from numba's on-disk cache) every planner kernel before timing starts."""
+"""Compile (or load from the kernel cache) the planner kernels before any timing starts.
+
+Numba compiles a kernel on its first call in a process, or loads it from the per-user cache
+(:mod:`antpath._numba`): about 30 s once per version, then some tens of milliseconds per
+process. :func:`load_kernels` pays that on a 5 x 5 problem with the caller's configuration, so
+that a plan's ``time_s`` measures the planner only; :func:`warm_up` does it for every
+algorithm (``antpath warmup``).
+"""
 
 from __future__ import annotations
 
 import time
+from dataclasses import replace
 
 import numpy as np
 from antpath.planner.api import plan
 from antpath.planner.config import ALGORITHMS, PlannerConfig
 from antpath.planner.problem import Problem
+
+#: Configurations whose kernels this process has loaded (a cache, so a second call is free).
+_LOADED: set[PlannerConfig] = set()
+
+
+def _tiny_problem() -> Problem:
+    return Problem.from_bounds(
+        (0, 0, 4, 4), 1.0, threats=np.array([[2.0, 2.5]]), start=(0, 0), goal=(4, 4),
+        weight=0.5, safety_radius=0.2,
+    )  # fmt: skip
+
+
+def load_kernels(config: PlannerConfig) -> float:
+    """Load (or compile) every kernel a plan with ``config`` calls, once per process.
+
+    Parameters
+    ----------
+    config : PlannerConfig
+        The configuration to be timed; the same algorithm and options are run with two ants
+        for two iterations on a 5 x 5 problem (``r_critical`` 0, so no node is excluded).
+
+    Returns
+    -------
+    float
+        Wall time spent now, in seconds: about 30 s when the kernels are compiled (first use
+        of a version), a few tens of milliseconds when loaded from the cache, 0.0 when this
+        process has already loaded them for such a configuration.
+    """
+    key = replace(config, ants=2, iterations=2, r_critical=0.0)
+    if key in _LOADED:
+        return 0.0
+    t0 = time.perf_counter()
+    plan(_tiny_problem(), key, np.random.default_rng(0))
+    plan(_tiny_problem(), key, np.random.default_rng(0), snapshot_every=1)
+    _LOADED.add(key)
+    return time.perf_counter() - t0
 
 
 def warm_up() -> float:
@@ -16,17 +60,11 @@ def warm_up() -> float:
     Returns
     -------
     float
-        Wall time in seconds: a few seconds on the first run after a code change (numba
-        compiles and writes its cache), a fraction of a second afterwards.
+        Wall time in seconds: about 30 s on the first run of a version (numba compiles and
+        writes the cache), a fraction of a second afterwards.
     """
     t0 = time.perf_counter()
-    p = Problem.from_bounds(
-        (0, 0, 4, 4), 1.0, threats=np.array([[2.0, 2.5]]), start=(0, 0), goal=(4, 4),
-        weight=0.5, safety_radius=0.2,
-    )  # fmt: skip
     for algo in ALGORITHMS:
         for max_nodes in (0, 5):
-            cfg = PlannerConfig(algorithm=algo, ants=2, iterations=2, r_critical=0.0,
-                                max_nodes=max_nodes)  # fmt: skip
-            plan(p, cfg, np.random.default_rng(0))
+            load_kernels(PlannerConfig(algorithm=algo, max_nodes=max_nodes))
     return time.perf_counter() - t0

@@ -105,15 +105,22 @@ class Finding:
 
     def __str__(self) -> str:
         tag = "FAIL" if self.failed else self.kind
+        mm = self.metric in _MM  # tracking errors are printed in millimetres, as by `run`
+        unit = " mm" if mm else ""
         return (
-            f"{tag}: {self.scenario}: {self.metric} {self.kind}: baseline {_show(self.baseline)}"
-            f" -> new {_show(self.new)} (tolerance {self.tolerance})"
+            f"{tag}: {self.scenario}: {self.metric} {self.kind}: baseline "
+            f"{_show(self.baseline, mm)}{unit} -> new {_show(self.new, mm)}{unit} "
+            f"(tolerance {self.tolerance})"
         )
 
 
-def _show(v: Any) -> str:
+#: Tracking figures stored in metres and printed in millimetres.
+_MM = ("rms_m", "max_m", "steady_state_m", "final_error_m")
+
+
+def _show(v: Any, mm: bool = False) -> str:
     if isinstance(v, float):
-        return f"{v:.6g}"
+        return f"{1000 * v:.6g}" if mm else f"{v:.6g}"
     if isinstance(v, str) and len(v) == 64:  # a sha256: the start is enough to tell them apart
         return v[:12]
     return str(v)
@@ -201,7 +208,7 @@ def _tracking_findings(label: str, old: dict[str, Any], new: dict[str, Any]) -> 
     out = []
     for key, (rel, floor) in TOLERANCES.items():
         a, b = float(old[key]), float(new[key])
-        tol = f"+{rel:.0%} + {floor:g}"
+        tol = f"+{rel:.0%} + {1000 * floor:g} mm" if key in _MM else f"+{rel:.0%} + {floor:g} s"
         if not b <= a * (1.0 + rel) + floor:  # also catches NaN
             out.append(Finding(label, key, a, b, tol, True, "worse"))
         elif b < a * (1.0 - rel) - floor:
@@ -290,19 +297,19 @@ def update_baseline(name: str) -> tuple[Path, dict[str, Any]]:
 def _row(fig: dict[str, Any], status: str) -> list[str]:
     p, t = fig["plan"], fig["tracking"] or {}
 
-    def f(key: str, fmt: str) -> str:
+    def f(key: str, fmt: str, scale: float = 1.0) -> str:
         v = t.get(key)
-        return "-" if v is None else format(v, fmt)
+        return "-" if v is None else format(scale * v, fmt)
 
     return [
         f"{fig['scenario']}-seed{fig['seed']}",
         "-" if p["cost"] is None else f"{p['cost']:.6g}",
         str(p["nodes"]),
         p["waypoints_sha256"][:10],
-        f("rms_m", ".3g"),
-        f("max_m", ".3g"),
-        f("steady_state_m", ".3g"),
-        f("final_error_m", ".3g"),
+        f("rms_m", ".3g", 1000),
+        f("max_m", ".3g", 1000),
+        f("steady_state_m", ".3g", 1000),
+        f("final_error_m", ".3g", 1000),
         f("time_to_goal_s", ".2f"),
         str(t.get("contacts", "-")),
         str(t.get("reached_goal", "-")),
@@ -311,7 +318,7 @@ def _row(fig: dict[str, Any], status: str) -> list[str]:
 
 
 _HEADER = (
-    "scenario", "cost", "nodes", "wp sha256", "rms m", "max m", "steady m", "final m",
+    "scenario", "cost", "nodes", "wp sha256", "rms mm", "max mm", "steady mm", "final mm",
     "t goal s", "contacts", "reached", "status",
 )  # fmt: skip
 

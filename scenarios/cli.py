@@ -1,7 +1,7 @@
 """The ``antpath`` command line.
 
-Exit codes: 0 success, 2 bad input (one line naming file and key), 3 no path found, 4 a
-regression check failed.
+Exit codes (also in ``antpath --help``): 0 success, 1 an output could not be written, 2 bad
+input (one line naming file and key), 3 no path found, 4 a regression check failed.
 """
 
 from __future__ import annotations
@@ -12,14 +12,27 @@ import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, ScenarioError
-from antpath.scenarios.errors import (
-    EXIT_REGRESSION as EXIT_REGRESSION,  # re-exported: antpath baseline
-)
+# Only light modules at the top: `antpath --help` and `antpath list` must not pay for numpy,
+# numba, pymunk, python-control or rerun; each command imports what it needs when it runs.
+from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, EXIT_REGRESSION, ScenarioError
 from antpath.scenarios.io import write_json
-from antpath.scenarios.loader import Scenario, bundled, load_scenario
 from antpath.scenarios.progress import Progress
+
+if TYPE_CHECKING:  # pragma: no cover
+    from antpath.scenarios.loader import Scenario
+
+EPILOG = f"""exit codes:
+  0  success
+  1  an output could not be written (disk full, permissions)
+  {EXIT_BAD_INPUT}  bad input: one line names the file, the key and what is allowed
+  {EXIT_NO_PATH}  no path found (plan, run)
+  {EXIT_REGRESSION}  a regression baseline failed (baseline)
+  130  interrupted (Ctrl-C)
+"""
+
+_SET_HELP = "override one scenario key, e.g. --set planner.ants=64 (repeatable)"
 
 
 def _add_scenario_args(p: argparse.ArgumentParser) -> None:
@@ -31,19 +44,27 @@ def _add_scenario_args(p: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="override one key, e.g. --set planner.ants=64 (repeatable)",
+        help=_SET_HELP,
     )
 
 
 def _parser() -> argparse.ArgumentParser:
+    from antpath import __version__
+
     ap = argparse.ArgumentParser(
         prog="antpath",
         description="ACO path planning with a guidance factor, tracked by a simulated robot.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    ap.add_argument("--version", action="version", version=f"antpath {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     sub.add_parser("list", help="list the bundled scenarios")
-    sub.add_parser("warmup", help="compile the numba kernels once (the last installation step)")
+    sub.add_parser(
+        "warmup",
+        help="optional: compile the numba kernels now (else the first run compiles them, once)",
+    )
 
     p = sub.add_parser("plan", help="plan a scenario and print the plan figures")
     _add_scenario_args(p)
@@ -63,12 +84,20 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
 
-    p = sub.add_parser("tune", help="print the wheel-PID design and its measured step response")
+    p = sub.add_parser("tune", help="print the wheel-PI design and its measured step response")
     p.add_argument("scenario", help="scenario file or bundled name")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help=_SET_HELP
+    )
 
     p = sub.add_parser("figures", help="write the paper's figures as PNG files")
-    p.add_argument("--out", type=Path, default=Path("figures"), metavar="DIR")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path("figures"),
+        metavar="DIR",
+        help="output folder (default: figures)",
+    )
     p.add_argument("--seeds", type=int, default=10, help="seeds per curve (default 10)")
 
     p = sub.add_parser("baseline", help="check (or --update) the tracking-regression baselines")
@@ -98,6 +127,8 @@ def _check_file(path: Path | None, option: str) -> None:
 
 
 def _load(args: argparse.Namespace) -> Scenario:
+    from antpath.scenarios.loader import load_scenario
+
     return load_scenario(args.scenario, args.overrides, seed=getattr(args, "seed", None))
 
 
@@ -117,13 +148,10 @@ def _rerun_command() -> str:
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
+    from antpath.scenarios.catalog import bundled_descriptions
     from antpath.scenarios.report import table
 
-    rows = []
-    for path in bundled():
-        s = load_scenario(path)
-        rows.append((path.stem, s.description))
-    print(table(rows, ("scenario", "description")))
+    print(table(bundled_descriptions(), ("scenario", "description")))
     return 0
 
 
@@ -136,12 +164,22 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
     return 0
 
 
+def _load_kernels(scenario: Scenario) -> None:
+    """Load (or compile) the planner kernels before the plan's timer starts; say so if slow."""
+    from antpath.scenarios.runner import load_kernels
+
+    seconds = load_kernels(scenario)
+    if seconds >= 1.0:
+        print(f"kernels compiled in {seconds:.1f} s (once per version; not in time_ms)")
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
     from antpath.scenarios.report import plan_rows
     from antpath.scenarios.runner import RunResult, plan_scenario
 
     scenario = _load(args)
     _check_file(args.json, "--json")
+    _load_kernels(scenario)
     bar = Progress("planning")
     graph, result = plan_scenario(scenario, progress=bar)
     bar.close()
@@ -162,6 +200,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     scenario = _load(args)
     _check_folder(args.out, "--out")
     _check_file(args.json, "--json")
+    _load_kernels(scenario)
     plan_bar, drive_bar = Progress("planning"), Progress("driving")
     try:
         run = run_scenario(scenario, plan_progress=plan_bar, drive_progress=drive_bar)
@@ -195,6 +234,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_tune(args: argparse.Namespace) -> int:
+    from antpath.scenarios.loader import load_scenario
     from antpath.scenarios.tuning import format_tune, tune_report
 
     scenario = load_scenario(args.scenario, args.overrides)

@@ -17,13 +17,11 @@ from typing import Any
 import numpy as np
 from antpath.controller.config import ControllerConfig
 from antpath.planner import ConfigError, MapFormatError, PlannerConfig, Problem, load_map
+from antpath.scenarios.catalog import DATA_DIR, bundled
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
 from numpy.typing import NDArray
-
-#: Folder of the bundled scenarios.
-DATA_DIR = Path(__file__).resolve().parent / "data"
 
 
 @dataclass(frozen=True)
@@ -169,11 +167,6 @@ class Scenario:
             return Problem.from_bounds(m.bounds, m.grid, **kwargs)
         except ConfigError as exc:
             raise ScenarioError(str(self.source), exc.field, exc.message) from None
-
-
-def bundled() -> list[Path]:
-    """Paths of the bundled scenario files, sorted by name."""
-    return sorted(DATA_DIR.glob("*.toml"))
 
 
 def resolve(name_or_path: str | Path) -> Path:

@@ -53,32 +53,55 @@ ENTITIES: dict[str, str] = {
 TIMELINES = ("iteration", "sim_time")
 
 
-def default_blueprint() -> rrb.Blueprint:
-    """The layout saved in every recording: the map beside the time-series plots."""
+#: Names of the two groups of plots (tabs of the blueprint when a drive is recorded).
+TRACKING_TAB, COLONY_TAB = "Tracking (sim_time)", "Colony (iteration)"
+
+
+def default_blueprint(drive: bool = True) -> rrb.Blueprint:
+    """The layout saved in every recording: the map beside the time-series plots.
+
+    Parameters
+    ----------
+    drive : bool
+        A drive is recorded: the recording opens on the ``sim_time`` timeline with the
+        tracking plots in front (the colony's plots on a second tab, ``iteration``).
+        Without a drive it opens on ``iteration`` with the colony's plots.
+
+    Returns
+    -------
+    rerun.blueprint.Blueprint
+    """
 
     def plot(origin: str, name: str, contents: Any = "$origin/**") -> rrb.TimeSeriesView:
         return rrb.TimeSeriesView(origin=origin, name=name, contents=contents)
 
-    plots = rrb.Vertical(
-        rrb.Horizontal(
-            plot(
-                "plots/aco",
-                "ACO cost per iteration",
-                ["$origin/best_cost", "$origin/iteration_best_cost"],
-            ),
-            plot("plots/aco/arrival_rate", "Arrival rate"),
+    colony = rrb.Vertical(
+        plot(
+            "plots/aco",
+            "ACO cost per iteration",
+            ["$origin/best_cost", "$origin/iteration_best_cost"],
         ),
-        plot("plots/cross_track_error", "Cross-track error (m)"),
-        rrb.Horizontal(
-            plot("plots/speed", "Speed (m/s)"),
-            plot("plots/wheel_speed", "Wheel speed"),
-        ),
-        plot("plots/motor_torque", "Motor torque (N m)"),
+        plot("plots/aco/arrival_rate", "Arrival rate"),
+        name=COLONY_TAB,
     )
     world = rrb.Spatial2DView(origin="/", contents="world/**", name="Map (m)")
+    if not drive:
+        return rrb.Blueprint(
+            rrb.Horizontal(world, colony, column_shares=[3, 2]),
+            rrb.TimePanel(timeline="iteration"),
+            collapse_panels=False,
+        )
+    tracking = rrb.Vertical(
+        plot("plots/cross_track_error", "Cross-track error (m)"),
+        rrb.Horizontal(
+            plot("plots/speed", "Speed (m/s)"), plot("plots/wheel_speed", "Wheel speed")
+        ),
+        plot("plots/motor_torque", "Motor torque (N m)"),
+        name=TRACKING_TAB,
+    )
     return rrb.Blueprint(
-        rrb.Horizontal(world, plots, column_shares=[3, 2]),
-        rrb.TimePanel(timeline="iteration"),
+        rrb.Horizontal(world, rrb.Tabs(tracking, colony, active_tab=0), column_shares=[3, 2]),
+        rrb.TimePanel(timeline="sim_time"),
         collapse_panels=False,
     )
 
@@ -132,7 +155,7 @@ def write_recording(
     with atomic_path(path) as tmp:
         rec = rr.RecordingStream(app_id, recording_id=str(uuid.uuid4()), send_properties=False)
         try:
-            rec.save(tmp, default_blueprint=default_blueprint())
+            rec.save(tmp, default_blueprint=default_blueprint(drive is not None))
             with catch_and_log_exceptions("antpath recording", strict=True):
                 rec.send_recording_name(f"{scenario.name} (seed {scenario.seed})")
                 log_world(rec, scenario, graph, plan)
@@ -157,7 +180,9 @@ def read_recording_summary(path: Path | str) -> dict[str, Any]:
     dict
         ``application_id``, ``recording_id``; ``entities`` (sorted entity paths, without the
         leading ``/``); ``timelines`` (sorted names); ``blueprints`` (number of blueprint
-        stores); ``static`` (entities with static data); ``rows`` (entity -> number of
+        stores); ``timeline`` (the one the time panel opens on), ``views`` (names of the
+        blueprint's views and named containers) and ``active_tabs`` (the names of the tabs
+        shown first); ``static`` (entities with static data); ``rows`` (entity -> number of
         temporal rows); ``cross_track_error`` (``(t, e)`` arrays in s and m, empty without a
         drive); ``best_cost`` (``(iteration, cost)`` arrays).
     """
@@ -199,6 +224,7 @@ def read_recording_summary(path: Path | str) -> dict[str, Any]:
         return t[order] * scale, v[order]
 
     return {
+        **_blueprint_summary(reader),
         "application_id": recs[0].application_id,
         "recording_id": recs[0].recording_id,
         "entities": entities,
@@ -208,4 +234,26 @@ def read_recording_summary(path: Path | str) -> dict[str, Any]:
         "rows": rows,
         "cross_track_error": joined("plots/cross_track_error", 1e-9),
         "best_cost": joined("plots/aco/best_cost", 1.0),
+    }
+
+
+def _blueprint_summary(reader: Any) -> dict[str, Any]:
+    """The saved blueprint's time-panel timeline, view and container names and active tabs."""
+    timeline, names, active = None, {}, []
+    for bp in reader.blueprints()[:1]:
+        for chunk in reader.stream(store=bp):
+            batch = chunk.to_record_batch()
+            cols = batch.schema.names
+            path = chunk.entity_path.lstrip("/")
+            if "TimePanelBlueprint:timeline" in cols:
+                timeline = batch.column("TimePanelBlueprint:timeline").to_pylist()[-1][0]
+            for col in ("ViewBlueprint:display_name", "ContainerBlueprint:display_name"):
+                if col in cols:
+                    names[path] = batch.column(col).to_pylist()[-1][0]
+            if "ContainerBlueprint:active_tab" in cols:
+                active += [v[0] for v in batch.column("ContainerBlueprint:active_tab").to_pylist()]
+    return {
+        "timeline": timeline,
+        "views": sorted(names.values()),
+        "active_tabs": sorted(names.get(str(a).lstrip("/"), str(a)) for a in active),
     }

@@ -29,6 +29,10 @@ ORDER = {
     "robot": 60.0,
     "lookahead": 70.0,
 }
+#: Colour of blocked cells (RGBA): light grey, about 12:1 luminance contrast against the
+#: viewer's dark background (WCAG ratio; the tests check >= 7:1) and distinct from the
+#: inferno threat field and the white plan.
+BLOCKED_RGBA = (200, 200, 210, 255)
 #: Decades of the threat field shown below its largest value on a usable node.
 FIELD_DECADES = 6.0
 #: Most points of the robot trail and most trail updates in a recording.
@@ -173,7 +177,7 @@ def log_world(rec: rr.RecordingStream, scenario: Any, graph: Any, plan: Any) -> 
     blocked = getattr(scenario, "blocked", None)
     if blocked is not None:
         rgba = np.zeros((*np.asarray(blocked).shape, 4), np.uint8)
-        rgba[np.asarray(blocked, dtype=bool)] = (60, 60, 70, 255)
+        rgba[np.asarray(blocked, dtype=bool)] = BLOCKED_RGBA
         rec.log(
             "world/occupancy",
             rr.Image(rgba, draw_order=ORDER["occupancy"]),

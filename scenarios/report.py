@@ -3,9 +3,10 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from antpath.planner import PlanResult
+if TYPE_CHECKING:  # pragma: no cover
+    from antpath.planner import PlanResult
 
 
 def table(rows: Sequence[Sequence[Any]], header: Sequence[str]) -> str:

@@ -44,6 +44,27 @@ def build_scenario_graph(scenario: Scenario) -> Graph:
         raise ScenarioError(str(scenario.source), exc.field, exc.message) from None
 
 
+def load_kernels(scenario: Scenario) -> float:
+    """Load (or, on a version's first use, compile) the kernels this scenario's plan calls.
+
+    :func:`plan_scenario` calls it before planning, so a plan's ``time_s`` never includes
+    numba's compile or cache load; call it first yourself to learn how long that took.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Its ``planner`` table selects the kernels.
+
+    Returns
+    -------
+    float
+        Seconds spent now (0.0 when this process has already loaded them).
+    """
+    from antpath.planner.warmup import load_kernels as load
+
+    return load(scenario.planner)
+
+
 def plan_scenario(
     scenario: Scenario,
     *,
@@ -69,6 +90,7 @@ def plan_scenario(
     graph : Graph
     plan : PlanResult
     """
+    load_kernels(scenario)
     graph = graph if graph is not None else build_scenario_graph(scenario)
     plan_rng, _ = rngs(scenario.seed)
     every = snapshot_interval(scenario.planner.iterations) if snapshots else 0

@@ -6,11 +6,18 @@ the step-kernel parts for :meth:`Simulator.run_kernel` (:func:`duty_step`, :func
 :func:`wheel_forces`) and :class:`ConfigError`.
 """
 
-from antpath.sim.config import FaultConfig, RobotConfig
-from antpath.sim.drive import duty_step, encoder, wheel_forces
-from antpath.sim.errors import ConfigError
-from antpath.sim.simulator import RobotState, Simulator
-from antpath.sim.world import WorldGeometry, merge_cells, world_geometry
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from antpath._lazy import lazy_exports
+
+if TYPE_CHECKING:  # pragma: no cover
+    from antpath.sim.config import FaultConfig, RobotConfig
+    from antpath.sim.drive import duty_step, encoder, wheel_forces
+    from antpath.sim.errors import ConfigError
+    from antpath.sim.simulator import RobotState, Simulator
+    from antpath.sim.world import WorldGeometry, merge_cells, world_geometry
 
 __all__ = [
     "ConfigError",
@@ -25,3 +32,20 @@ __all__ = [
     "wheel_forces",
     "world_geometry",
 ]
+
+# Each name is imported from its submodule on first use (see antpath._lazy): importing the
+# package loads no numba, pymunk or python-control.
+_WHERE = {
+    "ConfigError": "errors",
+    "FaultConfig": "config",
+    "RobotConfig": "config",
+    "RobotState": "simulator",
+    "Simulator": "simulator",
+    "WorldGeometry": "world",
+    "duty_step": "drive",
+    "encoder": "drive",
+    "merge_cells": "world",
+    "wheel_forces": "drive",
+    "world_geometry": "world",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _WHERE)

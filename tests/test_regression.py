@@ -88,7 +88,8 @@ def test_worse_figure_beyond_tolerance_fails(old: dict, metric: str) -> None:
     a, (f,) = _moved(old, metric, 1, 1.01)
     assert f.failed and f.kind == "worse" and f.metric == metric
     text = str(f)
-    assert "arena_threats-seed1" in text and metric in text and f"{a:.6g}" in text
+    shown = f"{1000 * a:.6g} mm" if metric.endswith("_m") else f"{a:.6g}"  # errors print in mm
+    assert "arena_threats-seed1" in text and metric in text and shown in text
     assert f"+{bl.TOLERANCES[metric][0]:.0%}" in text
 
 
@@ -165,7 +166,17 @@ def test_missing_baselines_folder_is_a_clear_error(tmp_path, monkeypatch, capsys
     assert "no baselines folder" in capsys.readouterr().err
 
 
-def test_cli_exit_code_constant_matches() -> None:
-    from antpath.scenarios.cli import EXIT_REGRESSION
+def test_cli_baseline_exits_4_on_a_regression(old: dict, monkeypatch, capsys) -> None:
+    # Through the real command line: a regression must give the documented exit code 4, and
+    # the table prints tracking errors in millimetres (as `antpath run` does).
+    from antpath.scenarios.cli import main
 
-    assert bl.EXIT_REGRESSION == EXIT_REGRESSION
+    worse = copy.deepcopy(old)
+    worse["tracking"]["rms_m"] *= 2
+    monkeypatch.setattr(bl, "measure", lambda scenario: copy.deepcopy(worse))
+    assert main(["baseline", "arena_threats"]) == 4
+    out = capsys.readouterr().out
+    assert "rms mm" in out and "rms m " not in out
+    assert f"{1000 * worse['tracking']['rms_m']:.3g}" in out
+    monkeypatch.setattr(bl, "measure", lambda scenario: copy.deepcopy(old))
+    assert main(["baseline", "arena_threats"]) == 0

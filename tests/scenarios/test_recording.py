@@ -99,6 +99,33 @@ def test_entities_and_timelines(table1_rrd):
     assert s["rows"]["plots/aco/arrival_rate"] == len(plan.history.arrival_rate)
 
 
+def test_a_drive_recording_opens_on_sim_time_with_the_tracking_plots(table1_rrd):
+    s = read_recording_summary(table1_rrd[0])
+    assert s["timeline"] == "sim_time"
+    assert s["active_tabs"] == [recording.TRACKING_TAB]
+    assert {"Cross-track error (m)", "Speed (m/s)", "Map (m)", recording.COLONY_TAB} <= set(
+        s["views"]
+    )
+
+
+def _luminance(rgb) -> float:
+    """WCAG relative luminance of an sRGB colour given as 0-255 integers."""
+    c = np.asarray(rgb[:3], dtype=float) / 255.0
+    lin = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    return float(lin @ [0.2126, 0.7152, 0.0722])
+
+
+def test_blocked_cells_stand_out_on_the_dark_viewer():
+    from antpath.scenarios.recording_layers import BLOCKED_RGBA
+
+    viewer_background = (13, 13, 13)  # the commonest pixel of docs/img/recording_*.png
+    ratio = (_luminance(BLOCKED_RGBA) + 0.05) / (_luminance(viewer_background) + 0.05)
+    assert ratio >= 7.0  # WCAG AAA for text
+    assert BLOCKED_RGBA[3] == 255
+    old = (60, 60, 70)  # the check can fail: the earlier colour gives 1.8
+    assert (_luminance(old) + 0.05) / (_luminance(viewer_background) + 0.05) < 2.0
+
+
 def test_logged_cross_track_error_gives_the_metrics_rms(table1_rrd):
     path, drive, _ = table1_rrd
     t, e = read_recording_summary(path)["cross_track_error"]
@@ -125,6 +152,7 @@ def test_without_a_drive_there_is_no_sim_time(table1, tmp_path):
     sc, graph, plan = table1
     s = read_recording_summary(write_recording(tmp_path / "plan.rrd", sc, graph, plan))
     assert s["timelines"] == ["iteration"]
+    assert s["timeline"] == "iteration" and s["active_tabs"] == []
     assert not SIM_ENTITIES & set(s["entities"])
     assert len(s["cross_track_error"][0]) == 0
 
@@ -196,6 +224,7 @@ def test_occupancy_map_256_stays_under_budget(tmp_path):
     assert path.stat().st_size < 50 * 1024**2
     s = read_recording_summary(path)
     assert "world/occupancy" in s["entities"]
+    assert s["timeline"] == "sim_time"
     assert "world/threat_field" not in s["entities"]  # no threats on this map
 
 
