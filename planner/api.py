@@ -51,11 +51,23 @@ def _no_path_fields(message: str) -> dict[str, Any]:
 
 
 def _gap(cost: float, optimum: float) -> float:
+    """``cost / optimum - 1``, never negative.
+
+    A colony's path obeys the same node and length limits as the exact optimum, so it cannot
+    be cheaper; a gap in ``[-_PRICE_RTOL, 0)`` is the rounding of two sums of the same edge
+    costs (added in a different order) and is reported as 0.0. Anything below that is a
+    bug and raises.
+    """
     if not (math.isfinite(cost) and math.isfinite(optimum)):
         return math.inf
     if optimum == 0.0:
         return 0.0 if cost == 0.0 else math.inf
-    return cost / optimum - 1.0
+    gap = cost / optimum - 1.0
+    if gap < -_PRICE_RTOL:
+        raise RuntimeError(
+            f"internal error: a path of cost {cost!r} beats the exact optimum {optimum!r}"
+        )
+    return max(gap, 0.0)
 
 
 def plan(

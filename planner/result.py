@@ -67,7 +67,8 @@ class PlanResult:
     optimal_cost : float
         Cost of the exact optimum on the same graph (:mod:`planner.dijkstra`).
     gap : float
-        ``cost / optimal_cost - 1``.
+        ``cost / optimal_cost - 1``, >= 0: a rounding residue in ``[-1e-9, 0)`` (the relative
+        pricing tolerance) is reported as 0.0.
     arrival_rate : float
         Fraction of all ants, over all iterations, that reached the goal (1 for dijkstra).
     best_iteration : int

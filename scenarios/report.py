@@ -32,7 +32,7 @@ def plan_rows(plans: Sequence[PlanResult]) -> str:
             _f(p.length, ".2f"),
             _f(p.threat_cost, ".4g"),
             _f(p.optimal_cost, ".4f"),
-            _f(100 * (p.gap if abs(p.gap) > 1e-9 else 0.0), ".2f") if p.solved else "-",
+            _f(100 * p.gap, ".2f") if p.solved else "-",
             f"{100 * p.arrival_rate:.1f}",
             p.best_iteration,
             f"{1000 * p.time_s:.1f}",

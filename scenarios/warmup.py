@@ -27,9 +27,10 @@ def warm_up() -> dict[str, float]:
     planner_s = warm_up_planner()
     t1 = time.perf_counter()
     from antpath.scenarios.closed_loop import drive
+    from antpath.scenarios.runner import rngs
 
     scenario = load_scenario("paper_table1")
     waypoints = np.array([[0.0, 0.0], [2.0, 2.0], [4.0, 2.0]])
-    drive(scenario, waypoints, np.random.default_rng(0))
+    drive(scenario, waypoints, rngs(scenario.seed)[1])
     t2 = time.perf_counter()
     return {"planner": planner_s, "closed_loop": t2 - t1, "total": t2 - t0}

@@ -75,3 +75,31 @@ def test_every_import_goes_through_the_antpath_namespace() -> None:
                 mods = [node.module]
             for mod in mods:
                 assert mod.split(".")[0] not in bare, f"{path.relative_to(ROOT)} imports {mod}"
+
+
+#: Modules of scenarios/ that may create random generators: the runner (``rngs(seed)``), and
+#: figures.py until ``antpath figures`` plans through the runner (a separate part of issue 8).
+MAY_SEED = {"runner.py", "figures.py"}
+_SEEDING = {"default_rng", "SeedSequence", "RandomState", "Generator", "seed", "PCG64"}
+
+
+def _seeding_calls(path: Path) -> set[str]:
+    tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
+    called = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Call):
+            f = node.func
+            name = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", "")
+            if name in _SEEDING:
+                called.add(name)
+    return called
+
+
+def test_only_the_runner_creates_generators(tmp_path: Path) -> None:
+    # The closed loop and the tuning take the generator they are given; they never seed one.
+    for path in sorted((ROOT / "scenarios").glob("*.py")):
+        if path.name not in MAY_SEED:
+            assert not _seeding_calls(path), f"{path.name} creates a generator"
+    bad = tmp_path / "x.py"
+    bad.write_text("import numpy as np\nrng = np.random.default_rng(3)\n")
+    assert _seeding_calls(bad) == {"default_rng"}  # the check can fail

@@ -178,6 +178,7 @@ def test_exact_solver_matches_reachability_and_colonies_never_fake_a_path(case) 
         if res.solved:
             assert graph.check_path(res.nodes, max_nodes) is None
             assert res.cost >= exact.cost * (1 - 1e-9)
+            assert res.gap >= 0.0 and res.to_dict()["gap"] >= 0.0  # never -3e-16 in the JSON
             assert np.array_equal(res.waypoints, graph.path_xy(res.nodes))
         else:
             assert res.status == "no_path" and res.message and not len(res.nodes)

@@ -44,7 +44,7 @@ def test_paths_are_valid_and_priced(algorithm: str, t1_graph) -> None:
         plan(p, PlannerConfig("dijkstra", max_nodes=0), np.random.default_rng(0), graph=g).cost
     )
     assert res.gap == pytest.approx(res.cost / res.optimal_cost - 1.0)
-    assert res.gap >= -1e-12  # nothing beats the exact optimum
+    assert res.gap >= 0.0  # nothing beats the exact optimum; rounding residues read 0.0
     if algorithm != "dijkstra":
         assert res.history.best_cost.shape == (30,)
         assert 1 <= res.best_iteration <= 30
@@ -56,6 +56,16 @@ def test_paths_are_valid_and_priced(algorithm: str, t1_graph) -> None:
             | (res.history.best_cost[: res.best_iteration - 1] > res.cost)
         )
         assert 0.0 < res.arrival_rate <= 1.0
+
+
+def test_gap_clamps_rounding_residues_and_refuses_real_negatives() -> None:
+    from antpath.planner.api import _PRICE_RTOL, _gap
+
+    assert _gap(28.4055 * (1 - 3e-16), 28.4055) == 0.0  # the -3.3e-16 of the issue
+    assert _gap(1.0 - 0.5 * _PRICE_RTOL, 1.0) == 0.0
+    assert _gap(1.25, 1.0) == 0.25 and _gap(2.0, 0.0) == math.inf
+    with pytest.raises(RuntimeError, match="beats the exact optimum"):
+        _gap(0.99, 1.0)
 
 
 def test_aco_gf_meets_the_node_limit_and_is_near_optimal(t1_graph) -> None:
