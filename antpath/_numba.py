@@ -12,11 +12,14 @@ cache folder (``platformdirs.user_cache_dir("antpath")``, e.g. ``~/.cache/antpat
 folder of the user's own in the system's temporary directory. A new version or any edited
 source means a new folder, so nothing is ever deleted at import and no stale kernel is loaded.
 When no folder is writable at all, kernels are compiled in memory on every run (slow, but
-working). Kernel modules use :func:`njit` from here instead of ``numba.njit``.
+working). The first compile of a process prints one line on stderr (where to, and that it
+happens once); loading cached kernels prints nothing. ``ANTPATH_QUIET_COMPILE=1`` silences it.
+Kernel modules use :func:`njit` from here instead of ``numba.njit``.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import importlib.util
 import os
@@ -27,14 +30,14 @@ from pathlib import Path
 from typing import Any
 
 import numba
-from numba.core import caching
+from numba.core import caching, event
 
-_PACKAGE_DIRS = ("antpath", "planner", "sim", "controller", "scenarios")
 _ROOT: Path | None = None
 _RESOLVED = False
 _NOTICE_SHOWN = False
 
 
+@functools.cache
 def _source_dirs() -> list[Path]:
     """The folders of the installed ``antpath`` packages (wheel or editable layout)."""
     import antpath
@@ -105,24 +108,38 @@ def cache_dir() -> Path | None:
         key = source_key()
         for root in _candidates():
             folder = root / key
-            existed = folder.is_dir()
             if _writable(folder):
                 _ROOT = folder
-                if not existed:
-                    _notice(folder)
                 break
     return _ROOT
 
 
-def _notice(folder: Path) -> None:
+def _notice() -> None:
+    """One line on stderr, once per process, when an antpath kernel is about to compile."""
     global _NOTICE_SHOWN
-    if not _NOTICE_SHOWN and os.environ.get("ANTPATH_QUIET_COMPILE") != "1":
-        _NOTICE_SHOWN = True
-        print(
-            f"antpath: first use of this version - compiling kernels into {folder} "
-            "(about 30 s, once)",
-            file=sys.stderr,
-        )
+    if _NOTICE_SHOWN or os.environ.get("ANTPATH_QUIET_COMPILE") == "1":
+        return
+    _NOTICE_SHOWN = True
+    folder = cache_dir()
+    where = (
+        f"into {folder} (about 30 s, once per version)"
+        if folder is not None
+        else "in memory: no writable cache folder, so every run compiles (set NUMBA_CACHE_DIR)"
+    )
+    print(f"antpath: compiling kernels {where}", file=sys.stderr, flush=True)
+
+
+class _CompileListener(event.Listener):
+    """Numba's ``numba:compile`` event fires on a cache miss only, just before compiling."""
+
+    def on_start(self, ev: event.Event) -> None:
+        dispatcher = ev.data.get("dispatcher") if isinstance(ev.data, dict) else None
+        module = getattr(getattr(dispatcher, "py_func", None), "__module__", "")
+        if module.startswith("antpath."):
+            _notice()
+
+    def on_end(self, ev: event.Event) -> None:
+        pass
 
 
 class AntpathCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheLocator):
@@ -141,14 +158,22 @@ class AntpathCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheL
 
     @classmethod
     def from_function(cls, py_func: Any, py_file: str) -> AntpathCacheLocator | None:
-        """A locator for ``py_func`` when it is an antpath kernel and a folder is writable."""
-        if not getattr(py_func, "__module__", "").startswith("antpath.") or cache_dir() is None:
+        """A locator for ``py_func`` when it is an antpath kernel and a folder is writable.
+
+        An antpath kernel is one of an ``antpath.*`` module or one whose file lies in the
+        antpath sources (also when imported by mistake under another name): numba's own
+        locators would write beside the sources.
+        """
+        module = getattr(py_func, "__module__", "") or ""
+        ours = module.startswith("antpath.") or Path(py_file).resolve().parent in _source_dirs()
+        if not ours or cache_dir() is None:
             return None
         return super().from_function(py_func, py_file)
 
 
 if AntpathCacheLocator not in caching.CacheImpl._locator_classes:
     caching.CacheImpl._locator_classes.insert(0, AntpathCacheLocator)
+    event.register("numba:compile", _CompileListener())
 
 
 def njit(*args: Any, **kwargs: Any) -> Callable[..., Any]:

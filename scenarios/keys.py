@@ -2,7 +2,7 @@
 
 The README's "Scenario keys" section is this module's output (a test keeps them equal), so a
 key is documented exactly where it is defined. Regenerate it with
-``python -m scenarios.keys --write README.md``.
+``python -m antpath.scenarios.keys --write README.md``.
 """
 
 from __future__ import annotations

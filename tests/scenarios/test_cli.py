@@ -98,7 +98,7 @@ def test_readme_documents_every_key() -> None:
     assert undocumented() == []
     readme = (ROOT / "README.md").read_text()
     assert readme_with_reference(readme) == readme, (
-        "run: python -m scenarios.keys --write README.md"
+        "run: python -m antpath.scenarios.keys --write README.md"
     )
 
 

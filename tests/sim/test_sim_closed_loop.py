@@ -81,8 +81,8 @@ def test_wheel_step_on_the_pymunk_robot_matches_the_design() -> None:
 def test_trajectory_is_identical_across_processes() -> None:
     code = (
         "import hashlib, numpy as np\n"
-        "from scenarios.closed_loop import drive\n"
-        "from scenarios.loader import load_scenario\n"
+        "from antpath.scenarios.closed_loop import drive\n"
+        "from antpath.scenarios.loader import load_scenario\n"
         "sc = load_scenario('paper_table1', overrides=['faults.heading_noise=0.01'])\n"
         "p = np.array([[0, 0], [4, 0], [4, 4], [8, 8]], float)\n"
         "r = drive(sc, p, np.random.default_rng(3))\n"

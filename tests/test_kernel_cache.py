@@ -1,0 +1,130 @@
+"""antpath._numba: where compiled kernels are cached, the fallbacks, the key, the notice."""
+
+from __future__ import annotations
+
+import importlib
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import platformdirs
+import pytest
+
+import antpath
+from antpath import _numba
+
+
+@pytest.fixture
+def fresh(monkeypatch: pytest.MonkeyPatch, tmp_path: Path):
+    """Resolve the cache folder anew (restored afterwards), with every candidate in tmp_path."""
+    monkeypatch.setattr(_numba, "_RESOLVED", False)
+    monkeypatch.setattr(_numba, "_ROOT", None)
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setattr(
+        platformdirs, "user_cache_dir", lambda *a, **k: str(tmp_path / "home" / "cache")
+    )
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path / "tmp"))
+    (tmp_path / "tmp").mkdir()
+    return tmp_path
+
+
+def _block(path: Path) -> None:
+    """Make ``path`` impossible to create, even for root: a regular file sits in its place."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("not a folder")
+
+
+def test_numba_cache_dir_wins(fresh: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(fresh / "numba"))
+    assert _numba.cache_dir() == fresh / "numba" / "antpath" / _numba.source_key()
+
+
+def test_user_cache_folder_by_default(fresh: Path) -> None:
+    assert _numba.cache_dir() == fresh / "home" / "cache" / _numba.source_key()
+
+
+def test_temporary_folder_when_home_is_not_writable(fresh: Path) -> None:
+    _block(fresh / "home")
+    folder = _numba.cache_dir()
+    assert folder is not None and folder.parent.parent == fresh / "tmp"
+    assert folder.parent.name.startswith("antpath-cache-") and folder.is_dir()
+
+
+def test_in_memory_when_nothing_is_writable(fresh: Path) -> None:
+    _block(fresh / "home")
+    (fresh / "tmp").rmdir()
+    _block(fresh / "tmp")
+    assert _numba.cache_dir() is None
+
+    def twice(x):
+        return 2 * x
+
+    kernel = _numba.njit(cache=True)(twice)
+    assert type(kernel._cache).__name__ == "NullCache"  # no locator needed, nothing raised
+    assert kernel(3) == 6
+
+
+def test_key_is_version_and_source_hash(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    src = tmp_path / "planner"
+    src.mkdir()
+    (src / "k.py").write_text("x = 1\n")
+    monkeypatch.setattr(_numba, "_source_dirs", lambda: [src])
+    a = _numba.source_key()
+    assert a.startswith(f"{antpath.__version__}-") and len(a.split("-")[-1]) == 12
+    (src / "k.py").write_text("x = 2\n")
+    assert _numba.source_key() != a  # an edited source means a new folder
+
+
+def test_kernels_are_cached_in_the_cache_folder_never_beside_the_sources() -> None:
+    from antpath.planner import graph_kernels
+
+    folder = _numba.cache_dir()
+    if folder is None:
+        pytest.skip("no writable cache folder in this environment")
+    graph_kernels.edge_geometry  # noqa: B018 - a cached kernel module is imported
+    antpath.plan("paper_table1")
+    assert any(folder.rglob("*.nbi"))
+    for part in ("planner", "sim", "controller", "scenarios"):
+        pkg = Path(importlib.import_module(f"antpath.{part}").__file__).parent
+        assert not list(pkg.rglob("*.nbi")) and not list(pkg.rglob("*.nbc")), part
+
+
+def test_a_kernel_imported_under_a_bare_name_still_caches_in_the_cache_folder(
+    tmp_path: Path,
+) -> None:
+    # `from scenarios.closed_loop import ...` from a clone's root (a mistake the namespace test
+    # cannot see inside strings) must not make numba write beside the sources
+    import subprocess
+    import sys
+
+    code = (
+        "from scenarios.closed_loop import pi_drive_step as k\n"
+        "print(type(k._cache._impl.locator).__name__)"
+    )
+    root = Path(antpath.__file__).resolve().parents[1]
+    out = subprocess.run(
+        [sys.executable, "-c", code], cwd=root, capture_output=True, text=True, check=True
+    )
+    assert out.stdout.strip() == "AntpathCacheLocator"
+
+
+def test_one_line_notice_when_an_antpath_kernel_compiles(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.setattr(_numba, "_NOTICE_SHOWN", False)
+    monkeypatch.delenv("ANTPATH_QUIET_COMPILE", raising=False)
+
+    def other(x):
+        return x + 1
+
+    _numba.njit(other)(np.int64(1))  # not an antpath kernel: silent
+    assert capsys.readouterr().err == ""
+
+    def ours(x):
+        return x + 2
+
+    ours.__module__ = "antpath.test_fake"
+    kernel = _numba.njit(ours)
+    assert kernel(np.int64(1)) == 3 and kernel(np.float64(1.0)) == 3.0  # two compiles
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("antpath: compiling kernels ")
