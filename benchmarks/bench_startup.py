@@ -1,0 +1,100 @@
+"""Start-up figures of the ``antpath`` command with a warm kernel cache, against their targets.
+
+Each command runs ``--repeat`` times in a fresh process; printed are the median and the best
+wall time, the target, and the ratio to ``python -c pass`` measured in the same run (the cost
+of starting Python at all on this machine, at its current load). The last row compares the
+``time_s`` one ``antpath plan`` reports (read from its ``--json``) with a warm in-process plan
+of the same scenario and seed (the median over ``--repeat`` plans after a first one).
+
+Targets (issue 8): ``antpath --help`` and ``antpath list`` <= 0.3 s, ``antpath plan
+paper_table1`` <= 1.0 s of wall time, CLI plan ``time_s`` <= 2x the warm in-process plan.
+
+    python benchmarks/bench_startup.py [--repeat N]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def _antpath() -> list[str]:
+    """The installed console script beside this Python, else ``python -m``."""
+    script = Path(sys.executable).parent / "antpath"
+    return [str(script)] if script.exists() else [sys.executable, "-m", "antpath.scenarios.cli"]
+
+
+def wall(cmd: list[str], repeat: int) -> list[float]:
+    """Wall times in seconds of ``repeat`` runs of ``cmd`` (each must exit 0)."""
+    out = []
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        out.append(time.perf_counter() - t0)
+    return out
+
+
+def cli_plan_time_s(repeat: int) -> list[float]:
+    """The ``time_s`` reported by ``repeat`` separate ``antpath plan paper_table1`` runs."""
+    out = []
+    with tempfile.TemporaryDirectory() as tmp:
+        js = Path(tmp) / "plan.json"
+        for _ in range(repeat):
+            cmd = [*_antpath(), "plan", "paper_table1", "--json", str(js)]
+            subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+            out.append(json.loads(js.read_text())["plan"]["time_s"])
+    return out
+
+
+def in_process_plan_time_s(repeat: int) -> list[float]:
+    """``time_s`` of ``repeat`` warm plans of paper_table1 in this process (after a first)."""
+    import antpath
+
+    scenario = antpath.load_scenario("paper_table1")
+    antpath.plan(scenario)
+    return [antpath.plan(scenario).time_s for _ in range(repeat)]
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--repeat", type=int, default=7, help="runs per figure (default 7)")
+    args = ap.parse_args()
+    n = args.repeat
+    cli = _antpath()
+    subprocess.run([*cli, "plan", "paper_table1"], check=True, stdout=subprocess.DEVNULL)  # warm
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"antpath start-up, warm kernel cache; {n} runs each; load average {load:.2f}, "
+          f"{os.cpu_count()} CPUs")  # fmt: skip
+    base = statistics.median(wall([sys.executable, "-c", "pass"], n))
+    rows = [("python -c pass (baseline)", wall([sys.executable, "-c", "pass"], n), None)]
+    for label, argv, target in (
+        ("antpath --help", ["--help"], 0.3),
+        ("antpath list", ["list"], 0.3),
+        ("antpath plan paper_table1", ["plan", "paper_table1"], 1.0),
+    ):
+        rows.append((label, wall([*cli, *argv], n), target))
+    print(f"{'figure':<30}{'median s':>10}{'best s':>9}{'target s':>10}{'x python':>10}  verdict")
+    for label, times, target in rows:
+        med, best = statistics.median(times), min(times)
+        verdict = "" if target is None else ("ok" if med <= target else "OVER")
+        tgt = "-" if target is None else f"{target:.2f}"
+        print(f"{label:<30}{med:>10.3f}{best:>9.3f}{tgt:>10}{med / base:>10.1f}  {verdict}")
+    cli_t = statistics.median(cli_plan_time_s(n))
+    warm_t = statistics.median(in_process_plan_time_s(n))
+    ratio = cli_t / warm_t
+    print(
+        f"\nplan time_s: one CLI plan {1000 * cli_t:.2f} ms (median of {n} processes), warm "
+        f"in-process {1000 * warm_t:.2f} ms: ratio {ratio:.2f} (target <= 2) "
+        f"{'ok' if ratio <= 2.0 else 'OVER'}"
+    )
+
+
+if __name__ == "__main__":
+    main()
