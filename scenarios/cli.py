@@ -48,6 +48,16 @@ def _add_scenario_args(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _add_out(p: argparse.ArgumentParser, default: str) -> None:
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path(default),
+        metavar="DIR",
+        help=f"output folder (default: {default})",
+    )
+
+
 def _parser() -> argparse.ArgumentParser:
     from antpath import __version__
 
@@ -72,13 +82,7 @@ def _parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="plan, simulate headless, write recording and JSON")
     _add_scenario_args(p)
-    p.add_argument(
-        "--out",
-        type=Path,
-        default=Path("recordings"),
-        metavar="DIR",
-        help="output folder (default: recordings)",
-    )
+    _add_out(p, "recordings")
     p.add_argument(
         "--json", type=Path, default=None, metavar="PATH", help="also write the JSON summary here"
     )
@@ -91,13 +95,7 @@ def _parser() -> argparse.ArgumentParser:
     )
 
     p = sub.add_parser("figures", help="write the paper's figures as PNG files")
-    p.add_argument(
-        "--out",
-        type=Path,
-        default=Path("figures"),
-        metavar="DIR",
-        help="output folder (default: figures)",
-    )
+    _add_out(p, "figures")
     p.add_argument("--seeds", type=int, default=10, help="seeds per curve (default 10)")
 
     p = sub.add_parser("baseline", help="check (or --update) the tracking-regression baselines")
