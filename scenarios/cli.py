@@ -23,14 +23,15 @@ from antpath.scenarios.progress import Progress
 if TYPE_CHECKING:  # pragma: no cover
     from antpath.scenarios.loader import Scenario
 
-EPILOG = f"""exit codes:
-  0  success
-  1  an output could not be written (disk full, permissions)
-  {EXIT_BAD_INPUT}  bad input: one line names the file, the key and what is allowed
-  {EXIT_NO_PATH}  no path found (plan, run)
-  {EXIT_REGRESSION}  a regression baseline failed (baseline)
-  130  interrupted (Ctrl-C)
-"""
+_EXIT_CODES = (
+    (0, "success"),
+    (1, "an output could not be written (disk full, permissions)"),
+    (EXIT_BAD_INPUT, "bad input: one line names the file, the key and what is allowed"),
+    (EXIT_NO_PATH, "no path found (plan, run)"),
+    (EXIT_REGRESSION, "a regression baseline failed (baseline)"),
+    (130, "interrupted (Ctrl-C)"),
+)
+EPILOG = "exit codes:\n" + "".join(f"  {code:<4} {text}\n" for code, text in _EXIT_CODES)
 
 _SET_HELP = "override one scenario key, e.g. --set planner.ants=64 (repeatable)"
 
