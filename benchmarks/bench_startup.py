@@ -1,8 +1,10 @@
 """Start-up figures of the ``antpath`` command with a warm kernel cache, against their targets.
 
 Each command runs ``--repeat`` times in a fresh process; printed are the median and the best
-wall time, the target, and the ratio to ``python -c pass`` measured in the same run (the cost
-of starting Python at all on this machine, at its current load). The last row compares the
+wall time, the median CPU time (user + system: what the command costs without waiting for a
+core on a loaded machine), the target, and the ratio to ``python -c pass`` measured in the
+same run (the cost of starting Python at all on this machine, at its current load). The last
+row compares the
 ``time_s`` one ``antpath plan`` reports (read from its ``--json``) with a warm in-process plan
 of the same scenario and seed (the median over ``--repeat`` plans after a first one).
 
@@ -17,6 +19,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -31,14 +34,20 @@ def _antpath() -> list[str]:
     return [str(script)] if script.exists() else [sys.executable, "-m", "antpath.scenarios.cli"]
 
 
-def wall(cmd: list[str], repeat: int) -> list[float]:
-    """Wall times in seconds of ``repeat`` runs of ``cmd`` (each must exit 0)."""
-    out = []
+def wall(cmd: list[str], repeat: int) -> tuple[list[float], list[float]]:
+    """Wall and CPU (user + system) seconds of ``repeat`` runs of ``cmd`` (each must exit 0).
+
+    On a loaded machine the wall time includes waiting for a core; the CPU time does not.
+    """
+    walls, cpus = [], []
     for _ in range(repeat):
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        out.append(time.perf_counter() - t0)
-    return out
+        walls.append(time.perf_counter() - t0)
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
+    return walls, cpus
 
 
 def cli_plan_time_s(repeat: int) -> list[float]:
@@ -72,7 +81,7 @@ def main() -> None:
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     print(f"antpath start-up, warm kernel cache; {n} runs each; load average {load:.2f}, "
           f"{os.cpu_count()} CPUs")  # fmt: skip
-    base = statistics.median(wall([sys.executable, "-c", "pass"], n))
+    base = statistics.median(wall([sys.executable, "-c", "pass"], n)[0])
     rows = [("python -c pass (baseline)", wall([sys.executable, "-c", "pass"], n), None)]
     for label, argv, target in (
         ("antpath --help", ["--help"], 0.3),
@@ -80,20 +89,25 @@ def main() -> None:
         ("antpath plan paper_table1", ["plan", "paper_table1"], 1.0),
     ):
         rows.append((label, wall([*cli, *argv], n), target))
-    print(f"{'figure':<30}{'median s':>10}{'best s':>9}{'target s':>10}{'x python':>10}  verdict")
-    for label, times, target in rows:
-        med, best = statistics.median(times), min(times)
+    print(
+        f"{'figure':<28}{'median s':>9}{'best s':>8}{'cpu s':>7}{'target s':>9}{'x python':>9}"
+        "  verdict (median wall)"
+    )
+    for label, (times, cpus), target in rows:
+        med, best, cpu = statistics.median(times), min(times), statistics.median(cpus)
         verdict = "" if target is None else ("ok" if med <= target else "OVER")
         tgt = "-" if target is None else f"{target:.2f}"
-        print(f"{label:<30}{med:>10.3f}{best:>9.3f}{tgt:>10}{med / base:>10.1f}  {verdict}")
-    cli_t = statistics.median(cli_plan_time_s(n))
-    warm_t = statistics.median(in_process_plan_time_s(n))
-    ratio = cli_t / warm_t
-    print(
-        f"\nplan time_s: one CLI plan {1000 * cli_t:.2f} ms (median of {n} processes), warm "
-        f"in-process {1000 * warm_t:.2f} ms: ratio {ratio:.2f} (target <= 2) "
-        f"{'ok' if ratio <= 2.0 else 'OVER'}"
-    )
+        print(f"{label:<28}{med:>9.3f}{best:>8.3f}{cpu:>7.3f}{tgt:>9}{med / base:>9.1f}  {verdict}")
+    cli_ts, warm_ts = cli_plan_time_s(n), in_process_plan_time_s(n)
+    print()
+    for how, pick in (("median", statistics.median), ("best", min)):
+        cli_t, warm_t = pick(cli_ts), pick(warm_ts)
+        ratio = cli_t / warm_t
+        print(
+            f"plan time_s ({how} of {n}): one CLI plan {1000 * cli_t:.2f} ms, warm in-process "
+            f"{1000 * warm_t:.2f} ms: ratio {ratio:.2f} (target <= 2) "
+            f"{'ok' if ratio <= 2.0 else 'OVER'}"
+        )
 
 
 if __name__ == "__main__":
