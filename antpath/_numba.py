@@ -35,6 +35,12 @@ from numba.core import caching, event
 _ROOT: Path | None = None
 _RESOLVED = False
 _NOTICE_SHOWN = False
+_COMPILES = 0
+
+
+def compiles() -> int:
+    """How many antpath kernel overloads this process has compiled (not loaded from cache)."""
+    return _COMPILES
 
 
 @functools.cache
@@ -136,6 +142,8 @@ class _CompileListener(event.Listener):
         dispatcher = ev.data.get("dispatcher") if isinstance(ev.data, dict) else None
         module = getattr(getattr(dispatcher, "py_func", None), "__module__", "")
         if module.startswith("antpath."):
+            global _COMPILES
+            _COMPILES += 1
             _notice()
 
     def on_end(self, ev: event.Event) -> None:

@@ -164,11 +164,14 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
 
 
 def _load_kernels(scenario: Scenario) -> None:
-    """Load (or compile) the planner kernels before the plan's timer starts; say so if slow."""
+    """Load (or compile) the planner kernels before the plan's timer starts; say if compiled."""
     from antpath.scenarios.runner import load_kernels
 
+    from antpath import _numba
+
+    before = _numba.compiles()
     seconds = load_kernels(scenario)
-    if seconds >= 1.0:
+    if _numba.compiles() > before:
         print(f"kernels compiled in {seconds:.1f} s (once per version; not in time_ms)")
 
 

@@ -125,6 +125,8 @@ def test_one_line_notice_when_an_antpath_kernel_compiles(
 
     ours.__module__ = "antpath.test_fake"
     kernel = _numba.njit(ours)
+    before = _numba.compiles()
     assert kernel(np.int64(1)) == 3 and kernel(np.float64(1.0)) == 3.0  # two compiles
+    assert _numba.compiles() == before + 2
     err = capsys.readouterr().err
     assert err.count("\n") == 1 and err.startswith("antpath: compiling kernels ")

@@ -132,10 +132,16 @@ def test_load_kernels_runs_once_per_configuration() -> None:
     assert runner.load_kernels(again) == 0.0
 
 
-def test_a_slow_kernel_load_is_reported_apart_from_time_ms(monkeypatch, capsys) -> None:
-    monkeypatch.setattr(runner, "load_kernels", lambda scenario: 17.5)
+def test_a_kernel_compile_is_reported_apart_from_time_ms(monkeypatch, capsys) -> None:
+    from antpath import _numba
+
+    def compiling(scenario):
+        monkeypatch.setattr(_numba, "_COMPILES", _numba.compiles() + 1)
+        return 17.5
+
+    monkeypatch.setattr(runner, "load_kernels", compiling)
     cli._load_kernels(antpath.load_scenario("paper_table1"))
     assert "kernels compiled in 17.5 s" in capsys.readouterr().out
-    monkeypatch.setattr(runner, "load_kernels", lambda scenario: 0.04)
+    monkeypatch.setattr(runner, "load_kernels", lambda scenario: 1.7)  # a slow load, no compile
     cli._load_kernels(antpath.load_scenario("paper_table1"))
     assert capsys.readouterr().out == ""
