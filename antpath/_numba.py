@@ -9,8 +9,10 @@ kernels it calls in other modules. Here every antpath kernel is cached under
 
 where ``<root>`` is ``$NUMBA_CACHE_DIR/antpath`` when that variable is set, else the user's
 cache folder (``platformdirs.user_cache_dir("antpath")``, e.g. ``~/.cache/antpath``), else a
-folder of the user's own in the system's temporary directory. A new version or any edited
-source means a new folder, so nothing is ever deleted at import and no stale kernel is loaded.
+folder of the user's own in the system's temporary directory (``antpath-cache-<uid>``, mode
+0700; skipped when it exists but belongs to someone else or is open to others). A new
+version or any edited source means a new folder, so nothing is ever deleted at import and no
+stale kernel is loaded.
 When no folder is writable at all, kernels are compiled in memory on every run (slow, but
 working). The first compile of a process prints one line on stderr (where to, and that it
 happens once); loading cached kernels prints nothing. ``ANTPATH_QUIET_COMPILE=1`` silences it.
@@ -23,6 +25,7 @@ import functools
 import hashlib
 import importlib.util
 import os
+import stat
 import sys
 import tempfile
 from collections.abc import Callable
@@ -91,6 +94,22 @@ def _candidates() -> list[Path]:
     return out
 
 
+def _private(root: Path) -> bool:
+    """Create ``root`` (mode 0700) or check it is this user's own folder, closed to others.
+
+    The temporary directory is shared: a folder planted there by another user could hold
+    machine code this process would load, so it is used only when it is a real directory
+    (no symlink), owned by this user and not writable by group or others.
+    """
+    try:
+        root.mkdir(mode=0o700, exist_ok=True)
+        st = os.lstat(root)
+    except OSError:
+        return False
+    owner = os.getuid() if hasattr(os, "getuid") else st.st_uid
+    return stat.S_ISDIR(st.st_mode) and st.st_uid == owner and not st.st_mode & 0o022
+
+
 def _writable(folder: Path) -> bool:
     try:
         folder.mkdir(parents=True, exist_ok=True)
@@ -114,6 +133,8 @@ def cache_dir() -> Path | None:
         key = source_key()
         for root in _candidates():
             folder = root / key
+            if root.name.startswith("antpath-cache-") and not _private(root):
+                continue  # a shared temporary folder someone else made: never load from it
             if _writable(folder):
                 _ROOT = folder
                 break

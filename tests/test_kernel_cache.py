@@ -50,6 +50,19 @@ def test_temporary_folder_when_home_is_not_writable(fresh: Path) -> None:
     assert folder.parent.name.startswith("antpath-cache-") and folder.is_dir()
 
 
+def test_a_temporary_folder_open_to_others_is_never_used(fresh: Path) -> None:
+    import os
+
+    _block(fresh / "home")
+    planted = fresh / "tmp" / f"antpath-cache-{os.getuid()}"
+    planted.mkdir()
+    planted.chmod(0o777)  # anyone could have put kernels in it
+    assert _numba.cache_dir() is None
+    planted.chmod(0o700)
+    _numba._RESOLVED = False  # restored by the fixture's monkeypatch
+    assert _numba.cache_dir() is not None and _numba.cache_dir().parent == planted
+
+
 def test_in_memory_when_nothing_is_writable(fresh: Path) -> None:
     _block(fresh / "home")
     (fresh / "tmp").rmdir()
