@@ -12,6 +12,8 @@ from pathlib import Path
 import numpy as np
 from antpath.planner.errors import MapFormatError
 
+from antpath._input import InputFileError, read_input
+
 #: Characters that count as passable; every other character is blocked.
 FREE_CHARS = frozenset(".GS")
 
@@ -76,9 +78,9 @@ def load_map(path: str | Path) -> np.ndarray:
     """Read a ``.map`` file; see :func:`parse_map` for the returned mask."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise MapFormatError(f"{path}: map file not found") from None
-    except (OSError, UnicodeDecodeError) as exc:
+        text = read_input(path, what="map file").decode("utf-8")
+    except InputFileError as exc:
+        raise MapFormatError(str(exc)) from None
+    except UnicodeDecodeError as exc:
         raise MapFormatError(f"{path}: cannot read map file ({exc})") from None
     return parse_map(text, str(path))

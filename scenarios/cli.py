@@ -7,6 +7,7 @@ regression check failed.
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import sys
 import tempfile
@@ -67,8 +68,34 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("scenario", help="scenario file or bundled name")
     p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
 
+    p = sub.add_parser("plot", help="draw a scenario's map, threat field, plan and optimum (PNG)")
+    _add_scenario_args(p)
+    p.add_argument(
+        "--run",
+        type=Path,
+        default=None,
+        metavar="RESULT.json",
+        help="also draw the trajectory driven in this 'antpath run' result",
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="FILE.png",
+        help="output image (default: figures/<name>.png)",
+    )
+
     p = sub.add_parser("figures", help="write the paper's figures as PNG files")
-    p.add_argument("--out", type=Path, default=Path("figures"), metavar="DIR")
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        default="paper_table1",
+        help="scenario file or bundled name (default: paper_table1)",
+    )
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override one key, e.g. --set planner.ants=64 (repeatable)")  # fmt: skip
+    p.add_argument("--out", type=Path, default=Path("figures"), metavar="DIR",
+                   help="output folder (default: figures)")  # fmt: skip
     p.add_argument("--seeds", type=int, default=10, help="seeds per curve (default 10)")
 
     p = sub.add_parser("baseline", help="check (or --update) the tracking-regression baselines")
@@ -136,6 +163,16 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
     return 0
 
 
+def _print_grid(scenario: Scenario, problem: object) -> None:
+    """The lattice and where start and goal went; a warning line for each change."""
+    from antpath.scenarios.lattice import grid_report
+
+    report = grid_report(scenario, problem)  # type: ignore[arg-type]  (None: built here)
+    for line in report.warnings():
+        print(f"antpath: warning: {line}", file=sys.stderr)
+    print("\n".join(report.summary()))
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
     from antpath.scenarios.report import plan_rows
     from antpath.scenarios.runner import RunResult, plan_scenario
@@ -146,6 +183,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     graph, result = plan_scenario(scenario, progress=bar)
     bar.close()
     print(f"scenario {scenario.name} (seed {scenario.seed})")
+    _print_grid(scenario, graph.problem)
     print(plan_rows([result]))
     if not result.solved:
         print(f"no path: {result.message}", file=sys.stderr)
@@ -169,6 +207,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         plan_bar.close()
         drive_bar.close()
     print(f"scenario {scenario.name} (seed {scenario.seed})")
+    _print_grid(scenario, run.graph.problem)
     print(plan_rows([run.plan]))
     if not run.plan.solved:
         print(f"no path: {run.plan.message}; nothing written", file=sys.stderr)
@@ -182,10 +221,21 @@ def _cmd_run(args: argparse.Namespace) -> int:
         rrd = args.out / f"{scenario.name}.rrd"
         write_recording(rrd, scenario, run.graph, run.plan, run.drive)
         written.append(rrd)
-    data = run.to_dict()
-    written.append(write_json(args.out / f"{scenario.name}.json", data))
-    if args.json is not None:
-        written.append(write_json(args.json, data))
+    from antpath.scenarios.exports import write_trajectory_csv, write_waypoints_csv
+
+    csvs = {
+        "waypoints_csv": write_waypoints_csv(
+            args.out / f"{scenario.name}_waypoints.csv", run.plan.waypoints, run.plan.nodes
+        ),
+        "trajectory_csv": write_trajectory_csv(
+            args.out / f"{scenario.name}_trajectory.csv", run.drive.trajectory
+        ),
+    }
+    written += csvs.values()
+    for target in [args.out / f"{scenario.name}.json", args.json]:
+        if target is not None:  # CSV paths relative to the JSON's own folder
+            rel = {k: os.path.relpath(v, Path(target).parent) for k, v in csvs.items()}
+            written.append(write_json(target, run.to_dict() | {"files": rel}))
     print()
     for path in written:
         print(f"wrote {_display(path)}")
@@ -202,15 +252,33 @@ def _cmd_tune(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from antpath.scenarios.plot import write_plot
+
+    scenario = _load(args)
+    out = args.out if args.out is not None else Path("figures") / f"{scenario.name}.png"
+    if out.suffix.lower() != ".png":
+        raise ScenarioError("--out", "", f"{out}: give a .png file name")
+    _check_file(out, "--out")
+    if args.run is not None and not args.run.is_file():
+        raise ScenarioError("--run", "", f"{args.run}: no such file")
+    path, plan = write_plot(scenario, out, args.run)
+    print(f"scenario {scenario.name} (seed {scenario.seed})")
+    _print_grid(scenario, None)
+    print(f"wrote {_display(path)}")
+    return 0 if plan.solved else EXIT_NO_PATH
+
+
 def _cmd_figures(args: argparse.Namespace) -> int:
     from antpath.scenarios.figures import write_figures
 
     if args.seeds < 1:
         raise ScenarioError("--seeds", "", f"must be >= 1, got {args.seeds}")
+    scenario = load_scenario(args.scenario, args.overrides)
     _check_folder(args.out, "--out")
     bar = Progress("figures")
     try:
-        paths = write_figures(args.out, seeds=args.seeds, progress=bar)
+        paths = write_figures(args.out, seeds=args.seeds, progress=bar, scenario=scenario)
     finally:
         bar.close()
     for path in paths:
@@ -230,6 +298,7 @@ COMMANDS = {
     "plan": _cmd_plan,
     "run": _cmd_run,
     "tune": _cmd_tune,
+    "plot": _cmd_plot,
     "figures": _cmd_figures,
     "baseline": _cmd_baseline,
 }

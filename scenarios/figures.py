@@ -1,14 +1,16 @@
-"""The paper's figures as PNG files, computed with :func:`planner.plan` and the closed loop.
+"""The paper's figures as PNG files for any scenario, planned and driven through the runner.
 
-* Fig. 1 -- optimal tracks of the ``aco-gf`` colony under several weight coefficients ``k``
-  of Eq. 1, with the exact (Dijkstra) optimum dashed, over the threat field of Table I.
+* Fig. 1 -- optimal tracks of the scenario's planner (``aco-gf`` on Table I) under several
+  weight coefficients ``k`` of Eq. 1, with the exact (Dijkstra) optimum dashed, over the
+  threat field and the map.
 * Fig. 2 -- best-so-far cost against iteration, ``aco-gf`` against ``ant-system`` (and
   ``paper``, Eq. 6-8 as written), median and inter-quartile range over seeds, with the
   optimum as a horizontal line.
-* Fig. 3 -- the robot's cross-track error over time while it drives the Table I plan.
+* Fig. 3 -- the robot's cross-track error over time while it drives the scenario's plan.
 
-This module is a composition root like the runner: it runs the planner and the simulation,
-then plots their results. Plotting functions take results as input (``plot_*``); nothing
+Every plan comes from :func:`scenarios.runner.plan_scenario` (no generators are made here), so
+a panel is the path ``antpath plan`` gives for the same scenario, seed and weight; the plots
+take results as input. Plotting functions take results as input (``plot_*``); nothing
 here is imported by the planner, controller or simulator. Figures are built on
 :class:`matplotlib.figure.Figure` directly (Agg canvas, no pyplot state), so no display is
 needed.
@@ -22,13 +24,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from matplotlib import patheffects
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle
 from numpy.typing import NDArray
 
 ProgressFn = Callable[[float, float], None]
-_OUTLINE = patheffects.withStroke(linewidth=2, foreground="white")
 
 #: Weight coefficients of Fig. 1.
 WEIGHTS = (0.5, 0.9, 0.99)
@@ -51,56 +50,6 @@ def _percent(gap: float) -> str:
     return "0 %" if abs(gap) < 1e-9 else f"{100 * gap:.2g} %"
 
 
-def _threat_map(ax: Any, graph: Any, scenario: Any) -> Any:
-    """Draw log10 of the Eq. 5 field, the threats and their safety circles on ``ax``."""
-    from antpath.scenarios.recording_layers import threat_field_image
-
-    p = graph.problem
-    img, (lo, hi) = threat_field_image(graph.eps, graph.usable, (p.ny, p.nx))
-    g = p.grid
-    extent = (p.xmin - g / 2, p.xmin + (p.nx - 0.5) * g, p.ymin - g / 2, p.ymin + (p.ny - 0.5) * g)
-    im = ax.imshow(
-        img,
-        origin="lower",
-        extent=extent,
-        cmap="inferno",
-        vmin=lo,
-        vmax=hi,
-        interpolation="bilinear",
-        alpha=0.85,
-    )
-    if scenario.blocked is not None:
-        ax.imshow(
-            np.ma.masked_where(~p.blocked, p.blocked),
-            origin="lower",
-            extent=extent,
-            cmap="Greys",
-            vmin=0,
-            vmax=1,
-            interpolation="nearest",
-        )
-    for i, (tx, ty) in enumerate(np.asarray(p.threats).reshape(-1, 2)):
-        ax.add_patch(Circle((tx, ty), p.safety_radius, fill=False, color="tab:orange", lw=0.8))
-        ax.plot(tx, ty, "o", color="tab:red", ms=4)
-        ax.annotate(
-            f"T{i + 1}",
-            (tx, ty),
-            xytext=(4, 4),
-            textcoords="offset points",
-            color="black",
-            fontsize=7,
-            path_effects=[_OUTLINE],
-        )
-    ax.plot(*p.start, "s", color="limegreen", ms=7, label="start", zorder=5)
-    ax.plot(*p.goal, "*", color="deepskyblue", ms=11, label="goal", zorder=5)
-    ax.set_xlim(extent[0], extent[1])
-    ax.set_ylim(extent[2], extent[3])
-    ax.set_aspect("equal")
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("y (m)")
-    return im
-
-
 def plot_tracks(scenario: Any, runs: Sequence[tuple[float, Any, Any, Any]]) -> Figure:
     """Fig. 1: one panel per weight with the colony's track and the exact optimum.
 
@@ -118,27 +67,31 @@ def plot_tracks(scenario: Any, runs: Sequence[tuple[float, Any, Any, Any]]) -> F
     """
     fig = Figure(figsize=(4.6 * len(runs), 4.9), layout="constrained")
     axes = fig.subplots(1, len(runs), squeeze=False)
+    from antpath.scenarios.plot import OPTIMUM_COLOUR, PLAN_COLOUR, draw_map
+
     im = None
     for ax, (k, graph, aco, exact) in zip(axes[0], runs, strict=True):
-        im = _threat_map(ax, graph, scenario)
+        im = draw_map(ax, graph, scenario)
         if exact.solved:
             ax.plot(
                 *exact.waypoints.T,
                 "--",
-                color="white",
-                lw=2.2,
+                color=OPTIMUM_COLOUR,
+                lw=1.6,
+                zorder=4,
                 label=f"exact optimum, cost {exact.cost:.4g}",
             )
         if aco.solved:
             ax.plot(
                 *aco.waypoints.T,
                 "-",
-                color="cyan",
-                lw=1.4,
+                color=PLAN_COLOUR,
+                lw=2.2,
+                alpha=0.85,
                 label=f"{aco.algorithm}, cost {aco.cost:.4g} (gap {_percent(aco.gap)})",
             )
         else:
-            ax.plot([], [], "-", color="cyan", label=f"{aco.algorithm}: no path")
+            ax.plot([], [], "-", color=PLAN_COLOUR, label=f"{aco.algorithm}: no path")
         ax.set_title(f"weight k = {k:g}")
         ax.legend(loc="lower right", fontsize=7, framealpha=0.85)
     if im is not None:
@@ -281,8 +234,37 @@ def plot_tracking(
 
 
 def _save(fig: Figure, path: Path) -> Path:
-    fig.savefig(path, dpi=DPI)
+    from antpath.scenarios.io import atomic_path
+
+    with atomic_path(path) as tmp:
+        fig.savefig(tmp, dpi=DPI, format="png")
     return path
+
+
+def fig1_runs(
+    sc: Any, weights: Sequence[float], tick: Callable[[], None] = lambda: None
+) -> list[tuple[float, Any, Any, Any]]:
+    """Fig. 1's plans: per weight ``k``, the scenario's planner and the exact optimum.
+
+    Both go through the runner with the scenario's seed and ``cost.weight = k``, so each
+    panel shows what ``antpath plan SCENARIO --set cost.weight=k`` gives.
+
+    Returns
+    -------
+    list of (weight, graph, plan, exact)
+    """
+    from antpath.scenarios.loader import with_planner
+    from antpath.scenarios.runner import plan_scenario
+
+    runs = []
+    for k in weights:
+        sc_k = replace(sc, cost=replace(sc.cost, weight=float(k)))
+        graph, aco = plan_scenario(sc_k)
+        tick()
+        _, exact = plan_scenario(with_planner(sc_k, algorithm="dijkstra"), graph=graph)
+        tick()
+        runs.append((float(k), graph, aco, exact))
+    return runs
 
 
 def write_figures(
@@ -290,7 +272,7 @@ def write_figures(
     *,
     seeds: int = 10,
     progress: ProgressFn | None = None,
-    scenario: str = "paper_table1",
+    scenario: Any = "paper_table1",
     iterations: int | None = None,
     weights: Sequence[float] = WEIGHTS,
     algorithms: Sequence[str] = tuple(CONVERGENCE),
@@ -306,8 +288,10 @@ def write_figures(
         Colony runs per algorithm in Fig. 2 (seeds ``scenario.seed + i``).
     progress : callable, optional
         ``progress(done, total)`` over the planner runs and the drive.
-    scenario : str
-        Scenario name or file (default: the paper's Table I).
+    scenario : Scenario, str or pathlib.Path
+        A loaded scenario, or a scenario name or file (default: the paper's Table I). Every
+        plan goes through the runner (:func:`scenarios.runner.plan_scenario`), so Fig. 1 at the
+        scenario's weight is the path ``antpath plan`` gives for the same seed.
     iterations : int, optional
         Replaces ``planner.iterations`` (e.g. fewer for quick checks).
     weights : sequence of float
@@ -323,16 +307,14 @@ def write_figures(
         ``fig1_tracks.png``, ``fig2_convergence.png`` and, with ``tracking``,
         ``fig3_tracking.png``.
     """
-    from antpath.planner import build_graph
-    from antpath.scenarios.loader import load_scenario, with_planner
-
-    from antpath import planner
+    from antpath.scenarios.loader import Scenario, load_scenario, with_planner
+    from antpath.scenarios.runner import build_scenario_graph, plan_scenario
 
     if seeds < 1:
         raise ValueError(f"seeds must be >= 1, got {seeds!r}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    sc = load_scenario(scenario)
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     if iterations is not None:
         sc = with_planner(sc, iterations=int(iterations))
     total = len(weights) * 2 + len(algorithms) * seeds + (1 if tracking else 0)
@@ -344,32 +326,19 @@ def write_figures(
         if progress is not None:
             progress(done, total)
 
-    def rng(i: int) -> np.random.Generator:
-        return np.random.default_rng(np.random.SeedSequence(sc.seed + i))
-
-    runs = []
-    for k in weights:
-        problem = replace(sc.problem(), weight=float(k))
-        graph = build_graph(problem, sc.planner.r_critical)
-        aco = planner.plan(problem, replace(sc.planner, algorithm="aco-gf"), rng(0), graph=graph)
-        tick()
-        exact = planner.plan(
-            problem, replace(sc.planner, algorithm="dijkstra"), rng(0), graph=graph
-        )
-        tick()
-        runs.append((float(k), graph, aco, exact))
+    runs = fig1_runs(sc, weights, tick)
     paths = [_save(plot_tracks(sc, runs), out / "fig1_tracks.png")]
 
-    graph = build_graph(sc.problem(), sc.planner.r_critical)
+    graph = build_scenario_graph(sc)
     curves: dict[str, NDArray[np.float64]] = {}
     arrival: dict[str, NDArray[np.float64]] = {}
     optimum = np.inf
     for name in algorithms:
         rows, arr = [], []
+        algorithm, _, variant = name.partition("/")
+        config = with_planner(sc, algorithm=algorithm, **VARIANTS.get(variant, {}))
         for i in range(seeds):
-            algorithm, _, variant = name.partition("/")
-            config = replace(sc.planner, algorithm=algorithm, **VARIANTS.get(variant, {}))
-            res = planner.plan(graph.problem, config, rng(i), graph=graph)
+            _, res = plan_scenario(replace(config, seed=sc.seed + i), graph=graph)
             rows.append(res.history.best_cost)
             arr.append(res.history.arrival_rate)
             optimum = res.optimal_cost

@@ -16,12 +16,19 @@ from typing import Any
 
 import numpy as np
 from antpath.controller.config import ControllerConfig
-from antpath.planner import ConfigError, MapFormatError, PlannerConfig, Problem, load_map
+from antpath.planner import ConfigError, MapFormatError, PlannerConfig, Problem
+from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
 from numpy.typing import NDArray
 
+from antpath._input import InputFileError, read_input
+
+#: ``map.unknown`` values: how map cells of unknown occupancy are planned.
+UNKNOWN = ("blocked", "free")
+#: Largest scenario file read, bytes.
+MAX_SCENARIO_BYTES = 1024**2
 #: Folder of the bundled scenarios.
 DATA_DIR = Path(__file__).resolve().parent / "data"
 
@@ -45,9 +52,18 @@ class MapConfig:
     safety_radius : float
         No node and no edge closer than this to a threat centre, metres.
     occupancy : str or None
-        Moving AI ``.map`` file, relative to the scenario file.
-    origin : tuple of float
-        With ``occupancy``: coordinates of map cell (col 0, bottom row), metres.
+        Map file, relative to the scenario file: a Moving AI ``.map``, a ROS map_server
+        ``.yaml`` (with its PGM / PNG image), or a ``.png`` / ``.pgm`` image (needs
+        ``resolution``). See "Your own maps" in the README.
+    origin : tuple of float or None
+        With a `.map` or an image: coordinates of the centre of map cell (col 0, bottom row),
+        metres; none means (0, 0). A ROS YAML gives its own origin.
+    resolution : float or None
+        Map cell size in metres: required for a `.png` / `.pgm` image, optional for a `.map`
+        (default: `grid`, one node per cell), given by a ROS YAML itself. A node is blocked
+        when any map cell overlapping its `grid` square is.
+    unknown : str
+        Map cells of unknown occupancy (ROS / image maps): `"blocked"` (default) or `"free"`.
     """
 
     grid: float
@@ -58,7 +74,9 @@ class MapConfig:
     threat_radius: float = 0.3
     safety_radius: float = 1.0
     occupancy: str | None = None
-    origin: tuple[float, float] = (0.0, 0.0)
+    origin: tuple[float, float] | None = None
+    resolution: float | None = None
+    unknown: str = "blocked"
 
     def __post_init__(self) -> None:
         if self.grid <= 0:
@@ -83,6 +101,17 @@ class MapConfig:
             )
         if self.bounds is not None and self.occupancy is not None:
             raise ConfigError("map.bounds", "omit map.bounds when map.occupancy is given")
+        if self.occupancy is None:
+            for key in ("origin", "resolution"):
+                if getattr(self, key) is not None:
+                    raise ConfigError(f"map.{key}", "only with map.occupancy (a map file)")
+        if self.resolution is not None and not self.resolution > 0:
+            raise ConfigError("map.resolution", f"must be > 0 metres, got {self.resolution!r}")
+        if self.unknown not in UNKNOWN:
+            raise ConfigError(
+                "map.unknown",
+                f"must be one of {', '.join(map(repr, UNKNOWN))}, got {self.unknown!r}",
+            )
         if self.bounds is not None:
             xmin, ymin, xmax, ymax = self.bounds
             if not (xmax > xmin and ymax > ymin):
@@ -135,7 +164,14 @@ class Scenario:
     map, cost, planner, robot, controller, faults
         The bound tables.
     blocked : numpy.ndarray of bool or None
-        Occupancy mask ``(ny, nx)``, row 0 at the bottom, when ``map.occupancy`` is given.
+        Node occupancy mask ``(ny, nx)``, row 0 at the bottom, when ``map.occupancy`` is given
+        (the map sampled onto the grid, see :func:`planner.occupancy.node_grid`).
+    node_origin : tuple of float or None
+        With ``blocked``: coordinates of node (0, 0) in metres.
+    map_extent : tuple of float or None
+        With ``blocked``: ``(x0, y0, x1, y1)``, the map's outer edges in metres.
+    occupancy : OccupancyMap or None
+        The map as read, at its own resolution (for pictures).
     """
 
     name: str
@@ -149,6 +185,9 @@ class Scenario:
     controller: ControllerConfig
     faults: FaultConfig
     blocked: NDArray[np.bool_] | None = field(default=None, repr=False)
+    node_origin: tuple[float, float] | None = None
+    map_extent: tuple[float, float, float, float] | None = None
+    occupancy: OccupancyMap | None = field(default=None, repr=False)
 
     def problem(self) -> Problem:
         """The planning problem of this scenario (raises :class:`ScenarioError`)."""
@@ -162,9 +201,8 @@ class Scenario:
         }
         try:
             if self.blocked is not None:
-                return Problem(
-                    xmin=m.origin[0], ymin=m.origin[1], grid=m.grid, blocked=self.blocked, **kwargs
-                )
+                x0, y0 = self.node_origin or (0.0, 0.0)
+                return Problem(xmin=x0, ymin=y0, grid=m.grid, blocked=self.blocked, **kwargs)
             assert m.bounds is not None  # guaranteed by MapConfig
             return Problem.from_bounds(m.bounds, m.grid, **kwargs)
         except ConfigError as exc:
@@ -236,10 +274,13 @@ def load_scenario(
     path = resolve(name_or_path)
     src = str(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        text = read_input(path, limit=MAX_SCENARIO_BYTES, what="scenario file").decode("utf-8")
+        data = tomllib.loads(text)
+    except InputFileError as exc:
+        raise ScenarioError(src, "", str(exc).removeprefix(f"{path}: ")) from None
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(src, "", f"invalid TOML: {exc}") from None
-    except (OSError, UnicodeDecodeError) as exc:
+    except UnicodeDecodeError as exc:
         raise ScenarioError(src, "", f"cannot read the file ({exc})") from None
     for text in overrides:
         parts, value = parse_override(text)
@@ -266,14 +307,8 @@ def load_scenario(
     if not 0 <= seed_v < 2**63:
         raise ScenarioError(src, "seed", f"must be an integer in [0, 2**63), got {seed_v}")
     tables = {k: bind(cls, data.get(k, {}), f"{k}.", src) for k, cls in TABLES.items()}
-    blocked = None
     m: MapConfig = tables["map"]
-    if m.occupancy is not None:
-        map_path = (path.parent / m.occupancy).resolve()
-        try:
-            blocked = load_map(map_path)
-        except MapFormatError as exc:
-            raise ScenarioError(src, "map.occupancy", str(exc)) from None
+    occ, lattice = _occupancy(m, path) if m.occupancy is not None else (None, None)
     if m.bounds is not None:
         span = max(m.bounds[2] - m.bounds[0], m.bounds[3] - m.bounds[1])
         if not math.isfinite(span / m.grid):
@@ -283,10 +318,45 @@ def load_scenario(
         description=convert(data.get("description", ""), str, "description", src),
         seed=seed_v,
         source=path,
-        blocked=blocked,
+        blocked=None if lattice is None else lattice.blocked,
+        node_origin=None if lattice is None else (lattice.xmin, lattice.ymin),
+        map_extent=None if lattice is None else lattice.map_extent,
+        occupancy=occ,
         **tables,
     )
     return scenario
+
+
+def _occupancy(m: MapConfig, path: Path) -> tuple[OccupancyMap, NodeGrid]:
+    """Read ``map.occupancy`` (any format) and sample it onto the ``map.grid`` lattice."""
+    src = str(path)
+    assert m.occupancy is not None
+    map_path = (path.parent / m.occupancy).resolve()
+    try:
+        occ = load_occupancy(map_path)
+    except MapFormatError as exc:
+        raise ScenarioError(src, "map.occupancy", str(exc)) from None
+    if occ.kind == "ros":
+        for key in ("origin", "resolution"):
+            if getattr(m, key) is not None:
+                raise ScenarioError(
+                    src, f"map.{key}", f"the map YAML {map_path.name} gives the {key}; omit it"
+                )
+    if occ.kind == "image" and m.resolution is None:
+        raise ScenarioError(
+            src, "map.resolution", "required with an image map: metres per pixel, e.g. 0.05"
+        )
+    try:
+        lattice = node_grid(
+            occ,
+            m.grid,
+            resolution=m.resolution,
+            origin=m.origin,
+            unknown_blocked=m.unknown == "blocked",
+        )
+    except ConfigError as exc:
+        raise ScenarioError(src, exc.field, exc.message) from None
+    return occ, lattice
 
 
 def with_planner(scenario: Scenario, **changes: Any) -> Scenario:

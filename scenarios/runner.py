@@ -102,10 +102,14 @@ class RunResult:
     drive: Any = None
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary: scenario identification, plan and tracking figures."""
+        """JSON-ready summary: scenario identification, the grid (snapped start and goal),
+        plan and tracking figures."""
+        from antpath.scenarios.lattice import grid_report
+
         s = self.scenario
         out: dict[str, Any] = {
             "scenario": {"name": s.name, "seed": s.seed, "source": str(s.source)},
+            "grid": grid_report(s, self.graph.problem).to_dict(),
             "plan": self.plan.to_dict(),
         }
         if self.drive is not None:

@@ -1,0 +1,110 @@
+"""Occupancy images (PGM P5 / P2, PNG): pixels to grey levels, and plain images to maps.
+
+A pixel's grey level ``x`` in [0, 255] is the mean of its colour channels (alpha apart; 16-bit
+images are scaled to 8 bits). The first image row is the top of the map. A plain image (no
+YAML beside it) is read as ROS map_server reads one with its usual settings: ``trinary``,
+``negate = 0``, ``occupied_thresh = 0.65``, ``free_thresh = 0.196`` (dark is occupied, white
+is free, mid grey such as map_saver's 205 is unknown); its resolution comes from the scenario
+(``map.resolution``).
+"""
+
+from __future__ import annotations
+
+import io
+from pathlib import Path
+
+import numpy as np
+from antpath.planner.errors import MapFormatError
+from antpath.planner.occupancy import OccupancyMap
+from numpy.typing import NDArray
+
+from antpath._input import InputFileError, read_input
+
+#: Largest image accepted, in pixels (checked from the header, before decoding).
+MAX_PIXELS = 64 * 1024**2
+#: Thresholds of a plain image: ROS map_server's usual values.
+PLAIN_OCCUPIED = 0.65
+PLAIN_FREE = 0.196
+
+
+def read_grey(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    """Grey levels and alpha of a PGM or PNG image, first row = top.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        A ``.pgm`` (P5 binary or P2 plain) or ``.png`` file.
+
+    Returns
+    -------
+    grey : numpy.ndarray, shape (H, W)
+        Mean of the colour channels, in [0, 255].
+    alpha : numpy.ndarray, shape (H, W), or None
+        Alpha in [0, 255] for images that have it.
+
+    Raises
+    ------
+    MapFormatError
+        Missing, unreadable, not a PGM / PNG, too many pixels, or a decoding error.
+    """
+    from PIL import Image, UnidentifiedImageError
+
+    try:
+        data = read_input(path, what="image")
+    except InputFileError as exc:
+        raise MapFormatError(str(exc)) from None
+    try:
+        im = Image.open(io.BytesIO(data))
+    except (UnidentifiedImageError, OSError, ValueError):
+        raise MapFormatError(f"{path}: not a PGM or PNG image (cannot decode it)") from None
+    if im.format not in ("PNG", "PPM"):
+        raise MapFormatError(f"{path}: a {im.format} image; use PGM (P5 or P2) or PNG")
+    w, h = im.size
+    if w < 1 or h < 1 or w * h > MAX_PIXELS:
+        raise MapFormatError(
+            f"{path}: image is {w} x {h} pixels; allowed 1 to {MAX_PIXELS:,} pixels"
+        )
+    try:
+        im.load()
+        return _grey_alpha(im)
+    except (OSError, ValueError, SyntaxError) as exc:
+        raise MapFormatError(f"{path}: cannot decode the image ({exc})") from None
+
+
+def _grey_alpha(im: object) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
+    from PIL import Image
+
+    assert isinstance(im, Image.Image)
+    if im.mode in ("I", "I;16", "I;16B", "I;16L"):
+        a = np.asarray(im, dtype=np.float64)
+        return a * (255.0 / 65535.0), None
+    if im.mode == "P":
+        im = im.convert("RGBA" if "transparency" in im.info else "RGB")
+    elif im.mode in ("1", "F", "CMYK", "YCbCr", "HSV", "LAB"):
+        im = im.convert("L" if im.mode in ("1", "F") else "RGB")
+    a = np.asarray(im, dtype=np.float64)
+    if a.ndim == 2:
+        return a, None
+    has_alpha = im.mode in ("LA", "RGBA", "La", "RGBa", "PA")
+    colour = a[..., :-1] if has_alpha else a
+    return colour.mean(axis=-1), (a[..., -1] if has_alpha else None)
+
+
+def occupancy_probability(grey: NDArray[np.float64], negate: bool) -> NDArray[np.float64]:
+    """ROS map_server's ``p``: ``(255 - x) / 255``, or ``x / 255`` with ``negate``."""
+    return grey / 255.0 if negate else (255.0 - grey) / 255.0
+
+
+def load_image_map(path: str | Path) -> OccupancyMap:
+    """Read a plain PGM / PNG occupancy image (module docstring); resolution not set.
+
+    Returns
+    -------
+    OccupancyMap
+        ``blocked`` and ``unknown`` with row 0 at the bottom (the image's last row).
+    """
+    grey, _ = read_grey(path)
+    p = occupancy_probability(grey, negate=False)[::-1]
+    blocked = p > PLAIN_OCCUPIED
+    unknown = ~blocked & ~(p < PLAIN_FREE)
+    return OccupancyMap(blocked, unknown, "image", source=str(path))

@@ -1,0 +1,202 @@
+"""Reader for ROS map_server maps: a YAML file naming a PGM or PNG image.
+
+Reference: wiki.ros.org/map_server ("Map format"). Keys: ``image`` (path, relative to the
+YAML), ``resolution`` (m/pixel), ``origin`` ``[x, y, yaw]`` (the lower-left corner of the
+lower-left pixel, metres; yaw must be 0 here), ``negate`` (0/1), ``occupied_thresh`` and
+``free_thresh`` (in [0, 1]), optional ``mode``. Pixel grey ``x`` gives
+``p = (255 - x) / 255`` (``p = x / 255`` with ``negate``), and by ``mode``:
+
+* ``trinary`` (default): ``p > occupied_thresh`` occupied, ``p < free_thresh`` free, else
+  unknown;
+* ``scale``: as trinary, and any transparent pixel (alpha < 255) is unknown; the graded
+  values map_server gives between the thresholds count as unknown here (the planner's cells
+  are free or blocked);
+* ``raw``: the grey level itself is the occupancy in percent: ``x / 100`` is compared with
+  the thresholds as ``p`` is above, ``x > 100`` is unknown (``negate`` does not apply).
+
+Other keys are ignored, as map_server does.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from antpath.planner.errors import MapFormatError
+from antpath.planner.imagemap import occupancy_probability, read_grey
+from antpath.planner.occupancy import OccupancyMap
+from numpy.typing import NDArray
+
+from antpath._input import InputFileError, read_input
+
+#: Largest YAML file read, bytes.
+MAX_YAML_BYTES = 1024**2
+MODES = ("trinary", "scale", "raw")
+REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
+
+
+def _number(meta: dict[str, Any], key: str, src: str) -> float:
+    v = meta[key]
+    if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+        raise MapFormatError(f"{src}: {key}: must be a finite number, got {v!r}")
+    return float(v)
+
+
+def parse_meta(meta: Any, src: str) -> dict[str, Any]:
+    """Check a parsed map_server YAML and return its values (typed, defaults filled).
+
+    Raises
+    ------
+    MapFormatError
+        ``"<file>: <key>: <what is wrong>"``.
+    """
+    if not isinstance(meta, dict):
+        raise MapFormatError(f"{src}: expected a YAML mapping with keys {', '.join(REQUIRED)}")
+    for key in REQUIRED:
+        if key not in meta:
+            raise MapFormatError(f"{src}: {key}: missing required key")
+    image = meta["image"]
+    if not isinstance(image, str) or not image.strip():
+        raise MapFormatError(f"{src}: image: must be a file name, got {image!r}")
+    resolution = _number(meta, "resolution", src)
+    if resolution <= 0:
+        raise MapFormatError(f"{src}: resolution: must be > 0 metres per pixel, got {resolution}")
+    origin = meta["origin"]
+    if not isinstance(origin, list) or len(origin) not in (2, 3):
+        raise MapFormatError(f"{src}: origin: must be [x, y, yaw] in metres, got {origin!r}")
+    for v in origin:
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise MapFormatError(f"{src}: origin: must be finite numbers, got {origin!r}")
+    if len(origin) == 3 and origin[2] != 0:
+        raise MapFormatError(
+            f"{src}: origin: yaw {origin[2]!r} rad is not supported (the grid is axis-aligned); "
+            "rotate the image and set yaw to 0"
+        )
+    negate = meta["negate"]
+    if negate not in (0, 1) or isinstance(negate, float):
+        raise MapFormatError(f"{src}: negate: must be 0 or 1, got {negate!r}")
+    occ = _number(meta, "occupied_thresh", src)
+    free = _number(meta, "free_thresh", src)
+    for key, v in (("occupied_thresh", occ), ("free_thresh", free)):
+        if not 0.0 <= v <= 1.0:
+            raise MapFormatError(f"{src}: {key}: must be in [0, 1], got {v!r}")
+    if free > occ:
+        raise MapFormatError(
+            f"{src}: free_thresh: must be <= occupied_thresh = {occ:g}, got {free:g}"
+        )
+    mode = meta.get("mode", "trinary")
+    if mode not in MODES:
+        raise MapFormatError(f"{src}: mode: must be one of {', '.join(MODES)}, got {mode!r}")
+    return {
+        "image": image,
+        "resolution": resolution,
+        "origin": (float(origin[0]), float(origin[1])),
+        "negate": bool(negate),
+        "occupied_thresh": occ,
+        "free_thresh": free,
+        "mode": mode,
+    }
+
+
+def classify(
+    grey: NDArray[np.float64],
+    alpha: NDArray[np.float64] | None,
+    *,
+    negate: bool,
+    occupied_thresh: float,
+    free_thresh: float,
+    mode: str = "trinary",
+) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """Occupied and unknown masks of an image by map_server's rules (module docstring).
+
+    Parameters
+    ----------
+    grey : numpy.ndarray, shape (H, W)
+        Grey levels in [0, 255].
+    alpha : numpy.ndarray or None
+        Alpha in [0, 255] (``scale`` mode only).
+    negate : bool
+    occupied_thresh, free_thresh : float
+        In [0, 1].
+    mode : str
+        ``"trinary"``, ``"scale"`` or ``"raw"``.
+
+    Returns
+    -------
+    blocked, unknown : numpy.ndarray of bool, shape (H, W)
+        In image order (row 0 = top); never both True.
+    """
+    if mode == "raw":
+        x = np.rint(grey)
+        p = x / 100.0
+        over = x > 100
+    else:
+        p = occupancy_probability(grey, negate)
+        over = np.zeros(grey.shape, dtype=bool)
+    blocked = (p > occupied_thresh) & ~over
+    free = (p < free_thresh) & ~over
+    if mode == "scale" and alpha is not None:
+        transparent = alpha < 255
+        blocked &= ~transparent
+        free &= ~transparent
+    return blocked, ~blocked & ~free
+
+
+def load_ros_map(path: str | Path) -> OccupancyMap:
+    """Read a map_server YAML and its image.
+
+    Returns
+    -------
+    OccupancyMap
+        Row 0 at the bottom, ``resolution`` from the YAML and ``origin`` at the centre of the
+        lower-left pixel (the YAML's corner plus half a pixel).
+
+    Raises
+    ------
+    MapFormatError
+        One line naming the YAML (or the image) and the key.
+    """
+    import yaml
+
+    path = Path(path)
+    src = str(path)
+    try:
+        text = read_input(path, limit=MAX_YAML_BYTES, what="map YAML").decode("utf-8")
+    except InputFileError as exc:
+        raise MapFormatError(str(exc)) from None
+    except UnicodeDecodeError:
+        raise MapFormatError(f"{src}: not UTF-8 text") from None
+    try:
+        meta = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        line = getattr(getattr(exc, "problem_mark", None), "line", None)
+        where = f" at line {line + 1}" if line is not None else ""
+        raise MapFormatError(f"{src}: invalid YAML{where}") from None
+    m = parse_meta(meta, src)
+    image = (path.parent / m["image"]).resolve()
+    if image.suffix.lower() not in (".pgm", ".png"):
+        raise MapFormatError(f"{src}: image: {m['image']!r} must be a .pgm or .png file")
+    try:
+        grey, alpha = read_grey(image)
+    except MapFormatError as exc:
+        raise MapFormatError(f"{src}: image: {exc}") from None
+    blocked, unknown = classify(
+        grey,
+        alpha,
+        negate=m["negate"],
+        occupied_thresh=m["occupied_thresh"],
+        free_thresh=m["free_thresh"],
+        mode=m["mode"],
+    )
+    res = m["resolution"]
+    ox, oy = m["origin"]
+    return OccupancyMap(
+        blocked=blocked[::-1].copy(),
+        unknown=unknown[::-1].copy(),
+        kind="ros",
+        resolution=res,
+        origin=(ox + 0.5 * res, oy + 0.5 * res),
+        source=src,
+    )

@@ -1,0 +1,280 @@
+"""A picture of any scenario: map, threat field, plan, exact optimum and the driven trajectory.
+
+``antpath plot SCENARIO [--run RESULT.json] [--out FILE.png]`` plans the scenario through the
+runner (the same path ``antpath plan`` prints for the same seed and overrides), solves the
+exact optimum on the same graph, and draws both over the map with metric axes. Given the JSON
+of ``antpath run``, it also draws the trajectory the robot drove (from the trajectory CSV the
+JSON names), after checking the run is of the same scenario, seed and plan.
+
+Plotting functions take results as input; :func:`write_plot` is the composition step.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib import patheffects
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+from matplotlib.patches import Circle
+from numpy.typing import NDArray
+
+#: Matplotlib resolution of the PNGs, dots per inch.
+DPI = 150
+#: Colour of blocked nodes: dark slate, opaque, so walls read at a glance over the field; the
+#: map's own occupied and unknown cells (when its resolution is not G) are drawn over them.
+BLOCKED_COLOUR, OCCUPIED_COLOUR, UNKNOWN_COLOUR = "#4a4a5e", "black", "#9c9cb0"
+#: Colours of the plan, the exact optimum and the driven trajectory.
+PLAN_COLOUR, OPTIMUM_COLOUR, DRIVEN_COLOUR = "tab:blue", "black", "tab:green"
+_OUTLINE = patheffects.withStroke(linewidth=2, foreground="white")
+
+
+def _extent(p: Any) -> tuple[float, float, float, float]:
+    g = p.grid
+    return (p.xmin - g / 2, p.xmin + (p.nx - 0.5) * g, p.ymin - g / 2, p.ymin + (p.ny - 0.5) * g)
+
+
+def _draw_cells(ax: Any, mask: Any, extent: Any, colour: str, label: str) -> None:
+    """Paint the True cells of ``mask`` (row 0 at the bottom) opaque in ``colour``."""
+    if not np.any(mask):
+        return
+    ax.imshow(
+        np.ma.masked_where(~np.asarray(mask), np.ones(np.shape(mask))),
+        origin="lower",
+        extent=extent,
+        cmap=ListedColormap([colour]),
+        vmin=0,
+        vmax=1,
+        interpolation="nearest",
+    )
+    ax.fill([], [], color=colour, label=label)  # legend entry only
+
+
+def draw_map(ax: Any, graph: Any, scenario: Any = None, label_threats: bool = True) -> Any:
+    """Draw the threat field (log10 of Eq. 5), blocked cells, threats, start and goal on ``ax``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    graph : Graph
+        The planning graph (its problem, ``eps`` in m^-4 and ``usable``).
+    scenario : Scenario, optional
+        With an occupancy map at another resolution than ``G``, its occupied and unknown
+        cells are drawn over the blocked nodes.
+    label_threats : bool
+        Write ``T1``, ``T2``, ... beside the threats (skipped beyond 30 threats).
+
+    Returns
+    -------
+    matplotlib.image.AxesImage or None
+        The field image (for a colour bar); None without threats.
+    """
+    from antpath.scenarios.recording_layers import threat_field_image
+
+    p = graph.problem
+    extent = _extent(p)
+    im = None
+    if len(p.threats):
+        img, (lo, hi) = threat_field_image(graph.eps, graph.usable, (p.ny, p.nx))
+        im = ax.imshow(
+            img,
+            origin="lower",
+            extent=extent,
+            cmap="YlOrRd",
+            vmin=lo,
+            vmax=hi,
+            interpolation="bilinear",
+            alpha=0.9,
+        )
+    _draw_cells(ax, p.blocked, extent, BLOCKED_COLOUR, "blocked node")
+    occ = getattr(scenario, "occupancy", None)
+    ext = getattr(scenario, "map_extent", None)
+    if occ is not None and ext is not None and not np.array_equal(occ.blocked, p.blocked):
+        # the map at its own resolution over the nodes, to show the conservative sampling
+        box = (ext[0], ext[2], ext[1], ext[3])
+        _draw_cells(ax, occ.unknown, box, UNKNOWN_COLOUR, "unknown in the map")
+        _draw_cells(ax, occ.blocked, box, OCCUPIED_COLOUR, "occupied in the map")
+    threats = np.asarray(p.threats).reshape(-1, 2)
+    for i, (tx, ty) in enumerate(threats):
+        ax.add_patch(Circle((tx, ty), p.safety_radius, fill=False, color="tab:red", lw=0.8))
+        if label_threats and len(threats) <= 30:
+            ax.annotate(
+                f"T{i + 1}",
+                (tx, ty),
+                xytext=(4, 4),
+                textcoords="offset points",
+                fontsize=7,
+                path_effects=[_OUTLINE],
+            )
+    if len(threats):
+        ax.plot(*threats.T, "o", color="darkred", ms=3.5, label="threat (safety circle)")
+    ax.plot(*p.start, "s", color="limegreen", mec="black", ms=7, label="start", zorder=6)
+    ax.plot(*p.goal, "*", color="gold", mec="black", ms=12, label="goal", zorder=6)
+    ax.set_xlim(extent[0], extent[1])
+    ax.set_ylim(extent[2], extent[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    return im
+
+
+def _gap(gap: float) -> str:
+    return "0 %" if abs(gap) < 1e-9 else f"{100 * gap:.2g} %"
+
+
+def plot_plan(
+    scenario: Any,
+    graph: Any,
+    plan: Any,
+    exact: Any,
+    driven: NDArray[np.float64] | None = None,
+    tracking: dict[str, Any] | None = None,
+) -> Figure:
+    """The map with the plan, the exact optimum and (optionally) the driven trajectory.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        For the title.
+    graph : Graph
+    plan, exact : PlanResult
+        The planner's result and Dijkstra's on the same graph.
+    driven : numpy.ndarray, shape (T, 2), optional
+        Driven robot positions in metres.
+    tracking : dict, optional
+        Tracking metrics (``rms_m``, ``final_error_m``, ... in metres) for the title.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    p = graph.problem
+    w, h = p.nx * p.grid, p.ny * p.grid
+    width = 8.0
+    height = min(12.0, max(4.5, 0.7 * width * h / w + 2.0))
+    fig = Figure(figsize=(width, height), layout="constrained")
+    ax = fig.subplots()
+    im = draw_map(ax, graph, scenario)
+    if exact.solved:
+        ax.plot(
+            *exact.waypoints.T,
+            "--",
+            color=OPTIMUM_COLOUR,
+            lw=1.6,
+            zorder=4,
+            label=f"exact optimum, cost {exact.cost:.4g}",
+        )
+    if plan.solved and plan is not exact:
+        ax.plot(
+            *plan.waypoints.T,
+            "-",
+            color=PLAN_COLOUR,
+            lw=4.0,
+            alpha=0.5,
+            zorder=3,
+            label=f"plan ({plan.algorithm}), {len(plan.waypoints)} waypoints",
+        )
+    if driven is not None and len(driven):
+        ax.plot(
+            *np.asarray(driven).T,
+            "-",
+            color=DRIVEN_COLOUR,
+            lw=1.1,
+            zorder=5,
+            label="driven trajectory",
+        )
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=7, frameon=False)
+    if im is not None:
+        fig.colorbar(
+            im, ax=ax, shrink=0.8, label=r"threat field $\log_{10}\,\varepsilon$ (m$^{-4}$)"
+        )
+    title = f"{scenario.name} (seed {scenario.seed}, G = {p.grid:g} m, k = {p.weight:g})"
+    if plan.solved:
+        title += (
+            f"\n{plan.algorithm}: cost {plan.cost:.4g}, length {plan.length:.1f} m, "
+            f"optimum {plan.optimal_cost:.4g}, gap {_gap(plan.gap)}"
+        )
+    else:
+        title += f"\n{plan.algorithm}: no path"
+    if tracking:
+        rms, fin = tracking.get("rms_m"), tracking.get("final_error_m")
+        parts = [
+            f"cross-track RMS {1000 * rms:.2f} mm" if rms is not None else "",
+            f"final error {1000 * fin:.2f} mm" if fin is not None else "",
+            "goal reached" if tracking.get("reached_goal") else "goal NOT reached",
+        ]
+        title += "\ndriven: " + ", ".join(x for x in parts if x)
+    ax.set_title(title, fontsize=9)
+    return fig
+
+
+def load_run(path: Path, scenario: Any, plan: Any) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    """The driven positions and tracking metrics of an ``antpath run`` JSON, checked.
+
+    Raises
+    ------
+    ScenarioError
+        ``--run``: unreadable, of another scenario / seed / plan, or without a trajectory CSV.
+    """
+    from antpath.scenarios.errors import ScenarioError
+    from antpath.scenarios.exports import read_csv_columns
+
+    from antpath._input import InputFileError, read_input
+
+    def bad(msg: str) -> ScenarioError:
+        return ScenarioError("--run", "", f"{path}: {msg}")
+
+    try:
+        data = json.loads(read_input(path, what="run result"))
+    except InputFileError as exc:
+        raise ScenarioError("--run", "", str(exc)) from None
+    except (ValueError, UnicodeDecodeError):
+        raise bad("not a JSON file") from None
+    if not isinstance(data, dict) or not isinstance(data.get("scenario"), dict):
+        raise bad("not the JSON of 'antpath run' (no scenario block)")
+    sc = data["scenario"]
+    if sc.get("name") != scenario.name or sc.get("seed") != scenario.seed:
+        raise bad(
+            f"is a run of {sc.get('name')!r} seed {sc.get('seed')}, not of "
+            f"{scenario.name!r} seed {scenario.seed}; give the same scenario, --seed and --set"
+        )
+    wp = (data.get("plan") or {}).get("waypoints")
+    if wp is None or np.shape(wp) != plan.waypoints.shape or not np.allclose(wp, plan.waypoints):
+        raise bad("its plan differs from this scenario's plan; give the same --set overrides")
+    rel = (data.get("files") or {}).get("trajectory_csv")
+    if not isinstance(rel, str):
+        raise bad("names no trajectory_csv (written before antpath run exported it); rerun it")
+    try:
+        cols = read_csv_columns(Path(path).parent / rel, ("x_m", "y_m"))
+    except ValueError as exc:
+        raise ScenarioError("--run", "", str(exc)) from None
+    return np.c_[cols["x_m"], cols["y_m"]], data.get("tracking") or {}
+
+
+def write_plot(scenario: Any, out: Path, run_json: Path | None = None) -> tuple[Path, Any]:
+    """Plan ``scenario`` through the runner, solve the optimum, draw and write ``out`` (PNG).
+
+    Returns
+    -------
+    path : pathlib.Path
+    plan : PlanResult
+    """
+    from antpath.scenarios.io import atomic_path
+    from antpath.scenarios.loader import with_planner
+    from antpath.scenarios.runner import plan_scenario
+
+    graph, plan = plan_scenario(scenario)
+    exact = plan
+    if plan.algorithm != "dijkstra":
+        _, exact = plan_scenario(with_planner(scenario, algorithm="dijkstra"), graph=graph)
+    driven, tracking = (None, None)
+    if run_json is not None:
+        driven, tracking = load_run(run_json, scenario, plan)
+    fig = plot_plan(scenario, graph, plan, exact, driven, tracking)
+    with atomic_path(out) as tmp:
+        fig.savefig(tmp, dpi=DPI, format="png")
+    return Path(out), plan
