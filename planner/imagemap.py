@@ -68,7 +68,8 @@ def read_grey(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.float64
         im.load()
         return _grey_alpha(im)
     except (OSError, ValueError, SyntaxError) as exc:
-        raise MapFormatError(f"{path}: cannot decode the image ({exc})") from None
+        why = " ".join(str(exc).split())
+        raise MapFormatError(f"{path}: cannot decode the image ({why})") from None
 
 
 def _grey_alpha(im: object) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:

@@ -217,7 +217,7 @@ def bundled() -> list[Path]:
 def resolve(name_or_path: str | Path) -> Path:
     """Find a scenario file by path, or by the name of a bundled scenario."""
     p = Path(name_or_path)
-    if p.is_file():
+    if p.exists() and not p.is_dir():  # a FIFO or device is refused by the reader, by name
         return p
     for cand in (DATA_DIR / f"{p.name}.toml", DATA_DIR / p.name):
         if cand.is_file():
@@ -310,9 +310,7 @@ def load_scenario(
     m: MapConfig = tables["map"]
     occ, lattice = _occupancy(m, path) if m.occupancy is not None else (None, None)
     if m.bounds is not None:
-        span = max(m.bounds[2] - m.bounds[0], m.bounds[3] - m.bounds[1])
-        if not math.isfinite(span / m.grid):
-            raise ScenarioError(src, "map.grid", "bounds / grid is not finite")
+        _check_divides(m.bounds, m.grid, src)
     scenario = Scenario(
         name=name,
         description=convert(data.get("description", ""), str, "description", src),
@@ -325,6 +323,30 @@ def load_scenario(
         **tables,
     )
     return scenario
+
+
+def _check_divides(bounds: tuple[float, float, float, float], grid: float, src: str) -> None:
+    """Refuse bounds whose spans are not whole multiples of ``grid``: both bounds are nodes."""
+    spans = (bounds[2] - bounds[0], bounds[3] - bounds[1])
+    steps = [s / grid for s in spans]
+    if not all(math.isfinite(k) for k in steps):
+        raise ScenarioError(src, "map.grid", "bounds / grid is not finite")
+    if all(
+        abs(s - round(k) * grid) <= 1e-9 * max(1.0, s) for s, k in zip(spans, steps, strict=True)
+    ):
+        return
+    fit = [
+        bounds[0] + math.floor(steps[0] + 1e-9) * grid,
+        bounds[1] + math.floor(steps[1] + 1e-9) * grid,
+    ]
+    raise ScenarioError(
+        src,
+        "map.grid",
+        f"G = {grid:g} m does not divide map.bounds (spans {spans[0]:g} m and {spans[1]:g} m are "
+        f"{steps[0]:.4g} and {steps[1]:.4g} steps), so the upper bounds would not be nodes; use "
+        f"map.bounds = [{bounds[0]:g}, {bounds[1]:g}, {fit[0]:.6g}, {fit[1]:.6g}] or a grid "
+        "that divides both spans",
+    )
 
 
 def _occupancy(m: MapConfig, path: Path) -> tuple[OccupancyMap, NodeGrid]:
