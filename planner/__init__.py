@@ -1,7 +1,8 @@
 """ACO path planning with a guidance factor on a threat grid, and its yardsticks.
 
 Public API: :class:`Problem`, :class:`PlannerConfig`, :func:`build_graph`, :func:`plan`,
-:class:`PlanResult`, and the cost model in :mod:`planner.cost`.
+:class:`PlanResult`, the cost model in :mod:`planner.cost`, and the map readers
+(:func:`load_occupancy`: Moving AI, ROS map_server YAML, PGM / PNG; :func:`node_grid`).
 """
 
 from antpath.planner.api import plan
@@ -11,6 +12,7 @@ from antpath.planner.dijkstra import ExactResult, solve_exact
 from antpath.planner.errors import ConfigError, MapFormatError
 from antpath.planner.graph import Graph, build_graph
 from antpath.planner.movingai import load_map, parse_map
+from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
 from antpath.planner.problem import Problem
 from antpath.planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
 
@@ -23,6 +25,8 @@ __all__ = [
     "Graph",
     "History",
     "MapFormatError",
+    "NodeGrid",
+    "OccupancyMap",
     "PheromoneSnapshots",
     "PlanResult",
     "PlannerConfig",
@@ -30,6 +34,8 @@ __all__ = [
     "build_graph",
     "edge_cost",
     "load_map",
+    "load_occupancy",
+    "node_grid",
     "node_threat",
     "parse_map",
     "path_cost",

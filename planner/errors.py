@@ -21,4 +21,7 @@ class ConfigError(ValueError):
 
 
 class MapFormatError(ValueError):
-    """A Moving AI ``.map`` file is malformed (the message names the line)."""
+    """A map file (Moving AI ``.map``, ROS YAML, PGM / PNG image) is missing or malformed.
+
+    The message is one line naming the file and the line or key.
+    """

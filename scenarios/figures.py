@@ -86,8 +86,8 @@ def plot_tracks(scenario: Any, runs: Sequence[tuple[float, Any, Any, Any]]) -> F
                 *aco.waypoints.T,
                 "-",
                 color=PLAN_COLOUR,
-                lw=2.2,
-                alpha=0.85,
+                lw=4.0,
+                alpha=0.5,
                 label=f"{aco.algorithm}, cost {aco.cost:.4g} (gap {_percent(aco.gap)})",
             )
         else:
