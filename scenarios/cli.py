@@ -260,8 +260,6 @@ def _cmd_plot(args: argparse.Namespace) -> int:
     if out.suffix.lower() != ".png":
         raise ScenarioError("--out", "", f"{out}: give a .png file name")
     _check_file(out, "--out")
-    if args.run is not None and not args.run.is_file():
-        raise ScenarioError("--run", "", f"{args.run}: no such file")
     path, plan = write_plot(scenario, out, args.run)
     print(f"scenario {scenario.name} (seed {scenario.seed})")
     _print_grid(scenario, None)

@@ -212,47 +212,85 @@ def plot_plan(
     return fig
 
 
-def load_run(path: Path, scenario: Any, plan: Any) -> tuple[NDArray[np.float64], dict[str, Any]]:
-    """The driven positions and tracking metrics of an ``antpath run`` JSON, checked.
+def _bad_run(path: Path, msg: str) -> Exception:
+    from antpath.scenarios.errors import ScenarioError
+
+    return ScenarioError("--run", "", f"{path}: {msg}")
+
+
+def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.float64]]:
+    """Read an ``antpath run`` JSON of ``scenario`` and the trajectory CSV it names.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The JSON.
+    scenario : Scenario
+        Its scenario and seed must match the run's.
+
+    Returns
+    -------
+    data : dict
+        The JSON.
+    driven : numpy.ndarray, shape (T, 2)
+        Driven positions in metres.
 
     Raises
     ------
     ScenarioError
-        ``--run``: unreadable, of another scenario / seed / plan, or without a trajectory CSV.
+        ``--run``: unreadable, of another scenario or seed, or without a trajectory CSV.
     """
     from antpath.scenarios.errors import ScenarioError
     from antpath.scenarios.exports import read_csv_columns
 
     from antpath._input import InputFileError, read_input
 
-    def bad(msg: str) -> ScenarioError:
-        return ScenarioError("--run", "", f"{path}: {msg}")
-
     try:
         data = json.loads(read_input(path, what="run result"))
     except InputFileError as exc:
         raise ScenarioError("--run", "", str(exc)) from None
     except (ValueError, UnicodeDecodeError):
-        raise bad("not a JSON file") from None
+        raise _bad_run(path, "not a JSON file") from None
     if not isinstance(data, dict) or not isinstance(data.get("scenario"), dict):
-        raise bad("not the JSON of 'antpath run' (no scenario block)")
+        raise _bad_run(path, "not the JSON of 'antpath run' (no scenario block)")
     sc = data["scenario"]
     if sc.get("name") != scenario.name or sc.get("seed") != scenario.seed:
-        raise bad(
+        raise _bad_run(
+            path,
             f"is a run of {sc.get('name')!r} seed {sc.get('seed')}, not of "
-            f"{scenario.name!r} seed {scenario.seed}; give the same scenario, --seed and --set"
+            f"{scenario.name!r} seed {scenario.seed}; give the same scenario, --seed and --set",
         )
-    wp = (data.get("plan") or {}).get("waypoints")
-    if wp is None or np.shape(wp) != plan.waypoints.shape or not np.allclose(wp, plan.waypoints):
-        raise bad("its plan differs from this scenario's plan; give the same --set overrides")
     rel = (data.get("files") or {}).get("trajectory_csv")
     if not isinstance(rel, str):
-        raise bad("names no trajectory_csv (written before antpath run exported it); rerun it")
+        raise _bad_run(path, "names no trajectory_csv (written before run exported it); rerun")
     try:
         cols = read_csv_columns(Path(path).parent / rel, ("x_m", "y_m"))
     except ValueError as exc:
         raise ScenarioError("--run", "", str(exc)) from None
-    return np.c_[cols["x_m"], cols["y_m"]], data.get("tracking") or {}
+    return data, np.c_[cols["x_m"], cols["y_m"]]
+
+
+def check_run_plan(path: Path, data: dict[str, Any], plan: Any) -> None:
+    """Refuse a run whose planned waypoints differ from ``plan``'s (other ``--set``)."""
+    wp = (data.get("plan") or {}).get("waypoints")
+    if wp is None or np.shape(wp) != plan.waypoints.shape or not np.allclose(wp, plan.waypoints):
+        raise _bad_run(path, "its plan differs from this scenario's plan; give the same --set")
+
+
+def load_run(path: Path, scenario: Any, plan: Any) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    """The driven positions and tracking metrics of a run of ``scenario`` with ``plan``.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The ``antpath run`` JSON.
+    scenario : Scenario
+    plan : PlanResult
+        The plan the run must have driven.
+    """
+    data, driven = read_run(path, scenario)
+    check_run_plan(path, data, plan)
+    return driven, data.get("tracking") or {}
 
 
 def write_plot(scenario: Any, out: Path, run_json: Path | None = None) -> tuple[Path, Any]:
@@ -267,13 +305,16 @@ def write_plot(scenario: Any, out: Path, run_json: Path | None = None) -> tuple[
     from antpath.scenarios.loader import with_planner
     from antpath.scenarios.runner import plan_scenario
 
+    run = read_run(run_json, scenario) if run_json is not None else None  # fail before work
     graph, plan = plan_scenario(scenario)
     exact = plan
     if plan.algorithm != "dijkstra":
         _, exact = plan_scenario(with_planner(scenario, algorithm="dijkstra"), graph=graph)
     driven, tracking = (None, None)
-    if run_json is not None:
-        driven, tracking = load_run(run_json, scenario, plan)
+    if run is not None:
+        assert run_json is not None
+        check_run_plan(run_json, run[0], plan)
+        driven, tracking = run[1], run[0].get("tracking") or {}
     fig = plot_plan(scenario, graph, plan, exact, driven, tracking)
     with atomic_path(out) as tmp:
         fig.savefig(tmp, dpi=DPI, format="png")

@@ -8,10 +8,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from antpath._input import InputFileError, read_input
 from antpath.planner.errors import ConfigError, MapFormatError
 from antpath.planner.occupancy import OccupancyMap, downsample_any, load_occupancy, node_grid
 from antpath.planner.rosmap import classify
+
+from antpath._input import InputFileError, read_input
 
 # 3 x 2 image, first row = top: black, white, 205 grey / white, black, white
 PIXELS = [[0, 255, 205], [255, 0, 255]]
@@ -197,7 +198,7 @@ def test_bad_yaml_is_one_line_naming_file_and_key(tmp_path: Path, old, new, matc
 
 
 def test_unsupported_suffix_and_bad_images(tmp_path: Path) -> None:
-    with pytest.raises(MapFormatError, match="unsupported map format '.bmp'"):
+    with pytest.raises(MapFormatError, match=r"unsupported map format '\.bmp'"):
         load_occupancy(tmp_path / "m.bmp")
     (tmp_path / "x.png").write_bytes(b"not an image")
     with pytest.raises(MapFormatError, match=r"x\.png: not a PGM or PNG"):

@@ -69,10 +69,8 @@ def test_plain_image_needs_map_resolution_and_honours_origin(tmp_path: Path) -> 
     _pgm(tmp_path / "m.pgm")
     with pytest.raises(ScenarioError, match=r"map\.resolution: required with an image map"):
         load_scenario(_scenario(tmp_path, 'occupancy = "m.pgm"'))
-    s = load_scenario(
-        _scenario(tmp_path, 'occupancy = "m.pgm"\nresolution = 0.25\norigin = [10.125, 20.125]',
-                  start="[10.25, 20.25]", goal="[11.75, 20.25]")  # fmt: skip
-    )
+    keys = 'occupancy = "m.pgm"\nresolution = 0.25\norigin = [10.125, 20.125]'
+    s = load_scenario(_scenario(tmp_path, keys, start="[10.25, 20.25]", goal="[11.75, 20.25]"))
     # origin = centre of the lower-left pixel; its corner is (10, 20)
     assert s.map_extent == (10.0, 20.0, 12.0, 21.0)
     assert s.node_origin == (10.25, 20.25)
@@ -145,3 +143,11 @@ def test_bundled_warehouse_nodes() -> None:
     # the sampling is conservative: every occupied pixel lies in a blocked node
     rr, cc = np.nonzero(s.occupancy.blocked)
     assert s.blocked[rr // 10, cc // 10].all()
+
+
+def test_moving_ai_map_with_its_own_resolution(tmp_path: Path) -> None:
+    # 4 x 2 cells of 0.25 m on a 0.5 m grid: 2 x 1 nodes, the '@' cell blocks node (c 1)
+    (tmp_path / "m.map").write_text("type octile\nheight 2\nwidth 4\nmap\n....\n..@.\n")
+    keys = 'occupancy = "m.map"\nresolution = 0.25\norigin = [0.125, 0.125]'
+    s = load_scenario(_scenario(tmp_path, keys, start="[0.25, 0.25]", goal="[0.25, 0.25]"))
+    assert s.blocked.tolist() == [[False, True]] and s.node_origin == (0.25, 0.25)
