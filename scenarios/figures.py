@@ -67,33 +67,23 @@ def plot_tracks(scenario: Any, runs: Sequence[tuple[float, Any, Any, Any]]) -> F
     """
     fig = Figure(figsize=(4.6 * len(runs), 4.9), layout="constrained")
     axes = fig.subplots(1, len(runs), squeeze=False)
-    from antpath.scenarios.plot import OPTIMUM_COLOUR, PLAN_COLOUR, draw_map
+    from antpath.scenarios.plot import draw_map, draw_paths
 
     im = None
+    draw_count = []
     for ax, (k, graph, aco, exact) in zip(axes[0], runs, strict=True):
         im = draw_map(ax, graph, scenario)
-        if exact.solved:
-            ax.plot(
-                *exact.waypoints.T,
-                "--",
-                color=OPTIMUM_COLOUR,
-                lw=1.6,
-                zorder=4,
-                label=f"exact optimum, cost {exact.cost:.4g}",
-            )
-        if aco.solved:
-            ax.plot(
-                *aco.waypoints.T,
-                "-",
-                color=PLAN_COLOUR,
-                lw=4.0,
-                alpha=0.5,
-                label=f"{aco.algorithm}, cost {aco.cost:.4g} (gap {_percent(aco.gap)})",
-            )
-        else:
-            ax.plot([], [], "-", color=PLAN_COLOUR, label=f"{aco.algorithm}: no path")
+        label = f"{aco.algorithm}, cost {aco.cost:.4g} (gap {_percent(aco.gap)})"
+        n_paths = draw_paths(ax, aco, exact, label)
+        draw_count.append(n_paths)
         ax.set_title(f"weight k = {k:g}")
-        ax.legend(loc="lower right", fontsize=7, framealpha=0.85)
+        handles, labels = ax.get_legend_handles_labels()
+        ax.legend(handles[-n_paths:], labels[-n_paths:], loc="best", fontsize=7,
+                  framealpha=0.85)  # fmt: skip
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    shared = len(handles) - draw_count[0]
+    fig.legend(handles[:shared], labels[:shared], loc="outside lower center", ncols=6, fontsize=7,
+               frameon=False)  # fmt: skip
     if im is not None:
         fig.colorbar(
             im,

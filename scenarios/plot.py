@@ -121,6 +121,37 @@ def draw_map(ax: Any, graph: Any, scenario: Any = None, label_threats: bool = Tr
     return im
 
 
+def draw_paths(ax: Any, plan: Any, exact: Any, label: str) -> int:
+    """Draw the exact optimum (dashed) and the plan (a wide translucent band) on ``ax``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    plan, exact : PlanResult
+        The planner's result (not drawn when it is ``exact`` itself) and Dijkstra's.
+    label : str
+        Legend label of the plan.
+
+    Returns
+    -------
+    int
+        Legend entries added (the last ones of ``ax``).
+    """
+    n = 0
+    if exact.solved:
+        n += 1
+        ax.plot(*exact.waypoints.T, "--", color=OPTIMUM_COLOUR, lw=1.6, zorder=4,
+                label=f"exact optimum, cost {exact.cost:.4g}")  # fmt: skip
+    if plan.solved and plan is not exact:
+        n += 1
+        ax.plot(*plan.waypoints.T, "-", color=PLAN_COLOUR, lw=4.0, alpha=0.5, zorder=3,
+                label=label)  # fmt: skip
+    elif not plan.solved:
+        n += 1
+        ax.plot([], [], "-", color=PLAN_COLOUR, label=f"{plan.algorithm}: no path")
+    return n
+
+
 def _gap(gap: float) -> str:
     return "0 %" if abs(gap) < 1e-9 else f"{100 * gap:.2g} %"
 
@@ -158,25 +189,7 @@ def plot_plan(
     fig = Figure(figsize=(width, height), layout="constrained")
     ax = fig.subplots()
     im = draw_map(ax, graph, scenario)
-    if exact.solved:
-        ax.plot(
-            *exact.waypoints.T,
-            "--",
-            color=OPTIMUM_COLOUR,
-            lw=1.6,
-            zorder=4,
-            label=f"exact optimum, cost {exact.cost:.4g}",
-        )
-    if plan.solved and plan is not exact:
-        ax.plot(
-            *plan.waypoints.T,
-            "-",
-            color=PLAN_COLOUR,
-            lw=4.0,
-            alpha=0.5,
-            zorder=3,
-            label=f"plan ({plan.algorithm}), {len(plan.waypoints)} waypoints",
-        )
+    draw_paths(ax, plan, exact, f"plan ({plan.algorithm}), {len(plan.waypoints)} waypoints")
     if driven is not None and len(driven):
         ax.plot(
             *np.asarray(driven).T,
