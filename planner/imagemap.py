@@ -11,6 +11,7 @@ is free, mid grey such as map_saver's 205 is unknown); its resolution comes from
 from __future__ import annotations
 
 import io
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -54,7 +55,11 @@ def read_grey(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.float64
     except InputFileError as exc:
         raise MapFormatError(str(exc)) from None
     try:
-        im = Image.open(io.BytesIO(data))
+        with warnings.catch_warnings():  # the size is checked below, against MAX_PIXELS
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+            im = Image.open(io.BytesIO(data))
+    except Image.DecompressionBombError:
+        raise MapFormatError(f"{path}: image has too many pixels (over {MAX_PIXELS:,})") from None
     except (UnidentifiedImageError, OSError, ValueError):
         raise MapFormatError(f"{path}: not a PGM or PNG image (cannot decode it)") from None
     if im.format not in ("PNG", "PPM"):

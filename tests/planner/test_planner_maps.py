@@ -221,3 +221,12 @@ def test_read_input_refuses_special_and_large_files(tmp_path: Path) -> None:
     with pytest.raises(InputFileError, match="101 bytes, more than the limit of 100"):
         read_input(big, limit=100)
     assert read_input(big, limit=101) == b"x" * 101
+
+
+def test_image_with_too_many_pixels_is_refused_before_decoding(tmp_path: Path, monkeypatch) -> None:
+    import antpath.planner.imagemap as imagemap
+
+    path = _png(tmp_path / "m.png", np.full((10, 10, 3), 255))
+    monkeypatch.setattr(imagemap, "MAX_PIXELS", 50)
+    with pytest.raises(MapFormatError, match=r"m\.png: image is 10 x 10 pixels; allowed 1 to 50"):
+        load_occupancy(path)
