@@ -158,9 +158,16 @@ def downsample_any(blocked: NDArray[np.bool_], grid: float, resolution: float) -
             f"G = {grid:g} m is larger than the map ({w * resolution:g} m x {h * resolution:g} m)",
         )
     _check_memory(nx, ny)  # before allocating the node mask
+    ratio = grid / resolution
+    k = round(ratio)
+    if k >= 1 and abs(ratio - k) <= _EDGE_TOL * k:  # k x k whole cells per node
+        return blocked[: ny * k, : nx * k].reshape(ny, k, nx, k).any(axis=(1, 3))
+    inv = round(1.0 / ratio)
+    if inv >= 2 and abs(1.0 / ratio - inv) <= _EDGE_TOL * inv:  # each cell = inv x inv nodes
+        return np.repeat(np.repeat(blocked, inv, axis=0), inv, axis=1)[:ny, :nx]
     # summed-area table: blocked cells in any rectangle in O(1), overlapping spans allowed
-    sat = np.zeros((h + 1, w + 1), dtype=np.int64)
-    sat[1:, 1:] = np.cumsum(np.cumsum(blocked, axis=0, dtype=np.int64), axis=1)
+    sat = np.zeros((h + 1, w + 1), dtype=np.int32)
+    sat[1:, 1:] = np.cumsum(np.cumsum(blocked, axis=0, dtype=np.int32), axis=1)
     c0, c1 = _spans(nx, grid, resolution, w)
     r0, r1 = _spans(ny, grid, resolution, h)
     r0, r1 = r0[:, None], r1[:, None]
