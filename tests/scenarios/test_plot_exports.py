@@ -26,12 +26,19 @@ def _rows(path: Path) -> list[list[str]]:
 
 
 def test_run_writes_csvs_that_match_the_json(tmp_path: Path, capsys) -> None:
-    assert main(["run", "paper_table1", *QUICK, "--no-record", "--out", str(tmp_path)]) == 0
+    other = tmp_path / "elsewhere" / "r.json"
+    assert main(["run", "paper_table1", *QUICK, "--no-record", "--out", str(tmp_path),
+                 "--json", str(other)]) == 0  # fmt: skip
     data = json.loads((tmp_path / "paper_table1.json").read_text())
     assert data["files"] == {
         "waypoints_csv": "paper_table1_waypoints.csv",
         "trajectory_csv": "paper_table1_trajectory.csv",
     }
+    # the copy elsewhere names the same files, relative to its own folder
+    files = json.loads(other.read_text())["files"]
+    assert (other.parent / files["trajectory_csv"]).resolve() == (
+        tmp_path / "paper_table1_trajectory.csv"
+    ).resolve()
     wp = _rows(tmp_path / "paper_table1_waypoints.csv")
     assert wp[0] == ["index", "x_m", "y_m", "node"]
     assert [[float(x), float(y)] for _, x, y, _ in wp[1:]] == data["plan"]["waypoints"]
