@@ -77,9 +77,8 @@ def test_every_import_goes_through_the_antpath_namespace() -> None:
                 assert mod.split(".")[0] not in bare, f"{path.relative_to(ROOT)} imports {mod}"
 
 
-#: Modules of scenarios/ that may create random generators: the runner (``rngs(seed)``), and
-#: figures.py until ``antpath figures`` plans through the runner (a separate part of issue 8).
-MAY_SEED = {"runner.py", "figures.py"}
+#: Modules of scenarios/ that may create random generators: the runner (``rngs(seed)``) only.
+MAY_SEED = {"runner.py"}
 _SEEDING = {"default_rng", "SeedSequence", "RandomState", "Generator", "seed", "PCG64"}
 
 
