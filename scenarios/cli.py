@@ -199,7 +199,10 @@ def _load_kernels(scenario: Scenario) -> None:
     before = _numba.compiles()
     seconds = load_kernels(scenario)
     if _numba.compiles() > before:
-        print(f"kernels compiled in {seconds:.1f} s (once per version; not in time_ms)")
+        print(
+            f"antpath: kernels compiled in {seconds:.1f} s (once per version; not in time_ms)",
+            file=sys.stderr,
+        )
 
 
 def _print_grid(scenario: Scenario, problem: object) -> None:

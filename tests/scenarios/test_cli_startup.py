@@ -141,7 +141,7 @@ def test_a_kernel_compile_is_reported_apart_from_time_ms(monkeypatch, capsys) ->
 
     monkeypatch.setattr(runner, "load_kernels", compiling)
     cli._load_kernels(antpath.load_scenario("paper_table1"))
-    assert "kernels compiled in 17.5 s" in capsys.readouterr().out
+    assert "kernels compiled in 17.5 s" in capsys.readouterr().err
     monkeypatch.setattr(runner, "load_kernels", lambda scenario: 1.7)  # a slow load, no compile
     cli._load_kernels(antpath.load_scenario("paper_table1"))
-    assert capsys.readouterr().out == ""
+    assert capsys.readouterr() == ("", "")
