@@ -71,6 +71,46 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("figures"), metavar="DIR")
     p.add_argument("--seeds", type=int, default=10, help="seeds per curve (default 10)")
 
+    p = sub.add_parser(
+        "sweep",
+        help="run every combination of settings and seeds as a task (in-process or on Dask)",
+        description="Plan (with --run: plan and drive) every combination of the --grid values "
+        "and seeds; write DIR/results.parquet (one row per task), summary.md / summary.csv and "
+        "one figure per swept key. Run the same command again to resume an interrupted sweep.",
+    )
+    p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="files or bundled names")
+    p.add_argument(
+        "--grid",
+        action="append",
+        default=[],
+        metavar="KEY=v1,v2,...",
+        help="sweep one key over values, e.g. --grid planner.gamma=0.25,1 (repeatable)",
+    )
+    p.add_argument(
+        "--set",
+        dest="overrides",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override one key in every task, e.g. --set planner.iterations=50 (repeatable)",
+    )
+    p.add_argument("--seeds", type=int, default=10, help="seeds per setting (default 10)")
+    p.add_argument("--first-seed", type=int, default=0, help="first seed (default 0)")
+    p.add_argument(
+        "--algorithms", default=None, metavar="a,b,c", help="sweep planner.algorithm over these"
+    )
+    p.add_argument("--run", action="store_true", help="also drive the robot along each plan")
+    p.add_argument("--out", type=Path, default=Path("sweep"), metavar="DIR")
+    p.add_argument(
+        "--scheduler",
+        default="local",
+        metavar="in-process|local|tcp://HOST:PORT",
+        help="where tasks run: this process, a local Dask cluster (default, one worker per "
+        "core) or a running Dask scheduler",
+    )
+    p.add_argument("--workers", type=int, default=None, help="workers of the local cluster")
+    p.add_argument("--no-figures", action="store_true", help="do not write the PNG figures")
+
     p = sub.add_parser("baseline", help="check (or --update) the tracking-regression baselines")
     p.add_argument("--update", action="store_true", help="rewrite the baselines on purpose")
     p.add_argument("names", nargs="*", help="bundled scenarios (default: all)")
@@ -218,6 +258,56 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    from antpath.scenarios.sweep import JOURNAL, plan_sweep, run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise ScenarioError("--workers", "", f"must be >= 1, got {args.workers}")
+    sweep = plan_sweep(
+        args.scenarios,
+        args.grid,
+        args.seeds,
+        algorithms=args.algorithms,
+        simulate=args.run,
+        first_seed=args.first_seed,
+        scheduler=args.scheduler,
+        fixed=args.overrides,
+    )
+    _check_folder(args.out, "--out")
+    n = len(sweep.tasks)
+    print(f"{n} tasks: {n // args.seeds} settings x {args.seeds} seeds, on {args.scheduler}")
+    bar = Progress("sweep")
+    try:
+        res = run_sweep(
+            sweep,
+            args.out,
+            scheduler=args.scheduler,
+            workers=args.workers,
+            progress=bar,
+            figures=not args.no_figures,
+        )
+    except KeyboardInterrupt:
+        bar.close()
+        print(
+            f"antpath: sweep interrupted; finished tasks are kept in "
+            f"{_display(args.out / JOURNAL)}: run the same command again to resume",
+            file=sys.stderr,
+        )
+        raise
+    finally:
+        bar.close()
+    print()
+    print(res.summary)
+    rate = f", {res.ran / res.wall_s:.1f} tasks/s" if res.ran and res.wall_s > 0 else ""
+    print(
+        f"{n} tasks: {res.ran} run now in {res.wall_s:.1f} s{rate}, {res.reused} from the "
+        f"journal, {res.failed} failed" + (" (see the error column)" if res.failed else "")
+    )
+    for path in res.written:
+        print(f"wrote {_display(path)}")
+    return 0
+
+
 def _cmd_baseline(args: argparse.Namespace) -> int:
     from antpath.scenarios.baseline import run_baseline_command
 
@@ -232,6 +322,7 @@ COMMANDS = {
     "tune": _cmd_tune,
     "figures": _cmd_figures,
     "baseline": _cmd_baseline,
+    "sweep": _cmd_sweep,
 }
 
 

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -17,6 +18,7 @@ from typing import Any
 import numpy as np
 from antpath.controller.config import ControllerConfig
 from antpath.planner import ConfigError, MapFormatError, PlannerConfig, Problem, load_map
+from antpath.planner.movingai import parse_map
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
@@ -234,15 +236,48 @@ def load_scenario(
         For anything invalid, naming the file and the key.
     """
     path = resolve(name_or_path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ScenarioError(str(path), "", f"cannot read the file ({exc})") from None
+    return scenario_from_text(text, path, overrides, seed)
+
+
+def scenario_from_text(
+    text: str,
+    path: Path,
+    overrides: list[str] | tuple[str, ...] = (),
+    seed: int | None = None,
+    maps: Mapping[str, str] | None = None,
+) -> Scenario:
+    """Validate a scenario given as TOML text (what :func:`load_scenario` does after reading).
+
+    Parameters
+    ----------
+    text : str
+        The scenario file's contents.
+    path : pathlib.Path
+        Where the text came from: names the scenario in messages, and ``map.occupancy`` is
+        read relative to its folder unless ``maps`` has it.
+    overrides : list of str
+        ``key=value`` strings (``--set``), applied before validation.
+    seed : int, optional
+        Replaces the scenario's ``seed``.
+    maps : mapping of str to str, optional
+        Contents of occupancy files by their ``map.occupancy`` value, so a scenario can be
+        validated where its files are not (a remote worker).
+
+    Returns
+    -------
+    Scenario
+    """
     src = str(path)
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(src, "", f"invalid TOML: {exc}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(src, "", f"cannot read the file ({exc})") from None
-    for text in overrides:
-        parts, value = parse_override(text)
+    for item in overrides:
+        parts, value = parse_override(item)
         node = data
         for part in parts[:-1]:
             node = node.setdefault(part, {})
@@ -269,9 +304,11 @@ def load_scenario(
     blocked = None
     m: MapConfig = tables["map"]
     if m.occupancy is not None:
-        map_path = (path.parent / m.occupancy).resolve()
         try:
-            blocked = load_map(map_path)
+            if maps is not None and m.occupancy in maps:
+                blocked = parse_map(maps[m.occupancy], m.occupancy)
+            else:
+                blocked = load_map((path.parent / m.occupancy).resolve())
         except MapFormatError as exc:
             raise ScenarioError(src, "map.occupancy", str(exc)) from None
     if m.bounds is not None:

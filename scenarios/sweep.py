@@ -1,0 +1,155 @@
+"""``antpath sweep``: every combination of swept settings and seeds as a task, on any scheduler.
+
+:func:`plan_sweep` validates everything (scenarios, grid keys and values) and lists the tasks;
+:func:`run_sweep` runs them (:mod:`~antpath.scenarios.sweep_exec`), then writes into the output
+folder ``results.parquet`` (one row per task), ``summary.md`` and ``summary.csv`` (median and
+spread per setting, the best setting) and one figure per swept key. Finished tasks are
+journaled in ``results.journal.jsonl`` as they arrive, so the same command run again resumes
+an interrupted sweep (and re-runs nothing once it is complete).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import pyarrow as pa
+from antpath.scenarios.io import atomic_path
+from antpath.scenarios.sweep_exec import IN_PROCESS, Journal, check_scheduler, execute
+from antpath.scenarios.sweep_grid import GridAxis, ScenarioSource, Task, build_tasks, parse_grid
+from antpath.scenarios.sweep_summary import csv_text, markdown, summarize
+from antpath.scenarios.sweep_table import build_table, write_parquet
+from antpath.scenarios.sweep_task import ERROR
+
+ProgressFn = Callable[[float, float], None]
+#: File names in the output folder.
+RESULTS, JOURNAL, SUMMARY_MD, SUMMARY_CSV = (
+    "results.parquet",
+    "results.journal.jsonl",
+    "summary.md",
+    "summary.csv",
+)
+
+
+@dataclass(frozen=True, eq=False)
+class Sweep:
+    """A validated sweep: its axes, scenarios and tasks."""
+
+    axes: tuple[GridAxis, ...]
+    sources: dict[str, ScenarioSource]
+    tasks: tuple[Task, ...]
+    simulate: bool
+
+    @property
+    def keys(self) -> list[str]:
+        """The swept keys, in ``--grid`` order (``--algorithms`` last)."""
+        return [a.key for a in self.axes]
+
+
+@dataclass(frozen=True, eq=False)
+class SweepOutcome:
+    """What :func:`run_sweep` did and wrote.
+
+    Attributes
+    ----------
+    table : pyarrow.Table
+        One row per task, sorted by task index.
+    summary : str
+        The markdown summary (also in ``summary.md``).
+    written : list of pathlib.Path
+        Files written.
+    ran, reused, failed : int
+        Tasks run now, taken from the journal, and failed (status ``error``).
+    wall_s : float
+        Wall time of the tasks run now, s.
+    """
+
+    table: pa.Table
+    summary: str
+    written: list[Path]
+    ran: int
+    reused: int
+    failed: int
+    wall_s: float
+
+
+def plan_sweep(
+    scenarios: Sequence[str],
+    grid: Sequence[str] = (),
+    seeds: int = 1,
+    *,
+    algorithms: str | None = None,
+    simulate: bool = False,
+    first_seed: int = 0,
+    scheduler: str = IN_PROCESS,
+    fixed: Sequence[str] = (),
+) -> Sweep:
+    """Validate the command line and list the tasks (raises ``ScenarioError``, runs nothing)."""
+    check_scheduler(scheduler)
+    axes = parse_grid(grid, algorithms)
+    sources, tasks = build_tasks(
+        scenarios, axes, seeds, first_seed=first_seed, simulate=simulate, fixed=fixed
+    )
+    return Sweep(axes, sources, tuple(tasks), simulate)
+
+
+def run_sweep(
+    sweep: Sweep,
+    out: Path,
+    *,
+    scheduler: str = IN_PROCESS,
+    workers: int | None = None,
+    progress: ProgressFn | None = None,
+    figures: bool = True,
+) -> SweepOutcome:
+    """Run the sweep's unfinished tasks and write the table, the summary and the figures.
+
+    Parameters
+    ----------
+    sweep : Sweep
+        From :func:`plan_sweep`.
+    out : pathlib.Path
+        Output folder (created when missing).
+    scheduler : str
+        ``in-process``, ``local`` or ``tcp://HOST:PORT``.
+    workers : int, optional
+        Worker processes of the ``local`` cluster (default one per core).
+    progress : callable, optional
+        ``progress(done_tasks, total_tasks)``.
+    figures : bool
+        Write the PNG figures.
+
+    Returns
+    -------
+    SweepOutcome
+    """
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    t0 = time.perf_counter()
+    results, reused = execute(
+        sweep.sources,
+        sweep.tasks,
+        Journal(out / JOURNAL),
+        scheduler=scheduler,
+        workers=workers,
+        progress=progress,
+    )
+    wall = time.perf_counter() - t0
+    table = build_table(sweep.axes, sweep.tasks, results, sweep.simulate)
+    rows = table.to_pylist()
+    summaries = summarize(rows, sweep.keys)
+    text = markdown(summaries, sweep.keys)
+    written = [write_parquet(table, out / RESULTS)]
+    for name, content in ((SUMMARY_MD, text), (SUMMARY_CSV, csv_text(summaries, sweep.keys))):
+        with atomic_path(out / name) as tmp:
+            tmp.write_text(content, encoding="utf-8")
+        written.append(out / name)
+    if figures:
+        from antpath.scenarios.sweep_figures import write_sweep_figures
+
+        seeds = len({t.seed for t in sweep.tasks})
+        written += write_sweep_figures(rows, sweep.keys, out, f"{seeds} seeds; ")
+    failed = sum(r["status"] == ERROR for r in rows)
+    return SweepOutcome(table, text, written, len(rows) - reused, reused, failed, wall)

@@ -1,0 +1,257 @@
+"""Run a sweep's tasks in this process or on a Dask cluster, journaling each finished task.
+
+Schedulers: ``in-process`` (a loop here), ``local`` (a :class:`dask.distributed.LocalCluster`
+of one single-threaded worker process per core, on 127.0.0.1, no dashboard) and
+``tcp://HOST:PORT`` (a running ``dask scheduler`` with its ``dask worker`` processes). The
+same task function runs everywhere, so the results do not depend on the scheduler.
+
+Every finished task is appended to a journal (JSON lines) as soon as its result arrives; a
+sweep started again with the same tasks skips those already journaled, so an interrupted
+sweep resumes where it stopped. A task that raised is journaled with its error (it would raise
+again); a task whose worker was lost is reported but not journaled, so a resume retries it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable, Iterator, Sequence
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Any
+
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.sweep_grid import ScenarioSource, Task
+from antpath.scenarios.sweep_task import describe, empty_result, run_batch, run_task
+
+ProgressFn = Callable[[float, float], None]
+#: How ``--scheduler`` names the built-in schedulers.
+IN_PROCESS, LOCAL = "in-process", "local"
+#: Batches per worker a Dask sweep is cut into (load balance against per-task overhead).
+BATCHES_PER_WORKER = 16
+#: Most tasks in one Dask task.
+MAX_BATCH = 25
+INSTALL_HINT = "pip install 'antpath[sweep]'"
+
+
+class Journal:
+    """Finished task results, one JSON object per line, appended as they arrive.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The journal file (created on the first append).
+    """
+
+    def __init__(self, path: Path) -> None:
+        self.path = Path(path)
+
+    def read(self) -> dict[str, dict[str, Any]]:
+        """Results by task key; a line cut short by an interruption is ignored."""
+        out: dict[str, dict[str, Any]] = {}
+        if not self.path.is_file():
+            return out
+        with self.path.open(encoding="utf-8") as fh:
+            for line in fh:
+                try:
+                    row = json.loads(line)
+                except json.JSONDecodeError:
+                    continue
+                if isinstance(row, dict) and isinstance(row.get("key"), str):
+                    out[row.pop("key")] = row
+        return out
+
+    def append(self, rows: Sequence[tuple[str, dict[str, Any]]]) -> None:
+        """Append ``(key, result)`` pairs and flush them to the file."""
+        if not rows:
+            return
+        text = "".join(json.dumps({"key": k, **r}, allow_nan=False) + "\n" for k, r in rows)
+        with self.path.open("a+b") as fh:
+            if fh.tell() > 0:  # end a line an interruption cut short, so this one stays whole
+                fh.seek(-1, os.SEEK_END)
+                if fh.read(1) != b"\n":
+                    text = "\n" + text
+            fh.write(text.encode("utf-8"))
+            fh.flush()
+
+
+def check_scheduler(scheduler: str) -> None:
+    """Reject a ``--scheduler`` value that is neither built in nor a ``tcp://`` address."""
+    if scheduler in (IN_PROCESS, LOCAL):
+        return
+    if not scheduler.startswith("tcp://") or ":" not in scheduler.removeprefix("tcp://"):
+        raise ScenarioError(
+            "--scheduler",
+            scheduler,
+            f"expected {IN_PROCESS}, {LOCAL} or the address tcp://HOST:PORT of a Dask scheduler",
+        )
+
+
+def _dask() -> Any:
+    try:
+        import distributed
+    except ImportError:
+        raise ScenarioError(
+            "--scheduler",
+            "",
+            f"a Dask scheduler needs dask and distributed: {INSTALL_HINT} "
+            f"(or run with --scheduler {IN_PROCESS})",
+        ) from None
+    return distributed
+
+
+@contextmanager
+def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
+    """A connected :class:`distributed.Client` (and its local cluster), closed on exit.
+
+    Raises
+    ------
+    ScenarioError
+        Dask is not installed, the scheduler cannot be reached, no worker joins it within a
+        minute, or its workers run other antpath code than this machine.
+    """
+    import logging
+
+    distributed = _dask()
+    from antpath._numba import source_key
+
+    cluster = None
+    try:
+        if scheduler == LOCAL:
+            n = workers or os.cpu_count() or 1
+            cluster = distributed.LocalCluster(
+                n_workers=n,
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address=None,
+                silence_logs=logging.ERROR,
+                # one kernel thread per worker: the workers are the parallelism
+                env={"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"},
+            )
+            client = distributed.Client(cluster)
+        else:
+            try:
+                client = distributed.Client(scheduler, timeout="15s")
+            except (OSError, TimeoutError) as exc:
+                raise ScenarioError(
+                    "--scheduler", scheduler, f"cannot reach the Dask scheduler ({describe(exc)})"
+                ) from None
+        try:
+            try:
+                client.wait_for_workers(1, timeout=60)
+            except TimeoutError:
+                raise ScenarioError(
+                    "--scheduler", scheduler, "no Dask worker joined the scheduler within 60 s"
+                ) from None
+            here = source_key()
+            for worker, theirs in sorted(client.run(source_key).items()):
+                if theirs != here:
+                    raise ScenarioError(
+                        "--scheduler",
+                        scheduler,
+                        f"worker {worker} runs antpath {theirs}, this machine {here}: install "
+                        "the same antpath on every worker",
+                    )
+            yield client
+        finally:
+            client.close()
+    finally:
+        if cluster is not None:
+            cluster.close()
+
+
+def _batches(tasks: Sequence[Task], workers: int) -> list[list[Task]]:
+    """Tasks cut into batches of one scenario, about :data:`BATCHES_PER_WORKER` per worker."""
+    size = max(1, min(MAX_BATCH, len(tasks) // max(1, workers * BATCHES_PER_WORKER)))
+    out: list[list[Task]] = []
+    for t in tasks:
+        if out and len(out[-1]) < size and out[-1][0].scenario == t.scenario:
+            out[-1].append(t)
+        else:
+            out.append([t])
+    return out
+
+
+def execute(
+    sources: dict[str, ScenarioSource],
+    tasks: Sequence[Task],
+    journal: Journal,
+    *,
+    scheduler: str = IN_PROCESS,
+    workers: int | None = None,
+    progress: ProgressFn | None = None,
+) -> tuple[dict[str, dict[str, Any]], int]:
+    """Run the tasks not yet in the journal; return every task's result and how many were reused.
+
+    Parameters
+    ----------
+    sources : dict of str to ScenarioSource
+        The scenarios by name.
+    tasks : sequence of Task
+        The sweep.
+    journal : Journal
+        Finished results; new ones are appended as they arrive.
+    scheduler : str
+        ``in-process``, ``local`` or ``tcp://HOST:PORT``.
+    workers : int, optional
+        Worker processes of the ``local`` cluster (default: one per core).
+    progress : callable, optional
+        ``progress(done_tasks, total_tasks)``.
+
+    Returns
+    -------
+    results : dict of str to dict
+        Result by task key (a lost task has ``status = "error"``).
+    reused : int
+        Tasks taken from the journal.
+    """
+    done = journal.read()
+    wanted = {t.key for t in tasks}
+    results = {k: r for k, r in done.items() if k in wanted}
+    todo = [t for t in tasks if t.key not in results]
+    total, reused = len(tasks), len(results)
+
+    def tick() -> None:
+        if progress is not None:
+            progress(len(results), total)
+
+    tick()
+    if not todo:
+        return results, reused
+    if scheduler == IN_PROCESS:
+        for t in todo:
+            r = run_task(sources[t.scenario], t)
+            journal.append([(t.key, r)])
+            results[t.key] = r
+            tick()
+        return results, reused
+    with dask_client(scheduler, workers) as client:
+        distributed = _dask()
+        n_workers = max(1, len(client.scheduler_info(n_workers=-1)["workers"]))
+        scattered = {name: client.scatter(src, broadcast=True) for name, src in sources.items()}
+        futures = {}
+        for batch in _batches(todo, n_workers):
+            fut = client.submit(
+                run_batch,
+                scattered[batch[0].scenario],
+                batch,
+                key=f"antpath-sweep-{batch[0].key}-{len(batch)}",
+                pure=False,
+            )
+            futures[fut] = batch
+        try:
+            for fut in distributed.as_completed(futures):
+                batch = futures[fut]
+                if fut.status == "finished":
+                    rows = list(zip((t.key for t in batch), fut.result(), strict=True))
+                    journal.append(rows)
+                else:  # the worker was lost: report it, but let a resume retry the tasks
+                    why = describe(fut.exception()) if fut.status == "error" else fut.status
+                    lost = f"task not run: {why}"
+                    rows = [(t.key, empty_result(lost, t.simulate)) for t in batch]
+                results.update(rows)
+                tick()
+        finally:
+            client.cancel(list(futures))
+    return results, reused

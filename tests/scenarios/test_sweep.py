@@ -1,0 +1,200 @@
+"""``antpath sweep`` in this process: grid parsing and validation, the table, failures, resume."""
+
+from __future__ import annotations
+
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pyarrow.parquet as pq
+import pytest
+from antpath.scenarios.cli import main
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.loader import DATA_DIR
+from antpath.scenarios.sweep import JOURNAL, RESULTS, plan_sweep, run_sweep
+from antpath.scenarios.sweep_grid import parse_grid, split_values
+from antpath.scenarios.sweep_summary import Spread, best, summarize
+from antpath.scenarios.sweep_table import comparable
+from antpath.scenarios.sweep_task import run_task
+
+TINY = ("planner.iterations=6", "planner.ants=4")
+
+
+def tiny_sweep(**kw):
+    """12 planning tasks on Table I; the start [12, 20] is a threat point: those tasks fail."""
+    grid = kw.pop("grid", ["map.start=[0, 0],[12, 20]", "planner.gf_gamma=3,6"])
+    return plan_sweep(["paper_table1"], grid, 3, fixed=TINY, **kw)
+
+
+def test_split_values_keeps_lists_and_quoted_commas() -> None:
+    assert split_values("0.1, 0.25,1") == ["0.1", "0.25", "1"]
+    assert split_values("[0, 0],[2, 4]") == ["[0, 0]", "[2, 4]"]
+    assert split_values('"a,b",c') == ['"a,b"', "c"]
+
+
+def test_parse_grid_reads_values_as_toml() -> None:
+    (a, b) = parse_grid(["planner.gamma=0.5,1"], "aco-gf,paper")
+    assert (a.key, a.values) == ("planner.gamma", (0.5, 1))
+    assert (b.key, b.values) == ("planner.algorithm", ("aco-gf", "paper"))
+
+
+@pytest.mark.parametrize(
+    ("grid", "algorithms", "needle"),
+    [
+        (["planner.gamma"], None, "--grid: planner.gamma: expected KEY=v1,v2"),
+        (["planner.gamma=1,,2"], None, "empty value"),
+        (["planner.gamma=1,1"], None, "repeats a value"),
+        (["planner.gamma=1", "planner.gamma=2"], None, "swept twice"),
+        (["seed=1,2"], None, "--seeds"),
+        (["planner.algorithm=paper"], "aco-gf", "--algorithms or --grid"),
+    ],
+)
+def test_parse_grid_rejects_malformed_options(grid, algorithms, needle) -> None:
+    with pytest.raises(ScenarioError, match=needle):
+        parse_grid(grid, algorithms)
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--grid", "planner.gamm=1,2"], "--grid: planner.gamm: unknown key (did you mean 'gamma'?)"),
+        (["--grid", "plannr.gamma=1,2"], "--grid: plannr: unknown key"),
+        (["--grid", "planner.gamma=1,-1"], "--grid: planner.gamma: must be >= 0, got -1"),
+        (["--algorithms", "aco-gf,aco"], "--grid: planner.algorithm: must be one of"),
+        (
+            ["--grid", "map.safety_radius=0.1,1", "--grid", "map.threat_radius=0.3,0.5"],
+            "(with map.threat_radius=0.3)",
+        ),
+        (["--set", "planner.antz=3"], "--set: planner.antz: unknown key"),
+        (["--seeds", "0"], "--seeds: must be >= 1"),
+        (["--scheduler", "udp://x"], "--scheduler: udp://x: expected in-process, local or"),
+    ],
+)
+def test_bad_grid_is_one_line_exit_2_before_any_task(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], args: list[str], needle: str
+) -> None:
+    out = tmp_path / "out"
+    code = main(["sweep", "paper_table1", "--scheduler", "in-process", "--out", str(out), *args])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert needle in err
+    assert err.count("\n") == 1 and "Traceback" not in err
+    assert not out.exists()  # nothing written, no task run
+
+
+def test_missing_dask_says_how_to_install(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    monkeypatch.setitem(__import__("sys").modules, "distributed", None)  # import fails
+    code = main(["sweep", "paper_table1", "--seeds", "1", "--set", "planner.iterations=2"]
+                + ["--out", str(tmp_path)])  # fmt: skip
+    err = capsys.readouterr().err
+    assert code == 2
+    assert "pip install 'antpath[sweep]'" in err and "--scheduler in-process" in err
+
+
+def test_rows_are_what_antpath_plan_computes_and_failures_are_recorded(tmp_path: Path) -> None:
+    sweep = tiny_sweep()
+    res = run_sweep(sweep, tmp_path, figures=False)
+    rows = res.table.to_pylist()
+    assert [r["task"] for r in rows] == list(range(12))
+    assert [r["seed"] for r in rows] == [0, 1, 2] * 4
+    assert [r["planner.gf_gamma"] for r in rows] == [3, 3, 3, 6, 6, 6] * 2
+    # the start on threat T3 (12, 20): those 6 tasks raise, are recorded, the sweep goes on
+    bad = [r for r in rows if r["map.start"] == "[12, 20]"]
+    good = [r for r in rows if r["map.start"] == "[0, 0]"]
+    assert len(bad) == 6 and res.failed == 6
+    for r in bad:
+        assert r["status"] == "error" and "map.start" in r["error"] and r["cost"] is None
+    assert all(r["status"] == "solved" and r["error"] is None for r in good)
+    # a row is exactly `antpath plan` with the same overrides and seed
+    from antpath import plan
+    from antpath.scenarios.loader import load_scenario
+
+    r = good[4]
+    sc = load_scenario("paper_table1", [*TINY, "planner.gf_gamma=6"], seed=r["seed"])
+    ref = plan(sc)
+    assert (r["cost"], r["gap"], r["best_iteration"]) == (ref.cost, ref.gap, ref.best_iteration)
+    assert r["path_nodes"] == len(ref.nodes) and r["arrival_rate"] == ref.arrival_rate
+    assert pq.read_table(tmp_path / RESULTS).equals(res.table)
+    assert "best for paper_table1: map.start=[0, 0]" in res.summary
+
+
+def test_an_interrupted_sweep_resumes_without_redoing_finished_tasks(tmp_path: Path) -> None:
+    full = run_sweep(tiny_sweep(), tmp_path / "full", figures=False)
+    out = tmp_path / "cut"
+    out.mkdir()
+    calls = []
+
+    def stop_after_five(done: float, total: float) -> None:
+        calls.append(done)
+        if done == 5:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(tiny_sweep(), out, progress=stop_after_five, figures=False)
+    lines = (out / JOURNAL).read_text().splitlines()
+    assert len(lines) == 5 and not (out / RESULTS).exists()
+    # a sixth result cut short mid-line by the interruption is ignored (and re-run)
+    with (out / JOURNAL).open("a") as fh:
+        fh.write(lines[0][: len(lines[0]) // 2])
+    res = run_sweep(tiny_sweep(), out, figures=False)
+    assert (res.reused, res.ran) == (5, 7)
+    assert comparable(res.table).equals(comparable(full.table))
+    journal = [json.loads(x) for x in (out / JOURNAL).read_text().splitlines()[-7:]]
+    assert len({j["key"] for j in journal}) == 7
+    # once complete, the same command re-runs nothing
+    again = run_sweep(tiny_sweep(), out, figures=False)
+    assert (again.reused, again.ran) == (12, 0)
+    assert again.table.equals(res.table)
+
+
+def test_a_user_scenario_runs_where_its_files_are_not(tmp_path: Path) -> None:
+    folder = tmp_path / "study"
+    (folder / "maps").mkdir(parents=True)
+    shutil.copy(DATA_DIR / "maps" / "arena.map", folder / "maps" / "arena.map")
+    text = (DATA_DIR / "arena_threats.toml").read_text()
+    assert 'occupancy = "maps/arena.map"' in text
+    (folder / "mine.toml").write_text(text.replace('name = "arena_threats"', 'name = "mine"'))
+    sweep = plan_sweep([str(folder / "mine.toml")], ["cost.weight=0.5,0.9"], 1, fixed=TINY)
+    here = [run_task(sweep.sources["mine"], t) for t in sweep.tasks]
+    shutil.rmtree(folder)  # a remote worker has neither the scenario nor its map
+    there = [run_task(sweep.sources["mine"], t) for t in sweep.tasks]
+    assert [r["status"] for r in there] == ["solved", "solved"]
+    for a, b in zip(here, there, strict=True):
+        assert a["cost"] == b["cost"] and a["ant_steps"] == b["ant_steps"]
+
+
+def test_spread_and_best_worked_by_hand() -> None:
+    s = Spread.of([0.0, 0.01, None, 0.02, 0.03], 100.0)
+    assert (s.n, s.q25, s.median, s.q75, s.worst) == (4, 0.75, 1.5, 2.25, 3.0)
+    assert Spread.of([1.0, 0.5], 100.0, low_worst=True).worst == 50.0
+    rows = []
+    for k, gaps in (("a", [0.0, 0.1]), ("b", [0.0, 0.0]), ("c", [0.0, None])):
+        for g in gaps:
+            rows.append(
+                {"scenario": "s", "x": k, "gap": g, "arrival_rate": 1.0, "compute_s": 1.0,
+                 "status": "solved" if g is not None else "no_path"}
+            )  # fmt: skip
+    summaries = summarize(rows, ["x"])
+    assert [s.solved for s in summaries] == [2, 2, 1]
+    top, ties = best(summaries)["s"]
+    assert top.settings == (("x", "b"),) and ties == 0
+    assert np.isclose(summaries[0].figures["gap"].median, 5.0)
+
+
+def test_cli_sweep_writes_table_summary_and_figures(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    args = ["sweep", "paper_table1", "--grid", "cost.weight=0.5,0.99", "--seeds", "2"]
+    args += ["--algorithms", "aco-gf,paper", "--set", "planner.iterations=4"]
+    args += ["--scheduler", "in-process", "--out", str(tmp_path)]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "8 tasks: 4 settings x 2 seeds" in out and "best for paper_table1" in out
+    names = {p.name for p in tmp_path.iterdir()}
+    assert {RESULTS, JOURNAL, "summary.md", "summary.csv"} <= names
+    assert {"sweep_cost.weight.png", "sweep_planner.algorithm.png"} <= names
+    csv = (tmp_path / "summary.csv").read_text().splitlines()
+    assert len(csv) == 5 and csv[0].startswith("scenario,cost.weight,planner.algorithm,tasks")
