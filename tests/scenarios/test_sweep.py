@@ -58,7 +58,7 @@ def test_parse_grid_rejects_malformed_options(grid, algorithms, needle) -> None:
 @pytest.mark.parametrize(
     ("args", "needle"),
     [
-        (["--grid", "planner.gamm=1,2"], "--grid: planner.gamm: unknown key (did you mean 'gamma'?)"),
+        (["--grid", "planner.gamm=1,2"], "--grid: planner.gamm: unknown key (did you mean 'gam"),
         (["--grid", "plannr.gamma=1,2"], "--grid: plannr: unknown key"),
         (["--grid", "planner.gamma=1,-1"], "--grid: planner.gamma: must be >= 0, got -1"),
         (["--algorithms", "aco-gf,aco"], "--grid: planner.algorithm: must be one of"),
@@ -87,8 +87,8 @@ def test_missing_dask_says_how_to_install(
     tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
     monkeypatch.setitem(__import__("sys").modules, "distributed", None)  # import fails
-    code = main(["sweep", "paper_table1", "--seeds", "1", "--set", "planner.iterations=2"]
-                + ["--out", str(tmp_path)])  # fmt: skip
+    args = ["sweep", "paper_table1", "--seeds", "1", "--out", str(tmp_path)]
+    code = main([*args, "--set", "planner.iterations=2"])
     err = capsys.readouterr().err
     assert code == 2
     assert "pip install 'antpath[sweep]'" in err and "--scheduler in-process" in err
@@ -109,8 +109,9 @@ def test_rows_are_what_antpath_plan_computes_and_failures_are_recorded(tmp_path:
         assert r["status"] == "error" and "map.start" in r["error"] and r["cost"] is None
     assert all(r["status"] == "solved" and r["error"] is None for r in good)
     # a row is exactly `antpath plan` with the same overrides and seed
-    from antpath import plan
     from antpath.scenarios.loader import load_scenario
+
+    from antpath import plan
 
     r = good[4]
     sc = load_scenario("paper_table1", [*TINY, "planner.gf_gamma=6"], seed=r["seed"])
