@@ -132,6 +132,7 @@ def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
             client = distributed.Client(cluster)
         else:
             try:
+                _reachable(scheduler)
                 client = distributed.Client(scheduler, timeout="15s")
             except (OSError, TimeoutError) as exc:
                 raise ScenarioError(
@@ -159,6 +160,19 @@ def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
     finally:
         if cluster is not None:
             cluster.close()
+
+
+def _reachable(address: str, timeout: float = 5.0) -> None:
+    """Open and close a TCP connection to ``tcp://HOST:PORT`` (fails fast when refused)."""
+    import socket
+
+    host, _, port = address.removeprefix("tcp://").rpartition(":")
+    try:
+        port_n = int(port)
+    except ValueError:
+        raise ScenarioError("--scheduler", address, "the port must be a number") from None
+    with socket.create_connection((host.strip("[]"), port_n), timeout=timeout):
+        pass
 
 
 def _batches(tasks: Sequence[Task], workers: int) -> list[list[Task]]:

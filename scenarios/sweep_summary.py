@@ -130,7 +130,7 @@ def markdown(summaries: Sequence[SettingSummary], keys: Sequence[str]) -> str:
     for s in summaries:
         cells = [s.scenario, *(str(v) for _, v in s.settings), str(s.tasks), str(s.solved)]
         cells.append(str(s.failed))
-        cells += [_cell(s.figures[col], 1 if col == "track_rms_m" else 2) for col, *_ in figs]
+        cells += [_cell(s.figures[col], 2) for col, *_ in figs]
         cells.append(f"{s.compute_s:.3f}")
         lines.append("| " + " | ".join(cells) + " |")
     lines.append("")
@@ -146,7 +146,7 @@ def markdown(summaries: Sequence[SettingSummary], keys: Sequence[str]) -> str:
             t = min(mine, key=lambda s: _nan_last(s.figures["track_rms_m"].median))
             lines.append(
                 f"lowest tracking RMS for {scenario}: {t.label()}: "
-                f"{_cell(t.figures['track_rms_m'], 1)} mm"
+                f"{_cell(t.figures['track_rms_m'], 2)} mm"
             )
     return "\n".join(lines) + "\n"
 
