@@ -10,7 +10,6 @@ an interrupted sweep (and re-runs nothing once it is complete).
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -63,7 +62,8 @@ class SweepOutcome:
     ran, reused, failed : int
         Tasks run now, taken from the journal, and failed (status ``error``).
     wall_s : float
-        Wall time of the tasks run now, s.
+        Wall time of the tasks run now, s (from the first submitted to the last result; a
+        Dask cluster's start-up is left out).
     """
 
     table: pa.Table
@@ -127,8 +127,7 @@ def run_sweep(
     """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    t0 = time.perf_counter()
-    results, reused = execute(
+    results, reused, wall = execute(
         sweep.sources,
         sweep.tasks,
         Journal(out / JOURNAL),
@@ -136,7 +135,6 @@ def run_sweep(
         workers=workers,
         progress=progress,
     )
-    wall = time.perf_counter() - t0
     table = build_table(sweep.axes, sweep.tasks, results, sweep.simulate)
     rows = table.to_pylist()
     summaries = summarize(rows, sweep.keys)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import json
 import os
+import time
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -116,9 +117,9 @@ def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
     from antpath._numba import source_key
 
     cluster = None
+    n = workers or os.cpu_count() or 1
     try:
         if scheduler == LOCAL:
-            n = workers or os.cpu_count() or 1
             cluster = distributed.LocalCluster(
                 n_workers=n,
                 threads_per_worker=1,
@@ -140,7 +141,7 @@ def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
                 ) from None
         try:
             try:
-                client.wait_for_workers(1, timeout=60)
+                client.wait_for_workers(n if cluster is not None else 1, timeout=60)
             except TimeoutError:
                 raise ScenarioError(
                     "--scheduler", scheduler, "no Dask worker joined the scheduler within 60 s"
@@ -154,12 +155,19 @@ def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
                         f"worker {worker} runs antpath {theirs}, this machine {here}: install "
                         "the same antpath on every worker",
                     )
+            client.run(_warm_up)  # each worker loads (or compiles, once) the kernels now
             yield client
         finally:
             client.close()
     finally:
         if cluster is not None:
             cluster.close()
+
+
+def _warm_up() -> None:
+    from antpath.planner.warmup import warm_up
+
+    warm_up()
 
 
 def _reachable(address: str, timeout: float = 5.0) -> None:
@@ -195,7 +203,7 @@ def execute(
     scheduler: str = IN_PROCESS,
     workers: int | None = None,
     progress: ProgressFn | None = None,
-) -> tuple[dict[str, dict[str, Any]], int]:
+) -> tuple[dict[str, dict[str, Any]], int, float]:
     """Run the tasks not yet in the journal; return every task's result and how many were reused.
 
     Parameters
@@ -219,6 +227,9 @@ def execute(
         Result by task key (a lost task has ``status = "error"``).
     reused : int
         Tasks taken from the journal.
+    wall_s : float
+        Wall time from the first task submitted to the last result, s (a cluster's start-up
+        and shut-down left out).
     """
     done = journal.read()
     wanted = {t.key for t in tasks}
@@ -232,17 +243,19 @@ def execute(
 
     tick()
     if not todo:
-        return results, reused
+        return results, reused, 0.0
     if scheduler == IN_PROCESS:
+        t0 = time.perf_counter()
         for t in todo:
             r = run_task(sources[t.scenario], t)
             journal.append([(t.key, r)])
             results[t.key] = r
             tick()
-        return results, reused
+        return results, reused, time.perf_counter() - t0
     with dask_client(scheduler, workers) as client:
         distributed = _dask()
         n_workers = max(1, len(client.scheduler_info(n_workers=-1)["workers"]))
+        t0 = time.perf_counter()
         scattered = {name: client.scatter(src, broadcast=True) for name, src in sources.items()}
         futures = {}
         for batch in _batches(todo, n_workers):
@@ -268,4 +281,5 @@ def execute(
                 tick()
         finally:
             client.cancel(list(futures))
-    return results, reused
+        wall = time.perf_counter() - t0
+    return results, reused, wall

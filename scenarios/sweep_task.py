@@ -115,12 +115,25 @@ def run_task(source: ScenarioSource, task: Task) -> dict[str, Any]:
         of :data:`TIMING_COLUMNS`: ``compute_s`` (wall time of the task, s), ``plan_s`` (the
         planner's own time, s) and ``host``. A task that raised has ``status = "error"``, the
         exception in ``error`` and no figures.
+
+    Notes
+    -----
+    The kernels run on one thread here (``numba.set_num_threads(1)`` for the task, restored
+    after): a sweep runs many small tasks side by side, and on Table I the graph kernel's
+    thread pool cost about ten times the task's own compute on this 2-core machine (measured
+    65 ms against 5 ms of CPU per task under load). Results do not depend on the thread count.
     """
+    import numba
+
     t0 = time.perf_counter()
+    threads = numba.get_num_threads()
+    numba.set_num_threads(1)  # the sweep's parallelism is its workers, not the kernels' threads
     try:
         out = _figures(source, task)
     except Exception as exc:  # the task's failure is its result: the sweep goes on
         out = empty_result(describe(exc), task.simulate)
+    finally:
+        numba.set_num_threads(threads)
     out["compute_s"] = time.perf_counter() - t0
     out["host"] = socket.gethostname()
     return out
