@@ -4,10 +4,12 @@ Run ``python benchmarks/bench_sweep.py [--seeds 100] [--workers N]``. The sweep 
 (paper budget, 12 ants x 145 iterations, L_m = 30) over ``cost.weight = 0.5, 0.9`` x
 ``planner.gf_gamma = 1, 3, 6, 10, 20`` x 100 seeds = 1,000 tasks. It runs twice, each time into
 a fresh folder: ``--scheduler in-process`` (one core) and ``--scheduler local`` (a Dask
-cluster of one single-threaded worker process per core). Printed: tasks per second of each,
-their ratio (measured in the same run, so machine load affects both), how busy the workers
-were (sum of the tasks' compute times / (wall time x workers)) and whether the two tables are
-identical (timing columns left out).
+cluster of one single-threaded worker process per core), alternating, ``--rounds`` times.
+Printed: tasks per second of each and their ratio per round (measured in the same run, so
+machine load affects both), how busy the workers were (sum of the tasks' wall times / (wall
+time x workers)), which share of that busy time the tasks' threads got on a CPU (the rest went
+to other processes on the machine), and whether the tables are identical (timing columns
+left out).
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seeds", type=int, default=100, help="seeds per setting (default 100)")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
+    ap.add_argument("--rounds", type=int, default=2, help="alternating rounds (default 2)")
     args = ap.parse_args()
     from antpath.scenarios.warmup import warm_up
 
@@ -40,26 +43,29 @@ def main() -> None:
     n = len(sweep.tasks)
     print(f"{n} planning tasks on Table I ({' x '.join(GRID)} x {args.seeds} seeds)")
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
-    print("| scheduler | workers | wall s | tasks/s | workers busy | speed-up |")
-    print("|---|---|---|---|---|---|")
-    tables, rates = {}, {}
+    print("| round | scheduler | workers | wall s (with cluster start-up) | tasks/s | "
+          "workers busy | CPU share of the busy time |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|")
+    tables, rates = {}, {"in-process": [], "local": []}
     with tempfile.TemporaryDirectory() as tmp:
-        for scheduler, workers in (("in-process", 1), ("local", args.workers)):
-            t0 = time.perf_counter()
-            res = run_sweep(
-                sweep, Path(tmp) / scheduler, scheduler=scheduler, workers=workers, figures=False
-            )
-            total = time.perf_counter() - t0  # includes starting the cluster
-            busy = sum(res.table.column("compute_s").to_pylist()) / (res.wall_s * workers)
-            rates[scheduler] = n / res.wall_s
-            tables[scheduler] = comparable(res.table)
-            up = rates[scheduler] / rates["in-process"]
-            print(
-                f"| {scheduler} | {workers} | {res.wall_s:.1f} (with start-up {total:.1f}) | "
-                f"{rates[scheduler]:.1f} | {100 * busy:.0f} % | {up:.2f}x |"
-            )
+        for rnd in range(args.rounds):
+            for scheduler, workers in (("in-process", 1), ("local", args.workers)):
+                t0 = time.perf_counter()
+                out = Path(tmp) / f"{scheduler}-{rnd}"
+                res = run_sweep(sweep, out, scheduler=scheduler, workers=workers, figures=False)
+                total = time.perf_counter() - t0
+                compute = sum(res.table.column("compute_s").to_pylist())
+                cpu = sum(res.table.column("cpu_s").to_pylist())
+                rates[scheduler].append(n / res.wall_s)
+                tables[scheduler] = comparable(res.table)
+                print(
+                    f"| {rnd + 1} | {scheduler} | {workers} | {res.wall_s:.1f} ({total:.1f}) | "
+                    f"{n / res.wall_s:.1f} | {100 * compute / (res.wall_s * workers):.0f} % | "
+                    f"{100 * cpu / compute:.0f} % |"
+                )
+    ratios = [b / a for a, b in zip(rates["in-process"], rates["local"], strict=True)]
+    print(f"\nlocal / in-process tasks/s per round: {', '.join(f'{r:.2f}' for r in ratios)}")
     same = tables["local"].equals(tables["in-process"])
-    print(f"\nlocal / in-process tasks/s: {rates['local'] / rates['in-process']:.2f}")
     print(f"tables identical (timing columns left out): {same}")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
 

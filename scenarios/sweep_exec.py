@@ -16,6 +16,7 @@ from __future__ import annotations
 import json
 import os
 import time
+import warnings
 from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
@@ -120,11 +121,12 @@ def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
     n = workers or os.cpu_count() or 1
     try:
         if scheduler == LOCAL:
+            warnings.filterwarnings("ignore", "Port .* is already in use", UserWarning)
             cluster = distributed.LocalCluster(
                 n_workers=n,
                 threads_per_worker=1,
                 processes=True,
-                host="127.0.0.1",
+                host="127.0.0.1",  # every server of the cluster listens on loopback only
                 dashboard_address=None,
                 silence_logs=logging.ERROR,
                 # one kernel thread per worker: the workers are the parallelism

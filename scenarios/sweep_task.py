@@ -39,7 +39,12 @@ TRACK_COLUMNS: dict[str, str] = {
     for f in fields(TrackingMetrics)
 }
 #: Figures that depend on the machine, not on the task: left out when tables are compared.
-TIMING_COLUMNS: dict[str, str] = {"compute_s": "float64", "plan_s": "float64", "host": "string"}
+TIMING_COLUMNS: dict[str, str] = {
+    "compute_s": "float64",
+    "cpu_s": "float64",
+    "plan_s": "float64",
+    "host": "string",
+}
 #: ``status`` of a task that raised.
 ERROR = "error"
 
@@ -112,9 +117,10 @@ def run_task(source: ScenarioSource, task: Task) -> dict[str, Any]:
     -------
     dict
         The keys of :data:`PLAN_COLUMNS`, of :data:`TRACK_COLUMNS` when ``task.simulate``, and
-        of :data:`TIMING_COLUMNS`: ``compute_s`` (wall time of the task, s), ``plan_s`` (the
-        planner's own time, s) and ``host``. A task that raised has ``status = "error"``, the
-        exception in ``error`` and no figures.
+        of :data:`TIMING_COLUMNS`: ``compute_s`` (wall time of the task, s), ``cpu_s`` (CPU
+        time of its thread, s: less than ``compute_s`` when other work shares the core),
+        ``plan_s`` (the planner's own wall time, s) and ``host``. A task that raised has
+        ``status = "error"``, the exception in ``error`` and no figures.
 
     Notes
     -----
@@ -125,7 +131,7 @@ def run_task(source: ScenarioSource, task: Task) -> dict[str, Any]:
     """
     import numba
 
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.thread_time()
     threads = numba.get_num_threads()
     numba.set_num_threads(1)  # the sweep's parallelism is its workers, not the kernels' threads
     try:
@@ -135,6 +141,7 @@ def run_task(source: ScenarioSource, task: Task) -> dict[str, Any]:
     finally:
         numba.set_num_threads(threads)
     out["compute_s"] = time.perf_counter() - t0
+    out["cpu_s"] = time.thread_time() - c0
     out["host"] = socket.gethostname()
     return out
 
