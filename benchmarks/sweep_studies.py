@@ -26,7 +26,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from antpath.scenarios.cli import main as antpath  # noqa: E402
-from antpath.scenarios.sweep import RESULTS  # noqa: E402
+from antpath.scenarios.sweep import RESULTS, write_outputs  # noqa: E402
 from antpath.scenarios.sweep_table import read_parquet  # noqa: E402
 
 SMALL = ["paper_table1", "arena_threats", "random64_threats"]
@@ -95,6 +95,9 @@ def main() -> None:
     ap.add_argument("--out", type=Path, default=Path("studies"))
     ap.add_argument("--scheduler", default="local")
     ap.add_argument("--only", action="append", choices=sorted(STUDIES), default=None)
+    ap.add_argument(
+        "--redraw", action="store_true", help="rewrite summaries and figures from the tables"
+    )
     args = ap.parse_args()
     img = ROOT / "docs" / "img" / "sweeps"
     img.mkdir(parents=True, exist_ok=True)
@@ -103,9 +106,15 @@ def main() -> None:
         if "--seeds" not in argv:
             argv += ["--seeds", SEEDS]
         print(f"\n## {name}: antpath {' '.join(argv)} --scheduler {args.scheduler}\n", flush=True)
-        code = antpath([*argv, "--scheduler", args.scheduler])
-        if code != 0:
-            raise SystemExit(code)
+        if args.redraw:
+            table = read_parquet(args.out / name / RESULTS)
+            cols = table.column_names
+            keys = cols[cols.index("scenario") + 1 : cols.index("seed")]
+            print(write_outputs(table, keys, args.out / name)[0])
+        else:
+            code = antpath([*argv, "--scheduler", args.scheduler])
+            if code != 0:
+                raise SystemExit(code)
         for png in sorted((args.out / name).glob("sweep_*.png")):
             shutil.copy(png, img / f"{name}_{png.name.removeprefix('sweep_')}")
         print(extra_table(args.out, name))

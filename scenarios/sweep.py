@@ -136,18 +136,45 @@ def run_sweep(
         progress=progress,
     )
     table = build_table(sweep.axes, sweep.tasks, results, sweep.simulate)
+    text, written = write_outputs(table, sweep.keys, out, figures=figures)
+    failed = table.column("status").to_pylist().count(ERROR)
+    return SweepOutcome(table, text, written, table.num_rows - reused, reused, failed, wall)
+
+
+def write_outputs(
+    table: pa.Table, keys: Sequence[str], out: Path, *, figures: bool = True
+) -> tuple[str, list[Path]]:
+    """Write the table, the summaries and the figures of a finished sweep.
+
+    Parameters
+    ----------
+    table : pyarrow.Table
+        The sweep table (:func:`~antpath.scenarios.sweep_table.build_table`).
+    keys : sequence of str
+        The swept keys (columns of ``table``).
+    out : pathlib.Path
+        Output folder.
+    figures : bool
+        Write the PNG figures.
+
+    Returns
+    -------
+    summary : str
+        The markdown summary.
+    written : list of pathlib.Path
+        The files written.
+    """
     rows = table.to_pylist()
-    summaries = summarize(rows, sweep.keys)
-    text = markdown(summaries, sweep.keys)
+    summaries = summarize(rows, keys)
+    text = markdown(summaries, keys)
     written = [write_parquet(table, out / RESULTS)]
-    for name, content in ((SUMMARY_MD, text), (SUMMARY_CSV, csv_text(summaries, sweep.keys))):
+    for name, content in ((SUMMARY_MD, text), (SUMMARY_CSV, csv_text(summaries, keys))):
         with atomic_path(out / name) as tmp:
             tmp.write_text(content, encoding="utf-8")
         written.append(out / name)
     if figures:
         from antpath.scenarios.sweep_figures import write_sweep_figures
 
-        seeds = len({t.seed for t in sweep.tasks})
-        written += write_sweep_figures(rows, sweep.keys, out, f"{seeds} seeds; ")
-    failed = sum(r["status"] == ERROR for r in rows)
-    return SweepOutcome(table, text, written, len(rows) - reused, reused, failed, wall)
+        seeds = len(set(table.column("seed").to_pylist()))
+        written += write_sweep_figures(rows, keys, out, f"{seeds} seeds; ")
+    return text, written

@@ -1,9 +1,10 @@
 """The sweep's summary: per setting the median and spread of each figure, and the best setting.
 
-Spread is the inter-quartile range (25th to 75th percentile over the seeds) and the worst
+Spread is the inter-quartile range ``[25th, 75th percentile]`` over the seeds and the worst
 value. Gaps are summarised over the tasks that found a path (the ``solved`` count says how
 many); the best setting of a scenario is the one that solved most often, then the lowest
-median gap, then the lowest 75th percentile, then the lowest worst gap.
+median gap, then the lowest 75th percentile, then the lowest worst gap, then the highest
+median arrival rate.
 """
 
 from __future__ import annotations
@@ -68,13 +69,12 @@ class SettingSummary:
         return ", ".join(f"{k}={v}" for k, v in self.settings) or "(scenario as written)"
 
     def rank(self) -> tuple[float, ...]:
-        """Sort key of the best setting: most solved, then lowest median / q75 / worst gap."""
-        g = self.figures["gap"]
-        inf = float("inf")
-        return (
-            -self.solved / max(self.tasks, 1),
-            *(x if np.isfinite(x) else inf for x in (g.median, g.q75, g.worst)),
-        )
+        """Sort key of the best setting: most solved, then lowest median / q75 / worst gap
+        (to 0.0001 %: rounding-level differences do not decide), then highest median arrival."""
+        g, a = self.figures["gap"], self.figures["arrival_rate"]
+        gaps = (round(x, 4) if np.isfinite(x) else float("inf") for x in (g.median, g.q75, g.worst))
+        arrival = -a.median if np.isfinite(a.median) else 0.0
+        return (-self.solved / max(self.tasks, 1), *gaps, round(arrival, 4))
 
 
 def summarize(rows: Sequence[dict[str, Any]], keys: Sequence[str]) -> list[SettingSummary]:
@@ -113,18 +113,23 @@ def best(summaries: Sequence[SettingSummary]) -> dict[str, tuple[SettingSummary,
     return out
 
 
+def _fmt(x: float, digits: int) -> str:
+    text = f"{x:.{digits}f}"
+    return text.removeprefix("-") if float(text) == 0 else text  # no "-0.00"
+
+
 def _cell(s: Spread, digits: int) -> str:
     if s.n == 0:
         return "-"
-    f = f"{{:.{digits}f}}"
-    return f"{f.format(s.median)} ({f.format(s.q25)}-{f.format(s.q75)}, worst {f.format(s.worst)})"
+    q = [_fmt(x, digits) for x in (s.median, s.q25, s.q75, s.worst)]
+    return f"{q[0]} [{q[1]}, {q[2]}], worst {q[3]}"
 
 
 def markdown(summaries: Sequence[SettingSummary], keys: Sequence[str]) -> str:
     """The summary as a markdown table and one line per scenario naming the best setting."""
     figs = [f for f in FIGURES if summaries and f[0] in summaries[0].figures]
     head = ["scenario", *keys, "tasks", "solved", "failed"]
-    head += [f"{label} {unit}: median (IQR, worst)" for _, label, _, unit in figs]
+    head += [f"{label} {unit}: median [IQR], worst" for _, label, _, unit in figs]
     head.append("s/task")
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for s in summaries:
