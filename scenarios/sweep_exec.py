@@ -129,8 +129,8 @@ def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
                 host="127.0.0.1",  # every server of the cluster listens on loopback only
                 dashboard_address=None,
                 silence_logs=logging.ERROR,
-                # one kernel thread per worker: the workers are the parallelism
-                env={"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"},
+                # no NUMBA_NUM_THREADS here: Dask sets it after numba may have read it, and
+                # numba then refuses to compile; each task sets its own thread count instead
             )
             client = distributed.Client(cluster)
         else:
