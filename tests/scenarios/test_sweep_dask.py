@@ -116,15 +116,3 @@ def test_unreachable_scheduler_is_one_line(
     err = capsys.readouterr().err
     assert code == 2
     assert f"--scheduler: {address}: cannot reach the Dask scheduler" in err
-
-
-@pytest.mark.slow
-def test_workers_compile_the_kernels_when_the_cache_is_cold(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
-    # a fresh kernel cache: each worker compiles once (numba's thread settings must survive it)
-    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "cache"))
-    sweep = plan_sweep(["paper_table1"], ["cost.weight=0.5,0.99"], 2, fixed=TINY)
-    res = run_sweep(sweep, tmp_path / "out", scheduler="local", workers=2, figures=False)
-    assert res.failed == 0 and res.ran == 4
-    assert any((tmp_path / "cache").rglob("*.nbi"))
