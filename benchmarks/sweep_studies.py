@@ -27,6 +27,7 @@ sys.path.insert(0, str(ROOT))
 
 from antpath.scenarios.cli import main as antpath  # noqa: E402
 from antpath.scenarios.sweep import RESULTS, write_outputs  # noqa: E402
+from antpath.scenarios.sweep_summary import summarize  # noqa: E402
 from antpath.scenarios.sweep_table import read_parquet  # noqa: E402
 
 SMALL = ["paper_table1", "arena_threats", "random64_threats"]
@@ -49,6 +50,15 @@ STUDIES: dict[str, list[str]] = {
     ],
 }  # fmt: skip
 SEEDS = "20"
+#: The swept key whose figure docs/sweeps.md shows, when a study sweeps several.
+DOC_FIGURE = {
+    "guidance": "planner.gf_guidance",
+    "gamma": "planner.gf_gamma",
+    "rho": "planner.gf_rho",
+    "explore": "planner.gf_explore_fraction",
+    "dead_end": "planner.gf_dead_end",
+    "fig2_algorithms": "planner.algorithm",
+}
 
 
 def _median_iqr(v: list[float | None], scale: float = 1.0, digits: int = 2) -> str:
@@ -90,6 +100,36 @@ def extra_table(out: Path, name: str) -> str:
     return "\n".join(lines) + "\n\n(median (IQR) over seeds; figures of tasks that found a path)\n"
 
 
+def pivot(out: Path, name: str) -> str:
+    """The study's summary with one column per scenario (gap; arrival when not 100 %)."""
+    table = read_parquet(out / name / RESULTS)
+    cols = table.column_names
+    keys = cols[cols.index("scenario") + 1 : cols.index("seed")]
+    summaries = summarize(table.to_pylist(), keys)
+    scenarios = list(dict.fromkeys(s.scenario for s in summaries))
+    head = [*keys, *scenarios]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    settings = list(dict.fromkeys(s.settings for s in summaries))
+    for setting in settings:
+        cells = [str(v) for _, v in setting]
+        for sc in scenarios:
+            s = next(x for x in summaries if x.scenario == sc and x.settings == setting)
+            g, a = s.figures["gap"], s.figures["arrival_rate"]
+            cell = (
+                "no path"
+                if g.n == 0
+                else f"{g.median:.2f} [{g.q25:.2f}, {g.q75:.2f}] / {g.worst:.2f}"
+            )
+            cell = cell.replace("-0.00", "0.00")
+            if s.solved < s.tasks:
+                cell += f" ({s.solved}/{s.tasks} solved)"
+            if a.median < 99.995:
+                cell += f", arrival {a.median:.1f} %"
+            cells.append(cell)
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines) + "\n"
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", type=Path, default=Path("studies"))
@@ -116,8 +156,11 @@ def main() -> None:
             if code != 0:
                 raise SystemExit(code)
         for png in sorted((args.out / name).glob("sweep_*.png")):
-            shutil.copy(png, img / f"{name}_{png.name.removeprefix('sweep_')}")
+            key = png.stem.removeprefix("sweep_")
+            if key == DOC_FIGURE.get(name, key):  # the figure the docs show
+                shutil.copy(png, img / f"{name}_{key}.png")
         print(extra_table(args.out, name))
+        print(pivot(args.out, name))
 
 
 if __name__ == "__main__":
