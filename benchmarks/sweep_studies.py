@@ -66,7 +66,7 @@ def _median_iqr(v: list[float | None], scale: float = 1.0, digits: int = 2) -> s
     if x.size == 0:
         return "-"
     q25, q50, q75 = np.percentile(x, [25, 50, 75])
-    return f"{q50:.{digits}f} ({q25:.{digits}f}-{q75:.{digits}f})"
+    return f"{q50:.{digits}f} [{q25:.{digits}f}, {q75:.{digits}f}]"
 
 
 def extra_table(out: Path, name: str) -> str:
@@ -97,7 +97,7 @@ def extra_table(out: Path, name: str) -> str:
         else:
             cells += [_median_iqr([r[c] for r in rs], s, d) for c, s, d in cols]
         lines.append("| " + " | ".join(cells) + " |")
-    return "\n".join(lines) + "\n\n(median (IQR) over seeds; figures of tasks that found a path)\n"
+    return "\n".join(lines) + "\n\n(median [IQR] over seeds; figures of tasks that found a path)\n"
 
 
 def pivot(out: Path, name: str) -> str:

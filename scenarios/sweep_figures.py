@@ -32,10 +32,12 @@ def _series(
 ) -> tuple[dict[str, list[dict[str, Any]]], bool]:
     """Rows by series label; True when the other keys had to be pooled."""
 
+    many = len({r["scenario"] for r in rows}) > 1  # name the scenario only when there are several
+
     def group(keys: Sequence[str]) -> dict[str, list[dict[str, Any]]]:
         out: dict[str, list[dict[str, Any]]] = {}
         for r in rows:
-            parts = [r["scenario"]] if key != "scenario" else []
+            parts = [r["scenario"]] if key != "scenario" and many else []
             parts += [f"{k}={r[k]}" for k in keys]
             out.setdefault(", ".join(parts) or "all", []).append(r)
         return out
@@ -106,7 +108,7 @@ def plot_key(
     names = [n for n in series if n in handles]
     fig.legend(
         [handles[n] for n in names], names, loc="outside lower center", fontsize=7,
-        ncols=min(3, max(1, len(names))),
+        ncols=max(1, min(3, len(names), 120 // max(len(n) for n in [*names, "x"]))),
     )  # fmt: skip
     note = f", pooled over {', '.join(others)}" if pooled else ""
     fig.suptitle(
