@@ -8,8 +8,8 @@ cluster of one single-threaded worker process per core), alternating, ``--rounds
 Printed: tasks per second of each and their ratio per round (measured in the same run, so
 machine load affects both), how busy the workers were (sum of the tasks' wall times / (wall
 time x workers)), which share of that busy time the tasks' threads got on a CPU (the rest went
-to other processes on the machine), and whether the tables are identical (timing columns
-left out).
+to other processes on the machine), the median CPU time of a task, and whether the tables
+are identical (timing columns left out).
 """
 
 from __future__ import annotations
@@ -20,6 +20,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -44,8 +46,8 @@ def main() -> None:
     print(f"{n} planning tasks on Table I ({' x '.join(GRID)} x {args.seeds} seeds)")
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
     print("| round | scheduler | workers | wall s (with cluster start-up) | tasks/s | "
-          "workers busy | CPU share of the busy time |")  # fmt: skip
-    print("|---|---|---|---|---|---|---|")
+          "workers busy | CPU share of the busy time | CPU ms/task (median) |")  # fmt: skip
+    print("|---|---|---|---|---|---|---|---|")
     tables, rates = {}, {"in-process": [], "local": []}
     with tempfile.TemporaryDirectory() as tmp:
         for rnd in range(args.rounds):
@@ -55,13 +57,14 @@ def main() -> None:
                 res = run_sweep(sweep, out, scheduler=scheduler, workers=workers, figures=False)
                 total = time.perf_counter() - t0
                 compute = sum(res.table.column("compute_s").to_pylist())
-                cpu = sum(res.table.column("cpu_s").to_pylist())
+                cpus = res.table.column("cpu_s").to_pylist()
+                cpu = sum(cpus)
                 rates[scheduler].append(n / res.wall_s)
                 tables[scheduler] = comparable(res.table)
                 print(
                     f"| {rnd + 1} | {scheduler} | {workers} | {res.wall_s:.1f} ({total:.1f}) | "
                     f"{n / res.wall_s:.1f} | {100 * compute / (res.wall_s * workers):.0f} % | "
-                    f"{100 * cpu / compute:.0f} % |"
+                    f"{100 * cpu / compute:.0f} % | {1e3 * float(np.median(cpus)):.1f} |"
                 )
     ratios = [b / a for a, b in zip(rates["in-process"], rates["local"], strict=True)]
     print(f"\nlocal / in-process tasks/s per round: {', '.join(f'{r:.2f}' for r in ratios)}")
