@@ -22,17 +22,21 @@ from antpath.scenarios.loader import Scenario, bundled, load_scenario
 from antpath.scenarios.progress import Progress
 
 
-def _add_scenario_args(p: argparse.ArgumentParser) -> None:
-    p.add_argument("scenario", help="scenario file or bundled name (see 'antpath list')")
-    p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+def _add_set(p: argparse.ArgumentParser, what: str = "override one key") -> None:
     p.add_argument(
         "--set",
         dest="overrides",
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="override one key, e.g. --set planner.ants=64 (repeatable)",
+        help=f"{what}, e.g. --set planner.ants=64 (repeatable)",
     )
+
+
+def _add_scenario_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", help="scenario file or bundled name (see 'antpath list')")
+    p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
+    _add_set(p)
 
 
 def _parser() -> argparse.ArgumentParser:
@@ -86,21 +90,20 @@ def _parser() -> argparse.ArgumentParser:
         metavar="KEY=v1,v2,...",
         help="sweep one key over values, e.g. --grid planner.gamma=0.25,1 (repeatable)",
     )
-    p.add_argument(
-        "--set",
-        dest="overrides",
-        action="append",
-        default=[],
-        metavar="KEY=VALUE",
-        help="override one key in every task, e.g. --set planner.iterations=50 (repeatable)",
-    )
+    _add_set(p, "override one key in every task")
     p.add_argument("--seeds", type=int, default=10, help="seeds per setting (default 10)")
     p.add_argument("--first-seed", type=int, default=0, help="first seed (default 0)")
     p.add_argument(
         "--algorithms", default=None, metavar="a,b,c", help="sweep planner.algorithm over these"
     )
     p.add_argument("--run", action="store_true", help="also drive the robot along each plan")
-    p.add_argument("--out", type=Path, default=Path("sweep"), metavar="DIR")
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path("sweep"),
+        metavar="DIR",
+        help="output folder (default sweep)",
+    )
     p.add_argument(
         "--scheduler",
         default="local",
