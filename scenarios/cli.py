@@ -266,6 +266,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
     if args.workers is not None and args.workers < 1:
         raise ScenarioError("--workers", "", f"must be >= 1, got {args.workers}")
+    if args.workers is not None and args.scheduler != "local":
+        raise ScenarioError("--workers", "", "applies to --scheduler local only")
     sweep = plan_sweep(
         args.scenarios,
         args.grid,

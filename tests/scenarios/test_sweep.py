@@ -69,6 +69,7 @@ def test_parse_grid_rejects_malformed_options(grid, algorithms, needle) -> None:
         (["--set", "planner.antz=3"], "--set: planner.antz: unknown key"),
         (["--seeds", "0"], "--seeds: must be >= 1"),
         (["--scheduler", "udp://x"], "--scheduler: udp://x: expected in-process, local or"),
+        (["--workers", "2"], "--workers: applies to --scheduler local only"),
     ],
 )
 def test_bad_grid_is_one_line_exit_2_before_any_task(
@@ -199,3 +200,14 @@ def test_cli_sweep_writes_table_summary_and_figures(
     assert {"sweep_cost.weight.png", "sweep_planner.algorithm.png"} <= names
     csv = (tmp_path / "summary.csv").read_text().splitlines()
     assert len(csv) == 5 and csv[0].startswith("scenario,cost.weight,planner.algorithm,tasks")
+
+
+def test_batches_keep_one_scenario_and_a_bounded_size() -> None:
+    from antpath.scenarios.sweep_exec import MAX_BATCH, _batches
+
+    sweep = plan_sweep(["paper_table1", "arena_threats"], ["cost.weight=0.5,0.9"], 40)
+    batches = _batches(sweep.tasks, workers=1)
+    assert [t for b in batches for t in b] == list(sweep.tasks)  # every task once, in order
+    assert all(len({t.scenario for t in b}) == 1 for b in batches)
+    assert max(len(b) for b in batches) == 160 // 16 <= MAX_BATCH
+    assert max(len(b) for b in _batches(sweep.tasks, workers=100)) == 1
