@@ -188,7 +188,12 @@ def _validate(
         if hit is None:
             if any(_names(exc.key, f.split("=", 1)[0].strip()) for f in fixed):
                 raise ScenarioError("--set", exc.key, exc.message) from None
-            raise
+            if not overrides:
+                raise
+            # the scenario loads without the grid (checked first): this combination is at fault
+            raise ScenarioError(
+                "--grid", exc.key, f"{exc.message} (with {', '.join(overrides)})"
+            ) from None
         others = [o for o in overrides if not o.startswith(f"{hit}=")]
         where = f" (with {', '.join(others)})" if others else ""
         raise ScenarioError("--grid", exc.key, f"{exc.message}{where}") from None
@@ -201,10 +206,8 @@ def _names(error_key: str, key: str) -> bool:
     return error_key == key or key.startswith(error_key + ".") or error_key.startswith(key + ".")
 
 
-def read_source(name_or_path: str, occupancies: Sequence[str]) -> ScenarioSource:
+def read_source(name: str, path: Path, occupancies: Sequence[str]) -> ScenarioSource:
     """Read a scenario file and the occupancy maps its tasks use, as a :class:`ScenarioSource`."""
-    path = resolve(name_or_path)
-    scenario = load_scenario(path)
     text = path.read_text(encoding="utf-8")
     maps = []
     for occ in sorted(set(occupancies)):
@@ -215,7 +218,7 @@ def read_source(name_or_path: str, occupancies: Sequence[str]) -> ScenarioSource
     h = hashlib.sha256(text.encode())
     for occ, content in maps:
         h.update(b"\0" + occ.encode() + b"\0" + content.encode())
-    return ScenarioSource(scenario.name, str(path), text, tuple(maps), h.hexdigest())
+    return ScenarioSource(name, str(path), text, tuple(maps), h.hexdigest())
 
 
 def task_key(
@@ -280,12 +283,13 @@ def build_tasks(
     tasks: list[Task] = []
     for name in scenarios:
         path = resolve(name)
+        base = _validate(path, (), (), fixed)  # the scenario itself, before any grid value
         occupancies = []
         for combo in combos:
             occ = _validate(path, axes, combo, fixed).map.occupancy
             if occ is not None:
                 occupancies.append(occ)
-        source = read_source(name, occupancies)
+        source = read_source(base.name, path, occupancies)
         if source.name in sources:
             raise ScenarioError(name, "name", f"two scenarios are named {source.name!r}")
         sources[source.name] = source

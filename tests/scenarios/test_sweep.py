@@ -67,6 +67,11 @@ def test_parse_grid_rejects_malformed_options(grid, algorithms, needle) -> None:
             "(with map.threat_radius=0.3)",
         ),
         (["--set", "planner.antz=3"], "--set: planner.antz: unknown key"),
+        (
+            ["--grid", "map.threat_radius=0.3,2"],
+            "--grid: map.safety_radius: must be >= map.threat_radius = 2 m (paths would cross the "
+            "posts), got 1 (with map.threat_radius=2)",
+        ),
         (["--seeds", "0"], "--seeds: must be >= 1"),
         (["--scheduler", "udp://x"], "--scheduler: udp://x: expected in-process, local or"),
         (["--workers", "2"], "--workers: applies to --scheduler local only"),
