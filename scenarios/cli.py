@@ -33,6 +33,16 @@ def _add_set(p: argparse.ArgumentParser, what: str = "override one key") -> None
     )
 
 
+def _add_out(p: argparse.ArgumentParser, default: str) -> None:
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path(default),
+        metavar="DIR",
+        help=f"output folder (default: {default})",
+    )
+
+
 def _add_scenario_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", help="scenario file or bundled name (see 'antpath list')")
     p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
@@ -55,13 +65,7 @@ def _parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="plan, simulate headless, write recording and JSON")
     _add_scenario_args(p)
-    p.add_argument(
-        "--out",
-        type=Path,
-        default=Path("recordings"),
-        metavar="DIR",
-        help="output folder (default: recordings)",
-    )
+    _add_out(p, "recordings")
     p.add_argument(
         "--json", type=Path, default=None, metavar="PATH", help="also write the JSON summary here"
     )
@@ -97,13 +101,7 @@ def _parser() -> argparse.ArgumentParser:
         "--algorithms", default=None, metavar="a,b,c", help="sweep planner.algorithm over these"
     )
     p.add_argument("--run", action="store_true", help="also drive the robot along each plan")
-    p.add_argument(
-        "--out",
-        type=Path,
-        default=Path("sweep"),
-        metavar="DIR",
-        help="output folder (default sweep)",
-    )
+    _add_out(p, "sweep")
     p.add_argument(
         "--scheduler",
         default="local",
