@@ -173,6 +173,23 @@ def test_a_user_scenario_runs_where_its_files_are_not(tmp_path: Path) -> None:
         assert a["cost"] == b["cost"] and a["ant_steps"] == b["ant_steps"]
 
 
+def test_a_map_yaml_and_its_image_travel_with_the_task(tmp_path: Path) -> None:
+    folder = tmp_path / "study"
+    shutil.copytree(DATA_DIR / "maps", folder / "maps")
+    text = (DATA_DIR / "warehouse_threats.toml").read_text()
+    assert ".yaml" in text
+    (folder / "wh.toml").write_text(text.replace('name = "warehouse_threats"', 'name = "wh"'))
+    sweep = plan_sweep([str(folder / "wh.toml")], ["cost.weight=0.5"], 1, fixed=TINY)
+    assert sorted(rel for rel, _ in sweep.sources["wh"].maps) == [
+        "maps/warehouse.pgm",
+        "maps/warehouse.yaml",
+    ]
+    here = run_task(sweep.sources["wh"], sweep.tasks[0])
+    shutil.rmtree(folder)
+    there = run_task(sweep.sources["wh"], sweep.tasks[0])
+    assert there["status"] == "solved" and there["cost"] == here["cost"]
+
+
 def test_spread_and_best_worked_by_hand() -> None:
     s = Spread.of([0.0, 0.01, None, 0.02, 0.03], 100.0)
     assert (s.n, s.q25, s.median, s.q75, s.worst) == (4, 0.75, 1.5, 2.25, 3.0)
