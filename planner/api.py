@@ -118,6 +118,8 @@ def plan(
     extra = {
         "ant_steps": out.ant_steps,
         "walked_fraction": out.walked_fraction,
+        "window_searches": out.window_searches,
+        "window_expanded": out.window_expanded,
         "exact_status": exact.status,
         "exact_nodes": len(exact.nodes),
         "best_paths": [(it, graph.path_xy(nodes)) for it, nodes in out.improvements],

@@ -34,6 +34,7 @@ import numpy as np
 from antpath.planner import colony_kernel as ck
 from antpath.planner.config import PlannerConfig
 from antpath.planner.graph import Graph
+from antpath.planner.guidance import goal_distance, per_graph
 from antpath.planner.result import History, PheromoneSnapshots
 from numpy.typing import NDArray
 
@@ -69,7 +70,8 @@ class ColonyOutcome:
     ``time_s`` is the whole colony (weights, buffers, kernel); ``kernel_s`` the compiled loop.
     ``improvements`` lists ``(iteration, nodes)`` each time the best path improved (the last
     one is ``nodes``). ``walked_fraction`` is the share of usable nodes any ant of the run
-    stepped on: the subgraph the window re-routing may search.
+    stepped on: the subgraph the window re-routing may search; ``window_searches`` counts the
+    window re-routes run and ``window_expanded`` the nodes they expanded.
     """
 
     nodes: NDArray[np.int64]
@@ -81,6 +83,8 @@ class ColonyOutcome:
     kernel_s: float
     ant_steps: int
     walked_fraction: float
+    window_searches: int
+    window_expanded: int
     pheromone: PheromoneSnapshots | None
     improvements: list[tuple[int, NDArray[np.int64]]]
 
@@ -108,6 +112,7 @@ def edge_weights(
     xy = p.node_xy(np.arange(graph.n))
     gxy = p.node_xy(graph.goal)
     d_goal = np.hypot(xy[:, 0] - gxy[0], xy[:, 1] - gxy[1])  # [m]
+    d_prog = d_goal
     b_node = b_edge = g_inv = g_prog = 0.0
     if config.algorithm == "paper":
         b_node, g_inv = config.beta, config.gamma
@@ -119,18 +124,33 @@ def edge_weights(
         else:
             b_node = config.gf_beta
         g = config.gf_gamma if gamma is None else gamma
-        if config.gf_guidance == "progress":
+        if config.gf_guidance in ("progress", "field"):
             g_prog = g
+            if config.gf_guidance == "field":
+                d_prog = goal_distance(graph)
         elif config.gf_guidance == "inverse":
             g_inv = g
     logw = ck.log_edge_weights(
         np.ascontiguousarray(graph.nbr), np.ascontiguousarray(graph.cost),
         np.ascontiguousarray(graph.length), _log_inverse(graph.eps), _log_inverse(d_goal),
-        d_goal, b_node, b_edge, g_inv, g_prog,
+        d_prog, b_node, b_edge, g_inv, g_prog,
     )  # fmt: skip
     out = np.exp(logw).astype(np.float32)
     np.maximum(out, np.float32(1e-30), out=out, where=graph.nbr >= 0)
     return out
+
+
+def _weights(graph: Graph, config: PlannerConfig, gamma: float | None) -> NDArray[np.float32]:
+    """:func:`edge_weights`, computed once per graph and weight setting (read-only)."""
+    c = config
+    key = ("hw", c.algorithm, c.beta, c.gamma, c.gf_heuristic, c.gf_beta, c.gf_guidance,
+           c.gf_gamma if gamma is None else gamma)  # fmt: skip
+    return per_graph(graph, key, lambda: edge_weights(graph, config, gamma))
+
+
+def edge_mask(graph: Graph) -> NDArray[np.uint8]:
+    """Bit ``k`` of entry ``v`` set when edge ``k`` of node ``v`` is usable, shape (n,)."""
+    return ((graph.nbr >= 0) << np.arange(8)).sum(axis=1).astype(np.uint8)
 
 
 def explorers(config: PlannerConfig) -> int:
@@ -201,9 +221,9 @@ def run_colony(
     t0 = time.perf_counter()
     rules = colony_rules(config)
     seed = int(rng.integers(0, 2**63 - 1))
-    hw = edge_weights(graph, config)
+    hw = _weights(graph, config, None)
     n_explore = explorers(config)
-    hw_explore = edge_weights(graph, config, config.gf_explore_gamma) if n_explore > 0 else hw
+    hw_explore = _weights(graph, config, config.gf_explore_gamma) if n_explore > 0 else hw
     n = graph.n
     iters = config.iterations
     cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
@@ -226,6 +246,11 @@ def run_colony(
     par = np.empty(len(lab), np.int64)
     pdk = np.empty(len(lab), np.int64)
     seg = np.empty(cap if rules.window > 0 else 1, np.int64)
+    margin = max(2, rules.window // 4)
+    side = min(max(graph.problem.nx, graph.problem.ny), rules.window + 2 * margin + 1)
+    heap = 8 * side * side + 8 if rules.window > 0 else 1  # A* heap of the largest box
+    hk, hv = np.empty(heap), np.empty(heap, np.int64)
+    stats = np.zeros(2, np.int64)
     rpath = np.empty(len(seg), np.int64)
     rdir = np.empty(len(seg), np.int64)
     imp_log = np.zeros((iters, 3), np.int64)
@@ -239,7 +264,7 @@ def run_colony(
     snaps_it: list[int] = []
     snaps: list[NDArray[np.float32]] = []
     nbr = np.ascontiguousarray(graph.nbr)
-    emask = ((graph.nbr >= 0) << np.arange(8)).sum(axis=1).astype(np.uint8)
+    emask = per_graph(graph, "emask", lambda: edge_mask(graph))
     cost = np.ascontiguousarray(graph.cost)
     length = np.ascontiguousarray(graph.length)
     done = 0
@@ -294,7 +319,7 @@ def run_colony(
             rules.window,
             seen,
             (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-9),
-            (lab, lcount, dist, par, pdk, seg),
+            (lab, lcount, dist, par, pdk, seg, hk, hv, stats),
             rpath,
             rdir,
             imp_log,
@@ -333,6 +358,8 @@ def run_colony(
         kernel_s=kernel_s,
         ant_steps=int(istate[ck.I_STEPS]),
         walked_fraction=float(seen.sum()) / max(int(graph.usable.sum()), 1),
+        window_searches=int(stats[0]),
+        window_expanded=int(stats[1]),
         pheromone=pher,
         improvements=[
             (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]

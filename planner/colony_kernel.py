@@ -366,7 +366,9 @@ def log_edge_weights(
     """Log of the static edge weight, shifted so that the largest valid entry is 0.
 
     ``log w = b_node log(1/eps_j) + b_edge log(1/c_e) + g_inv log(1/d_jD) + g_prog cos theta``
-    with ``cos theta = (d_iD - d_jD) / |ij|``; ``-inf`` where there is no edge.
+    with ``cos theta = (d_iD - d_jD) / |ij|`` (``d_goal``: straight-line distance or the
+    obstacle-aware field of :mod:`planner.guidance`; 0 where it is not finite); ``-inf`` where
+    there is no edge.
     """
     n = nbr.shape[0]
     out = np.full((n, 8), -np.inf)
@@ -384,7 +386,9 @@ def log_edge_weights(
             if g_inv != 0.0:
                 w += g_inv * log_inv_d[j]
             if g_prog != 0.0:
-                w += g_prog * (d_goal[v] - d_goal[j]) / length[v, k]
+                dv = d_goal[v] - d_goal[j]
+                if np.isfinite(dv):  # a field cell cut off from the goal: no progress term
+                    w += g_prog * dv / length[v, k]
             out[v, k] = w
             if w > top:
                 top = w

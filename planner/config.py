@@ -10,7 +10,7 @@ from antpath.planner.errors import ConfigError
 #: Algorithms :func:`planner.plan` knows.
 ALGORITHMS = ("aco-gf", "paper", "ant-system", "dijkstra")
 #: Guidance formulations of ``aco-gf`` (``planner.gf_guidance``).
-GUIDANCES = ("progress", "inverse", "none")
+GUIDANCES = ("field", "progress", "inverse", "none")
 #: Heuristics of ``aco-gf`` (``planner.gf_heuristic``).
 HEURISTICS = ("edge", "node")
 #: Dead-end handling of ``aco-gf`` (``planner.gf_dead_end``).
@@ -60,9 +60,11 @@ class PlannerConfig:
     gf_beta : float
         Exponent of that heuristic.
     gf_guidance : str
-        ``"progress"``: ``delta = exp(cos theta)`` with ``cos theta = (d_iD - d_jD) / |ij|``, the
-        step's progress towards the goal per metre, which is scale-free (default);
-        ``"inverse"``: the paper's ``delta = 1 / d_jD``; ``"none"``.
+        ``"field"``: ``delta = exp(cos theta)`` with ``cos theta = (D_i - D_j) / |ij|``, the
+        step's progress per metre along the obstacle-aware distance ``D`` to the goal over the
+        free cells (threats and weight ignored; computed once per graph), default;
+        ``"progress"``: the same with the straight-line distance ``d_jD`` (points through
+        walls); ``"inverse"``: the paper's ``delta = 1 / d_jD``; ``"none"``.
     gf_gamma : float
         Exponent of the guidance factor (with ``"progress"``: ``exp(gf_gamma cos theta)``).
     gf_rho : float
@@ -104,15 +106,15 @@ class PlannerConfig:
     tau_max: float = 100.0
     gf_heuristic: str = "edge"
     gf_beta: float = 1.0
-    gf_guidance: str = "progress"
-    gf_gamma: float = 6.0
+    gf_guidance: str = "field"
+    gf_gamma: float = 4.0
     gf_rho: float = 0.95
     gf_tau_ratio: float = 0.05
     gf_dead_end: str = "backtrack"
     gf_lookahead: bool = True
     gf_local_search: bool = True
     gf_explore_fraction: float = 0.25
-    gf_explore_gamma: float = 2.0
+    gf_explore_gamma: float = 1.0
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:

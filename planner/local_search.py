@@ -172,13 +172,15 @@ def _reroute(
 
     ``g = (cost, length, nbr, nx, lb)``, ``lb`` a lower bound of the cost per grid step
     (``(1 - weight) grid``: the search is A* towards the window's end node with the octile
-    distance, which only prunes); ``ws = (lab, lcount, dist, par, pdk, seg)`` is scratch.
+    distance, which only prunes); ``ws = (lab, lcount, dist, par, pdk, seg, hk, hv, stats)`` is
+    scratch (``hk``, ``hv``: the heap, allocated here when the box needs more than it holds;
+    ``stats[0]`` counts the searches, ``stats[1]`` the nodes they expanded).
     Only nodes some ant has walked (``seen``) and not elsewhere on the path are used.  The
     segment is replaced in place when strictly cheaper and the path stays within ``cap``
     nodes and ``max_length``.  Returns the new node count.
     """
     cost, length, nbr, nx, lb = g
-    lab, lcount, dist, par, pdk, seg = ws
+    lab, lcount, dist, par, pdk, seg, hk, hv, stats = ws
     c0 = c1 = p[i] % nx
     r0 = r1 = p[i] // nx
     for t in range(i + 1, j + 1):
@@ -195,8 +197,10 @@ def _reroute(
     lcount[0] += 1
     ls = lcount[0]
     area = (c1 - c0 + 1) * (r1 - r0 + 1)
-    hk = np.empty(8 * area + 8)
-    hv = np.empty(8 * area + 8, dtype=np.int64)
+    if hk.shape[0] < 8 * area + 8:
+        hk = np.empty(8 * area + 8)
+        hv = np.empty(8 * area + 8, dtype=np.int64)
+    stats[0] += 1
     lab[src] = ls
     dist[src] = 0.0
     par[src] = -1
@@ -213,6 +217,7 @@ def _reroute(
         if v == dst:
             found = True
             break
+        stats[1] += 1
         for k in range(8):
             w = nbr[v, k]
             if w < 0 or seen[w] == 0 or (onpath[w] == stamp and w != dst):
@@ -275,18 +280,37 @@ def window_search(p, d, m, g, seen, onpath, stamp, window, cap, max_length, ws):
     Windows of ``window`` path nodes, half-overlapping, are each replaced by the cheapest
     route between their end nodes inside their bounding box grown by ``window // 4`` cells,
     through nodes marked in ``seen`` and off the rest of the path; passes repeat until one
-    changes nothing (at most 4).  ``g = (cost, length, nbr, nx, lb)``; ``ws = (lab, lcount, dist,
-    par, pdk, seg)`` scratch with ``lab <= lcount[0]`` everywhere.  ``onpath`` must hold
+    changes nothing (at most 4), and a pass after the first re-routes only the windows that
+    overlap the span of path indices changed by the pass before (the others would search the
+    same segment in the same box again).  ``g = (cost, length, nbr, nx, lb)``; ``ws`` the
+    scratch of :func:`_reroute` with ``lab <= lcount[0]`` everywhere.  ``onpath`` must hold
     ``stamp`` for the path's nodes and less for all others.  Returns the new node count.
     """
     margin = max(2, window // 4)
+    lo = 0
+    hi = m
     for _ in range(4):
         before = edge_sum(p, d, 0, m - 1, g[0])
+        new_lo = m + 1
+        new_hi = -1
         i = 0
         while i + 2 <= m - 1:
             j = min(i + window, m - 1)
-            m = _reroute(p, d, m, i, j, g, seen, onpath, stamp, margin, cap, max_length, ws)
+            if j >= lo and i <= hi:
+                m0 = m
+                c0 = edge_sum(p, d, i, j, g[0])
+                m = _reroute(p, d, m, i, j, g, seen, onpath, stamp, margin, cap, max_length, ws)
+                shift = m - m0
+                if shift != 0 or edge_sum(p, d, i, j + shift, g[0]) != c0:
+                    if hi > j:
+                        hi += shift
+                    if new_hi > j:
+                        new_hi += shift
+                    new_lo = min(new_lo, i)
+                    new_hi = max(new_hi, j + shift)
             i += max(1, window // 2)
         if not edge_sum(p, d, 0, m - 1, g[0]) < before * (1.0 - 1e-12):
             break
+        lo = new_lo
+        hi = new_hi
     return m

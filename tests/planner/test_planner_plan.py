@@ -233,12 +233,13 @@ def test_window_reroute_refuses_a_detour_longer_than_the_node_budget() -> None:
     onpath = np.zeros(n, np.int64)
     onpath[p[:5]] = 2
     ws = (np.zeros(n, np.int64), np.zeros(1, np.int64), np.empty(n), np.empty(n, np.int64),
-          np.empty(n, np.int64), np.empty(5, np.int64))  # fmt: skip
+          np.empty(n, np.int64), np.empty(5, np.int64), np.empty(1), np.empty(1, np.int64),
+          np.zeros(2, np.int64))  # fmt: skip
     g = (cost, length, nbr, nx, 0.0)
     seen = np.ones(n, np.uint8)
     m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 5, 0.0, ws)
     assert m == 5 and list(p[:5]) == [5, 6, 7, 8, 9]
     # with room for the detour it is taken: 7 nodes over the top row
-    ws = (*ws[:5], np.empty(8, np.int64))
+    ws = (*ws[:5], np.empty(8, np.int64), *ws[6:])
     m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 7, 0.0, ws)
     assert m == 7 and list(p[:7]) == [5, 10, 11, 12, 13, 14, 9]

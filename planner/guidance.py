@@ -1,0 +1,210 @@
+"""The obstacle-aware goal-distance field of the ``aco-gf`` guidance (``gf_guidance = "field"``).
+
+``goal_distance(problem, goal)`` is the length in metres of the shortest 8-connected route from
+every free cell to the goal *over the free cells of the occupancy grid*, with the graph's
+corner rule (a diagonal step needs both side cells free). It ignores the threats, their safety
+radius, the critical value ``R`` and ``cost.weight``: it is a geometric guidance that knows
+where the walls are, the obstacle-aware counterpart of the straight-line distance ``d_jD`` of
+the paper's guidance factor, not the cost-to-go of the planning problem. The colony walks
+towards lower field values; with threats and a weight > 0 the cheapest path is not the one the
+field points along, and finding it is the colony's (and its local search's) work.
+
+It is computed once per graph (the graph fixes the goal) by a bucket-free Dijkstra over the
+grid (binary heap, O(n log n); about as fast as the exact solver, whose answer it never uses),
+and cached on the graph with the static edge weights that depend on it (:func:`per_graph`).
+"""
+
+from __future__ import annotations
+
+import weakref
+from typing import Any
+
+import numpy as np
+from antpath.planner.graph import Graph
+from numpy.typing import NDArray
+
+from antpath._numba import njit
+
+_SQRT2 = np.sqrt(2.0)
+_DC = np.array([1, 1, 0, -1, -1, -1, 0, 1], dtype=np.int64)  # planner.graph.DIRECTIONS
+_DR = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
+
+#: Per-graph cache: ``graph -> {key: value}`` (weak: it goes with the graph).
+_CACHE: weakref.WeakKeyDictionary[Graph, dict[Any, Any]] = weakref.WeakKeyDictionary()
+
+
+@njit(cache=True, inline="always")
+def _los(blocked, c0, r0, c1, r1):  # pragma: no cover - compiled
+    """True when the segment between the centres of two cells crosses only free cells.
+
+    Walks every cell the segment touches; where it passes exactly through a cell corner both
+    side cells must be free (the graph's no-corner-cutting rule).
+    """
+    dx = abs(c1 - c0)
+    dy = abs(r1 - r0)
+    sx = 1 if c1 > c0 else -1
+    sy = 1 if r1 > r0 else -1
+    c = c0
+    r = r0
+    ix = 0
+    iy = 0
+    while ix < dx or iy < dy:
+        dec = (1 + 2 * ix) * dy - (1 + 2 * iy) * dx
+        if dec == 0:
+            if blocked[r, c + sx] or blocked[r + sy, c]:
+                return False
+            c += sx
+            r += sy
+            ix += 1
+            iy += 1
+        elif dec < 0:
+            c += sx
+            ix += 1
+        else:
+            r += sy
+            iy += 1
+        if blocked[r, c]:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
+    """Any-angle distance (m) from every free cell to ``goal``; inf where cut off.
+
+    Lazy Theta* run from the goal over all cells (Nash, Koenig and Tovey, AAAI 2010): a cell
+    relaxed from ``v`` takes ``v``'s parent as its own, priced by the straight segment, and the
+    segment's line of sight is checked when the cell is expanded (if it is blocked, the cell
+    falls back to its best expanded grid neighbour). Where the goal is in sight the value is
+    the straight-line distance, computed as ``planner.colony.edge_weights`` computes it.
+    """
+    ny, nx = blocked.shape
+    n = nx * ny
+    dist = np.full(n, np.inf)
+    parent = np.full(n, -1, dtype=np.int64)
+    done = np.zeros(n, dtype=np.bool_)
+    cap = 1024
+    hk = np.empty(cap)
+    hv = np.empty(cap, dtype=np.int64)
+    dist[goal] = 0.0
+    parent[goal] = goal
+    hk[0] = 0.0
+    hv[0] = goal
+    size = 1
+    step = np.empty(8)
+    for k in range(8):
+        step[k] = grid * (_SQRT2 if _DC[k] != 0 and _DR[k] != 0 else 1.0)
+    while size > 0:
+        d = hk[0]
+        v = hv[0]
+        size -= 1
+        if size > 0:  # sift the last entry down from the root
+            lk = hk[size]
+            lv = hv[size]
+            i = 0
+            while True:
+                c = 2 * i + 1
+                if c >= size:
+                    break
+                if c + 1 < size and hk[c + 1] < hk[c]:
+                    c += 1
+                if hk[c] < lk:
+                    hk[i] = hk[c]
+                    hv[i] = hv[c]
+                    i = c
+                else:
+                    break
+            hk[i] = lk
+            hv[i] = lv
+        if done[v] or d > dist[v]:
+            continue
+        done[v] = True
+        vc = v % nx
+        vr = v // nx
+        pv = parent[v]
+        if pv != v and not _los(blocked, pv % nx, pv // nx, vc, vr):
+            # no line of sight to the assumed parent: the best expanded grid neighbour
+            best = np.inf
+            for k in range(8):
+                c = vc + _DC[k]
+                r = vr + _DR[k]
+                if c < 0 or c >= nx or r < 0 or r >= ny or blocked[r, c]:
+                    continue
+                if _DC[k] != 0 and _DR[k] != 0 and (blocked[vr, c] or blocked[r, vc]):
+                    continue
+                w = c + r * nx
+                if done[w] and w != v and dist[w] + step[k] < best:
+                    best = dist[w] + step[k]
+                    pv = w
+            dist[v] = best
+            parent[v] = pv
+        pc = pv % nx
+        pr = pv // nx
+        px = xmin + pc * grid
+        py = ymin + pr * grid
+        for k in range(8):
+            c = vc + _DC[k]
+            r = vr + _DR[k]
+            if c < 0 or c >= nx or r < 0 or r >= ny or blocked[r, c]:
+                continue
+            if _DC[k] != 0 and _DR[k] != 0 and (blocked[vr, c] or blocked[r, vc]):
+                continue
+            u = c + r * nx
+            if done[u]:
+                continue
+            # through v's parent along a straight segment (line of sight checked lazily)
+            nd = dist[pv] + np.hypot(xmin + c * grid - px, ymin + r * grid - py)
+            if nd < dist[u]:
+                dist[u] = nd
+                parent[u] = pv
+                if size == cap:
+                    cap *= 2
+                    hk2 = np.empty(cap)
+                    hv2 = np.empty(cap, dtype=np.int64)
+                    hk2[:size] = hk[:size]
+                    hv2[:size] = hv[:size]
+                    hk = hk2
+                    hv = hv2
+                i = size
+                size += 1
+                while i > 0:
+                    par = (i - 1) >> 1
+                    if hk[par] <= nd:
+                        break
+                    hk[i] = hk[par]
+                    hv[i] = hv[par]
+                    i = par
+                hk[i] = nd
+                hv[i] = u
+    return dist
+
+
+def goal_distance(graph: Graph) -> NDArray[np.float64]:
+    """Obstacle-aware distance (m) from every node to the goal over free cells, shape (n,).
+
+    Threats, safety radius, ``R`` and the cost weight are ignored (see the module notes);
+    ``inf`` for cells with no free route to the goal (and for blocked cells). Cached per graph.
+    """
+    return per_graph(graph, "goal_distance", lambda: _goal_distance(graph))
+
+
+def _goal_distance(graph: Graph) -> NDArray[np.float64]:
+    p = graph.problem
+    out = _field(np.ascontiguousarray(p.blocked), graph.goal, float(p.xmin), float(p.ymin),
+                 float(p.grid))  # fmt: skip
+    out.setflags(write=False)
+    return out
+
+
+def per_graph(graph: Graph, key: Any, make: Any) -> Any:
+    """``make()`` computed once per ``(graph, key)`` and kept as long as the graph lives.
+
+    At most 8 entries per graph (the oldest is dropped): the field, the edge bit mask and a few
+    weight tables (one per guidance exponent and heuristic setting).
+    """
+    slot = _CACHE.setdefault(graph, {})
+    if key not in slot:
+        if len(slot) >= 8:
+            slot.pop(next(iter(slot)))
+        slot[key] = make()
+    return slot[key]
