@@ -20,7 +20,7 @@ Budget: the ``PlannerConfig`` defaults (12 ants x 145 iterations, no node limit)
 seeds per query. Each plan gets a freshly built graph object, so its time includes the
 per-graph set-up (guidance field, weight tables). Gap = cost / exact optimum - 1; times are
 medians, the colony's beside the exact solver's on the same graph. ``--compare`` adds the
-previous default (``gf_guidance = "progress"``: straight-line guidance) as a before column.
+previous defaults (straight-line ``progress`` guidance, gamma 6, explorer gamma 2) as "before".
 """
 
 from __future__ import annotations
@@ -58,7 +58,7 @@ class Query:
 
 def base_graph(blocked: np.ndarray, condition: str, seed: int) -> Graph:
     """The map's graph for ``condition``; start and goal are set per query (:func:`retarget`)."""
-    ny, nx = blocked.shape
+    nx = blocked.shape[1]
     free = np.flatnonzero(~blocked.reshape(-1))
     threats = np.zeros((0, 2))
     weight, safety = 0.0, 0.0
@@ -160,8 +160,12 @@ def main() -> None:
     ap.add_argument("--conditions", default="plain,threats", help="plain and/or threats")
     ap.add_argument("--compare", action="store_true", help="also the previous default")
     ap.add_argument("--set", action="append", default=[], help="planner key=value (tuning)")
-    ap.add_argument("--split", choices=("all", "tuning"), default="all",
-                    help="tuning: run the tuning queries only (what tuning may look at)")
+    ap.add_argument(
+        "--split",
+        choices=("all", "tuning"),
+        default="all",
+        help="tuning: run the tuning queries only (what tuning may look at)",
+    )
     args = ap.parse_args()
     if args.seeds < 3:
         sys.exit("bench_longqueries: --seeds must be >= 3")
@@ -172,7 +176,8 @@ def main() -> None:
         for k, v in (kv.split("=", 1) for kv in args.set)}  # fmt: skip
     configs = [("aco-gf", PlannerConfig(**change))]
     if args.compare:
-        configs.append(("before", PlannerConfig(**{**change, "gf_guidance": "progress"})))
+        old = {"gf_guidance": "progress", "gf_gamma": 6.0, "gf_explore_gamma": 2.0}
+        configs.append(("before", PlannerConfig(**{**change, **old})))
     maps = sorted(args.maps.glob("*.map"))
     if args.only:
         maps = [m for m in maps if m.name.removesuffix(".map") in args.only.split(",")]

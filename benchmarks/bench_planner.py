@@ -14,6 +14,7 @@ python-motion-planning is GPL-3.0: it is imported here only, never by ``planner`
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import time
 
 import numpy as np
@@ -110,24 +111,28 @@ def speed(runs: int, pmp_runs: int) -> None:
     )
     g = build_graph(p, 0.0)
     print(
-        "| algorithm | iterations | ant-steps | colony s | kernel s | M steps/s colony | "
-        "M steps/s kernel |"
+        "Warm: the best of 3 plans on one graph (its per-graph tables cached, as for re-plans "
+        "with other seeds or budgets); first: a new graph object each time (guidance field, "
+        "weight tables and edge mask built inside the call), best of 3.\n"
     )
-    print("|---|---|---|---|---|---|---|")
+    print(
+        "| algorithm | iterations | ant-steps | colony s | kernel s | M steps/s colony | "
+        "M steps/s kernel | first plan: colony s | M steps/s |"
+    )
+    print("|---|---|---|---|---|---|---|---|---|")
     for algo in COLONIES:
         cfg = PlannerConfig(algorithm=algo, ants=32, iterations=40, max_nodes=0, r_critical=0.0)
         run_colony(g, cfg, np.random.default_rng(0))  # warm
-        best = None
-        for s in range(3):
-            out = run_colony(g, cfg, np.random.default_rng(s))
-            if best is None or out.time_s < best.time_s:
-                best = out
-        assert best is not None
+        best = min((run_colony(g, cfg, np.random.default_rng(s)) for s in range(3)),
+                   key=lambda o: o.time_s)  # fmt: skip
+        first = min((run_colony(dataclasses.replace(g), cfg, np.random.default_rng(s))
+                     for s in range(3)), key=lambda o: o.time_s)  # fmt: skip
         rate = best.ant_steps / best.time_s / 1e6
         krate = best.ant_steps / best.kernel_s / 1e6
+        frate = first.ant_steps / first.time_s / 1e6
         print(
             f"| {algo} | 40 | {best.ant_steps:,} | {best.time_s:.3f} | {best.kernel_s:.3f} | "
-            f"{rate:.1f} | {krate:.1f} |"
+            f"{rate:.1f} | {krate:.1f} | {first.time_s:.3f} | {frate:.1f} |"
         )
 
 

@@ -120,6 +120,7 @@ def plan(
         "walked_fraction": out.walked_fraction,
         "window_searches": out.window_searches,
         "window_expanded": out.window_expanded,
+        "window_improved": out.window_improved,
         "exact_status": exact.status,
         "exact_nodes": len(exact.nodes),
         "best_paths": [(it, graph.path_xy(nodes)) for it, nodes in out.improvements],

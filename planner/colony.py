@@ -85,6 +85,7 @@ class ColonyOutcome:
     walked_fraction: float
     window_searches: int
     window_expanded: int
+    window_improved: int
     pheromone: PheromoneSnapshots | None
     improvements: list[tuple[int, NDArray[np.int64]]]
 
@@ -108,12 +109,19 @@ def edge_weights(
     none underflows to "excluded"; 0 where there is no edge. ``gamma`` replaces
     ``config.gf_gamma`` (``aco-gf`` only; the explorer ants' weights).
     """
+    return _weight_tables(graph, config, gamma, gamma)[0]
+
+
+def _weight_tables(
+    graph: Graph, config: PlannerConfig, gamma: float | None, gamma2: float | None
+) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+    """The weight tables of :func:`edge_weights` with ``gamma`` and with ``gamma2``."""
     p = graph.problem
     xy = p.node_xy(np.arange(graph.n))
     gxy = p.node_xy(graph.goal)
     d_goal = np.hypot(xy[:, 0] - gxy[0], xy[:, 1] - gxy[1])  # [m]
     d_prog = d_goal
-    b_node = b_edge = g_inv = g_prog = 0.0
+    b_node = b_edge = g_inv = g_prog = g_prog2 = g = g2 = 0.0
     if config.algorithm == "paper":
         b_node, g_inv = config.beta, config.gamma
     elif config.algorithm == "ant-system":
@@ -124,28 +132,41 @@ def edge_weights(
         else:
             b_node = config.gf_beta
         g = config.gf_gamma if gamma is None else gamma
+        g2 = config.gf_gamma if gamma2 is None else gamma2
         if config.gf_guidance in ("progress", "field"):
-            g_prog = g
+            g_prog, g_prog2 = g, g2
             if config.gf_guidance == "field":
                 d_prog = goal_distance(graph)
         elif config.gf_guidance == "inverse":
             g_inv = g
-    logw = ck.log_edge_weights(
+    args = (
         np.ascontiguousarray(graph.nbr), np.ascontiguousarray(graph.cost),
         np.ascontiguousarray(graph.length), _log_inverse(graph.eps), _log_inverse(d_goal),
-        d_prog, b_node, b_edge, g_inv, g_prog,
+        d_prog, b_node, b_edge, g_inv,
     )  # fmt: skip
-    out = np.exp(logw).astype(np.float32)
-    np.maximum(out, np.float32(1e-30), out=out, where=graph.nbr >= 0)
-    return out
+    if config.algorithm == "aco-gf" and g_inv == 0.0:
+        return ck.edge_weights32(*args, g_prog, g_prog2)
+
+    def table(gi: float, gp: float) -> NDArray[np.float32]:
+        out = np.exp(ck.log_edge_weights(*args[:-1], gi, gp)).astype(np.float32)
+        np.maximum(out, np.float32(1e-30), out=out, where=graph.nbr >= 0)
+        return out
+
+    first = table(g_inv, g_prog)
+    if config.algorithm != "aco-gf" or g2 == g:
+        return first, first
+    return first, table(g2, 0.0)  # the inverse guidance: explorers' exponent on 1 / d_jD
 
 
-def _weights(graph: Graph, config: PlannerConfig, gamma: float | None) -> NDArray[np.float32]:
-    """:func:`edge_weights`, computed once per graph and weight setting (read-only)."""
+def _weights(
+    graph: Graph, config: PlannerConfig, n_explore: int
+) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+    """The ants' and the explorer ants' weight tables, computed once per graph and setting."""
     c = config
+    g2 = c.gf_explore_gamma if n_explore > 0 else c.gf_gamma
     key = ("hw", c.algorithm, c.beta, c.gamma, c.gf_heuristic, c.gf_beta, c.gf_guidance,
-           c.gf_gamma if gamma is None else gamma)  # fmt: skip
-    return per_graph(graph, key, lambda: edge_weights(graph, config, gamma))
+           c.gf_gamma, g2)  # fmt: skip
+    return per_graph(graph, key, lambda: _weight_tables(graph, config, None, g2))
 
 
 def edge_mask(graph: Graph) -> NDArray[np.uint8]:
@@ -221,9 +242,8 @@ def run_colony(
     t0 = time.perf_counter()
     rules = colony_rules(config)
     seed = int(rng.integers(0, 2**63 - 1))
-    hw = _weights(graph, config, None)
     n_explore = explorers(config)
-    hw_explore = _weights(graph, config, config.gf_explore_gamma) if n_explore > 0 else hw
+    hw, hw_explore = _weights(graph, config, n_explore)
     n = graph.n
     iters = config.iterations
     cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
@@ -250,7 +270,8 @@ def run_colony(
     side = min(max(graph.problem.nx, graph.problem.ny), rules.window + 2 * margin + 1)
     heap = 8 * side * side + 8 if rules.window > 0 else 1  # A* heap of the largest box
     hk, hv = np.empty(heap), np.empty(heap, np.int64)
-    stats = np.zeros(2, np.int64)
+    stats = np.zeros(3, np.int64)
+    onbest = np.zeros(len(lab), np.int64)
     rpath = np.empty(len(seg), np.int64)
     rdir = np.empty(len(seg), np.int64)
     imp_log = np.zeros((iters, 3), np.int64)
@@ -319,7 +340,7 @@ def run_colony(
             rules.window,
             seen,
             (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-9),
-            (lab, lcount, dist, par, pdk, seg, hk, hv, stats),
+            (lab, lcount, dist, par, pdk, seg, hk, hv, stats, onbest, np.zeros(1, np.int64)),
             rpath,
             rdir,
             imp_log,
@@ -360,6 +381,7 @@ def run_colony(
         walked_fraction=float(seen.sum()) / max(int(graph.usable.sum()), 1),
         window_searches=int(stats[0]),
         window_expanded=int(stats[1]),
+        window_improved=int(stats[2]),
         pheromone=pher,
         improvements=[
             (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]

@@ -130,8 +130,9 @@ def run_iterations(  # pragma: no cover - compiled
         search (0 = none).  seen : (n,) uint8, set for every node an ant has walked (the
         window search uses only those).  lb_step : lower bound of the cost of one
         straight grid step (``(1 - weight) grid`` shrunk by 1e-9).  ws : its scratch
-        ``(lab, lcount, dist, par, pdk, seg)``.  rpath, rdir : the last refined path (reused
-        when the next iteration-best has the same cost and node count).
+        ``(lab, lcount, dist, par, pdk, seg, hk, hv, stats, onbest, best_version)``.
+        rpath, rdir : the last refined path (reused when the next iteration-best has the same
+        cost and node count).
     imp_log : (iterations, 3) int64, one row ``(iteration, offset, node count)`` per
         improvement of the best path, whose nodes are ``imp_nodes[offset : offset + count]``.
     hw_explore : (n, 8) float32, the static weights of the explorer ants (weaker guidance).
@@ -315,6 +316,10 @@ def run_iterations(  # pragma: no cover - compiled
             fstate[F_BEST] = ib_cost
             istate[I_BEST_N] = ib_n
             istate[I_BEST_IT] = it + 1
+            if window > 0:  # mark the new best path for the window re-routing
+                ws[10][0] += 1
+                for i in range(ib_n):
+                    ws[9][ipath[i]] = ws[10][0]
             for i in range(ib_n):
                 best_path[i] = ipath[i]
             at = istate[I_IMPLEN]
@@ -397,3 +402,56 @@ def log_edge_weights(
             for k in range(8):
                 out[v, k] -= top
     return out
+
+
+@njit(cache=True)
+def edge_weights32(
+    nbr, cost, length, log_eta, log_inv_d, d_goal, b_node, b_edge, g_inv, g_prog, g_prog2
+):  # pragma: no cover
+    """``exp`` of :func:`log_edge_weights` as float32, for two progress exponents at once.
+
+    Returns ``(w, w2)``: the tables with ``g_prog`` and with ``g_prog2`` (the explorer ants'),
+    each normalised to a largest entry of 1, valid edges floored at 1e-30 (none underflows to
+    "excluded"), 0 where there is no edge; two passes, no float64 table. Used by ``aco-gf``;
+    ``paper`` and ``ant-system`` keep the numpy path they were measured with.
+    """
+    n = nbr.shape[0]
+    top = -np.inf
+    top2 = -np.inf
+    for v in range(n):
+        for k in range(8):
+            if nbr[v, k] >= 0:
+                base, prog = _log_terms(v, k, nbr, cost, length, log_eta, log_inv_d, d_goal,
+                                        b_node, b_edge, g_inv)  # fmt: skip
+                top = max(top, base + g_prog * prog)
+                top2 = max(top2, base + g_prog2 * prog)
+    out = np.zeros((n, 8), dtype=np.float32)
+    out2 = np.zeros((n, 8), dtype=np.float32)
+    lo = np.float32(1e-30)
+    for v in range(n):
+        for k in range(8):
+            if nbr[v, k] >= 0:
+                base, prog = _log_terms(v, k, nbr, cost, length, log_eta, log_inv_d, d_goal,
+                                        b_node, b_edge, g_inv)  # fmt: skip
+                out[v, k] = max(np.float32(np.exp(base + g_prog * prog - top)), lo)
+                out2[v, k] = max(np.float32(np.exp(base + g_prog2 * prog - top2)), lo)
+    return out, out2
+
+
+@njit(cache=True, inline="always")
+def _log_terms(
+    v, k, nbr, cost, length, log_eta, log_inv_d, d_goal, b_node, b_edge, g_inv
+):  # pragma: no cover
+    """Log weight of edge ``(v, k)`` without the progress term, and ``cos theta`` (0 where the
+    distance is not finite): the terms of :func:`log_edge_weights`."""
+    j = nbr[v, k]
+    w = 0.0
+    if b_node != 0.0:
+        w += b_node * log_eta[j]
+    if b_edge != 0.0:
+        w -= b_edge * np.log(max(cost[v, k], 1e-300))
+    if g_inv != 0.0:
+        w += g_inv * log_inv_d[j]
+    dv = d_goal[v] - d_goal[j]
+    prog = dv / length[v, k] if np.isfinite(dv) else 0.0
+    return w, prog

@@ -1,17 +1,24 @@
 """The obstacle-aware goal-distance field of the ``aco-gf`` guidance (``gf_guidance = "field"``).
 
-``goal_distance(problem, goal)`` is the length in metres of the shortest 8-connected route from
-every free cell to the goal *over the free cells of the occupancy grid*, with the graph's
-corner rule (a diagonal step needs both side cells free). It ignores the threats, their safety
-radius, the critical value ``R`` and ``cost.weight``: it is a geometric guidance that knows
-where the walls are, the obstacle-aware counterpart of the straight-line distance ``d_jD`` of
-the paper's guidance factor, not the cost-to-go of the planning problem. The colony walks
-towards lower field values; with threats and a weight > 0 the cheapest path is not the one the
-field points along, and finding it is the colony's (and its local search's) work.
+:func:`goal_distance` is, for every free cell, an any-angle distance in metres to the goal
+*over the free cells of the occupancy grid*: straight segments between cell centres that touch
+no blocked cell and cut no blocked corner, chained round the walls (lazy Theta*, Nash, Koenig
+and Tovey, AAAI 2010, run once from the goal over the whole grid). Where the goal is in sight
+it is the straight-line distance ``d_jD`` of the paper's guidance factor, bit for bit, so on a
+map without walls (Table I) the field guidance and the straight-line ``progress`` guidance are
+the same; behind a wall it is the length round it instead of through it.
 
-It is computed once per graph (the graph fixes the goal) by a bucket-free Dijkstra over the
-grid (binary heap, O(n log n); about as fast as the exact solver, whose answer it never uses),
-and cached on the graph with the static edge weights that depend on it (:func:`per_graph`).
+What it ignores: the threats, their safety radius, the critical value ``R`` and
+``cost.weight``. It is a geometric guidance that knows where the walls are, not the cost-to-go
+of the planning problem and not the exact solver (which it never calls): with threats and a
+weight > 0 the cheapest path does not follow it, and finding that path is the colony's (and
+its local search's) work. Without threats and with weight 0 it is close to the grid optimum's
+length (any-angle, so up to ~8 % shorter than the 8-connected path), and the colony then mostly
+follows it.
+
+Computed once per graph (the graph fixes the goal): a binary heap and one line-of-sight test
+per cell, O(1) where the box between a cell and its parent holds no blocked cell (summed-area
+table); cached on the graph with the edge weights built from it (:func:`per_graph`).
 """
 
 from __future__ import annotations
@@ -34,12 +41,17 @@ _CACHE: weakref.WeakKeyDictionary[Graph, dict[Any, Any]] = weakref.WeakKeyDictio
 
 
 @njit(cache=True, inline="always")
-def _los(blocked, c0, r0, c1, r1):  # pragma: no cover - compiled
+def _los(blocked, sat, c0, r0, c1, r1):  # pragma: no cover - compiled
     """True when the segment between the centres of two cells crosses only free cells.
 
     Walks every cell the segment touches; where it passes exactly through a cell corner both
-    side cells must be free (the graph's no-corner-cutting rule).
+    side cells must be free (the graph's no-corner-cutting rule). ``sat`` is the summed-area
+    table of ``blocked``: a bounding box without a blocked cell needs no walk.
     """
+    ca, cb = min(c0, c1), max(c0, c1)
+    ra, rb = min(r0, r1), max(r0, r1)
+    if sat[rb + 1, cb + 1] - sat[ra, cb + 1] - sat[rb + 1, ca] + sat[ra, ca] == 0:
+        return True
     dx = abs(c1 - c0)
     dy = abs(r1 - r0)
     sx = 1 if c1 > c0 else -1
@@ -80,6 +92,10 @@ def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
     """
     ny, nx = blocked.shape
     n = nx * ny
+    sat = np.zeros((ny + 1, nx + 1), dtype=np.int64)
+    for r in range(ny):
+        for c in range(nx):
+            sat[r + 1, c + 1] = sat[r, c + 1] + sat[r + 1, c] - sat[r, c] + blocked[r, c]
     dist = np.full(n, np.inf)
     parent = np.full(n, -1, dtype=np.int64)
     done = np.zeros(n, dtype=np.bool_)
@@ -122,7 +138,7 @@ def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
         vc = v % nx
         vr = v // nx
         pv = parent[v]
-        if pv != v and not _los(blocked, pv % nx, pv // nx, vc, vr):
+        if pv != v and not _los(blocked, sat, pv % nx, pv // nx, vc, vr):
             # no line of sight to the assumed parent: the best expanded grid neighbour
             best = np.inf
             for k in range(8):

@@ -94,8 +94,9 @@ def test_the_issue_den520d_query_no_longer_locks_into_the_wrong_corridor() -> No
     # guidance, whatever the budget; the obstacle-aware field guides round the walls
     p, g = _movingai("den520d.map", (145, 30), (16, 146))
     cfg = PlannerConfig(ants=12, iterations=40)
-    before = plan(p, dataclasses.replace(cfg, gf_guidance="progress"), np.random.default_rng(0),
-                  graph=g)  # fmt: skip
+    # the defaults the issue measured: straight-line guidance, gamma 6, explorer gamma 2
+    old = dataclasses.replace(cfg, gf_guidance="progress", gf_gamma=6.0, gf_explore_gamma=2.0)
+    before = plan(p, old, np.random.default_rng(0), graph=g)
     assert before.gap > 0.2  # the failure the issue reported, reproduced at this seed
     after = plan(p, cfg, np.random.default_rng(0), graph=g)
     assert after.solved and after.gap < 0.01
@@ -107,7 +108,7 @@ def test_with_threats_the_colony_improves_on_the_field_route() -> None:
     p, g = _movingai("den520d.map", (145, 30), (16, 146))
     opt = solve_exact(g)
     mid = g.path_xy(opt.nodes[len(opt.nodes) // 2 : len(opt.nodes) // 2 + 1])[0]
-    threats = np.array([mid + (0.0, 1.5), mid + (40.0, 30.0)])
+    threats = mid + np.array([[0.0, 1.5], [40.0, 30.0]])
     threats = threats[~p.blocked[threats[:, 1].astype(int), threats[:, 0].astype(int)]]
     p2 = dataclasses.replace(p, threats=threats, weight=0.99, safety_radius=1.0)
     g2 = build_graph(p2, 4.0)

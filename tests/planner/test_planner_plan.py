@@ -234,7 +234,7 @@ def test_window_reroute_refuses_a_detour_longer_than_the_node_budget() -> None:
     onpath[p[:5]] = 2
     ws = (np.zeros(n, np.int64), np.zeros(1, np.int64), np.empty(n), np.empty(n, np.int64),
           np.empty(n, np.int64), np.empty(5, np.int64), np.empty(1), np.empty(1, np.int64),
-          np.zeros(2, np.int64))  # fmt: skip
+          np.zeros(3, np.int64))  # fmt: skip
     g = (cost, length, nbr, nx, 0.0)
     seen = np.ones(n, np.uint8)
     m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 5, 0.0, ws)
