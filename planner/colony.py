@@ -339,7 +339,7 @@ def run_colony(
             touched,
             rules.window,
             seen,
-            (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-9),
+            (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-12),
             (lab, lcount, dist, par, pdk, seg, hk, hv, stats, onbest, np.zeros(1, np.int64)),
             rpath,
             rdir,

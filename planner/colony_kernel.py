@@ -129,7 +129,7 @@ def run_iterations(  # pragma: no cover - compiled
     window : path nodes per window of ``local_search.window_search`` run after the local
         search (0 = none).  seen : (n,) uint8, set for every node an ant has walked (the
         window search uses only those).  lb_step : lower bound of the cost of one
-        straight grid step (``(1 - weight) grid`` shrunk by 1e-9).  ws : its scratch
+        straight grid step (``(1 - weight) grid`` shrunk by 1e-12).  ws : its scratch
         ``(lab, lcount, dist, par, pdk, seg, hk, hv, stats, onbest, best_version)``.
         rpath, rdir : the last refined path (reused when the next iteration-best has the same
         cost and node count).

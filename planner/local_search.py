@@ -211,8 +211,8 @@ def _reroute(
     found = False
     while size > 0:
         key, v, size = _heap_pop(hk, hv, size)
-        if key >= old:
-            break
+        if key >= old * (1.0 - 1e-12):
+            break  # no route through the rest can be accepted (strictly cheaper by 1e-12)
         if key > dist[v] + _octile(v, dc0, dr0, nx, lb):
             continue  # stale entry
         if v == dst:
