@@ -380,20 +380,12 @@ def log_edge_weights(
     top = -np.inf
     for v in range(n):
         for k in range(8):
-            j = nbr[v, k]
-            if j < 0:
+            if nbr[v, k] < 0:
                 continue
-            w = 0.0
-            if b_node != 0.0:
-                w += b_node * log_eta[j]
-            if b_edge != 0.0:
-                w -= b_edge * np.log(max(cost[v, k], 1e-300))
-            if g_inv != 0.0:
-                w += g_inv * log_inv_d[j]
+            w, prog = _log_terms(v, k, nbr, cost, length, log_eta, log_inv_d, d_goal, b_node,
+                                 b_edge, g_inv)  # fmt: skip
             if g_prog != 0.0:
-                dv = d_goal[v] - d_goal[j]
-                if np.isfinite(dv):  # a field cell cut off from the goal: no progress term
-                    w += g_prog * dv / length[v, k]
+                w += g_prog * prog
             out[v, k] = w
             if w > top:
                 top = w

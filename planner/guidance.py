@@ -28,6 +28,7 @@ from typing import Any
 
 import numpy as np
 from antpath.planner.graph import Graph
+from antpath.planner.local_search import _heap_pop
 from numpy.typing import NDArray
 
 from antpath._numba import njit
@@ -80,6 +81,19 @@ def _los(blocked, sat, c0, r0, c1, r1):  # pragma: no cover - compiled
     return True
 
 
+@njit(cache=True, inline="always")
+def _step(blocked, c, r, k):  # pragma: no cover - compiled
+    """The free cell one step from ``(c, r)`` in direction ``k`` (no corner cut), or -1."""
+    ny, nx = blocked.shape
+    c2 = c + _DC[k]
+    r2 = r + _DR[k]
+    if c2 < 0 or c2 >= nx or r2 < 0 or r2 >= ny or blocked[r2, c2]:
+        return -1
+    if _DC[k] != 0 and _DR[k] != 0 and (blocked[r, c2] or blocked[r2, c]):
+        return -1
+    return c2 + r2 * nx
+
+
 @njit(cache=True)
 def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
     """Any-angle distance (m) from every free cell to ``goal``; inf where cut off.
@@ -111,27 +125,7 @@ def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
     for k in range(8):
         step[k] = grid * (_SQRT2 if _DC[k] != 0 and _DR[k] != 0 else 1.0)
     while size > 0:
-        d = hk[0]
-        v = hv[0]
-        size -= 1
-        if size > 0:  # sift the last entry down from the root
-            lk = hk[size]
-            lv = hv[size]
-            i = 0
-            while True:
-                c = 2 * i + 1
-                if c >= size:
-                    break
-                if c + 1 < size and hk[c + 1] < hk[c]:
-                    c += 1
-                if hk[c] < lk:
-                    hk[i] = hk[c]
-                    hv[i] = hv[c]
-                    i = c
-                else:
-                    break
-            hk[i] = lk
-            hv[i] = lv
+        d, v, size = _heap_pop(hk, hv, size)
         if done[v] or d > dist[v]:
             continue
         done[v] = True
@@ -142,14 +136,8 @@ def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
             # no line of sight to the assumed parent: the best expanded grid neighbour
             best = np.inf
             for k in range(8):
-                c = vc + _DC[k]
-                r = vr + _DR[k]
-                if c < 0 or c >= nx or r < 0 or r >= ny or blocked[r, c]:
-                    continue
-                if _DC[k] != 0 and _DR[k] != 0 and (blocked[vr, c] or blocked[r, vc]):
-                    continue
-                w = c + r * nx
-                if done[w] and w != v and dist[w] + step[k] < best:
+                w = _step(blocked, vc, vr, k)
+                if w >= 0 and done[w] and dist[w] + step[k] < best:
                     best = dist[w] + step[k]
                     pv = w
             dist[v] = best
@@ -159,15 +147,11 @@ def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
         px = xmin + pc * grid
         py = ymin + pr * grid
         for k in range(8):
-            c = vc + _DC[k]
-            r = vr + _DR[k]
-            if c < 0 or c >= nx or r < 0 or r >= ny or blocked[r, c]:
+            u = _step(blocked, vc, vr, k)
+            if u < 0 or done[u]:
                 continue
-            if _DC[k] != 0 and _DR[k] != 0 and (blocked[vr, c] or blocked[r, vc]):
-                continue
-            u = c + r * nx
-            if done[u]:
-                continue
+            c = u % nx
+            r = u // nx
             # through v's parent along a straight segment (line of sight checked lazily)
             nd = dist[pv] + np.hypot(xmin + c * grid - px, ymin + r * grid - py)
             if nd < dist[u]:
