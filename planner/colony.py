@@ -15,7 +15,10 @@ the pheromone rules:
     ``tau <- rho tau + sum_k dtau_k``; no bounds.
 ``aco-gf`` (the product; keys ``gf_*`` of :class:`~planner.config.PlannerConfig`)
     ``eta = 1 / c_e`` (edge cost of Eq. 1) and a scale-free progress guidance
-    ``exp(gf_gamma cos theta)``; backtracking out of dead ends with a hop/length lookahead;
+    ``exp(gf_gamma cos theta)`` along the obstacle-aware distance field of
+    :mod:`planner.guidance` (straight-line where the goal is in sight; threats and the weight
+    ignored; built once per graph and cached with the weight tables); backtracking out of dead
+    ends with a hop/length lookahead;
     MAX-MIN bounds ``tau_max = q / best``, ``tau_min = gf_tau_ratio tau_max``; kept fraction
     ``gf_rho``; the iteration-best path is improved by a local search before it deposits
     (shortcuts, one-node re-routes, then re-routing of windows of ``WINDOW`` path nodes over
@@ -271,7 +274,6 @@ def run_colony(
     heap = 8 * side * side + 8 if rules.window > 0 else 1  # A* heap of the largest box
     hk, hv = np.empty(heap), np.empty(heap, np.int64)
     stats = np.zeros(3, np.int64)
-    onbest = np.zeros(len(lab), np.int64)
     rpath = np.empty(len(seg), np.int64)
     rdir = np.empty(len(seg), np.int64)
     imp_log = np.zeros((iters, 3), np.int64)
@@ -340,7 +342,7 @@ def run_colony(
             rules.window,
             seen,
             (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-12),
-            (lab, lcount, dist, par, pdk, seg, hk, hv, stats, onbest, np.zeros(1, np.int64)),
+            (lab, lcount, dist, par, pdk, seg, hk, hv, stats),
             rpath,
             rdir,
             imp_log,

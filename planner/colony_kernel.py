@@ -130,7 +130,7 @@ def run_iterations(  # pragma: no cover - compiled
         search (0 = none).  seen : (n,) uint8, set for every node an ant has walked (the
         window search uses only those).  lb_step : lower bound of the cost of one
         straight grid step (``(1 - weight) grid`` shrunk by 1e-12).  ws : its scratch
-        ``(lab, lcount, dist, par, pdk, seg, hk, hv, stats, onbest, best_version)``.
+        ``(lab, lcount, dist, par, pdk, seg, hk, hv, stats)``.
         rpath, rdir : the last refined path (reused when the next iteration-best has the same
         cost and node count).
     imp_log : (iterations, 3) int64, one row ``(iteration, offset, node count)`` per
@@ -316,10 +316,6 @@ def run_iterations(  # pragma: no cover - compiled
             fstate[F_BEST] = ib_cost
             istate[I_BEST_N] = ib_n
             istate[I_BEST_IT] = it + 1
-            if window > 0:  # mark the new best path for the window re-routing
-                ws[10][0] += 1
-                for i in range(ib_n):
-                    ws[9][ipath[i]] = ws[10][0]
             for i in range(ib_n):
                 best_path[i] = ipath[i]
             at = istate[I_IMPLEN]

@@ -181,7 +181,7 @@ def _reroute(
     nodes and ``max_length``.  Returns the new node count.
     """
     cost, length, nbr, nx, lb = g
-    lab, lcount, dist, par, pdk, seg, hk, hv, stats = ws[:9]
+    lab, lcount, dist, par, pdk, seg, hk, hv, stats = ws
     c0 = c1 = p[i] % nx
     r0 = r1 = p[i] // nx
     for t in range(i + 1, j + 1):
@@ -284,33 +284,21 @@ def window_search(p, d, m, g, seen, onpath, stamp, window, cap, max_length, ws):
     through nodes marked in ``seen`` and off the rest of the path; passes repeat until one
     changes nothing (at most 4), and a pass after the first re-routes only the windows that
     overlap the span of path indices changed by the pass before (the others would search the
-    same segment in the same box again).  The first pass skips every window lying entirely on
-    the best path so far (``ws[9][v] == ws[10][0]`` for its nodes): that path was re-routed
-    already, so only the parts where this iteration's ants left it are searched.
-    ``g = (cost, length, nbr, nx, lb)``; ``ws`` the scratch of :func:`_reroute` (``lab <=
-    lcount[0]`` everywhere) followed by ``onbest, best_version``.  ``onpath`` must hold
+    same segment in the same box again).  ``g = (cost, length, nbr, nx, lb)``; ``ws`` the
+    scratch of :func:`_reroute` (``lab <= lcount[0]`` everywhere).  ``onpath`` must hold
     ``stamp`` for the path's nodes and less for all others.  Returns the new node count.
     """
     margin = max(2, window // 4)
-    onbest = ws[9]
-    bv = ws[10][0]
     lo = 0
     hi = m
-    for npass in range(4):
+    for _ in range(4):
         before = edge_sum(p, d, 0, m - 1, g[0])
         new_lo = m + 1
         new_hi = -1
         i = 0
         while i + 2 <= m - 1:
             j = min(i + window, m - 1)
-            todo = j >= lo and i <= hi
-            if todo and npass == 0 and bv > 0:
-                todo = False
-                for t in range(i, j + 1):
-                    if onbest[p[t]] != bv:
-                        todo = True
-                        break
-            if todo:
+            if j >= lo and i <= hi:
                 m0 = m
                 c0 = edge_sum(p, d, i, j, g[0])
                 m = _reroute(p, d, m, i, j, g, seen, onpath, stamp, margin, cap, max_length, ws)
