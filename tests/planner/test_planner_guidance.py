@@ -135,3 +135,28 @@ def test_cached_per_graph_tables_do_not_change_the_plan() -> None:
     third = plan(p, cfg, np.random.default_rng(3), graph=fresh)
     np.testing.assert_array_equal(first.nodes, again.nodes)
     np.testing.assert_array_equal(first.nodes, third.nodes)
+
+
+def test_field_guided_paths_obey_the_graph_and_are_deterministic() -> None:
+    # on a maze with threats: connected, on free cells, clear of every threat by the safety
+    # radius, and the same for the same seed whether the iterations run in one call or chunked
+    from antpath.planner.cost import point_segment_distance
+
+    p, g = _movingai("den520d.map", (145, 30), (16, 146))
+    opt = solve_exact(g)
+    mid = g.path_xy(opt.nodes[len(opt.nodes) // 3 : len(opt.nodes) // 3 + 1])[0]
+    threats = mid + np.array([[0.0, 2.0], [-2.5, 0.0]])
+    threats = threats[~p.blocked[threats[:, 1].astype(int), threats[:, 0].astype(int)]]
+    p2 = dataclasses.replace(p, threats=threats, weight=0.9, safety_radius=1.5)
+    g2 = build_graph(p2, 4.0)
+    cfg = PlannerConfig(ants=8, iterations=30)
+    res = plan(p2, cfg, np.random.default_rng(5), graph=g2)
+    assert res.solved and g2.check_path(res.nodes) is None
+    cols, rows = res.nodes % p2.nx, res.nodes // p2.nx
+    assert not p2.blocked[rows, cols].any()
+    w = res.waypoints
+    for t in threats:
+        assert point_segment_distance(t, w[:-1], w[1:]).min() >= p2.safety_radius - 1e-9
+    again = plan(p2, cfg, np.random.default_rng(5), graph=g2, progress=lambda done, total: None)
+    np.testing.assert_array_equal(res.nodes, again.nodes)
+    assert again.cost == res.cost
