@@ -150,6 +150,20 @@ class AntpathCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheL
 if AntpathCacheLocator not in caching.CacheImpl._locator_classes:
     caching.CacheImpl._locator_classes.insert(0, AntpathCacheLocator)
 
+_numba_save_overload = caching.Cache.save_overload
+
+
+def _save_overload_or_skip(self: Any, sig: Any, data: Any) -> None:
+    """Numba's cache save, where a full disk or ``ulimit -f`` skips caching, not the run."""
+    try:
+        _numba_save_overload(self, sig, data)
+    except OSError:  # the kernel is compiled and works; it is only not cached this time
+        pass
+
+
+if caching.Cache.save_overload is _numba_save_overload:
+    caching.Cache.save_overload = _save_overload_or_skip
+
 
 def njit(*args: Any, **kwargs: Any) -> Callable[..., Any]:
     """``numba.njit``, caching into :func:`cache_dir` (or not at all when none is writable).

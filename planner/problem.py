@@ -16,6 +16,11 @@ BYTES_PER_NODE = 8 * (8 * 8 + 8 * 4 + 8) + 64
 MAX_MEMORY_BYTES = 4 * 1024**3
 
 
+def max_nodes() -> int:
+    """Most grid nodes whose planner state fits :data:`MAX_MEMORY_BYTES`."""
+    return MAX_MEMORY_BYTES // BYTES_PER_NODE
+
+
 def _finite(name: str, value: float) -> float:
     v = float(value)
     if not math.isfinite(v):

@@ -1,23 +1,26 @@
 """The ``antpath`` command line.
 
-Exit codes: 0 success, 2 bad input (one line naming file and key), 3 no path found, 4 a
-regression check failed.
+Exit codes: 0 success, 1 an output could not be written, 2 bad input (one line naming file
+and key), 3 no path found, 4 a regression check failed, 130 / 143 / 129 interrupted by
+SIGINT / SIGTERM / SIGHUP (see :mod:`antpath._cleanup`).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import sys
-import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
-from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, ScenarioError
+from antpath.scenarios.budget import check_budget
+from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, ScenarioError, safe_text
 from antpath.scenarios.errors import (
     EXIT_REGRESSION as EXIT_REGRESSION,  # re-exported: antpath baseline
 )
-from antpath.scenarios.io import write_json
+from antpath.scenarios.io import check_outputs, is_stdout, write_json
 from antpath.scenarios.loader import Scenario, bundled, load_scenario
 from antpath.scenarios.progress import Progress
 
@@ -47,7 +50,13 @@ def _parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plan", help="plan a scenario and print the plan figures")
     _add_scenario_args(p)
-    p.add_argument("--json", type=Path, default=None, metavar="PATH", help="write the plan as JSON")
+    p.add_argument(
+        "--json",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="write the plan as JSON ('-' = stdout)",
+    )
 
     p = sub.add_parser("run", help="plan, simulate headless, write recording and JSON")
     _add_scenario_args(p)
@@ -59,7 +68,11 @@ def _parser() -> argparse.ArgumentParser:
         help="output folder (default: recordings)",
     )
     p.add_argument(
-        "--json", type=Path, default=None, metavar="PATH", help="also write the JSON summary here"
+        "--json",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="also write the JSON summary here ('-': stdout)",
     )
     p.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
 
@@ -78,23 +91,29 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def _check_folder(path: Path, option: str) -> None:
-    """Create the output folder and check it is writable, before any work is done."""
+    """Refuse an output folder that is a file or cannot be created; nothing is created."""
     if path.exists() and not path.is_dir():
         raise ScenarioError(option, "", f"{path} is a file, not a folder")
-    try:
-        path.mkdir(parents=True, exist_ok=True)
-        tempfile.TemporaryFile(dir=path).close()
-    except OSError as exc:
-        raise ScenarioError(option, "", f"cannot write to {path} ({exc.strerror})") from None
+    probe = path
+    while not probe.exists() and probe != probe.parent:
+        probe = probe.parent
+    if not probe.is_dir():
+        raise ScenarioError(option, "", f"{probe} is a file, so {path} cannot be created")
+    if not os.access(probe, os.W_OK | os.X_OK):
+        raise ScenarioError(option, "", f"cannot write to {probe} (permission denied)")
 
 
-def _check_file(path: Path | None, option: str) -> None:
-    """Refuse an output file path that is a folder or lies in an unwritable folder."""
-    if path is None:
-        return
-    if path.is_dir():
-        raise ScenarioError(option, "", f"{path} is a folder; give a file name such as run.json")
-    _check_folder(path.parent, option)
+def _inputs(scenario: Scenario) -> list[tuple[str, Path]]:
+    """The run's input files, which no output may overwrite."""
+    out = [("scenario file", scenario.source)]
+    if scenario.map_file is not None:
+        out.append(("occupancy map", scenario.map_file))
+    return out
+
+
+def _say(args: argparse.Namespace) -> Any:
+    """Where the human-readable report goes: stderr when the JSON goes to stdout."""
+    return sys.stderr if is_stdout(getattr(args, "json", None)) else sys.stdout
 
 
 def _load(args: argparse.Namespace) -> Scenario:
@@ -102,6 +121,8 @@ def _load(args: argparse.Namespace) -> Scenario:
 
 
 def _display(path: Path) -> str:
+    if is_stdout(path):
+        return "standard output"
     try:
         return str(path.resolve().relative_to(Path.cwd()))
     except ValueError:
@@ -122,7 +143,7 @@ def _cmd_list(args: argparse.Namespace) -> int:
     rows = []
     for path in bundled():
         s = load_scenario(path)
-        rows.append((path.stem, s.description))
+        rows.append((path.stem, safe_text(s.description)))
     print(table(rows, ("scenario", "description")))
     return 0
 
@@ -138,59 +159,77 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
 
 def _cmd_plan(args: argparse.Namespace) -> int:
     from antpath.scenarios.report import plan_rows
-    from antpath.scenarios.runner import RunResult, plan_scenario
+    from antpath.scenarios.runner import RunResult, build_scenario_graph, plan_scenario
 
     scenario = _load(args)
-    _check_file(args.json, "--json")
+    if args.json is not None:
+        check_outputs([("--json", args.json, True)], _inputs(scenario))
+    graph = build_scenario_graph(scenario)  # budget and start/goal checks, before any output
     bar = Progress("planning")
-    graph, result = plan_scenario(scenario, progress=bar)
+    graph, result = plan_scenario(scenario, graph=graph, progress=bar)
     bar.close()
-    print(f"scenario {scenario.name} (seed {scenario.seed})")
-    print(plan_rows([result]))
+    say = _say(args)
+    print(f"scenario {scenario.name} (seed {scenario.seed})", file=say)
+    print(plan_rows([result]), file=say)
     if not result.solved:
         print(f"no path: {result.message}", file=sys.stderr)
     if args.json is not None:
         write_json(args.json, RunResult(scenario, graph, result).to_dict())
-        print(f"wrote {_display(args.json)}")
+        print(f"wrote {_display(args.json)}", file=say)
     return 0 if result.solved else EXIT_NO_PATH
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from antpath.scenarios.report import plan_rows, tracking_rows
-    from antpath.scenarios.runner import run_scenario
+    from antpath.scenarios.runner import build_scenario_graph, run_scenario
 
     scenario = _load(args)
+    record = not args.no_record
+    check_budget(scenario, snapshots=record, simulate=True)
     _check_folder(args.out, "--out")
-    _check_file(args.json, "--json")
+    rrd = args.out / f"{scenario.name}.rrd"
+    summary = args.out / f"{scenario.name}.json"
+    outputs = [("--out", rrd, False)] if record else []
+    outputs.append(("--out", summary, False))
+    if args.json is not None:
+        outputs.append(("--json", args.json, True))
+    check_outputs(outputs, _inputs(scenario))
+    graph = build_scenario_graph(scenario)  # start/goal checks before any output exists
     plan_bar, drive_bar = Progress("planning"), Progress("driving")
     try:
-        run = run_scenario(scenario, plan_progress=plan_bar, drive_progress=drive_bar)
+        run = run_scenario(
+            scenario,
+            graph=graph,
+            snapshots=record,
+            plan_progress=plan_bar,
+            drive_progress=drive_bar,
+        )
     finally:
         plan_bar.close()
         drive_bar.close()
-    print(f"scenario {scenario.name} (seed {scenario.seed})")
-    print(plan_rows([run.plan]))
+    say = _say(args)
+    print(f"scenario {scenario.name} (seed {scenario.seed})", file=say)
+    print(plan_rows([run.plan]), file=say)
     if not run.plan.solved:
         print(f"no path: {run.plan.message}; nothing written", file=sys.stderr)
         return EXIT_NO_PATH
-    print()
-    print(tracking_rows(run.drive.metrics.to_dict()))
+    print(file=say)
+    print(tracking_rows(run.drive.metrics.to_dict()), file=say)
     written = []
-    if not args.no_record:
+    if record:
         from antpath.scenarios.recording import write_recording
 
-        rrd = args.out / f"{scenario.name}.rrd"
         write_recording(rrd, scenario, run.graph, run.plan, run.drive)
         written.append(rrd)
     data = run.to_dict()
-    written.append(write_json(args.out / f"{scenario.name}.json", data))
+    written.append(write_json(summary, data))
     if args.json is not None:
         written.append(write_json(args.json, data))
-    print()
+    print(file=say)
     for path in written:
-        print(f"wrote {_display(path)}")
-    if not args.no_record:
-        print(f"open the recording with: {_rerun_command()} {_display(written[0])}")
+        print(f"wrote {_display(path)}", file=say)
+    if record:
+        print(f"open the recording with: {_rerun_command()} {_display(rrd)}", file=say)
     return 0
 
 
@@ -243,8 +282,17 @@ def main(argv: Sequence[str] | None = None) -> int:
     except ScenarioError as exc:
         print(f"antpath: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+    except BrokenPipeError:  # e.g. `antpath plan x | head -1`: the reader left
+        try:
+            os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        except (OSError, ValueError):
+            pass
+        return 141
     except OSError as exc:  # the disk, not the input: say what failed, no traceback
-        print(f"antpath: error: cannot write output: {exc}", file=sys.stderr)
+        print(f"antpath: error: cannot write output: {safe_text(str(exc))}", file=sys.stderr)
+        return 1
+    except MemoryError:
+        print("antpath: error: out of memory", file=sys.stderr)
         return 1
     except KeyboardInterrupt:
         print("antpath: interrupted", file=sys.stderr)

@@ -8,6 +8,17 @@ EXIT_NO_PATH = 3
 EXIT_REGRESSION = 4
 
 
+def safe_text(text: str) -> str:
+    """``text`` with control characters escaped (``\\n``, ``\\x1b``), safe to print on one line.
+
+    User text (names, descriptions, paths, values) may hold newlines or terminal escape
+    sequences; printed raw, they would break the one-line message or drive the terminal.
+    """
+    if text.isprintable():
+        return text
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
 class ScenarioError(ValueError):
     """A scenario (or a command-line override) is invalid.
 
@@ -26,4 +37,4 @@ class ScenarioError(ValueError):
         self.key = key
         self.message = message
         where = f"{source}: {key}" if key else source
-        super().__init__(f"{where}: {message}")
+        super().__init__(safe_text(f"{where}: {message}"))

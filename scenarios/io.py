@@ -1,38 +1,120 @@
-"""Atomic file output: write beside the target, then rename, so a failure leaves nothing."""
+"""File output that never leaves half a file, never replaces a device, never eats an input.
+
+* ``-`` means standard output; a character device or a FIFO (``/dev/null``, ``/dev/stdout``,
+  a named pipe) is opened and written directly; anything else is written to a temporary file
+  beside the target and renamed onto it (through symbolic links: the link is kept), so a
+  failure leaves the old file untouched and no temporary file behind (the temporary files are
+  registered with :mod:`antpath._cleanup`, which removes them on a signal too).
+* :func:`check_outputs` refuses, before any work, an output that is one of the run's inputs,
+  the same file as another output, a folder, or in a folder that cannot be written.
+
+Reading inputs is :func:`read_input` (re-exported from :mod:`antpath.inputs`).
+"""
 
 from __future__ import annotations
 
 import json
 import math
 import os
+import stat
+import sys
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
+
+from antpath.scenarios.errors import ScenarioError
+
+from antpath import _cleanup
+from antpath.inputs import InputError, read_input, read_text_input
+
+__all__ = [
+    "InputError",
+    "atomic_path",
+    "check_outputs",
+    "is_stdout",
+    "json_ready",
+    "read_input",
+    "read_text_input",
+    "write_json",
+    "write_text",
+]
+
+
+def is_stdout(target: str | Path | None) -> bool:
+    """True for ``-`` (standard output)."""
+    return target is not None and str(target) == "-"
+
+
+def _special(target: Path) -> bool:
+    """True when ``target`` exists and is a character device or a FIFO (links followed)."""
+    try:
+        mode = os.stat(target).st_mode
+    except (OSError, ValueError):
+        return False
+    return stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)
 
 
 @contextmanager
 def atomic_path(target: Path) -> Iterator[Path]:
     """Yield a temporary path next to ``target``; rename it onto ``target`` on success.
 
+    A symbolic link at ``target`` is followed (its target file is replaced, the link kept).
     On any exception the temporary file is removed and the exception propagates, so no
     half-written output is ever left under the target's name.
     """
-    target = Path(target)
+    target = Path(os.path.realpath(target)) if os.path.islink(target) else Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp_name = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
+    with _cleanup.signals_held():  # a signal between the two calls would leak the file
+        fd, tmp_name = tempfile.mkstemp(
+            prefix=f".{target.name[:40]}.", suffix=".tmp", dir=target.parent
+        )
+        _cleanup.register(tmp_name)
     os.close(fd)
     tmp = Path(tmp_name)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual permissions
     try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual permissions
         yield tmp
         os.replace(tmp, target)
     finally:
         if tmp.exists():
             tmp.unlink()
+        _cleanup.unregister(tmp_name)
+
+
+def _write_special(target: Path, data: bytes) -> None:
+    """Write to a character device or FIFO in place (a FIFO needs a reader already)."""
+    try:
+        fd = os.open(target, os.O_WRONLY | os.O_NONBLOCK)
+    except OSError as exc:
+        if exc.errno == 6:  # ENXIO: a FIFO without a reader
+            raise OSError(exc.errno, f"{target}: no process is reading this FIFO") from None
+        raise
+    try:
+        os.set_blocking(fd, True)
+        view = memoryview(data)
+        while view:
+            view = view[os.write(fd, view) :]
+    finally:
+        os.close(fd)
+
+
+def write_text(target: Path | str, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``-``, a device or FIFO, or atomically to a file; returns it."""
+    if is_stdout(target):
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return Path("-")
+    target = Path(target)
+    if _special(target):
+        _write_special(target, text.encode("utf-8"))
+        return target
+    with atomic_path(target) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+    return target
 
 
 def json_ready(data: Any) -> Any:
@@ -50,9 +132,77 @@ def json_ready(data: Any) -> Any:
     return data
 
 
-def write_json(target: Path, data: Any) -> Path:
-    """Write ``data`` as indented JSON atomically (non-finite floats as null); returns it."""
-    text = json.dumps(json_ready(data), indent=2, allow_nan=False) + "\n"
-    with atomic_path(target) as tmp:
-        tmp.write_text(text, encoding="utf-8")
-    return Path(target)
+def write_json(target: Path | str, data: Any) -> Path:
+    """Write ``data`` as indented JSON (non-finite floats as null) with :func:`write_text`."""
+    return write_text(target, json.dumps(json_ready(data), indent=2, allow_nan=False) + "\n")
+
+
+def _same(a: Path, b: Path) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except (OSError, ValueError):
+        return os.path.realpath(a) == os.path.realpath(b)
+
+
+def _writable_place(path: Path, option: str) -> None:
+    """Refuse a path whose nearest existing ancestor is not a writable folder."""
+    parent = path.parent
+    while not parent.exists():
+        if parent == parent.parent:
+            break
+        parent = parent.parent
+    if not parent.is_dir():
+        raise ScenarioError(option, "", f"{parent} is a file, so {path} cannot be created")
+    if not os.access(parent, os.W_OK | os.X_OK):
+        raise ScenarioError(option, "", f"cannot write to {parent} (permission denied)")
+
+
+def check_outputs(
+    outputs: Sequence[tuple[str, Path | str, bool]], inputs: Sequence[tuple[str, Path]]
+) -> None:
+    """Refuse unusable outputs before any work; nothing is created.
+
+    Parameters
+    ----------
+    outputs : sequence of (option, path, special_ok)
+        Each output with the option that named it; ``special_ok`` allows ``-``, a character
+        device or a FIFO (written in place), else the output must be a regular file.
+    inputs : sequence of (what, path)
+        The run's input files (scenario, map), which no output may be.
+
+    Raises
+    ------
+    ScenarioError
+        Naming the option, the path and what is wrong.
+    """
+    seen: list[tuple[str, Path]] = []
+    for option, raw, special_ok in outputs:
+        if is_stdout(raw):
+            if not special_ok:
+                raise ScenarioError(option, "", "cannot be '-' (standard output)")
+            continue
+        path = Path(raw)
+        if path.is_dir():
+            raise ScenarioError(option, "", f"{path} is a folder; give a file name")
+        if path.exists():
+            mode = os.stat(path).st_mode
+            if stat.S_ISCHR(mode) or stat.S_ISFIFO(mode):
+                if not special_ok:
+                    raise ScenarioError(option, "", f"{path} is a device or FIFO, not a file")
+                continue  # written in place; several outputs may share /dev/null
+            if not stat.S_ISREG(mode):
+                raise ScenarioError(option, "", f"{path} is not a regular file")
+            for what, source in inputs:
+                if _same(path, source):
+                    raise ScenarioError(
+                        option, "", f"{path} is this run's {what}; it would be overwritten"
+                    )
+        for other_option, other in seen:
+            if os.path.realpath(path) == os.path.realpath(other) or (
+                path.exists() and _same(path, other)
+            ):
+                raise ScenarioError(
+                    option, "", f"{path} is also the output of {other_option} of this run"
+                )
+        _writable_place(path, option)
+        seen.append((option, path))

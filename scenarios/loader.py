@@ -9,6 +9,7 @@ without their path or suffix.
 from __future__ import annotations
 
 import math
+import os
 import tomllib
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -17,11 +18,17 @@ from typing import Any
 import numpy as np
 from antpath.controller.config import ControllerConfig
 from antpath.planner import ConfigError, MapFormatError, PlannerConfig, Problem, load_map
-from antpath.scenarios.errors import ScenarioError
+from antpath.planner.problem import max_nodes
+from antpath.scenarios.errors import ScenarioError, safe_text
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
 from numpy.typing import NDArray
 
+from antpath.inputs import MAX_SCENARIO_BYTES, InputError, read_text_input
+
+#: Largest coordinate magnitude accepted in ``[map]``, metres (beyond it, sums of
+#: coordinates, path lengths and time limits lose precision or overflow).
+MAX_COORDINATE = 1e9
 #: Folder of the bundled scenarios.
 DATA_DIR = Path(__file__).resolve().parent / "data"
 
@@ -83,6 +90,20 @@ class MapConfig:
             )
         if self.bounds is not None and self.occupancy is not None:
             raise ConfigError("map.bounds", "omit map.bounds when map.occupancy is given")
+        for key, values in (
+            ("map.bounds", self.bounds or ()),
+            ("map.start", self.start),
+            ("map.goal", self.goal),
+            ("map.origin", self.origin),
+            ("map.threats", [v for t in self.threats for v in t]),
+        ):
+            if any(abs(v) > MAX_COORDINATE for v in values):
+                raise ConfigError(
+                    key,
+                    f"coordinates must lie within +-{MAX_COORDINATE:g} m, got {list(values)[:4]}",
+                )
+        if self.grid > MAX_COORDINATE:
+            raise ConfigError("map.grid", f"must be <= {MAX_COORDINATE:g} m, got {self.grid!r}")
         if self.bounds is not None:
             xmin, ymin, xmax, ymax = self.bounds
             if not (xmax > xmin and ymax > ymin):
@@ -136,6 +157,8 @@ class Scenario:
         The bound tables.
     blocked : numpy.ndarray of bool or None
         Occupancy mask ``(ny, nx)``, row 0 at the bottom, when ``map.occupancy`` is given.
+    map_file : pathlib.Path or None
+        The occupancy map file read (an input no output may overwrite).
     """
 
     name: str
@@ -149,6 +172,7 @@ class Scenario:
     controller: ControllerConfig
     faults: FaultConfig
     blocked: NDArray[np.bool_] | None = field(default=None, repr=False)
+    map_file: Path | None = None
 
     def problem(self) -> Problem:
         """The planning problem of this scenario (raises :class:`ScenarioError`)."""
@@ -177,16 +201,25 @@ def bundled() -> list[Path]:
 
 
 def resolve(name_or_path: str | Path) -> Path:
-    """Find a scenario file by path, or by the name of a bundled scenario."""
+    """Find a scenario file by path, or by the name of a bundled scenario.
+
+    A bundled name is looked up only when the argument has no folder part
+    (``/nonexistent/paper_table1`` is a missing file, never the bundled scenario).
+    """
+    text = str(name_or_path)
+    if "\0" in text:
+        raise ScenarioError(safe_text(text), "", "the path contains a NUL character")
     p = Path(name_or_path)
-    if p.is_file():
-        return p
+    if p.exists() or os.path.islink(p):
+        return p  # read_input says what is wrong with it, if anything
+    if os.sep in text or "/" in text:
+        raise ScenarioError(safe_text(text), "", "no such file")
     for cand in (DATA_DIR / f"{p.name}.toml", DATA_DIR / p.name):
         if cand.is_file():
             return cand
     names = [b.stem for b in bundled()]
     raise ScenarioError(
-        str(name_or_path),
+        safe_text(text),
         "",
         f"no such file or bundled scenario{suggest(p.stem, names)}; bundled: {', '.join(names)}",
     )
@@ -205,7 +238,54 @@ def parse_override(text: str) -> tuple[list[str], Any]:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
         value = raw.strip()
+    except RecursionError:
+        raise ScenarioError(
+            "--set", key, f"the value is nested more than {MAX_DEPTH} deep"
+        ) from None
+    if _depth(value) > MAX_DEPTH:
+        raise ScenarioError("--set", key, f"the value is nested more than {MAX_DEPTH} deep")
     return parts, value
+
+
+#: Deepest nesting of tables and arrays accepted in a scenario (the schema needs 3).
+MAX_DEPTH = 8
+#: Longest scenario name, characters (it names the output files).
+MAX_NAME = 100
+
+
+def _depth(value: Any, level: int = 0) -> int:
+    """Nesting depth of a parsed TOML value, stopping early beyond :data:`MAX_DEPTH`."""
+    if level > MAX_DEPTH:
+        return level
+    if isinstance(value, dict):
+        return max((_depth(v, level + 1) for v in value.values()), default=level + 1)
+    if isinstance(value, list):
+        return max((_depth(v, level + 1) for v in value), default=level + 1)
+    return level
+
+
+def check_name(name: str, src: str) -> str:
+    """The scenario name, checked: it names files and is printed.
+
+    Allowed: 1 to :data:`MAX_NAME` printable characters, none of ``/ \\ : * ? " < > |``,
+    not starting with a dot or a space and not ending with a space or a dot.
+    """
+    bad = sorted({c for c in name if not c.isprintable() or c in '/\\:*?"<>|'})
+    if not name or len(name) > MAX_NAME or len(name.encode("utf-8")) > 2 * MAX_NAME:
+        raise ScenarioError(
+            src,
+            "name",
+            f"must be 1 to {MAX_NAME} characters (it names the output files), got {len(name)}",
+        )
+    if bad or name[0] in ". " or name[-1] in ". ":
+        shown = ", ".join(repr(c) for c in bad) if bad else "a leading or trailing dot or space"
+        raise ScenarioError(
+            src,
+            "name",
+            f"must be a plain file-name stem of printable characters; {shown} "
+            f"not allowed, got {name!r}",
+        )
+    return name
 
 
 def load_scenario(
@@ -234,13 +314,17 @@ def load_scenario(
         For anything invalid, naming the file and the key.
     """
     path = resolve(name_or_path)
-    src = str(path)
+    src = safe_text(str(path))
     try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
+        data = tomllib.loads(read_text_input(path, MAX_SCENARIO_BYTES, "scenario file"))
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(src, "", f"invalid TOML: {exc}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ScenarioError(src, "", f"cannot read the file ({exc})") from None
+    except InputError as exc:
+        raise ScenarioError(src, "", str(exc).removeprefix(f"{path}: ")) from None
+    except RecursionError:
+        raise ScenarioError(src, "", f"invalid TOML: nested more than {MAX_DEPTH} deep") from None
+    if _depth(data) > MAX_DEPTH:
+        raise ScenarioError(src, "", f"tables or arrays nested more than {MAX_DEPTH} deep")
     for text in overrides:
         parts, value = parse_override(text)
         node = data
@@ -259,21 +343,20 @@ def load_scenario(
     for req in ("grid", "start", "goal"):
         if isinstance(data["map"], dict) and req not in data["map"]:
             raise ScenarioError(src, f"map.{req}", "missing required key")
-    name = convert(data.get("name", path.stem), str, "name", src)
-    if not name or any(c in name for c in '/\\:*?"<>|') or name.startswith("."):
-        raise ScenarioError(src, "name", f"must be a plain file-name stem, got {name!r}")
+    name = check_name(convert(data.get("name", path.stem), str, "name", src), src)
     seed_v = convert(data.get("seed", 0), int, "seed", src)
     if not 0 <= seed_v < 2**63:
         raise ScenarioError(src, "seed", f"must be an integer in [0, 2**63), got {seed_v}")
     tables = {k: bind(cls, data.get(k, {}), f"{k}.", src) for k, cls in TABLES.items()}
     blocked = None
+    map_path = None
     m: MapConfig = tables["map"]
     if m.occupancy is not None:
-        map_path = (path.parent / m.occupancy).resolve()
+        map_path = path.parent / m.occupancy
         try:
-            blocked = load_map(map_path)
-        except MapFormatError as exc:
-            raise ScenarioError(src, "map.occupancy", str(exc)) from None
+            blocked = load_map(map_path, max_cells=max_nodes())
+        except (MapFormatError, ValueError) as exc:
+            raise ScenarioError(src, "map.occupancy", safe_text(str(exc))) from None
     if m.bounds is not None:
         span = max(m.bounds[2] - m.bounds[0], m.bounds[3] - m.bounds[1])
         if not math.isfinite(span / m.grid):
@@ -284,6 +367,7 @@ def load_scenario(
         seed=seed_v,
         source=path,
         blocked=blocked,
+        map_file=map_path if m.occupancy is not None else None,
         **tables,
     )
     return scenario

@@ -11,7 +11,10 @@ Open a recording with ``rerun recordings/<name>.rrd`` (see ``docs/recording.md``
 
 from __future__ import annotations
 
+import threading
+import time
 import uuid
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -22,6 +25,8 @@ from antpath.scenarios.io import atomic_path
 from antpath.scenarios.recording_layers import log_colony, log_drive, log_world
 from numpy.typing import NDArray
 from rerun.error_utils import catch_and_log_exceptions
+
+from antpath import _cleanup
 
 #: Every entity a recording may hold, with what it shows. ``world/occupancy`` only appears
 #: for maps with an occupancy grid, ``world/threat_field`` only with threats, and the
@@ -92,6 +97,7 @@ def write_recording(
     *,
     app_id: str = "antpath",
     max_pheromone_bytes: int = 24 * 1024**2,
+    stall_s: float = 20.0,
 ) -> Path:
     """Write a run to one ``.rrd`` file, atomically.
 
@@ -116,6 +122,9 @@ def write_recording(
         Rerun application id (the viewer groups recordings by it).
     max_pheromone_bytes : int
         Budget of the pheromone heatmaps (uint8); larger grids are block-max downsampled.
+    stall_s : float
+        Seconds without the file growing after which the write is abandoned (rerun's sink
+        does not report a full disk; see :func:`_run_with_stall_limit`).
 
     Returns
     -------
@@ -124,24 +133,114 @@ def write_recording(
 
     Raises
     ------
+    RecordingError
+        When rerun did not write a complete file (checked: footer and read-back).
     Exception
-        Whatever failed while writing; no file is left behind (an older file at ``path`` is
-        kept).
+        Whatever else failed while writing; no file is left behind (an older file at
+        ``path`` is kept).
     """
     path = Path(path)
     with atomic_path(path) as tmp:
-        rec = rr.RecordingStream(app_id, recording_id=str(uuid.uuid4()), send_properties=False)
-        try:
-            rec.save(tmp, default_blueprint=default_blueprint())
-            with catch_and_log_exceptions("antpath recording", strict=True):
-                rec.send_recording_name(f"{scenario.name} (seed {scenario.seed})")
-                log_world(rec, scenario, graph, plan)
-                log_colony(rec, graph, plan, max_pheromone_bytes)
-                if drive is not None:
-                    log_drive(rec, scenario, drive)
-        finally:
-            rec.disconnect()  # writes the footer; atomic_path renames only on success
+        error: list[BaseException] = []
+        sink_error: list[BaseException] = []
+
+        def work() -> None:
+            rec = rr.RecordingStream(app_id, recording_id=str(uuid.uuid4()), send_properties=False)
+            try:
+                rec.save(tmp, default_blueprint=default_blueprint())
+                with catch_and_log_exceptions("antpath recording", strict=True):
+                    rec.send_recording_name(f"{scenario.name} (seed {scenario.seed})")
+                    log_world(rec, scenario, graph, plan)
+                    log_colony(rec, graph, plan, max_pheromone_bytes)
+                    if drive is not None:
+                        log_drive(rec, scenario, drive)
+            except BaseException as exc:  # reported by the waiting thread
+                error.append(exc)
+            try:
+                rec.flush(timeout_sec=stall_s)
+            except BaseException as exc:  # rerun's sink failed (e.g. its writer thread died)
+                sink_error.append(exc)
+            finally:
+                rec.disconnect()  # writes the footer
+
+        _run_with_stall_limit(work, tmp, stall_s, path)
+        if error:
+            raise error[0]
+        if sink_error:
+            raise RecordingError(
+                f"{path}: rerun could not write the recording ({sink_error[0]}); nothing was "
+                "written"
+            ) from None
+        verify_recording(tmp, path)
     return path
+
+
+class RecordingError(OSError):
+    """Rerun did not write a complete recording (full disk, file-size limit, stuck writer)."""
+
+
+#: Trailer of a complete ``.rrd`` file: the footer magic and its version (rerun 0.41).
+FOOTER_MAGIC = b"RRF2FOOT"
+
+
+def _run_with_stall_limit(work: Any, tmp: Path, stall_s: float, path: Path) -> None:
+    """Run ``work`` in a thread; give up when the file has not grown for ``stall_s`` seconds.
+
+    rerun's file sink does not raise in Python when a write fails (full disk, ``ulimit -f``)
+    and its ``disconnect()`` can then block for good, so the writer runs in a daemon thread
+    watched from here. A stuck thread is abandoned and :mod:`antpath._cleanup` is told that
+    the process must end without exit hooks (they would wait on it).
+    """
+    thread = threading.Thread(target=work, name="antpath-recording", daemon=True)
+    thread.start()
+    last_size, last_change = -1, time.monotonic()
+    while thread.is_alive():
+        thread.join(0.05)
+        try:
+            size = tmp.stat().st_size
+        except OSError:
+            size = -1
+        now = time.monotonic()
+        if size != last_size:
+            last_size, last_change = size, now
+        elif now - last_change > stall_s:
+            _cleanup.state["hard_exit"] = True
+            raise RecordingError(
+                f"{path}: rerun stopped writing the recording ({last_size:,} bytes, no progress "
+                f"for {stall_s:g} s: disk full or a file-size limit?); nothing was written"
+            )
+
+
+def verify_recording(tmp: Path, path: Path | None = None) -> None:
+    """Check that ``tmp`` is a complete recording: non-empty, with rerun's footer, readable.
+
+    Raises
+    ------
+    RecordingError
+        Naming ``path`` (the final name) and what is missing.
+    """
+    name = path if path is not None else tmp
+    try:
+        size = tmp.stat().st_size
+        with open(tmp, "rb") as fh:
+            fh.seek(max(0, size - 64))
+            tail = fh.read()
+    except OSError as exc:
+        raise RecordingError(f"{name}: cannot check the recording ({exc.strerror})") from None
+    if size == 0 or FOOTER_MAGIC not in tail[-16:]:
+        raise RecordingError(
+            f"{name}: rerun wrote an incomplete recording ({size:,} bytes, no footer: disk full "
+            f"or a file-size limit?); nothing was written"
+        )
+    from rerun.chunk import RrdReader
+
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            if not RrdReader(tmp).recordings():
+                raise RecordingError(f"{name}: the recording holds no data; nothing was written")
+    except RuntimeError as exc:
+        raise RecordingError(f"{name}: the recording does not read back ({exc})") from None
 
 
 def read_recording_summary(path: Path | str) -> dict[str, Any]:

@@ -13,15 +13,13 @@ from typing import Any
 
 import numpy as np
 from antpath.planner import ConfigError, Graph, PlanResult, build_graph
+from antpath.scenarios.budget import MAX_SNAPSHOTS, check_budget
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario
 
 from antpath import planner
 
 ProgressFn = Callable[[float, float], None]
-
-#: Most pheromone snapshots a run keeps for its recording.
-MAX_SNAPSHOTS = 100
 
 
 def rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
@@ -35,9 +33,36 @@ def snapshot_interval(iterations: int, most: int = MAX_SNAPSHOTS) -> int:
     return max(1, -(-iterations // most))
 
 
+def _check_threats_off_ends(scenario: Scenario, problem: planner.Problem) -> None:
+    """Refuse a threat exactly on the start or goal node (every edge from it is unusable).
+
+    With ``safety_radius > 0`` the graph already refuses such a node; with 0 the node stays
+    usable but no path can leave it, which would read as "no path" instead of naming the
+    threat.
+    """
+    if not len(problem.threats):
+        return
+    for name, point in (("start", problem.start), ("goal", problem.goal)):
+        x, y = problem.node_xy(problem.node_of(point))
+        d = np.hypot(problem.threats[:, 0] - x, problem.threats[:, 1] - y)
+        i = int(np.argmin(d))
+        if d[i] <= 1e-9 * problem.grid:
+            raise ScenarioError(
+                str(scenario.source),
+                f"map.threats[{i}]",
+                f"threat {i + 1} at ({problem.threats[i, 0]:g}, {problem.threats[i, 1]:g}) lies "
+                f"on the {name} node ({x:g}, {y:g}); move the threat or map.{name}",
+            )
+
+
 def build_scenario_graph(scenario: Scenario) -> Graph:
-    """The planning graph of a scenario, with graph errors named by file and key."""
+    """The planning graph of a scenario, with graph errors named by file and key.
+
+    The budget (:func:`~antpath.scenarios.budget.check_budget`) is checked first.
+    """
+    check_budget(scenario)
     problem = scenario.problem()
+    _check_threats_off_ends(scenario, problem)
     try:
         return build_graph(problem, scenario.planner.r_critical)
     except ConfigError as exc:
@@ -69,6 +94,7 @@ def plan_scenario(
     graph : Graph
     plan : PlanResult
     """
+    check_budget(scenario, snapshots=snapshots)
     graph = graph if graph is not None else build_scenario_graph(scenario)
     plan_rng, _ = rngs(scenario.seed)
     every = snapshot_interval(scenario.planner.iterations) if snapshots else 0
@@ -118,13 +144,22 @@ def run_scenario(
     *,
     simulate: bool = True,
     snapshots: bool = True,
+    graph: Graph | None = None,
     plan_progress: ProgressFn | None = None,
     drive_progress: ProgressFn | None = None,
 ) -> RunResult:
-    """Plan and (when a path exists) drive the robot along it, headless."""
-    graph, result = plan_scenario(scenario, snapshots=snapshots, progress=plan_progress)
+    """Plan and (when a path exists) drive the robot along it, headless.
+
+    The budget is checked before planning (the drive estimated from the straight start-goal
+    distance) and again before the drive, from the planned path's length.
+    """
+    check_budget(scenario, snapshots=snapshots, simulate=simulate)
+    graph, result = plan_scenario(
+        scenario, graph=graph, snapshots=snapshots, progress=plan_progress
+    )
     drive = None
     if simulate and result.solved:
+        check_budget(scenario, snapshots=snapshots, simulate=True, path_length=result.length)
         from antpath.scenarios.closed_loop import drive as drive_fn
 
         _, sim_rng = rngs(scenario.seed)

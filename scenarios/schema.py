@@ -79,11 +79,15 @@ def convert(value: Any, tp: Any, key: str, source: str) -> Any:
             return value
         raise bad
     if tp is int:
-        if isinstance(value, int) and not isinstance(value, bool):
-            return value
         if isinstance(value, float) and value.is_integer() and math.isfinite(value):
-            return int(value)
-        raise bad
+            value = int(value)
+        if not isinstance(value, int) or isinstance(value, bool):
+            raise bad
+        if not -(2**63) <= value < 2**63:
+            raise ScenarioError(
+                source, key, f"must be an integer in [-2**63, 2**63) (64 bits), got {value}"
+            )
+        return value
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise bad

@@ -1,0 +1,97 @@
+"""Temporary files removed on every exit, and signals that end a run cleanly.
+
+Only the standard library is imported, so the ``antpath`` command installs the handlers
+(:func:`install_signal_handlers`) before numpy, numba or rerun are loaded: a Ctrl-C at any
+moment, even while an import or numba's kernel cache is loading, ends the process with one
+line and the conventional exit code (SIGINT 130, SIGTERM 143, SIGHUP 129), after removing
+every temporary output file registered here. The handler exits with ``os._exit``: no
+exception is unwound through numba, LLVM or rerun, which is what used to turn a Ctrl-C into a
+``SystemError`` or a segmentation fault.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+#: Exit code and word of each handled signal (128 + the signal number).
+SIGNALS: dict[str, tuple[int, str]] = {
+    "SIGINT": (130, "interrupted"),
+    "SIGTERM": (143, "terminated"),
+    "SIGHUP": (129, "hung up"),
+}
+
+_TEMPS: set[str] = set()
+#: Set when a writer thread could not be stopped (rerun stuck on a full disk): the command
+#: then ends with ``os._exit`` so that no exit hook waits on that thread.
+state = {"hard_exit": False}
+
+
+def register(path: str | os.PathLike[str]) -> None:
+    """Remember a temporary file to remove on exit or on a signal."""
+    _TEMPS.add(os.fspath(path))
+
+
+def unregister(path: str | os.PathLike[str]) -> None:
+    """Forget a temporary file (renamed into place, or removed)."""
+    _TEMPS.discard(os.fspath(path))
+
+
+def remove_all() -> None:
+    """Remove every registered temporary file that still exists."""
+    for name in list(_TEMPS):
+        try:
+            os.unlink(name)
+        except OSError:
+            pass
+        _TEMPS.discard(name)
+
+
+def registered() -> frozenset[str]:
+    """The temporary files currently registered."""
+    return frozenset(_TEMPS)
+
+
+@contextmanager
+def signals_held() -> Iterator[None]:
+    """Defer the handled signals for a short critical section (e.g. create + register)."""
+    sigs = {getattr(signal, name) for name in SIGNALS if hasattr(signal, name)}
+    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not POSIX
+        yield
+        return
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, sigs)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+
+
+def _on_signal(signum: int, frame: object) -> None:
+    name = signal.Signals(signum).name
+    code, word = SIGNALS.get(name, (128 + signum, "stopped"))
+    remove_all()
+    try:
+        sys.stdout.flush()
+    except Exception:  # a closed or broken stdout must not hide the exit
+        pass
+    try:
+        os.write(2, f"\nantpath: {word} ({name}); no partial output left\n".encode())
+    except OSError:
+        pass
+    os._exit(code)
+
+
+def install_signal_handlers() -> None:
+    """Handle SIGINT, SIGTERM and SIGHUP as above; ignore SIGXFSZ.
+
+    With SIGXFSZ ignored, a write beyond ``ulimit -f`` fails with ``EFBIG`` (reported as an
+    error) instead of killing the process with a core dump.
+    """
+    for name in SIGNALS:
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), _on_signal)
+    if hasattr(signal, "SIGXFSZ"):
+        signal.signal(signal.SIGXFSZ, signal.SIG_IGN)

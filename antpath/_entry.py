@@ -1,0 +1,25 @@
+"""The ``antpath`` console script: signal handlers first, then the (heavy) command line."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+
+def main() -> int:
+    """Install the signal handlers before any heavy import, then run the command."""
+    from antpath import _cleanup
+
+    _cleanup.install_signal_handlers()
+    from antpath.scenarios.cli import main as cli_main
+
+    code = cli_main()
+    if _cleanup.state["hard_exit"]:  # a rerun writer thread is stuck: no exit hook may wait
+        _cleanup.remove_all()
+        for stream in (sys.stdout, sys.stderr):
+            try:
+                stream.flush()
+            except Exception:
+                pass
+        os._exit(code)
+    return code
