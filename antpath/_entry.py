@@ -11,6 +11,9 @@ def main() -> int:
     from antpath import _cleanup
 
     _cleanup.install_signal_handlers()
+    # rerun's Rust log lines (e.g. three for one failed write) would bury the one-line error
+    # antpath prints itself after checking the file; RUST_LOG set by the user still wins
+    os.environ.setdefault("RUST_LOG", "off")
     from antpath.scenarios.cli import main as cli_main
 
     code = cli_main()

@@ -32,7 +32,7 @@ from antpath.scenarios.loader import Scenario
 #: Pheromone snapshots a run keeps for its recording, at most.
 MAX_SNAPSHOTS = 100
 #: Largest number of threat points.
-MAX_THREATS = 100_000
+MAX_THREATS = 20_000
 #: Largest number of node-threat evaluations (``5 n B``).
 MAX_THREAT_PAIRS = 2e9
 #: Largest number of ant steps (``ants x iterations x steps per walk``).

@@ -15,12 +15,14 @@ chassis mass on each wheel, while a turn loads the wheels with the yaw inertia i
 from __future__ import annotations
 
 import math
+import warnings
 from typing import Any
 
 import numpy as np
 from antpath.controller.design import predict, step_figures
 from antpath.controller.pid import C_SP_L, C_SP_R
 from antpath.scenarios.closed_loop import motor_model, pi_drive_step, wheel_gains
+from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario
 from antpath.sim import FaultConfig, Simulator, world_geometry
 
@@ -94,11 +96,31 @@ def tune_report(scenario: Scenario) -> dict[str, Any]:
         the turn-in-place step as ``measured_turn`` and ``deviation_turn_pct``.
     """
     robot = scenario.robot
-    model = motor_model(robot)
-    gains = wheel_gains(robot, scenario.controller)
-    pred = predict(model, gains, horizon=HORIZON)
-    meas = measure_step(scenario)
-    turn = measure_step(scenario, turn=True)
+    try:
+        with warnings.catch_warnings(), np.errstate(all="ignore"):
+            warnings.simplefilter("ignore", RuntimeWarning)
+            model = motor_model(robot)
+            gains = wheel_gains(robot, scenario.controller)
+            pred = predict(model, gains, horizon=HORIZON)
+            meas = measure_step(scenario)
+            turn = measure_step(scenario, turn=True)
+    except (IndexError, ValueError, ArithmeticError) as exc:
+        # python-control's step_info fails on a response that never rises to 90 %
+        raise ScenarioError(
+            str(scenario.source),
+            "robot",
+            f"the wheel loop of this robot cannot be measured: its step response does not "
+            f"rise and settle within the {HORIZON:g} s horizon ({type(exc).__name__}); check "
+            "robot.mass, robot.stall_torque, robot.torque_limit and robot.motor_lag",
+        ) from None
+    bad = [k for k in FIGURES if not math.isfinite(pred[k]) or not math.isfinite(meas[k])]
+    if bad or not all(math.isfinite(v) for v in (gains.kp, gains.ki)):
+        raise ScenarioError(
+            str(scenario.source),
+            "robot",
+            f"the wheel loop of this robot does not settle ({', '.join(bad) or 'gains'} not "
+            f"finite); check robot.physics_rate, robot.mass and the controller.wheel_kp/ki",
+        )
 
     def deviation(m: dict[str, Any]) -> dict[str, float]:
         dev = {}
