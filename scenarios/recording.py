@@ -11,6 +11,8 @@ Open a recording with ``rerun recordings/<name>.rrd`` (see ``docs/recording.md``
 
 from __future__ import annotations
 
+import os
+import resource
 import threading
 import time
 import uuid
@@ -148,12 +150,19 @@ def write_recording(
             rec = rr.RecordingStream(app_id, recording_id=str(uuid.uuid4()), send_properties=False)
             try:
                 rec.save(tmp, default_blueprint=default_blueprint())
+            except RuntimeError as exc:  # e.g. "No space left on device" from the start
+                sink_error.append(exc)
+                rec.disconnect()
+                return
+            try:
                 with catch_and_log_exceptions("antpath recording", strict=True):
                     rec.send_recording_name(f"{scenario.name} (seed {scenario.seed})")
                     log_world(rec, scenario, graph, plan)
                     log_colony(rec, graph, plan, max_pheromone_bytes)
                     if drive is not None:
                         log_drive(rec, scenario, drive)
+            except RuntimeError as exc:  # rerun's sink failing mid-write is not the data's fault
+                (sink_error if "os error" in str(exc) else error).append(exc)
             except BaseException as exc:  # reported by the waiting thread
                 error.append(exc)
             try:
@@ -203,12 +212,32 @@ def _run_with_stall_limit(work: Any, tmp: Path, stall_s: float, path: Path) -> N
         now = time.monotonic()
         if size != last_size:
             last_size, last_change = size, now
-        elif now - last_change > stall_s:
+        elif now - last_change > stall_s or (
+            now - last_change > QUICK_STALL_S and _out_of_room(tmp, size)
+        ):
             _cleanup.state["hard_exit"] = True
             raise RecordingError(
                 f"{path}: rerun stopped writing the recording ({last_size:,} bytes, no progress "
-                f"for {stall_s:g} s: disk full or a file-size limit?); nothing was written"
+                f"for {now - last_change:.0f} s: disk full or a file-size limit?); nothing was "
+                "written"
             )
+
+
+#: Seconds without progress after which a writer is abandoned when the disk is full or the
+#: file has reached ``ulimit -f`` (no hope of progress; other stalls wait ``stall_s``).
+QUICK_STALL_S = 1.0
+
+
+def _out_of_room(tmp: Path, size: int) -> bool:
+    """True when the file system of ``tmp`` is full or ``size`` is at the file-size limit."""
+    limit = resource.getrlimit(resource.RLIMIT_FSIZE)[0]
+    if limit != resource.RLIM_INFINITY and size >= limit:
+        return True
+    try:
+        st = os.statvfs(tmp.parent)
+    except OSError:
+        return False
+    return st.f_bavail * st.f_frsize < 64 * 1024
 
 
 def verify_recording(tmp: Path, path: Path | None = None) -> None:
