@@ -36,14 +36,14 @@ def _grid(value: float) -> float:
     return g
 
 
-def _check_memory(nx: int, ny: int) -> None:
+def _check_memory(nx: int, ny: int, advice: str = "use a larger grid spacing") -> None:
     """Refuse a lattice whose planner state would not fit (estimate in the message)."""
     need = BYTES_PER_NODE * nx * ny
     if need > MAX_MEMORY_BYTES:
         raise ConfigError(
             "map.grid",
             f"{nx} x {ny} = {nx * ny:,} nodes would need about {need / 1024**3:.1f} GiB "
-            f"(limit {MAX_MEMORY_BYTES / 1024**3:.0f} GiB); use a larger grid spacing",
+            f"(limit {MAX_MEMORY_BYTES / 1024**3:.0f} GiB); {advice}",
         )
 
 
@@ -96,7 +96,7 @@ class Problem:
         if blocked.ndim != 2 or min(blocked.shape) < 1:
             raise ConfigError("map", "the grid must have at least one row and one column")
         ny, nx = blocked.shape
-        _check_memory(nx, ny)
+        _check_memory(nx, ny, "crop or downsample the occupancy grid (one node per cell)")
         threats = np.asarray(self.threats, dtype=np.float64).reshape(-1, 2)
         if not np.all(np.isfinite(threats)):
             raise ConfigError("map.threats", "every threat coordinate must be finite")
