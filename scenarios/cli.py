@@ -124,9 +124,9 @@ def _display(path: Path) -> str:
     if is_stdout(path):
         return "standard output"
     try:
-        return str(path.resolve().relative_to(Path.cwd()))
+        return safe_text(str(path.resolve().relative_to(Path.cwd())))
     except ValueError:
-        return str(path)
+        return safe_text(str(path))
 
 
 def _rerun_command() -> str:

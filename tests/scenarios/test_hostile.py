@@ -412,3 +412,31 @@ def test_signals_end_cleanly_at_any_moment(tmp_path: Path, sig, code: int, delay
     assert child.returncode == code, err
     assert "Traceback" not in err and len(err.strip().splitlines()) <= 2, err
     assert not (tmp_path / "out").exists() or no_temp_files(tmp_path / "out")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("sig", "code"), [(signal.SIGTERM, 143), (signal.SIGHUP, 129)])
+def test_a_signal_while_writing_removes_the_temporary_file(tmp_path: Path, sig, code) -> None:
+    path = _scenario(tmp_path)
+    out = tmp_path / "out"
+    child = subprocess.Popen(
+        [sys.executable, "-m", "antpath", "run", path.name, "--out", "out"],
+        cwd=tmp_path,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=_limits(),
+        env=_env(),
+    )
+    deadline = time.monotonic() + TIMEOUT
+    while child.poll() is None and time.monotonic() < deadline:
+        if out.exists() and not no_temp_files(out):  # the recording is being written
+            child.send_signal(sig)
+            break
+        time.sleep(0.002)
+    _, err = child.communicate(timeout=TIMEOUT)
+    if child.returncode == 0:
+        pytest.skip("the write finished before the signal landed")
+    assert child.returncode == code, err
+    assert "Traceback" not in err
+    assert no_temp_files(out) and not (out / "t.rrd").exists()
