@@ -440,3 +440,37 @@ def test_a_signal_while_writing_removes_the_temporary_file(tmp_path: Path, sig, 
     assert child.returncode == code, err
     assert "Traceback" not in err
     assert no_temp_files(out) and not (out / "t.rrd").exists()
+
+
+def test_budget_estimate_worked_by_hand(tmp_path: Path) -> None:
+    from antpath.planner.problem import BYTES_PER_NODE
+    from antpath.scenarios.budget import BYTES_PER_SAMPLE, estimate
+    from antpath.scenarios.loader import load_scenario
+
+    s = load_scenario(_scenario(tmp_path))  # 20 m square at G = 2: 11 x 11 nodes, 2 threats
+    est = estimate(s, simulate=True)
+    assert (est.nx, est.ny, est.threats) == (11, 11, 2)
+    assert est.memory["grid"] == 121 * BYTES_PER_NODE
+    assert est.threat_pairs == 5 * 121 * 2
+    assert est.ant_steps == 4 * 5 * 44  # ants x iterations x min(122, 2 (11 + 11)) steps
+    drive_s = 3.0 * (20 * 2**0.5 / 1.0 + 2.0) + 10.0  # factor (straight line / cruise + 2 s) + 10
+    assert est.drive_s == pytest.approx(drive_s)
+    assert est.physics_steps == pytest.approx((drive_s + 2.0) * 240.0)
+    assert est.memory["drive record"] == pytest.approx((drive_s + 2.0) * 60.0 * BYTES_PER_SAMPLE)
+
+
+def test_the_api_checks_the_budget_and_the_drive_from_the_planned_length(tmp_path: Path) -> None:
+    from antpath.scenarios.budget import check_budget
+    from antpath.scenarios.errors import ScenarioError
+
+    import antpath
+
+    s = antpath.load_scenario(_scenario(tmp_path), ["planner.ants=1000000000"])
+    with pytest.raises(ScenarioError, match="ant steps"):
+        antpath.plan(s)
+    with pytest.raises(ScenarioError, match="ant steps"):
+        antpath.run(s)
+    s = antpath.load_scenario(_scenario(tmp_path))
+    check_budget(s, simulate=True)  # the straight line fits; a 1e7 m planned path does not
+    with pytest.raises(ScenarioError, match=r"map\.goal.*simulated"):
+        check_budget(s, simulate=True, path_length=1e7)
