@@ -19,7 +19,7 @@ from antpath.planner.errors import MapFormatError
 from antpath.planner.occupancy import OccupancyMap
 from numpy.typing import NDArray
 
-from antpath._input import InputFileError, read_input
+from antpath.inputs import InputError, read_input
 
 #: Largest image accepted, in pixels (checked from the header, before decoding).
 MAX_PIXELS = 64 * 1024**2
@@ -52,7 +52,7 @@ def read_grey(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.float64
 
     try:
         data = read_input(path, what="image")
-    except InputFileError as exc:
+    except InputError as exc:
         raise MapFormatError(str(exc)) from None
     try:
         with warnings.catch_warnings():  # the size is checked below, against MAX_PIXELS

@@ -28,6 +28,8 @@ from antpath.planner.errors import ConfigError, MapFormatError
 from antpath.planner.problem import _check_memory
 from numpy.typing import NDArray
 
+from antpath.inputs import InputError, read_input
+
 #: File suffixes by format.
 FORMATS = {".map": "movingai", ".yaml": "ros", ".yml": "ros", ".png": "image", ".pgm": "image"}
 #: Tolerance, in map cells, under which a node square's edge counts as on a cell edge.
@@ -92,6 +94,11 @@ def map_format(path: str | Path) -> str:
     """The format of a map file by its suffix (raises :class:`MapFormatError`)."""
     suffix = Path(path).suffix.lower()
     if suffix not in FORMATS:
+        if Path(path).exists() and not Path(path).is_file():
+            try:  # a device, a FIFO or a folder is named as such, whatever its name
+                read_input(path, limit=0, what="map file")
+            except InputError as exc:
+                raise MapFormatError(str(exc)) from None
         raise MapFormatError(
             f"{path}: unsupported map format {suffix or '(no suffix)'!r}; use a Moving AI .map, "
             "a ROS map_server .yaml, or a .png / .pgm image with map.resolution"
@@ -99,8 +106,16 @@ def map_format(path: str | Path) -> str:
     return FORMATS[suffix]
 
 
-def load_occupancy(path: str | Path) -> OccupancyMap:
+def load_occupancy(path: str | Path, max_cells: int | None = None) -> OccupancyMap:
     """Read a map file of any supported format (see the module docstring).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The map file (``.map``, ``.yaml`` / ``.yml``, ``.png`` / ``.pgm``).
+    max_cells : int, optional
+        Largest number of cells of a Moving AI map, checked from its header before the rows
+        are parsed (images have their own pixel limit, checked before decoding).
 
     Raises
     ------
@@ -111,7 +126,7 @@ def load_occupancy(path: str | Path) -> OccupancyMap:
     if kind == "movingai":
         from antpath.planner.movingai import load_map
 
-        blocked = load_map(path)
+        blocked = load_map(path, max_cells=max_cells)
         return OccupancyMap(blocked, np.zeros_like(blocked), "movingai", source=str(path))
     if kind == "ros":
         from antpath.planner.rosmap import load_ros_map

@@ -29,7 +29,7 @@ from antpath.planner.imagemap import occupancy_probability, read_grey
 from antpath.planner.occupancy import OccupancyMap
 from numpy.typing import NDArray
 
-from antpath._input import InputFileError, read_input
+from antpath.inputs import InputError, read_input
 
 #: Largest YAML file read, bytes.
 MAX_YAML_BYTES = 1024**2
@@ -164,7 +164,7 @@ def load_ros_map(path: str | Path) -> OccupancyMap:
     src = str(path)
     try:
         text = read_input(path, limit=MAX_YAML_BYTES, what="map YAML").decode("utf-8")
-    except InputFileError as exc:
+    except InputError as exc:
         raise MapFormatError(str(exc)) from None
     except UnicodeDecodeError:
         raise MapFormatError(f"{src}: not UTF-8 text") from None

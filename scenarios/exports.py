@@ -15,7 +15,7 @@ import numpy as np
 from antpath.scenarios.io import atomic_path
 from numpy.typing import NDArray
 
-from antpath._input import read_input
+from antpath.inputs import read_input
 
 #: Header of the waypoints file.
 WAYPOINT_COLUMNS = ("index", "x_m", "y_m", "node")

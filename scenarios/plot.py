@@ -256,11 +256,11 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
     from antpath.scenarios.errors import ScenarioError
     from antpath.scenarios.exports import read_csv_columns
 
-    from antpath._input import InputFileError, read_input
+    from antpath.inputs import InputError, read_input
 
     try:
         data = json.loads(read_input(path, what="run result"))
-    except InputFileError as exc:
+    except InputError as exc:
         raise ScenarioError("--run", "", str(exc)) from None
     except (ValueError, UnicodeDecodeError):
         raise _bad_run(path, "not a JSON file") from None

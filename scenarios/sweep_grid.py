@@ -21,8 +21,7 @@ from typing import Any
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario, load_scenario, resolve, scenario_from_text
 
-from antpath._input import MAX_INPUT_BYTES as MAX_MAP_BYTES
-from antpath._input import InputFileError, read_input
+from antpath.inputs import MAX_MAP_BYTES, InputError, read_input
 
 #: Scenario keys a grid may not sweep: the seed is swept by ``--seeds``.
 RESERVED = ("seed",)
@@ -218,7 +217,7 @@ def read_source(name: str, path: Path, occupancies: Sequence[str]) -> ScenarioSo
         try:
             for rel in referenced_files(path.parent, occ):
                 maps[rel] = read_input(path.parent / rel, limit=MAX_MAP_BYTES, what="map file")
-        except (OSError, InputFileError) as exc:  # pragma: no cover - the loader read it
+        except (OSError, InputError) as exc:  # pragma: no cover - the loader read it
             raise ScenarioError(str(path), "map.occupancy", f"cannot read {occ} ({exc})") from None
     h = hashlib.sha256(text.encode())
     for rel, content in sorted(maps.items()):

@@ -12,7 +12,7 @@ from antpath.planner.errors import ConfigError, MapFormatError
 from antpath.planner.occupancy import OccupancyMap, downsample_any, load_occupancy, node_grid
 from antpath.planner.rosmap import classify
 
-from antpath._input import InputFileError, read_input
+from antpath.inputs import InputError, read_input
 
 # 3 x 2 image, first row = top: black, white, 205 grey / white, black, white
 PIXELS = [[0, 255, 205], [255, 0, 255]]
@@ -210,15 +210,15 @@ def test_unsupported_suffix_and_bad_images(tmp_path: Path) -> None:
 def test_read_input_refuses_special_and_large_files(tmp_path: Path) -> None:
     fifo = tmp_path / "fifo.pgm"
     os.mkfifo(fifo)  # reading would block forever: refused before opening
-    with pytest.raises(InputFileError, match="not a regular file"):
+    with pytest.raises(InputError, match="is a FIFO"):
         read_input(fifo)
-    with pytest.raises(MapFormatError, match="not a regular file"):
+    with pytest.raises(MapFormatError, match="is a FIFO"):
         load_occupancy(fifo)
-    with pytest.raises(InputFileError, match="is a folder"):
+    with pytest.raises(InputError, match="is a folder"):
         read_input(tmp_path)
     big = tmp_path / "big.map"
     big.write_bytes(b"x" * 101)
-    with pytest.raises(InputFileError, match="101 bytes, more than the limit of 100"):
+    with pytest.raises(InputError, match="101 bytes, more than the limit of 100 bytes"):
         read_input(big, limit=100)
     assert read_input(big, limit=101) == b"x" * 101
 

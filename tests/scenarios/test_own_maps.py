@@ -113,7 +113,7 @@ def test_scenario_file_that_is_a_fifo_is_refused(tmp_path: Path) -> None:
 
     fifo = tmp_path / "s.toml"
     os.mkfifo(fifo)
-    with pytest.raises(ScenarioError, match="not a regular file"):
+    with pytest.raises(ScenarioError, match="is a FIFO"):
         load_scenario(fifo)
 
 
