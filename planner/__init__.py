@@ -1,7 +1,9 @@
 """ACO path planning with a guidance factor on a threat grid, and its yardsticks.
 
 Public API: :class:`Problem`, :class:`PlannerConfig`, :func:`build_graph`, :func:`plan`,
-:class:`PlanResult`, and the cost model in :mod:`planner.cost`.
+:class:`PlanResult`, the cost model in :mod:`planner.cost`, and the smoothing stage
+(:func:`smooth`, :class:`SmoothingConfig`, :class:`Smoothed`) with the dense
+:class:`Reference` a controller follows.
 """
 
 from antpath.planner.api import plan
@@ -12,7 +14,9 @@ from antpath.planner.errors import ConfigError, MapFormatError
 from antpath.planner.graph import Graph, build_graph
 from antpath.planner.movingai import load_map, parse_map
 from antpath.planner.problem import Problem
+from antpath.planner.reference import Reference
 from antpath.planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
+from antpath.planner.smoothing import Smoothed, SmoothingConfig, smooth
 
 __all__ = [
     "ALGORITHMS",
@@ -27,6 +31,9 @@ __all__ = [
     "PlanResult",
     "PlannerConfig",
     "Problem",
+    "Reference",
+    "Smoothed",
+    "SmoothingConfig",
     "build_graph",
     "edge_cost",
     "load_map",
@@ -35,5 +42,6 @@ __all__ = [
     "path_cost",
     "plan",
     "segment_threat",
+    "smooth",
     "solve_exact",
 ]
