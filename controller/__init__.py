@@ -1,42 +1,49 @@
 """Path tracking: regulated pure pursuit, the wheel PI and its design, tracking metrics.
 
-Public API: :class:`ControllerConfig`, :class:`TrackPath`, :func:`pursue`,
-:func:`pursuit_params`, :func:`tracker_state`, :func:`curvature`, :func:`wheel_setpoints`,
-:class:`PIGains`, :func:`pi_step`, :class:`MotorModel`, :func:`design_pi`, :func:`predict`,
-:func:`step_figures`, :class:`TrackingMetrics`, :func:`tracking_metrics`,
-:func:`cross_track` and :class:`ConfigError`. Never imports pymunk or :mod:`sim`.
+Public API: :class:`ControllerConfig`, :class:`PurePursuit` (``step(Pose) -> Command``) with
+:class:`Pose`, :class:`Command` and the :class:`ReferencePath` it follows,
+:func:`speed_profile`, :func:`curvature`, :func:`wheel_setpoints`, :class:`LatencyCompensator`,
+:class:`PIGains`, :class:`WheelPI`, :func:`pi_step`, :class:`MotorModel`, :func:`design_pi`,
+:func:`predict`, :func:`step_figures`, :class:`TrackingMetrics`, :func:`tracking_metrics`,
+:func:`cross_track` and :class:`ConfigError`. Never imports pymunk, :mod:`sim` or
+:mod:`planner`.
 """
 
+from antpath.controller.compensation import LatencyCompensator
 from antpath.controller.config import ControllerConfig
 from antpath.controller.design import MotorModel, design_pi, predict, step_figures
 from antpath.controller.errors import ConfigError
 from antpath.controller.metrics import TrackingMetrics, cross_track, tracking_metrics
-from antpath.controller.pid import PIGains, pi_step
+from antpath.controller.pid import PIGains, WheelPI, pi_step
 from antpath.controller.pursuit import (
-    TrackPath,
+    Command,
+    Pose,
+    PurePursuit,
+    ReferencePath,
     curvature,
-    pursue,
-    pursuit_params,
-    tracker_state,
+    speed_profile,
     wheel_setpoints,
 )
 
 __all__ = [
+    "Command",
     "ConfigError",
     "ControllerConfig",
+    "LatencyCompensator",
     "MotorModel",
     "PIGains",
-    "TrackPath",
+    "Pose",
+    "PurePursuit",
+    "ReferencePath",
     "TrackingMetrics",
+    "WheelPI",
     "cross_track",
     "curvature",
     "design_pi",
     "pi_step",
     "predict",
-    "pursue",
-    "pursuit_params",
+    "speed_profile",
     "step_figures",
-    "tracker_state",
     "tracking_metrics",
     "wheel_setpoints",
 ]

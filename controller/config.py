@@ -16,6 +16,10 @@ def _check(field: str, value: float, lo: float, hi: float, *, lo_open: bool = Fa
         raise ConfigError(field, f"must be in {left}{lo:g}, {hi:g}], got {value!r}")
 
 
+#: Values of ``controller.corners``.
+CORNERS = ("smooth", "stop-turn")
+
+
 @dataclass(frozen=True)
 class ControllerConfig:
     """Regulated pure pursuit and wheel-PI parameters, the ``[controller]`` table.
@@ -31,12 +35,13 @@ class ControllerConfig:
     lookahead_min, lookahead_max : float
         Bounds of the lookahead distance, m; ``0 < min <= max <= 20``.
     min_turn_radius : float
-        Below this path radius (from the pure-pursuit curvature) the speed is scaled by
+        Corners are rounded with this radius where they fit; on tighter curvature (the
+        reference's, or pure pursuit's with stop-turn) the speed is scaled by
         ``radius / min_turn_radius``, m, [0, 100].
     corner_angle : float
-        Corners turning at least this much (rad) are taken stop-and-turn: the robot slows
-        onto the vertex, turns in place and goes on; gentler corners are only slowed to
-        ``cruise * (1 - turn / corner_angle)``. (0, pi].
+        With ``corners = "stop-turn"``, corners turning at least this much (rad) are taken
+        stop-and-turn: the robot slows onto the vertex, turns in place and goes on; gentler
+        corners are only slowed to ``cruise * (1 - turn / corner_angle)``. (0, pi].
     accel, decel : float
         Longitudinal acceleration and braking used by the speed profile, m/s^2, (0, 20].
     creep_speed : float
@@ -54,8 +59,15 @@ class ControllerConfig:
     wheel_kp, wheel_ki : float
         Explicit PI gains (duty per rad/s, duty per rad); 0 and 0 use the design.
     time_limit_factor : float
-        The run ends unfinished after ``factor * (length / cruise + corners * 2 s) + 10 s``,
+        The run ends unfinished after ``factor * (length / cruise + stops * 2 s) + 10 s``,
         [1, 100].
+    corners : str
+        ``"smooth"``: follow the smoothed reference at constant speed (corners rounded by the
+        planner's smoothing stage); ``"stop-turn"``: follow the grid plan, braking onto every
+        corner of at least ``corner_angle`` and turning in place.
+    curvature_preview : float
+        How far ahead (s, times the speed) the reference curvature is fed forward, covering
+        the lag of the wheel loop, [0, 1].
     """
 
     cruise_speed: float = 1.0  # [m/s]
@@ -76,6 +88,8 @@ class ControllerConfig:
     wheel_kp: float = 0.0  # [duty s/rad] 0 -> designed
     wheel_ki: float = 0.0  # [duty/rad] 0 -> designed
     time_limit_factor: float = 3.0  # [-]
+    corners: str = "smooth"
+    curvature_preview: float = 0.05  # [s]
 
     def __post_init__(self) -> None:
         _check("controller.cruise_speed", self.cruise_speed, 0.0, 5.0, lo_open=True)
@@ -98,6 +112,12 @@ class ControllerConfig:
         if (self.wheel_kp == 0.0) != (self.wheel_ki == 0.0):
             raise ConfigError("controller.wheel_kp", "give both wheel_kp and wheel_ki, or neither")
         _check("controller.time_limit_factor", self.time_limit_factor, 1.0, 100.0)
+        if self.corners not in CORNERS:
+            raise ConfigError(
+                "controller.corners",
+                f"must be one of {', '.join(map(repr, CORNERS))}, got {self.corners!r}",
+            )
+        _check("controller.curvature_preview", self.curvature_preview, 0.0, 1.0)
 
     def lookahead(self, speed: float) -> float:
         """Lookahead distance in metres at ``speed`` (m/s)."""

@@ -99,3 +99,30 @@ def set_setpoints(c: NDArray[np.float64], w_left: float, w_right: float) -> None
     """Write wheel-speed set-points (rad/s) into a PI buffer."""
     c[C_SP_L] = w_left
     c[C_SP_R] = w_right
+
+
+class WheelPI:
+    """Both wheels' PI as an object: gains, set-points and integrators in one state vector.
+
+    The state vector :attr:`buffer` is the documented seam to compiled code: a fused physics
+    kernel (``scenarios.closed_loop.pi_drive_step``) passes it to :func:`pi_step` on every
+    physics step, while Python code sets the targets with :meth:`set_setpoints`.
+
+    Parameters
+    ----------
+    gains : PIGains
+    """
+
+    def __init__(self, gains: PIGains) -> None:
+        self.gains = gains
+        self.buffer = gains.buffer()
+
+    def set_setpoints(self, w_left: float, w_right: float) -> None:
+        """Target wheel speeds, rad/s."""
+        self.buffer[C_SP_L] = w_left
+        self.buffer[C_SP_R] = w_right
+
+    @property
+    def setpoints(self) -> tuple[float, float]:
+        """Current target wheel speeds ``(left, right)``, rad/s."""
+        return float(self.buffer[C_SP_L]), float(self.buffer[C_SP_R])

@@ -1,57 +1,95 @@
-"""Regulated pure pursuit on a polyline, with stop-and-turn at sharp corners.
+"""Regulated pure pursuit as one typed object: ``PurePursuit(reference, config).step(pose)``.
 
-After R. C. Coulter, "Implementation of the pure pursuit path tracking algorithm" (CMU-RI-TR-
-92-01, 1992) and S. Macenski et al., "Regulated pure pursuit for robot path tracking"
-(Autonomous Robots, 2023; Nav2's RPP). Each control tick:
+Two ways of taking corners (``controller.corners``):
 
-1. project the robot onto the polyline, searching forward from the last segment and never
-   past the next *stop* vertex (a corner turning at least ``corner_angle``, or the goal);
-2. lookahead ``L = clamp(lookahead_time * v, lookahead_min, lookahead_max)``; the carrot is
-   the path point ``L`` further along, or, beyond a stop vertex, the extension of the segment
-   that ends there (so the robot drives straight onto the vertex);
-3. curvature ``kappa = 2 sin(alpha) / d`` with ``alpha`` the carrot bearing in the robot frame
-   and ``d`` its distance;
-4. speed: cruise, scaled down when the radius ``1 / kappa`` is below ``min_turn_radius``, limited
-   by braking profiles ``sqrt(v_c^2 + 2 decel s)`` to each gentle corner (``v_c`` shrinks with
-   the turn) and ``sqrt(2 decel s)`` (at least ``creep_speed``) to the stop vertex, and by the
-   acceleration limit;
-5. within ``goal_tolerance`` of a stop vertex: at a corner turn in place onto the next segment
-   (trapezoidal yaw profile), at the goal stop for good.
+* ``"smooth"`` (default): the robot follows a dense smoothed reference (position, tangent
+  heading, curvature, arc length; :class:`ReferencePath`) at cruise speed. Each tick the
+  carrot sits ``L = clamp(lookahead_time * v, lookahead_min, lookahead_max)`` ahead on the
+  reference and the commanded curvature is ``kappa_pp(robot) - kappa_pp(reference pose) +
+  kappa_ref(s + v * curvature_preview)``: on the reference, exactly its curvature (pure
+  pursuit alone cuts a changing curvature), off it the pure-pursuit correction
+  ``2 sin(alpha) / d`` towards the carrot. Speed: cruise, limited to ``cruise / (|kappa|
+  min_turn_radius)`` where the reference is tighter than ``min_turn_radius`` (corners that
+  could not be rounded wide enough), with braking ``sqrt(v^2 + 2 decel s)`` ahead of such
+  stretches and of stops, and by ``accel``. The reference's stops are turned in place.
+* ``"stop-turn"``: pure pursuit on the polyline of the reference's samples, braking onto
+  every corner of at least ``corner_angle`` and turning in place there (the tracker of issue
+  3; gentler corners are slowed to ``cruise * (1 - turn / corner_angle)``).
+
+The array kernels are private (:mod:`controller._pursuit_kernels`); this module is the seam.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple, Protocol
 
 import numpy as np
+from antpath.controller import _pursuit_kernels as _k
+from antpath.controller._pursuit_kernels import curvature
 from antpath.controller.config import ControllerConfig
 from numpy.typing import NDArray
 
-from antpath._numba import njit
+__all__ = [
+    "Command",
+    "Pose",
+    "PurePursuit",
+    "ReferencePath",
+    "TrackPath",
+    "curvature",
+    "speed_profile",
+    "turn_angles",
+    "wheel_setpoints",
+]
 
-TRACK, ROTATE, DONE = 0.0, 1.0, 2.0  # phases
-# Parameter vector layout.
-(
-    K_CRUISE,
-    K_LT,
-    K_LMIN,
-    K_LMAX,
-    K_RMIN,
-    K_ACC,
-    K_DEC,
-    K_CREEP,
-    K_TOL,
-    K_YAW,
-    K_YACC,
-    K_HTOL,
-    K_DT,
-) = range(13)
-N_PRM = 13
-# State vector layout: segment, stop index, phase, last v, last omega.
-T_SEG, T_STOP, T_PHASE, T_V, T_W = range(5)
-# Output vector layout: v, omega, carrot x, carrot y, lookahead, arc length of the robot.
-O_V, O_W, O_LX, O_LY, O_L, O_S = range(6)
+
+class Pose(NamedTuple):
+    """Where the controller believes the robot is: ``x``, ``y`` (m), ``heading`` (rad)."""
+
+    x: float
+    y: float
+    heading: float
+
+
+class Command(NamedTuple):
+    """One tick's output.
+
+    Attributes
+    ----------
+    v : float
+        Forward speed, m/s.
+    omega : float
+        Yaw rate, rad/s (counter-clockwise positive).
+    carrot_x, carrot_y : float
+        The lookahead point, m (the stop vertex while turning in place).
+    lookahead : float
+        Lookahead distance used, m.
+    s : float
+        Arc length of the robot's projection on the path, m.
+    """
+
+    v: float
+    omega: float
+    carrot_x: float
+    carrot_y: float
+    lookahead: float
+    s: float
+
+
+class ReferencePath(Protocol):
+    """What :class:`PurePursuit` follows (``antpath.planner.Reference`` is one).
+
+    Attributes ``x``, ``y`` (m), ``heading`` (rad), ``curvature`` (1/m), ``s`` (m): arrays of
+    one length M >= 2; ``stops``: sample indices to turn in place at (the goal excluded).
+    """
+
+    x: NDArray[np.float64]
+    y: NDArray[np.float64]
+    heading: NDArray[np.float64]
+    curvature: NDArray[np.float64]
+    s: NDArray[np.float64]
+    stops: NDArray[np.int64]
 
 
 def turn_angles(points: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -66,7 +104,7 @@ def turn_angles(points: NDArray[np.float64]) -> NDArray[np.float64]:
 
 @dataclass(frozen=True, eq=False)
 class TrackPath:
-    """A polyline prepared for :func:`pursue`.
+    """A polyline prepared for stop-and-turn tracking.
 
     Attributes
     ----------
@@ -110,176 +148,123 @@ class TrackPath:
         vlim[gentle] = cfg.cruise_speed * np.maximum(1.0 - a[gentle] / cfg.corner_angle, 0.2)
         stops = np.flatnonzero(sharp)
         stops = np.append(stops[(stops > 0) & (stops < len(p) - 1)], len(p) - 1)
-        return cls(
-            points=p,
-            cum=cum,
-            heading=np.arctan2(d[:, 1], d[:, 0]),
-            turn=turn,
-            vlim=vlim,
-            stops=stops.astype(np.int64),
-        )
+        return cls(p, cum, np.arctan2(d[:, 1], d[:, 0]), turn, vlim, stops.astype(np.int64))
 
 
-def pursuit_params(cfg: ControllerConfig) -> NDArray[np.float64]:
-    """Parameter vector of :func:`pursue`."""
-    p = np.zeros(N_PRM)
-    p[K_CRUISE], p[K_LT] = cfg.cruise_speed, cfg.lookahead_time
-    p[K_LMIN], p[K_LMAX], p[K_RMIN] = cfg.lookahead_min, cfg.lookahead_max, cfg.min_turn_radius
-    p[K_ACC], p[K_DEC], p[K_CREEP] = cfg.accel, cfg.decel, cfg.creep_speed
-    p[K_TOL], p[K_YAW], p[K_YACC] = cfg.goal_tolerance, cfg.max_yaw_rate, cfg.yaw_accel
-    p[K_HTOL], p[K_DT] = cfg.heading_tolerance, 1.0 / cfg.control_rate
-    return p
-
-
-@njit(cache=True)
-def curvature(x: float, y: float, heading: float, tx: float, ty: float) -> float:
-    """Pure-pursuit curvature ``2 sin(alpha) / d`` towards target ``(tx, ty)``, 1/m."""
-    dx, dy = tx - x, ty - y
-    d2 = dx * dx + dy * dy
-    if d2 < 1e-18:
-        return 0.0
-    lat = -math.sin(heading) * dx + math.cos(heading) * dy  # = d sin(alpha)
-    return 2.0 * lat / d2
-
-
-@njit(cache=True)
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2.0 * math.pi) - math.pi
-
-
-@njit(cache=True)
-def _rotate(err: float, w_prev: float, p: NDArray[np.float64]) -> float:
-    """Yaw-rate command of the turn-in-place profile for heading error ``err``."""
-    mag = min(p[K_YAW], math.sqrt(2.0 * p[K_YACC] * abs(err)), 6.0 * abs(err))
-    w = math.copysign(max(mag, 0.05), err)
-    step = p[K_YACC] * p[K_DT]
-    return min(max(w, w_prev - step), w_prev + step)
-
-
-@njit(cache=True)
-def pursue(
-    pts: NDArray[np.float64],
-    cum: NDArray[np.float64],
-    hdg: NDArray[np.float64],
-    vlim: NDArray[np.float64],
+def speed_profile(
+    s: NDArray[np.float64],
+    kappa: NDArray[np.float64],
     stops: NDArray[np.int64],
-    st: NDArray[np.float64],
-    x: float,
-    y: float,
-    th: float,
-    p: NDArray[np.float64],
-    out: NDArray[np.float64],
-) -> None:
-    """One regulated-pure-pursuit tick (see the module docstring).
+    cfg: ControllerConfig,
+    ramps: bool = False,
+) -> NDArray[np.float64]:
+    """Speed limit per reference sample, m/s (module docstring).
+
+    ``cruise / max(1, |kappa| min_turn_radius)`` with braking at ``decel`` ahead of every
+    slower sample; with ``ramps`` also 0 at the stops and the goal and the ``accel`` ramp
+    after the start and each stop (the speed the robot is *planned* to have: the
+    ``speed_deviation`` metric is taken where this equals cruise).
 
     Parameters
     ----------
-    pts, cum, hdg, vlim, stops : numpy.ndarray
-        The fields of a :class:`TrackPath`.
-    st : numpy.ndarray, shape (5,)
-        Tracker state (segment, stop index, phase, last v, last omega), updated.
-    x, y, th : float
-        Pose the controller believes, metres and rad.
-    p : numpy.ndarray
-        From :func:`pursuit_params`.
-    out : numpy.ndarray, shape (6,)
-        Receives v (m/s), omega (rad/s), carrot x and y (m), lookahead (m), arc length (m).
+    s : numpy.ndarray, shape (M,)
+        Arc length of the samples, m.
+    kappa : numpy.ndarray, shape (M,)
+        Curvature of the samples, 1/m.
+    stops : numpy.ndarray of int
+        Sample indices of turns in place (used with ``ramps``).
+    cfg : ControllerConfig
+        Cruise speed, turn radius, accel and decel.
+    ramps : bool
+        Include the stops, the goal and the acceleration ramps.
     """
-    out[O_LX], out[O_LY] = x, y
-    if st[T_PHASE] == DONE:
-        out[O_V] = out[O_W] = 0.0
-        st[T_V] = st[T_W] = 0.0
-        return
-    vs = stops[int(st[T_STOP])]
-    seg = int(st[T_SEG])
-    # 1. projection, forward from seg and not past the stop vertex
-    best, best_d, best_t = seg, 1e300, 0.0
-    j = seg
-    while j < vs:
-        ax, ay = pts[j, 0], pts[j, 1]
-        ex, ey = pts[j + 1, 0] - ax, pts[j + 1, 1] - ay
-        ll = ex * ex + ey * ey
-        t = ((x - ax) * ex + (y - ay) * ey) / ll
-        tc = min(max(t, 0.0), 1.0)
-        if j == vs - 1:
-            tc = max(t, 0.0)  # past the stop vertex counts as negative distance to go
-        dx, dy = x - ax - tc * ex, y - ay - tc * ey
-        d = dx * dx + dy * dy
-        if d < best_d:
-            best, best_d, best_t = j, d, tc
-        if cum[j] > cum[seg] + 2.0 * p[K_LMAX] + 1.0:
-            break
-        j += 1
-    seg = best
-    st[T_SEG] = seg
-    s_r = cum[seg] + best_t * (cum[seg + 1] - cum[seg])
-    out[O_S] = s_r
-    d_stop = cum[vs] - s_r
-    if st[T_PHASE] == TRACK and d_stop <= p[K_TOL]:
-        if vs == len(pts) - 1:
-            st[T_PHASE] = DONE
-            out[O_V] = out[O_W] = 0.0
-            st[T_V] = st[T_W] = 0.0
-            return
-        st[T_PHASE] = ROTATE
-    if st[T_PHASE] == ROTATE:
-        err = _wrap(hdg[vs] - th)
-        if abs(err) < p[K_HTOL]:
-            st[T_PHASE] = TRACK
-            st[T_STOP] += 1.0
-            st[T_SEG] = seg = vs
+    v = np.full(len(s), cfg.cruise_speed)
+    if cfg.min_turn_radius > 0.0:
+        v = v / np.maximum(1.0, np.abs(kappa) * cfg.min_turn_radius)
+    ds = np.diff(s)
+    if ramps:
+        v[np.asarray(stops, dtype=np.int64)] = 0.0
+        v[0] = v[-1] = 0.0
+        for i in range(1, len(v)):
+            v[i] = min(v[i], math.sqrt(v[i - 1] ** 2 + 2.0 * cfg.accel * ds[i - 1]))
+    for i in range(len(v) - 2, -1, -1):
+        v[i] = min(v[i], math.sqrt(v[i + 1] ** 2 + 2.0 * cfg.decel * ds[i]))
+    return v
+
+
+class PurePursuit:
+    """Regulated pure pursuit along a reference (module docstring).
+
+    Parameters
+    ----------
+    reference : ReferencePath
+        The path; with ``corners = "stop-turn"`` only its positions are used (as a polyline).
+    config : ControllerConfig
+    dt : float, optional
+        Control period in s (default ``1 / config.control_rate``).
+
+    Examples
+    --------
+    >>> pp = PurePursuit(reference, ControllerConfig())          # doctest: +SKIP
+    >>> cmd = pp.step(Pose(0.0, 0.0, 0.0)); cmd.v, cmd.omega     # doctest: +SKIP
+    """
+
+    def __init__(
+        self, reference: ReferencePath, config: ControllerConfig, dt: float | None = None
+    ) -> None:
+        self.config = config
+        self.dt = 1.0 / config.control_rate if dt is None else float(dt)
+        self._prm = _k.params(config, self.dt)
+        self._st = np.zeros(5)
+        self._out = np.zeros(6)
+        pts = np.column_stack((reference.x, reference.y)).astype(np.float64)
+        self.smooth = config.corners == "smooth"
+        if self.smooth:
+            self._s = np.ascontiguousarray(reference.s, dtype=np.float64)
+            self._kappa = np.ascontiguousarray(reference.curvature, dtype=np.float64)
+            stops = np.asarray(reference.stops, dtype=np.int64).reshape(-1)
+            self._stops = np.append(stops[stops < len(pts) - 1], len(pts) - 1).astype(np.int64)
+            self._args = (pts, self._s, np.ascontiguousarray(reference.heading, dtype=np.float64),
+                          self._kappa, speed_profile(self._s, self._kappa, self._stops, config),
+                          self._stops)  # fmt: skip
+            self.points = pts
         else:
-            w = _rotate(err, st[T_W], p)
-            out[O_V], out[O_W] = 0.0, w
-            out[O_LX], out[O_LY] = pts[vs, 0], pts[vs, 1]
-            st[T_V], st[T_W] = 0.0, w
-            return
-        vs = stops[int(st[T_STOP])]
-        d_stop = cum[vs] - s_r
-    # 2. lookahead and carrot
-    v_prev = st[T_V]
-    L = min(max(p[K_LT] * abs(v_prev), p[K_LMIN]), p[K_LMAX])
-    out[O_L] = L
-    s_t = s_r + L
-    if s_t >= cum[vs]:
-        k = vs - 1
-    else:
-        k = seg
-        while cum[k + 1] < s_t:
-            k += 1
-    f = s_t - cum[k]
-    tx = pts[k, 0] + f * math.cos(hdg[k])
-    ty = pts[k, 1] + f * math.sin(hdg[k])
-    out[O_LX], out[O_LY] = tx, ty
-    # 3. curvature
-    kappa = curvature(x, y, th, tx, ty)
-    # 4. speed
-    v = p[K_CRUISE]
-    if p[K_RMIN] > 0.0 and abs(kappa) * p[K_RMIN] > 1.0:
-        v /= abs(kappa) * p[K_RMIN]
-    horizon = p[K_CRUISE] ** 2 / (2.0 * p[K_DEC]) + p[K_LMAX]
-    j = seg
-    while j < vs and cum[j] < s_r + horizon:
-        if j > 0 and vlim[j] < 1e300:
-            ds = cum[j] - s_r
-            if ds > 0.0:
-                v = min(v, math.sqrt(vlim[j] ** 2 + 2.0 * p[K_DEC] * ds))
-            elif ds > -L:
-                v = min(v, vlim[j])
-        j += 1
-    v = min(v, max(p[K_CREEP], math.sqrt(2.0 * p[K_DEC] * max(d_stop, 0.0))))
-    v = min(v, v_prev + p[K_ACC] * p[K_DT])
-    w = v * kappa
-    if abs(w) > p[K_YAW]:
-        w = math.copysign(p[K_YAW], w)
-        v = w / kappa
-    out[O_V], out[O_W] = v, w
-    st[T_V], st[T_W] = v, w
+            path = TrackPath.from_waypoints(pts, config)
+            self._s, self._stops = path.cum, path.stops
+            self._args = (path.points, path.cum, path.heading, path.vlim, path.stops)
+            self.points = path.points
 
+    @property
+    def length(self) -> float:
+        """Arc length of the path followed, m."""
+        return float(self._s[-1])
 
-def tracker_state() -> NDArray[np.float64]:
-    """A fresh tracker state for :func:`pursue` (first segment, tracking)."""
-    return np.zeros(5)
+    @property
+    def n_stops(self) -> int:
+        """Turns in place on the way (the goal not counted)."""
+        return len(self._stops) - 1
+
+    @property
+    def done(self) -> bool:
+        """True once the robot has stopped at the goal."""
+        return self._st[_k.T_PHASE] == _k.DONE
+
+    def planned_speed(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Arc length (m) and planned speed (m/s, :func:`speed_profile` with ramps) per vertex."""
+        if self.smooth:
+            return self._s, speed_profile(self._s, self._kappa, self._stops, self.config, True)
+        v = speed_profile(self._s, np.zeros(len(self._s)), self._stops, self.config, True)
+        return self._s, v
+
+    def step(self, pose: Pose) -> Command:
+        """One control tick from the believed pose; returns the command."""
+        x, y, h = pose
+        if self.smooth:
+            _k.reference_step(*self._args, self._st, x, y, h, self._prm, self._out)
+        else:
+            _k.polyline_step(*self._args, self._st, x, y, h, self._prm, self._out)
+        o = self._out
+        return Command(o[0], o[1], o[2], o[3], o[4], o[5])
 
 
 def wheel_setpoints(

@@ -1,14 +1,18 @@
-"""Closed loop: regulated pure pursuit + wheel PI driving the simulated robot along a plan.
+"""Closed loop: regulated pure pursuit + wheel PI driving the simulated robot along a reference.
 
-The robot starts on ``waypoints[0]`` facing ``waypoints[1]``. Pure pursuit runs at
-``controller.control_rate`` on the pose (plus the configured sensor noise), the wheel PI at
-the physics rate inside :meth:`sim.Simulator.run_kernel`. A run ends when the robot has stopped
-at the goal or at the time limit ::
+The robot starts on the reference's first sample facing along it. Pure pursuit
+(:class:`~controller.pursuit.PurePursuit`) runs at ``controller.control_rate`` on the pose
+the controller believes: the true pose, or with ``[sensing] profile = "realistic"`` a
+sampled, noisy and delayed measurement carried forward to now by the
+:class:`~controller.compensation.LatencyCompensator` (``sensing.compensate``), plus the
+``[faults]`` pose noise. The wheel PI runs at the physics rate inside one compiled kernel per
+physics step (:func:`pi_drive_step`); the seam between Python and that kernel is the
+:class:`~controller.pid.WheelPI` state vector. A run ends when the robot has stopped at the
+goal or at the time limit ::
 
-    time_limit = time_limit_factor * (path_length / cruise_speed + 2 s * stops) + 10 s
+    time_limit = time_limit_factor * (path_length / cruise_speed + 2 s * (stops + 1)) + 10 s
 
-(``stops``: sharp corners taken stop-and-turn, plus the goal); a run that hits the limit has
-``reached_goal = False``.
+(``stops``: turns in place on the way); a run that hits the limit has ``reached_goal = False``.
 """
 
 from __future__ import annotations
@@ -19,28 +23,18 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from antpath.controller.compensation import LatencyCompensator
 from antpath.controller.config import ControllerConfig
 from antpath.controller.design import MotorModel, design_pi
 from antpath.controller.metrics import TrackingMetrics, cross_track, tracking_metrics
-from antpath.controller.pid import C_SP_L, C_SP_R, PIGains, pi_step
-from antpath.controller.pursuit import (
-    DONE,
-    K_DT,
-    O_LX,
-    O_LY,
-    O_V,
-    O_W,
-    T_PHASE,
-    TrackPath,
-    pursue,
-    pursuit_params,
-    tracker_state,
-    wheel_setpoints,
-)
+from antpath.controller.pid import PIGains, WheelPI, pi_step
+from antpath.controller.pursuit import Pose, PurePursuit, ReferencePath, wheel_setpoints
+from antpath.planner.reference import Reference
 from antpath.scenarios.loader import Scenario
 from antpath.sim import RobotConfig, Simulator, WorldGeometry, world_geometry
 from antpath.sim.drive import encoder, wheel_forces
-from numpy.typing import NDArray
+from antpath.sim.sensing import PoseSensor
+from numpy.typing import ArrayLike, NDArray
 
 from antpath._numba import njit
 
@@ -63,8 +57,9 @@ class Trajectory:
     setpoint_left, setpoint_right : wheel-speed set-points, rad/s
     torque_left, torque_right : motor torques, N m
     lookahead_x, lookahead_y : pure-pursuit carrot, m
-    cross_track : distance to the planned polyline, m
+    cross_track : distance to the followed reference, m
     energy : cumulative electrical energy drawn, J
+    arc_length : arc length of the robot's projection on the reference, m
     """
 
     t: NDArray[np.float64]
@@ -83,6 +78,7 @@ class Trajectory:
     lookahead_y: NDArray[np.float64]
     cross_track: NDArray[np.float64]
     energy: NDArray[np.float64]
+    arc_length: NDArray[np.float64]
 
     def arrays(self) -> dict[str, NDArray[np.float64]]:
         """The arrays by name."""
@@ -98,7 +94,8 @@ class DriveResult:
     trajectory : Trajectory
     metrics : TrackingMetrics
     waypoints : numpy.ndarray, shape (N, 2)
-        The polyline that was tracked, m.
+        The path that was followed (the smoothed reference's samples, or the plan with
+        stop-turn), m.
     goal_index : int
         Sample at which the goal was reached (the last sample when it was not).
     time_limit_s : float
@@ -109,6 +106,8 @@ class DriveResult:
     wall_time_s, cpu_time_s : float
         Host wall-clock and process CPU time of the loop (not part of the deterministic
         result; on a shared machine the CPU time is the steadier figure).
+    plan : numpy.ndarray, shape (K, 2) or None
+        The grid plan the reference came from.
     """
 
     trajectory: Trajectory
@@ -120,6 +119,7 @@ class DriveResult:
     gains: PIGains | None = None
     wall_time_s: float = 0.0
     cpu_time_s: float = 0.0
+    plan: NDArray[np.float64] | None = None
 
     @property
     def real_time_factor(self) -> float:
@@ -181,70 +181,99 @@ def scenario_geometry(scenario: Scenario) -> WorldGeometry:
     )
 
 
-def time_limit(path: TrackPath, ctrl: ControllerConfig) -> float:
+def time_limit(pp: PurePursuit, ctrl: ControllerConfig) -> float:
     """Simulated seconds after which an unfinished run stops (module docstring)."""
-    return (
-        ctrl.time_limit_factor * (path.cum[-1] / ctrl.cruise_speed + 2.0 * len(path.stops)) + 10.0
-    )
+    return ctrl.time_limit_factor * (pp.length / ctrl.cruise_speed + 2.0 * (pp.n_stops + 1)) + 10.0
+
+
+def as_reference(path: ReferencePath | ArrayLike, ctrl: ControllerConfig) -> ReferencePath:
+    """A reference as given, or a polyline ``(N, 2)`` as one (sharp corners as stops)."""
+    if hasattr(path, "curvature"):
+        return path  # type: ignore[return-value]
+    return Reference.from_polyline(np.asarray(path, dtype=float), stop_angle=ctrl.corner_angle)
 
 
 def drive(
     scenario: Scenario,
-    waypoints: NDArray[np.float64],
+    reference: ReferencePath | ArrayLike,
     rng: np.random.Generator,
     progress: ProgressFn | None = None,
+    plan: ArrayLike | None = None,
 ) -> DriveResult:
-    """Drive the simulated robot along ``waypoints`` and measure the tracking.
+    """Drive the simulated robot along a reference and measure the tracking.
 
     Parameters
     ----------
     scenario : Scenario
-        Map, ``[robot]``, ``[controller]`` and ``[faults]``.
-    waypoints : numpy.ndarray, shape (N, 2)
-        The planned polyline in metres (N >= 2 distinct points).
+        Map, ``[robot]``, ``[controller]``, ``[faults]`` and ``[sensing]``.
+    reference : ReferencePath or numpy.ndarray
+        What the controller follows: the smoothed reference (``planner.Reference``) or, for
+        ``corners = "stop-turn"``, the plan as a polyline. An ``(N, 2)`` array is taken as a
+        polyline whose corners of at least ``corner_angle`` are stops.
     rng : numpy.random.Generator
-        Source of the pose noise (unused without noise).
+        Source of the sensing and fault noise (unused without noise).
     progress : callable, optional
         ``progress(sim_time_s, time_limit_s)``, called about once per simulated second.
+    plan : numpy.ndarray, shape (N, 2), optional
+        The grid plan, for ``plan_deviation_max_m`` (default: the reference itself).
 
     Returns
     -------
     DriveResult
     """
     robot, ctrl, faults = scenario.robot, scenario.controller, scenario.faults
-    path = TrackPath.from_waypoints(waypoints, ctrl)
-    x0, y0 = path.points[0]
-    sim = Simulator(robot, scenario_geometry(scenario), faults, (x0, y0, path.heading[0]))
-    gains = wheel_gains(robot, ctrl)
-    cbuf = gains.buffer()
+    ref = as_reference(reference, ctrl)
     substeps = max(1, round(robot.physics_rate / ctrl.control_rate))
     dt_c = substeps * robot.dt
-    limit = time_limit(path, ctrl)
+    pp = PurePursuit(ref, ctrl, dt=dt_c)
+    path = pp.points
+    h0 = float(ref.heading[0]) if len(ref.stops) and ref.stops[0] == 0 else None
+    if h0 is None:
+        d = path[1] - path[0]
+        h0 = math.atan2(d[1], d[0])
+    sim = Simulator(robot, scenario_geometry(scenario), faults, (path[0, 0], path[0, 1], h0))
+    gains = wheel_gains(robot, ctrl)
+    pi = WheelPI(gains)
+    limit = time_limit(pp, ctrl)
     n_max = math.ceil((limit + SETTLE_TIME) / dt_c) + 1
-    rec = np.zeros((15, n_max))
-    prm = pursuit_params(ctrl)
-    prm[K_DT] = dt_c
-    st, out = tracker_state(), np.zeros(6)
-    pts, cum, hdg, vlim, stops = path.points, path.cum, path.heading, path.vlim, path.stops
+    rec = np.zeros((16, n_max))
     b, r = 0.5 * robot.track, robot.wheel_radius
     v_wheel = WHEEL_SPEED_FRACTION * robot.top_speed
     sig_p, sig_h = faults.position_noise, faults.heading_noise
     noisy = sig_p > 0.0 or sig_h > 0.0
+    sensing = scenario.sensing
+    sensor = None if sensing.ideal else PoseSensor(sensing, rng)
+    latency = sensing.values()[3]
+    comp = LatencyCompensator(latency) if sensor is not None and sensing.compensate else None
     goal_k, next_report = -1, 0.0
     wall0, cpu0 = time.perf_counter(), time.process_time()
     k = 0
+    cmd_v = cmd_w = cmd_lx = cmd_ly = cmd_s = 0.0
     for k in range(n_max):
         s = sim.state()
         if progress is not None and s.t >= next_report:
             progress(s.t, limit)
             next_report += PROGRESS_EVERY
         xo, yo, ho = s.x, s.y, s.heading
+        seen = True
+        if sensor is not None:
+            m = sensor.observe(s.t, xo, yo, ho)
+            if comp is not None:
+                comp.record(s.t, r * 0.5 * (s.wheel_left + s.wheel_right),
+                            r * (s.wheel_right - s.wheel_left) / robot.track)  # fmt: skip
+            if m is None:
+                seen = False
+            elif comp is not None:
+                xo, yo, ho = comp.predict(Pose(m[1], m[2], m[3]), m[0], s.t)
+            else:
+                xo, yo, ho = m[1], m[2], m[3]
         if noisy:
             n = rng.standard_normal(3)
             xo, yo, ho = xo + sig_p * n[0], yo + sig_p * n[1], ho + sig_h * n[2]
-        pursue(pts, cum, hdg, vlim, stops, st, xo, yo, ho, prm, out)
-        wl, wr = wheel_setpoints(out[O_V], out[O_W], b, r, v_wheel)
-        cbuf[C_SP_L], cbuf[C_SP_R] = wl, wr
+        if seen:
+            cmd_v, cmd_w, cmd_lx, cmd_ly, _, cmd_s = pp.step(Pose(xo, yo, ho))
+        wl, wr = wheel_setpoints(cmd_v, cmd_w, b, r, v_wheel)
+        pi.set_setpoints(wl, wr)
         rec[:, k] = (
             s.t,
             s.x,
@@ -258,11 +287,12 @@ def drive(
             wr,
             s.torque_left,
             s.torque_right,
-            out[O_LX],
-            out[O_LY],
+            cmd_lx,
+            cmd_ly,
             s.energy,
+            cmd_s,
         )
-        if st[T_PHASE] == DONE:
+        if pp.done:
             if goal_k < 0:
                 goal_k = k
             stopped = abs(s.v) < STOPPED_SPEED and abs(s.omega) < STOPPED_SPEED
@@ -270,7 +300,7 @@ def drive(
                 break
         elif s.t >= limit:
             break
-        sim.run_kernel(substeps, pi_drive_step, cbuf)
+        sim.run_kernel(substeps, pi_drive_step, pi.buffer)
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     if progress is not None:
         progress(min(rec[0, k], limit), limit)
@@ -278,6 +308,7 @@ def drive(
     reached = goal_k >= 0
     end = goal_k if reached else k
     xy = rec[1:3].T
+    grid_plan = path if plan is None else np.asarray(plan, dtype=float).reshape(-1, 2)
     traj = Trajectory(
         t=rec[0],
         x=rec[1],
@@ -293,29 +324,37 @@ def drive(
         torque_right=rec[11],
         lookahead_x=rec[12],
         lookahead_y=rec[13],
-        cross_track=cross_track(xy, path.points),
+        cross_track=cross_track(xy, path),
         energy=rec[14],
+        arc_length=rec[15],
     )
+    s_plan, v_plan = pp.planned_speed()
+    cruise_floor = ctrl.cruise_speed * (1.0 - 1e-9)
     metrics = tracking_metrics(
         t=traj.t,
         xy=xy,
         energy=traj.energy,
-        polyline=path.points,
+        polyline=path,
         lookahead=ctrl.lookahead(ctrl.cruise_speed),
         end=end,
         reached_goal=reached,
         contacts=sim.n_contacts,
         posts=scenario.map.threats,
         post_radius=scenario.map.threat_radius,
+        speed=traj.v,
+        cruise_expected=np.interp(traj.arc_length, s_plan, v_plan) >= cruise_floor,
+        cruise=ctrl.cruise_speed,
+        plan=grid_plan,
     )
     return DriveResult(
         trajectory=traj,
         metrics=metrics,
-        waypoints=path.points,
+        waypoints=path,
         goal_index=end,
         time_limit_s=limit,
         contacts=dict(sim.contacts),
         gains=gains,
         wall_time_s=wall,
         cpu_time_s=cpu,
+        plan=grid_plan,
     )

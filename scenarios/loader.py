@@ -1,8 +1,8 @@
 """Scenario files (TOML): locate, parse, validate and turn into a planning problem.
 
 A scenario has top-level keys ``name``, ``description``, ``seed`` and the tables ``[map]``,
-``[cost]``, ``[planner]``, ``[robot]``, ``[controller]`` and ``[faults]``; every key is
-documented in the README. Bundled scenarios live in ``scenarios/data`` and can be named
+``[cost]``, ``[planner]``, ``[robot]``, ``[controller]``, ``[faults]`` and ``[sensing]``;
+every key is documented in the README. Bundled scenarios live in ``scenarios/data`` and can be named
 without their path or suffix.
 """
 
@@ -20,6 +20,7 @@ from antpath.planner import ConfigError, MapFormatError, PlannerConfig, Problem,
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
+from antpath.sim.sensing import SensingConfig
 from numpy.typing import NDArray
 
 #: Folder of the bundled scenarios.
@@ -116,6 +117,7 @@ TABLES: dict[str, type] = {
     "robot": RobotConfig,
     "controller": ControllerConfig,
     "faults": FaultConfig,
+    "sensing": SensingConfig,
 }
 TOP_LEVEL = ("name", "description", "seed", *TABLES)
 
@@ -132,7 +134,7 @@ class Scenario:
         Seed of the run's ``numpy.random.Generator``.
     source : pathlib.Path
         The scenario file.
-    map, cost, planner, robot, controller, faults
+    map, cost, planner, robot, controller, faults, sensing
         The bound tables.
     blocked : numpy.ndarray of bool or None
         Occupancy mask ``(ny, nx)``, row 0 at the bottom, when ``map.occupancy`` is given.
@@ -148,6 +150,7 @@ class Scenario:
     robot: RobotConfig
     controller: ControllerConfig
     faults: FaultConfig
+    sensing: SensingConfig
     blocked: NDArray[np.bool_] | None = field(default=None, repr=False)
 
     def problem(self) -> Problem:

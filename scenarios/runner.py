@@ -1,4 +1,4 @@
-"""The composition root: scenario -> planner -> controller + sim -> metrics -> outputs.
+"""The composition root: scenario -> planner (+ smoothing) -> controller + sim -> metrics.
 
 This is the only module that wires the packages together; each library package stays
 ignorant of the others' internals (the planner knows nothing of pymunk or rerun, the
@@ -7,12 +7,22 @@ controller sees robot states, not bodies).
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from antpath.planner import ConfigError, Graph, PlanResult, build_graph
+from antpath.planner import (
+    ConfigError,
+    Graph,
+    PlanResult,
+    Reference,
+    Smoothed,
+    SmoothingConfig,
+    build_graph,
+    smooth,
+)
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario
 
@@ -22,6 +32,9 @@ ProgressFn = Callable[[float, float], None]
 
 #: Most pheromone snapshots a run keeps for its recording.
 MAX_SNAPSHOTS = 100
+#: Clearance kept beyond the robot's footprint (half its diagonal) by the smoothed path, m:
+#: room for the tracking error.
+FOOTPRINT_MARGIN = 0.05
 
 
 def rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
@@ -83,6 +96,29 @@ def plan_scenario(
     return graph, result
 
 
+def smoothing_config(scenario: Scenario) -> SmoothingConfig:
+    """Smoothing for a scenario's robot: its turn radius and footprint (+ a margin)."""
+    r = scenario.robot
+    return SmoothingConfig(
+        min_turn_radius=scenario.controller.min_turn_radius,
+        footprint_radius=0.5 * math.hypot(r.length, r.width) + FOOTPRINT_MARGIN,
+    )
+
+
+def smooth_plan(scenario: Scenario, graph: Graph, plan: PlanResult) -> Smoothed | None:
+    """The smoothed plan (None without a path)."""
+    if not plan.solved:
+        return None
+    return smooth(graph, plan.waypoints, smoothing_config(scenario))
+
+
+def reference_for(scenario: Scenario, plan: PlanResult, smoothed: Smoothed | None) -> Reference:
+    """What the controller follows: the smoothed reference, or the plan with stop-turn."""
+    if scenario.controller.corners == "smooth" and smoothed is not None:
+        return smoothed.reference
+    return Reference.from_polyline(plan.waypoints)
+
+
 @dataclass(frozen=True, eq=False)
 class RunResult:
     """Everything one run produced.
@@ -94,20 +130,30 @@ class RunResult:
     plan : PlanResult
     drive : DriveResult or None
         The closed-loop simulation (None when the plan has no path or simulation was off).
+    smoothed : Smoothed or None
+        The smoothed plan (None without a path).
     """
 
     scenario: Scenario
     graph: Graph
     plan: PlanResult
     drive: Any = None
+    smoothed: Smoothed | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary: scenario identification, plan and tracking figures."""
         s = self.scenario
+        plan = self.plan.to_dict()
+        sm = self.smoothed
+        if sm is not None:
+            plan["smoothed_length"] = float(sm.length)
+            plan["smoothed_cost"] = float(sm.cost)
+            plan["smoothing"] = {"corners": sm.corners, "slowed": sm.slowed, "sharp": sm.sharp}
         out: dict[str, Any] = {
-            "scenario": {"name": s.name, "seed": s.seed, "source": str(s.source)},
-            "plan": self.plan.to_dict(),
-        }
+            "scenario": {"name": s.name, "seed": s.seed, "source": str(s.source),
+                         "corners": s.controller.corners, "sensing": s.sensing.profile},
+            "plan": plan,
+        }  # fmt: skip
         if self.drive is not None:
             out["tracking"] = self.drive.metrics.to_dict()
         return out
@@ -123,10 +169,22 @@ def run_scenario(
 ) -> RunResult:
     """Plan and (when a path exists) drive the robot along it, headless."""
     graph, result = plan_scenario(scenario, snapshots=snapshots, progress=plan_progress)
+    smoothed = smooth_plan(scenario, graph, result)
     drive = None
     if simulate and result.solved:
-        from antpath.scenarios.closed_loop import drive as drive_fn
+        drive = drive_plan(scenario, result, smoothed, progress=drive_progress)
+    return RunResult(scenario=scenario, graph=graph, plan=result, drive=drive, smoothed=smoothed)
 
-        _, sim_rng = rngs(scenario.seed)
-        drive = drive_fn(scenario, result.waypoints, sim_rng, progress=drive_progress)
-    return RunResult(scenario=scenario, graph=graph, plan=result, drive=drive)
+
+def drive_plan(
+    scenario: Scenario,
+    plan: PlanResult,
+    smoothed: Smoothed | None,
+    progress: ProgressFn | None = None,
+) -> Any:
+    """Drive the robot along a solved plan (smoothed or stop-turn) with the simulation seed."""
+    from antpath.scenarios.closed_loop import drive as drive_fn
+
+    _, sim_rng = rngs(scenario.seed)
+    ref = reference_for(scenario, plan, smoothed)
+    return drive_fn(scenario, ref, sim_rng, progress=progress, plan=plan.waypoints)

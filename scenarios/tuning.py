@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 from antpath.controller.design import predict, step_figures
-from antpath.controller.pid import C_SP_L, C_SP_R
+from antpath.controller.pid import WheelPI
 from antpath.scenarios.closed_loop import motor_model, pi_drive_step, wheel_gains
 from antpath.scenarios.loader import Scenario
 from antpath.sim import FaultConfig, Simulator, world_geometry
@@ -53,7 +53,7 @@ def measure_step(scenario: Scenario, turn: bool = False) -> dict[str, Any]:
     length = 2.0 * (SETTLE + HORIZON) * (BASE_SPEED + STEP_SPEED) + 10.0
     geom = world_geometry(1.0, (0.0, 0.0), (11, math.ceil(length)), np.zeros((0, 2)), 0.0, None)
     sim = Simulator(robot, geom, FaultConfig(), (2.0, 5.0, 0.0))
-    cbuf = gains.buffer()
+    pi = WheelPI(gains)
     w0 = BASE_SPEED / robot.wheel_radius
     w1 = (BASE_SPEED + STEP_SPEED) / robot.wheel_radius
     sign = -1.0 if turn else 1.0
@@ -62,16 +62,16 @@ def measure_step(scenario: Scenario, turn: bool = False) -> dict[str, Any]:
         wl, wr = sim.wheel_speeds()
         return 0.5 * (sign * wl + wr)
 
-    cbuf[C_SP_L], cbuf[C_SP_R] = sign * w0, w0
-    sim.run_kernel(round(SETTLE / robot.dt), pi_drive_step, cbuf)
+    pi.set_setpoints(sign * w0, w0)
+    sim.run_kernel(round(SETTLE / robot.dt), pi_drive_step, pi.buffer)
     y0 = speed()
-    cbuf[C_SP_L], cbuf[C_SP_R] = sign * w1, w1
+    pi.set_setpoints(sign * w1, w1)
     n = round(HORIZON / robot.dt) + 1
     y = np.empty(n)
     y[0] = y0
     peak_torque = 0.0
     for i in range(1, n):
-        sim.run_kernel(1, pi_drive_step, cbuf)
+        sim.run_kernel(1, pi_drive_step, pi.buffer)
         y[i] = speed()
         s = sim.state()
         peak_torque = max(peak_torque, abs(s.torque_left), abs(s.torque_right))

@@ -25,6 +25,10 @@ KEYS = {
     "min_clearance_m",
     "contacts",
     "reached_goal",
+    "speed_deviation",
+    "plan_deviation_max_m",
+    "corner_overshoot_m",
+    "time_overhead",
 }
 
 
@@ -83,3 +87,48 @@ def test_min_clearance_to_post_surface() -> None:
         1.7
     )
     assert min_clearance([[0.0, 0.0]], np.zeros((0, 2)), 0.3) == math.inf
+
+
+def test_speed_deviation_plan_deviation_and_overshoot_by_hand() -> None:
+    # a corner (0,0)-(2,0)-(2,2) turning left; the robot swings 0.1 m wide (outside, +x)
+    corner = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 2.0]])
+    xy = np.array([[0.0, 0.0], [1.0, 0.0], [2.05, 0.05], [2.1, 0.6], [2.0, 1.5], [2.0, 2.0]])
+    t = np.arange(6.0)
+    v = np.array([0.0, 1.0, 1.04, 0.97, 1.0, 0.0])
+    expected = np.array([False, True, True, True, True, False])
+    plan = np.array([[0.0, 0.0], [2.0, 2.0]])  # a straight plan: deviation of the corner path
+    m = tracking_metrics(t, xy, np.zeros(6), corner, 0.7, 5, True, 0, speed=v,
+                         cruise_expected=expected, cruise=1.0, plan=plan)  # fmt: skip
+    assert m.speed_deviation == pytest.approx(0.04)
+    # (2.1, 0.6) is 0.1 m outside the second segment, within 0.7 m of the corner vertex
+    assert m.corner_overshoot_m == pytest.approx(0.1)
+    # farthest from the diagonal: (2.05, 0.05) at |2.05 - 0.05| / sqrt(2)
+    assert m.plan_deviation_max_m == pytest.approx(2.0 / math.sqrt(2.0))
+    assert m.time_overhead == pytest.approx(5.0 / 4.0 - 1.0)
+
+
+def test_speed_deviation_counts_only_after_the_robot_reached_cruise() -> None:
+    line = np.array([[0.0, 0.0], [10.0, 0.0]])
+    xy = np.column_stack((np.linspace(0, 10, 5), np.zeros(5)))
+    v = np.array([0.5, 0.98, 0.995, 1.01, 0.0])
+    m = tracking_metrics(np.arange(5.0), xy, np.zeros(5), line, 0.5, 4, True, 0, speed=v,
+                         cruise_expected=np.ones(5, bool), cruise=1.0)  # fmt: skip
+    # from the first sample at >= 99 % of cruise (index 2) to the end, the last sample (0 m/s)
+    # included because it is marked as expected to be at cruise
+    assert m.speed_deviation == pytest.approx(1.0)
+    expected = np.array([True, True, True, True, False])
+    m = tracking_metrics(np.arange(5.0), xy, np.zeros(5), line, 0.5, 4, True, 0, speed=v,
+                         cruise_expected=expected, cruise=1.0)  # fmt: skip
+    assert m.speed_deviation == pytest.approx(0.01)
+
+
+def test_cross_track_on_a_long_dense_path_matches_brute_force() -> None:
+    rng = np.random.default_rng(0)
+    s = np.linspace(0, 40, 800)
+    path = np.column_stack((s, np.sin(s / 3.0)))
+    xy = path[rng.integers(0, 800, 300)] + rng.normal(0, 0.05, (300, 2))
+    a, d = path[:-1], np.diff(path, axis=0)
+    q = xy[:, None, :] - a[None]
+    tt = np.clip(np.einsum("tij,ij->ti", q, d) / np.einsum("ij,ij->i", d, d), 0, 1)
+    brute = np.min(np.hypot(*(q - tt[..., None] * d).transpose(2, 0, 1)), axis=1)
+    np.testing.assert_allclose(cross_track(xy, path), brute, atol=1e-12)
