@@ -192,6 +192,10 @@ def speed_profile(
     return v
 
 
+#: Largest arc-length step of :meth:`PurePursuit.planned_speed`, m.
+PLAN_SPACING = 0.05
+
+
 class PurePursuit:
     """Regulated pure pursuit along a reference (module docstring).
 
@@ -250,11 +254,19 @@ class PurePursuit:
         return self._st[_k.T_PHASE] == _k.DONE
 
     def planned_speed(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
-        """Arc length (m) and planned speed (m/s, :func:`speed_profile` with ramps) per vertex."""
-        if self.smooth:
-            return self._s, speed_profile(self._s, self._kappa, self._stops, self.config, True)
-        v = speed_profile(self._s, np.zeros(len(self._s)), self._stops, self.config, True)
-        return self._s, v
+        """Arc length (m) and planned speed (m/s, :func:`speed_profile` with ramps).
+
+        Sampled at most :data:`PLAN_SPACING` apart (a polyline's long segments are split).
+        """
+        s = self._s
+        n = np.maximum(1, np.ceil(np.diff(s) / PLAN_SPACING).astype(np.int64))
+        start = np.repeat(s[:-1], n)
+        step = np.repeat(np.diff(s) / n, n)
+        dense = np.append(start + step * (np.arange(n.sum()) - np.repeat(np.cumsum(n) - n, n)),
+                          s[-1])  # fmt: skip
+        kappa = np.interp(dense, s, self._kappa) if self.smooth else np.zeros(len(dense))
+        stops = np.searchsorted(dense, s[self._stops[:-1]] - 1e-9)
+        return dense, speed_profile(dense, kappa, stops, self.config, True)
 
     def step(self, pose: Pose) -> Command:
         """One control tick from the believed pose; returns the command."""

@@ -1,7 +1,8 @@
 """Tracking-regression baselines: record each bundled scenario's figures, and check them.
 
 A baseline is ``tests/baselines/<scenario>-seed<N>.json``: the plan (cost, length, node count,
-sha256 of the waypoints as little-endian float64) and the tracking figures of one headless run
+sha256 of the waypoints as little-endian float64, and the smoothed path's length and cost)
+and the tracking figures of one headless run
 of a bundled scenario with its own seed, plus the numpy / numba / pymunk versions used.
 :func:`check` runs the scenario again and compares; ``antpath baseline`` prints the result
 and ``antpath baseline --update`` rewrites the files on purpose, so that a change of figures
@@ -27,13 +28,18 @@ max_m              10 %   1e-5 m    controller, far above float effects. The 10 
 steady_state_m     10 %   1e-5 m    covers figures that are float noise themselves (a straight
 final_error_m      10 %   1e-5 m    path tracks to ~1e-17 m) and is 20x below the errors seen
 time_to_goal_s     5 %    0.05 s    quantised to the 60 Hz control period: 3 periods of slack
+speed_deviation    10 %   0.005     a fraction of cruise; 0.5 % covers the speed ripple
+plan_deviation_    10 %   1e-4 m    set by the smoothed path's shape (metres on maps)
+ max_m
 contacts           0      0         any new contact with an obstacle is a regression
 reached_goal       --     --        ``True`` -> ``False`` is a regression
 =================  =====  ========  ==========================================================
 
 Better figures pass and are reported (update the baseline to lock the gain in). The plan must
-match exactly: the same waypoint hash and node count, and cost and length within 1e-9
-relative (the planner's own pricing tolerance); anything else is "plan changed".
+match exactly: the same waypoint hash and node count, and cost, length, smoothed length and
+smoothed cost within 1e-9 relative (the planner's own pricing tolerance); anything else is
+"plan changed". Since issue 9 the tracking figures are measured to the smoothed reference the
+robot follows at constant speed (format 2).
 """
 
 from __future__ import annotations
@@ -63,11 +69,13 @@ TOLERANCES: dict[str, tuple[float, float]] = {
     "steady_state_m": (0.10, 1e-5),
     "final_error_m": (0.10, 1e-5),
     "time_to_goal_s": (0.05, 0.05),
+    "speed_deviation": (0.10, 0.005),
+    "plan_deviation_max_m": (0.10, 1e-4),
 }
 #: Relative tolerance on the plan's cost and length.
 PLAN_RTOL = 1e-9
 #: Version of the file layout.
-FORMAT = 1
+FORMAT = 2
 _LIBRARIES = ("numpy", "numba", "pymunk")
 
 
@@ -169,6 +177,8 @@ def measure(scenario: Scenario) -> dict[str, Any]:
             "length": _num(p.length),
             "nodes": len(p.nodes),
             "waypoints_sha256": waypoints_sha256(p.waypoints),
+            "smoothed_length": None if run.smoothed is None else _num(run.smoothed.length),
+            "smoothed_cost": None if run.smoothed is None else _num(run.smoothed.cost),
         },
         "tracking": None,
         "versions": versions(),
@@ -186,8 +196,8 @@ def _plan_findings(label: str, old: dict[str, Any], new: dict[str, Any]) -> list
             out.append(
                 Finding(label, f"plan.{key}", old[key], new[key], "exact", True, "plan changed")
             )
-    for key in ("cost", "length"):
-        a, b = old[key], new[key]
+    for key in ("cost", "length", "smoothed_length", "smoothed_cost"):
+        a, b = old.get(key), new.get(key)
         same = a == b or (
             a is not None and b is not None and math.isclose(a, b, rel_tol=PLAN_RTOL, abs_tol=0)
         )
@@ -304,6 +314,7 @@ def _row(fig: dict[str, Any], status: str) -> list[str]:
         f("steady_state_m", ".3g"),
         f("final_error_m", ".3g"),
         f("time_to_goal_s", ".2f"),
+        f("speed_deviation", ".3f"),
         str(t.get("contacts", "-")),
         str(t.get("reached_goal", "-")),
         status,
@@ -312,7 +323,7 @@ def _row(fig: dict[str, Any], status: str) -> list[str]:
 
 _HEADER = (
     "scenario", "cost", "nodes", "wp sha256", "rms m", "max m", "steady m", "final m",
-    "t goal s", "contacts", "reached", "status",
+    "t goal s", "v dev", "contacts", "reached", "status",
 )  # fmt: skip
 
 

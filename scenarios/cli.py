@@ -137,26 +137,29 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
-    from antpath.scenarios.report import plan_rows
-    from antpath.scenarios.runner import RunResult, plan_scenario
+    from antpath.scenarios.report import plan_rows, smoothing_line
+    from antpath.scenarios.runner import RunResult, plan_scenario, smooth_plan
 
     scenario = _load(args)
     _check_file(args.json, "--json")
     bar = Progress("planning")
     graph, result = plan_scenario(scenario, progress=bar)
     bar.close()
+    smoothed = smooth_plan(scenario, graph, result)
     print(f"scenario {scenario.name} (seed {scenario.seed})")
     print(plan_rows([result]))
+    if smoothed is not None:
+        print(smoothing_line(result, smoothed))
     if not result.solved:
         print(f"no path: {result.message}", file=sys.stderr)
     if args.json is not None:
-        write_json(args.json, RunResult(scenario, graph, result).to_dict())
+        write_json(args.json, RunResult(scenario, graph, result, smoothed=smoothed).to_dict())
         print(f"wrote {_display(args.json)}")
     return 0 if result.solved else EXIT_NO_PATH
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from antpath.scenarios.report import plan_rows, tracking_rows
+    from antpath.scenarios.report import plan_rows, smoothing_line, tracking_rows
     from antpath.scenarios.runner import run_scenario
 
     scenario = _load(args)
@@ -173,14 +176,18 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if not run.plan.solved:
         print(f"no path: {run.plan.message}; nothing written", file=sys.stderr)
         return EXIT_NO_PATH
-    print()
+    if run.smoothed is not None:
+        print(smoothing_line(run.plan, run.smoothed))
+    c, sens = scenario.controller, scenario.sensing
+    print(f"\ndriving: corners {c.corners}, sensing {sens.profile}"
+          + ("" if sens.ideal else f" (compensated: {str(sens.compensate).lower()})"))  # fmt: skip
     print(tracking_rows(run.drive.metrics.to_dict()))
     written = []
     if not args.no_record:
         from antpath.scenarios.recording import write_recording
 
         rrd = args.out / f"{scenario.name}.rrd"
-        write_recording(rrd, scenario, run.graph, run.plan, run.drive)
+        write_recording(rrd, scenario, run.graph, run.plan, run.drive, smoothed=run.smoothed)
         written.append(rrd)
     data = run.to_dict()
     written.append(write_json(args.out / f"{scenario.name}.json", data))

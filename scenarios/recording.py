@@ -19,7 +19,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 from antpath.scenarios.io import atomic_path
-from antpath.scenarios.recording_layers import log_colony, log_drive, log_world
+from antpath.scenarios.recording_layers import log_colony, log_drive, log_reference, log_world
 from numpy.typing import NDArray
 from rerun.error_utils import catch_and_log_exceptions
 
@@ -34,7 +34,8 @@ ENTITIES: dict[str, str] = {
     "world/occupancy": "blocked cells of the occupancy grid",
     "world/start": "start node (m)",
     "world/goal": "goal node (m)",
-    "world/plan": "final planned path (m)",
+    "world/plan": "final planned path (m), the grid plan of record",
+    "world/reference": "smoothed reference the robot follows (m; shortcut, rounded corners)",
     "world/aco/pheromone": "per-node pheromone, uint8 levels of its largest value (iteration)",
     "world/aco/best_path": "best-so-far path (iteration)",
     "plots/aco/best_cost": "best-so-far Eq. 1 cost (iteration)",
@@ -43,7 +44,7 @@ ENTITIES: dict[str, str] = {
     "world/robot": "robot pose: footprint box and heading arrow (sim_time)",
     "world/robot/trail": "path driven so far (sim_time)",
     "world/robot/lookahead": "pure-pursuit lookahead point (sim_time)",
-    "plots/cross_track_error": "distance from the robot to the planned path, m (sim_time)",
+    "plots/cross_track_error": "distance from the robot to the path it follows, m (sim_time)",
     "plots/speed": "robot forward speed, m/s (sim_time)",
     "plots/wheel_speed": "wheel speeds and their set-points (sim_time)",
     "plots/motor_torque": "motor torques, N m (sim_time)",
@@ -90,6 +91,7 @@ def write_recording(
     plan: Any,
     drive: Any = None,
     *,
+    smoothed: Any = None,
     app_id: str = "antpath",
     max_pheromone_bytes: int = 24 * 1024**2,
 ) -> Path:
@@ -112,6 +114,8 @@ def write_recording(
     drive : DriveResult, optional
         Closed-loop drive with a ``trajectory`` at the control rate; omitted -> no
         ``sim_time`` entities.
+    smoothed : Smoothed, optional
+        The smoothed plan; its reference is drawn beside the grid plan.
     app_id : str
         Rerun application id (the viewer groups recordings by it).
     max_pheromone_bytes : int
@@ -136,6 +140,8 @@ def write_recording(
             with catch_and_log_exceptions("antpath recording", strict=True):
                 rec.send_recording_name(f"{scenario.name} (seed {scenario.seed})")
                 log_world(rec, scenario, graph, plan)
+                if smoothed is not None:
+                    log_reference(rec, smoothed)
                 log_colony(rec, graph, plan, max_pheromone_bytes)
                 if drive is not None:
                     log_drive(rec, scenario, drive)

@@ -22,6 +22,7 @@ ORDER = {
     "occupancy": -20.0,
     "safety": 10.0,
     "plan": 20.0,
+    "reference": 22.0,
     "best_path": 25.0,
     "trail": 30.0,
     "threats": 40.0,
@@ -209,6 +210,23 @@ def log_world(rec: rr.RecordingStream, scenario: Any, graph: Any, plan: Any) -> 
             ),
             static=True,
         )
+
+
+def log_reference(rec: rr.RecordingStream, smoothed: Any) -> None:
+    """Static: the smoothed reference (shortcut and rounded corners) beside the grid plan."""
+    ref = smoothed.reference
+    rec.log(
+        "world/reference",
+        rr.LineStrips2D(
+            [np.column_stack((ref.x, ref.y))],
+            radii=0.08,
+            colors=[80, 255, 120],
+            labels=f"smoothed ({smoothed.length:.1f} m, {smoothed.slowed} slowed, "
+            f"{smoothed.sharp} sharp)",
+            draw_order=ORDER["reference"],
+        ),
+        static=True,
+    )
 
 
 def _scalars(

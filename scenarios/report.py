@@ -53,6 +53,16 @@ def plan_rows(plans: Sequence[PlanResult]) -> str:
     return table(rows, header)
 
 
+def smoothing_line(plan: PlanResult, smoothed: Any) -> str:
+    """One line on the smoothed path: length and cost beside the plan's, corner counts."""
+    saved = plan.length - smoothed.length
+    return (
+        f"smoothed: length {smoothed.length:.2f} m ({saved:.2f} m shorter than the plan), "
+        f"cost {smoothed.cost:.4f} (plan {plan.cost:.4f}); {smoothed.corners} corners rounded, "
+        f"{smoothed.slowed} tighter than the turn radius (slowed), {smoothed.sharp} kept sharp"
+    )
+
+
 def tracking_rows(metrics: dict[str, Any]) -> str:
     """Two-column table of the tracking figures (``TrackingMetrics.to_dict()``)."""
     labels = {
@@ -66,6 +76,10 @@ def tracking_rows(metrics: dict[str, Any]) -> str:
         "min_clearance_m": ("min clearance to a post", 1, "m"),
         "contacts": ("contacts", 1, ""),
         "reached_goal": ("goal reached", 1, ""),
+        "speed_deviation": ("speed deviation from cruise", 100, "%"),
+        "plan_deviation_max_m": ("max distance from the grid plan", 1, "m"),
+        "corner_overshoot_m": ("corner overshoot", 1000, "mm"),
+        "time_overhead": ("time over length / cruise", 100, "%"),
     }
     rows = []
     for key, value in metrics.items():

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 from antpath.planner import Problem, build_graph, path_cost, solve_exact
-from antpath.planner.clothoid import clothoid_pair, unit_tangent_length
+from antpath.planner.clothoid import RAMP_TURN, clothoid_pair, unit_length, unit_tangent_length
 from antpath.planner.reference import Reference
 from antpath.planner.smoothing import SmoothingConfig, simplify, smooth
 from hypothesis import HealthCheck, given, settings
@@ -22,18 +22,24 @@ from scipy.special import fresnel
 
 
 def fresnel_tangent_length(theta: float) -> float:
-    """``X + Y tan(theta / 2)`` of the unit pair, from the Fresnel integrals.
+    """``X + Y tan(theta / 2)`` of the unit curve's midpoint, from the Fresnel integrals.
 
-    The first clothoid has heading ``u^2 / (2 L)`` with ``L = theta``; substituting
-    ``u = sqrt(pi L) t`` gives ``X = sqrt(pi L) C(z)``, ``Y = sqrt(pi L) S(z)``,
-    ``z = sqrt(L / pi)`` (scipy's ``fresnel`` uses ``cos(pi t^2 / 2)``).
+    The clothoid (length ``lc = min(theta, RAMP_TURN)`` at kappa = 1) has heading
+    ``u^2 / (2 lc)``; substituting ``u = sqrt(pi lc) t`` gives ``X = sqrt(pi lc) C(z)``,
+    ``Y = sqrt(pi lc) S(z)``, ``z = sqrt(lc / pi)`` (scipy's ``fresnel`` uses
+    ``cos(pi t^2 / 2)``); then a unit arc from heading ``lc / 2`` to ``theta / 2``.
     """
-    scale = math.sqrt(math.pi * theta)
-    s, c = fresnel(math.sqrt(theta / math.pi))
-    return scale * (c + s * math.tan(0.5 * theta))
+    lc = min(theta, RAMP_TURN)
+    scale = math.sqrt(math.pi * lc)
+    s, c = fresnel(math.sqrt(lc / math.pi))
+    x, y = scale * c, scale * s
+    a0, a1 = 0.5 * lc, 0.5 * theta
+    x += math.sin(a1) - math.sin(a0)
+    y += math.cos(a0) - math.cos(a1)
+    return x + y * math.tan(0.5 * theta)
 
 
-@pytest.mark.parametrize("theta", [0.1, math.pi / 4, math.pi / 2, 2.0, 2.6])
+@pytest.mark.parametrize("theta", [0.1, 0.5, math.pi / 4, math.pi / 2, 2.0, 2.6])
 def test_tangent_length_matches_the_fresnel_integrals(theta: float) -> None:
     assert unit_tangent_length(theta) == pytest.approx(fresnel_tangent_length(theta), rel=1e-9)
 
@@ -46,7 +52,11 @@ def test_clothoid_pair_ends_on_the_outgoing_line_with_its_heading() -> None:
     assert h[-1] == pytest.approx(theta, abs=1e-12)
     assert k.max() == pytest.approx(kappa, rel=1e-12) and k[0] == k[-1] == pytest.approx(0.0)
     chords = np.hypot(np.diff(x), np.diff(y)).sum()
-    assert chords == pytest.approx(2 * theta / kappa, rel=1e-4)  # arc length 2 theta / kappa
+    # arc length: (theta + RAMP_TURN) / kappa (clothoids turning RAMP_TURN, arc the rest)
+    assert unit_length(theta) == pytest.approx(theta + RAMP_TURN)
+    assert chords == pytest.approx((theta + RAMP_TURN) / kappa, rel=1e-4)
+    arc = np.isclose(k, kappa)
+    assert h[arc].min() == pytest.approx(RAMP_TURN / 2, abs=0.02)  # the arc starts there
 
 
 def l_shape_graph(blocked: np.ndarray | None = None, threat=(5.0, 5.0)) -> tuple:
@@ -63,16 +73,16 @@ def test_an_l_corner_is_rounded_at_the_turn_radius_with_the_hand_worked_length()
     graph, plan = l_shape_graph()
     sm = smooth(graph, plan, SmoothingConfig(min_turn_radius=1.0, spacing=0.05))
     ref = sm.reference
-    t = fresnel_tangent_length(math.pi / 2)  # 1.8701 m at kappa = 1
+    t = fresnel_tangent_length(math.pi / 2)  # 1.2599 m at kappa = 1
     assert (sm.corners, sm.slowed, sm.sharp) == (1, 0, 0)
-    # two straights of 10 - T and the pair's arc 2 * (pi / 2) / 1; chords are ~3e-4 m shorter
-    assert ref.length == pytest.approx(20.0 - 2.0 * t + math.pi, abs=5e-4)
+    # two straights of 10 - T and the curve, pi / 2 + RAMP_TURN long; chords a little shorter
+    assert ref.length == pytest.approx(20.0 - 2.0 * t + math.pi / 2 + RAMP_TURN, abs=5e-4)
     assert np.abs(ref.curvature).max() == pytest.approx(1.0, rel=1e-12)
     ds = np.diff(ref.s)
     assert ds.max() <= 0.05 + 1e-12
-    assert np.all(np.abs(np.diff(ref.heading)) <= 1.0 * ds + 1e-9)  # tangent continuous
+    assert np.all(np.abs(np.diff(ref.heading)) <= 1.001 * ds)  # tangent continuous
     # and curvature (arc steps are chords + ~1e-4 relative)
-    assert np.all(np.abs(np.diff(ref.curvature)) <= 1.001 * ds / (math.pi / 2))
+    assert np.all(np.abs(np.diff(ref.curvature)) <= 1.001 * ds / RAMP_TURN)
     assert ref.heading[-1] == pytest.approx(math.pi / 2)
     chords = np.hypot(np.diff(ref.x), np.diff(ref.y))
     np.testing.assert_allclose(np.diff(ref.s), chords, rtol=1e-12)

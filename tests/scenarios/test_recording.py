@@ -9,7 +9,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 from antpath.planner import History, PheromoneSnapshots, PlanResult, build_graph, load_map
-from antpath.scenarios import closed_loop
+from antpath.scenarios import closed_loop, runner
 from antpath.scenarios import recording as recording
 from antpath.scenarios.loader import load_scenario
 from antpath.scenarios.recording import ENTITIES, read_recording_summary, write_recording
@@ -70,9 +70,16 @@ def table1():
 @pytest.fixture(scope="module")
 def table1_rrd(table1, tmp_path_factory):
     sc, graph, plan = table1
-    drive = closed_loop.drive(sc, plan.waypoints, np.random.default_rng(1))
+    smoothed = runner.smooth_plan(sc, graph, plan)
+    ref = runner.reference_for(sc, plan, smoothed)
+    drive = closed_loop.drive(sc, ref, np.random.default_rng(1), plan=plan.waypoints)
     path = write_recording(
-        tmp_path_factory.mktemp("rec") / "paper_table1.rrd", sc, graph, plan, drive
+        tmp_path_factory.mktemp("rec") / "paper_table1.rrd",
+        sc,
+        graph,
+        plan,
+        drive,
+        smoothed=smoothed,
     )
     return path, drive, plan
 
@@ -92,6 +99,7 @@ def test_entities_and_timelines(table1_rrd):
         "world/start",
         "world/goal",
         "world/plan",
+        "world/reference",
     ):
         assert static in s["static"]
         assert static not in s["rows"]  # static only

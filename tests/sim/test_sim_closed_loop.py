@@ -81,8 +81,8 @@ def test_wheel_step_on_the_pymunk_robot_matches_the_design() -> None:
 def test_trajectory_is_identical_across_processes() -> None:
     code = (
         "import hashlib, numpy as np\n"
-        "from scenarios.closed_loop import drive\n"
-        "from scenarios.loader import load_scenario\n"
+        "from antpath.scenarios.closed_loop import drive\n"
+        "from antpath.scenarios.loader import load_scenario\n"
         "sc = load_scenario('paper_table1', overrides=['faults.heading_noise=0.01'])\n"
         "p = np.array([[0, 0], [4, 0], [4, 4], [8, 8]], float)\n"
         "r = drive(sc, p, np.random.default_rng(3))\n"
@@ -99,22 +99,61 @@ def test_trajectory_is_identical_across_processes() -> None:
     assert len(out) == 1
 
 
-@pytest.mark.slow
-def test_bundled_scenario_plan_is_tracked_without_contact() -> None:
-    from antpath.scenarios.runner import plan_scenario, rngs
+def test_constant_speed_on_the_smoothed_table1_plan() -> None:
+    # issue 9: smoothed corners at cruise; targets of the issue, ideal sensing
+    from antpath.scenarios.runner import run_scenario
 
     sc = load_scenario("paper_table1", overrides=["cost.weight=0.99"])
-    _, plan = plan_scenario(sc)
-    res = drive(sc, plan.waypoints, rngs(sc.seed)[1])
-    m = res.metrics
+    run = run_scenario(sc, snapshots=False)
+    m, c = run.drive.metrics, sc.controller
+    assert run.smoothed.corners >= 1 and run.smoothed.cost <= run.plan.cost
     assert m.reached_goal and m.contacts == 0
-    assert m.rms_m <= 0.030 and m.max_m <= 0.150 and m.steady_state_m <= 0.002
-    assert m.final_error_m <= 0.010
+    assert m.speed_deviation <= 0.05
+    assert m.rms_m <= 0.005 and m.max_m <= 0.030
+    ramps = c.cruise_speed / (2 * c.accel) + c.cruise_speed / (2 * c.decel)
+    assert m.time_to_goal_s <= 1.05 * m.distance_m / c.cruise_speed + ramps
+    # against the grid plan the robot is off by the shortcut and the rounding, not by mm
+    assert m.plan_deviation_max_m > 10 * m.max_m
+
+
+def test_latency_compensation_beats_the_raw_delayed_pose() -> None:
+    from antpath.scenarios.runner import run_scenario
+
+    sets = ["cost.weight=0.99", "sensing.profile='realistic'"]
+    on = run_scenario(load_scenario("paper_table1", sets), snapshots=False).drive.metrics
+    off = run_scenario(
+        load_scenario("paper_table1", [*sets, "sensing.compensate=false"]), snapshots=False
+    ).drive.metrics
+    assert on.reached_goal and off.reached_goal and on.contacts == off.contacts == 0
+    assert on.rms_m < off.rms_m and on.max_m < off.max_m
+    assert on.rms_m <= 0.020 and on.max_m <= 0.060 and on.final_error_m <= 0.030
+
+
+def test_stop_turn_keeps_the_grid_plan() -> None:
+    sc = load_scenario("paper_table1", overrides=["controller.corners='stop-turn'"])
+    res = drive(sc, GRID_PATH, np.random.default_rng(0))
+    np.testing.assert_array_equal(res.waypoints, GRID_PATH)
+    assert res.metrics.reached_goal and res.metrics.max_m <= 0.005
+    assert res.metrics.speed_deviation <= 0.05  # where it is planned to cruise, it does
+
+
+@pytest.mark.slow
+def test_bundled_scenario_plan_is_tracked_without_contact() -> None:
+    from antpath.scenarios.runner import run_scenario
+
+    sc = load_scenario("random64_threats")
+    m = run_scenario(sc, snapshots=False).drive.metrics
+    assert m.reached_goal and m.contacts == 0
+    assert m.rms_m <= 0.005 and m.max_m <= 0.030 and m.speed_deviation <= 0.05
 
 
 @pytest.mark.slow
 def test_closed_loop_runs_at_least_300x_real_time_per_cpu_second() -> None:
-    sc = load_scenario("paper_table1")
+    from antpath.scenarios.runner import plan_scenario, reference_for, smooth_plan
+
+    sc = load_scenario("paper_table1", overrides=["cost.weight=0.99"])
+    graph, plan = plan_scenario(sc)
+    ref = reference_for(sc, plan, smooth_plan(sc, graph, plan))
     drive(sc, GRID_PATH[:3], np.random.default_rng(0))  # load the compiled kernels
-    res = drive(sc, GRID_PATH, np.random.default_rng(0))
+    res = drive(sc, ref, np.random.default_rng(0))
     assert res.cpu_real_time_factor >= 300.0
