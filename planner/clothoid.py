@@ -29,7 +29,7 @@ def _ramp(theta: float) -> float:
 
 
 def _unit_heading(u: NDArray[np.float64], theta: float) -> NDArray[np.float64]:
-    """Heading along the unit curve (``kappa = 1``; clothoid length ``lc``, total ``theta + lc``)."""
+    """Heading along the unit curve (``kappa = 1``, clothoid length ``lc``, ``theta + lc`` long)."""
     lc = _ramp(theta)
     total = theta + lc
     first = u * u / (2.0 * lc)

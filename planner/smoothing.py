@@ -54,12 +54,15 @@ class SmoothingConfig:
         Largest arc length between reference samples, m.
     min_radius : float
         Tightest rounding tried before a corner is kept sharp, m.
+    shortcut : bool
+        Run stage 1; False rounds the plan's own corners only (its shape kept).
     """
 
     min_turn_radius: float = 1.0
     footprint_radius: float = 0.37
     spacing: float = 0.05
     min_radius: float = 0.05
+    shortcut: bool = True
 
     def __post_init__(self) -> None:
         for name, lo in (("min_turn_radius", 0.0), ("footprint_radius", 0.0)):
@@ -228,7 +231,7 @@ def smooth(
     if len(pts) < 2:
         raise ValueError("the path needs at least two distinct waypoints")
     space = FreeSpace(graph, cfg.footprint_radius, plan)
-    w = shortcut(pts, graph, space)
+    w = shortcut(pts, graph, space) if cfg.shortcut else pts
     slack = plan_cost - path_cost(w, p.threats, p.weight)[0]
     d = np.diff(w, axis=0)
     seg_len = np.hypot(d[:, 0], d[:, 1])

@@ -43,6 +43,7 @@ def test_a_delayed_50_hz_sensor_by_hand() -> None:
     # at t = 0.5 s the newest measurement is the one taken at 0.4 s (20 / 50 + 0.1 <= 0.5)
     t_meas, x, y, h = seen[30]
     assert t_meas == pytest.approx(0.4) and x == pytest.approx(0.4)  # interpolated exactly
+    assert y == h == 0.0  # no noise configured
     t_meas, x, _, _ = seen[60]  # t = 1.0: taken at 0.9
     assert t_meas == pytest.approx(0.9) and x == pytest.approx(0.9)
 
