@@ -97,6 +97,83 @@ def _rotate(err: float, w_prev: float, p: NDArray[np.float64]) -> float:
 
 
 @njit(cache=True)
+def _locate(
+    pts: NDArray[np.float64],
+    cum: NDArray[np.float64],
+    hdg: NDArray[np.float64],
+    off: int,
+    stops: NDArray[np.int64],
+    st: NDArray[np.float64],
+    x: float,
+    y: float,
+    th: float,
+    p: NDArray[np.float64],
+    out: NDArray[np.float64],
+) -> tuple[bool, int, float, float, int, float]:
+    """Projection, stop arrival and turn in place, shared by both kernels.
+
+    Projects the robot onto the path forward from the last segment and never past the next
+    stop; at a stop turns in place onto ``hdg[stop + off]`` (``off`` 0: per-segment headings
+    of a polyline, 1: per-sample headings of a reference), at the goal stops for good.
+
+    Returns
+    -------
+    tracking, segment, fraction along it, arc length, stop index, distance to the stop
+        ``tracking`` False when the command in ``out`` is final (turning, or done).
+    """
+    out[O_LX], out[O_LY] = x, y
+    if st[T_PHASE] == DONE:
+        out[O_V] = out[O_W] = 0.0
+        st[T_V] = st[T_W] = 0.0
+        return False, 0, 0.0, 0.0, 0, 0.0
+    vs = stops[int(st[T_STOP])]
+    seg = int(st[T_SEG])
+    best, best_d, best_t = seg, 1e300, 0.0
+    j = seg
+    while j < vs:
+        ax, ay = pts[j, 0], pts[j, 1]
+        ex, ey = pts[j + 1, 0] - ax, pts[j + 1, 1] - ay
+        t = ((x - ax) * ex + (y - ay) * ey) / (ex * ex + ey * ey)
+        tc = min(max(t, 0.0), 1.0)
+        if j == vs - 1:
+            tc = max(t, 0.0)  # past the stop vertex counts as negative distance to go
+        dx, dy = x - ax - tc * ex, y - ay - tc * ey
+        d = dx * dx + dy * dy
+        if d < best_d:
+            best, best_d, best_t = j, d, tc
+        if cum[j] > cum[seg] + 2.0 * p[K_LMAX] + 1.0:
+            break
+        j += 1
+    seg = best
+    st[T_SEG] = seg
+    s_r = cum[seg] + best_t * (cum[seg + 1] - cum[seg])
+    out[O_S] = s_r
+    d_stop = cum[vs] - s_r
+    if st[T_PHASE] == TRACK and d_stop <= p[K_TOL]:
+        if vs == len(cum) - 1:
+            st[T_PHASE] = DONE
+            out[O_V] = out[O_W] = 0.0
+            st[T_V] = st[T_W] = 0.0
+            return False, seg, best_t, s_r, vs, d_stop
+        st[T_PHASE] = ROTATE
+    if st[T_PHASE] == ROTATE:
+        err = _wrap(hdg[vs + off] - th)
+        if abs(err) >= p[K_HTOL]:
+            w = _rotate(err, st[T_W], p)
+            out[O_V], out[O_W] = 0.0, w
+            out[O_LX], out[O_LY] = pts[vs, 0], pts[vs, 1]
+            st[T_V], st[T_W] = 0.0, w
+            return False, seg, best_t, s_r, vs, d_stop
+        st[T_PHASE] = TRACK
+        st[T_STOP] += 1.0
+        st[T_SEG] = seg = vs
+        best_t = 0.0
+        vs = stops[int(st[T_STOP])]
+        d_stop = cum[vs] - s_r
+    return True, seg, best_t, s_r, vs, d_stop
+
+
+@njit(cache=True)
 def polyline_step(
     pts: NDArray[np.float64],
     cum: NDArray[np.float64],
@@ -125,57 +202,9 @@ def polyline_step(
     out : numpy.ndarray, shape (6,)
         Receives v (m/s), omega (rad/s), carrot x and y (m), lookahead (m), arc length (m).
     """
-    out[O_LX], out[O_LY] = x, y
-    if st[T_PHASE] == DONE:
-        out[O_V] = out[O_W] = 0.0
-        st[T_V] = st[T_W] = 0.0
+    tracking, seg, _, s_r, vs, d_stop = _locate(pts, cum, hdg, 0, stops, st, x, y, th, p, out)
+    if not tracking:
         return
-    vs = stops[int(st[T_STOP])]
-    seg = int(st[T_SEG])
-    # 1. projection, forward from seg and not past the stop vertex
-    best, best_d, best_t = seg, 1e300, 0.0
-    j = seg
-    while j < vs:
-        ax, ay = pts[j, 0], pts[j, 1]
-        ex, ey = pts[j + 1, 0] - ax, pts[j + 1, 1] - ay
-        ll = ex * ex + ey * ey
-        t = ((x - ax) * ex + (y - ay) * ey) / ll
-        tc = min(max(t, 0.0), 1.0)
-        if j == vs - 1:
-            tc = max(t, 0.0)  # past the stop vertex counts as negative distance to go
-        dx, dy = x - ax - tc * ex, y - ay - tc * ey
-        d = dx * dx + dy * dy
-        if d < best_d:
-            best, best_d, best_t = j, d, tc
-        if cum[j] > cum[seg] + 2.0 * p[K_LMAX] + 1.0:
-            break
-        j += 1
-    seg = best
-    st[T_SEG] = seg
-    s_r = cum[seg] + best_t * (cum[seg + 1] - cum[seg])
-    out[O_S] = s_r
-    d_stop = cum[vs] - s_r
-    if st[T_PHASE] == TRACK and d_stop <= p[K_TOL]:
-        if vs == len(pts) - 1:
-            st[T_PHASE] = DONE
-            out[O_V] = out[O_W] = 0.0
-            st[T_V] = st[T_W] = 0.0
-            return
-        st[T_PHASE] = ROTATE
-    if st[T_PHASE] == ROTATE:
-        err = _wrap(hdg[vs] - th)
-        if abs(err) < p[K_HTOL]:
-            st[T_PHASE] = TRACK
-            st[T_STOP] += 1.0
-            st[T_SEG] = seg = vs
-        else:
-            w = _rotate(err, st[T_W], p)
-            out[O_V], out[O_W] = 0.0, w
-            out[O_LX], out[O_LY] = pts[vs, 0], pts[vs, 1]
-            st[T_V], st[T_W] = 0.0, w
-            return
-        vs = stops[int(st[T_STOP])]
-        d_stop = cum[vs] - s_r
     # 2. lookahead and carrot
     v_prev = st[T_V]
     L = min(max(p[K_LT] * abs(v_prev), p[K_LMIN]), p[K_LMAX])
@@ -240,56 +269,10 @@ def reference_step(
     kappa_ref(s + v * preview)``: on the reference it is the reference's own curvature, off it
     the pure-pursuit correction towards the carrot. State and output as :func:`polyline_step`.
     """
-    out[O_LX], out[O_LY] = x, y
-    if st[T_PHASE] == DONE:
-        out[O_V] = out[O_W] = 0.0
-        st[T_V] = st[T_W] = 0.0
+    tracking, seg, best_t, s_r, vs, d_stop = _locate(pts, sa, hdg, 1, stops, st, x, y, th, p,
+                                                     out)  # fmt: skip
+    if not tracking:
         return
-    vs = stops[int(st[T_STOP])]
-    seg = int(st[T_SEG])
-    best, best_d, best_t = seg, 1e300, 0.0
-    j = seg
-    while j < vs:
-        ax, ay = pts[j, 0], pts[j, 1]
-        ex, ey = pts[j + 1, 0] - ax, pts[j + 1, 1] - ay
-        t = ((x - ax) * ex + (y - ay) * ey) / (ex * ex + ey * ey)
-        tc = min(max(t, 0.0), 1.0)
-        if j == vs - 1:
-            tc = max(t, 0.0)
-        dx, dy = x - ax - tc * ex, y - ay - tc * ey
-        d = dx * dx + dy * dy
-        if d < best_d:
-            best, best_d, best_t = j, d, tc
-        if sa[j] > sa[seg] + 2.0 * p[K_LMAX] + 1.0:
-            break
-        j += 1
-    seg = best
-    st[T_SEG] = seg
-    s_r = sa[seg] + best_t * (sa[seg + 1] - sa[seg])
-    out[O_S] = s_r
-    d_stop = sa[vs] - s_r
-    if st[T_PHASE] == TRACK and d_stop <= p[K_TOL]:
-        if vs == len(sa) - 1:
-            st[T_PHASE] = DONE
-            out[O_V] = out[O_W] = 0.0
-            st[T_V] = st[T_W] = 0.0
-            return
-        st[T_PHASE] = ROTATE
-    if st[T_PHASE] == ROTATE:
-        err = _wrap(hdg[vs + 1] - th)
-        if abs(err) < p[K_HTOL]:
-            st[T_PHASE] = TRACK
-            st[T_STOP] += 1.0
-            st[T_SEG] = seg = vs
-            best_t = 0.0
-        else:
-            w = _rotate(err, st[T_W], p)
-            out[O_V], out[O_W] = 0.0, w
-            out[O_LX], out[O_LY] = pts[vs, 0], pts[vs, 1]
-            st[T_V], st[T_W] = 0.0, w
-            return
-        vs = stops[int(st[T_STOP])]
-        d_stop = sa[vs] - s_r
     # lookahead and carrot
     v_prev = st[T_V]
     L = min(max(p[K_LT] * abs(v_prev), p[K_LMIN]), p[K_LMAX])
