@@ -206,3 +206,38 @@ def test_smoothed_cost_is_never_above_the_plan(case) -> None:
     if radius > 0:
         k = np.abs(ref.curvature)
         assert sm.slowed or k.max() <= 1.0 / radius + 1e-9
+
+
+@pytest.mark.parametrize("weight", [0.5, 1.0])
+def test_a_shortcut_is_taken_only_when_it_costs_no_more(weight: float) -> None:
+    # threat at (6, 4.5): the diagonal passes 1.06 m from it (outside the 1 m safety radius),
+    # the L-shaped plan 4 m and more
+    graph, plan = l_shape_graph(threat=(6.0, 4.5))
+    problem = Problem(xmin=0.0, ymin=0.0, grid=1.0, blocked=np.zeros((11, 11), bool),
+                      threats=np.array([[6.0, 4.5]]), start=(0.0, 0.0), goal=(10.0, 10.0),
+                      weight=weight, safety_radius=1.0)  # fmt: skip
+    graph = build_graph(problem, 0.0)
+    diagonal = path_cost([[0, 0], [10, 10]], problem.threats, weight)[0]
+    l_cost = path_cost(plan, problem.threats, weight)[0]
+    sm = smooth(graph, plan)
+    if diagonal <= l_cost:  # weight 0.5: 14.1 m instead of 20 m wins
+        assert sm.waypoints.tolist() == [[0, 0], [10, 10]]
+    else:  # weight 1: only the threat counts, and the diagonal passes closer
+        assert sm.waypoints.tolist() == plan.tolist()
+    assert (weight == 0.5) == (diagonal <= l_cost)
+    assert sm.cost <= l_cost
+
+
+def test_wall_clearance_by_hand() -> None:
+    from antpath.planner.free_space import FreeSpace
+
+    blocked = np.zeros((5, 5), dtype=bool)
+    blocked[0, 2] = True  # the square [1.5, 2.5] x [-0.5, 0.5]
+    problem = Problem(xmin=0.0, ymin=0.0, grid=1.0, blocked=blocked, threats=np.zeros((0, 2)),
+                      start=(0.0, 2.0), goal=(4.0, 4.0))  # fmt: skip
+    space = FreeSpace(build_graph(problem), 1.0, None)
+    pts = np.array([[0.5, 0.0], [2.0, 1.2], [3.0, 1.0], [2.0, 3.0]])
+    # the wall y = -0.5, the square, its corner (2.5, 0.5), the wall y = 4.5
+    np.testing.assert_allclose(
+        space.wall_clearance(pts), [0.5, 0.7, math.hypot(0.5, 0.5), 1.5]
+    )
