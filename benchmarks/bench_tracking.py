@@ -82,14 +82,14 @@ def ideal_row(name: str, sc: Scenario, run: RunResult) -> tuple[str, bool]:
         f"{1e3 * m.rms_m:.2f} | {1e3 * m.max_m:.2f} | {1e3 * m.steady_state_m:.3f} | "
         f"{1e3 * m.final_error_m:.2f} | {1e3 * m.corner_overshoot_m:.1f} | "
         f"{m.plan_deviation_max_m:.2f} | {m.energy_j:.0f} | {m.contacts} | "
-        f"{run.drive.real_time_factor:.0f} | {verdict(ok)} |"
+        f"{run.drive.real_time_factor:.0f} / {run.drive.cpu_real_time_factor:.0f} | {verdict(ok)} |"
     ), ok
 
 
 IDEAL_HEADER = (
     "| run | plan m | smoothed m | corners/slowed/sharp | time s (target) | speed dev % | "
     "RMS mm | max mm | steady mm | final mm | overshoot mm | from plan m | energy J | "
-    "contacts | x real time | targets |\n|" + "---|" * 16
+    "contacts | x real time (wall / CPU) | targets |\n|" + "---|" * 16
 )
 
 
@@ -100,14 +100,14 @@ def realistic_row(name: str, on: RunResult, off: RunResult) -> tuple[str, bool]:
         f"| {name} | {1e3 * a.rms_m:.2f} / {1e3 * b.rms_m:.2f} | {1e3 * a.max_m:.2f} / "
         f"{1e3 * b.max_m:.2f} | {1e3 * a.final_error_m:.2f} / {1e3 * b.final_error_m:.2f} | "
         f"{100 * a.speed_deviation:.1f} / {100 * b.speed_deviation:.1f} | {a.contacts} / "
-        f"{b.contacts} | {a.reached_goal} / {b.reached_goal} | {on.drive.real_time_factor:.0f} | "
-        f"{verdict(ok)} |"
+        f"{b.contacts} | {a.reached_goal} / {b.reached_goal} | {on.drive.real_time_factor:.0f} / "
+        f"{on.drive.cpu_real_time_factor:.0f} | {verdict(ok)} |"
     ), ok
 
 
 REAL_HEADER = (
     "| run (compensated / uncompensated) | RMS mm (<= 20) | max mm (<= 60) | final mm (<= 30) | "
-    "speed dev % | contacts | reached | x real time | targets |\n|" + "---|" * 9
+    "speed dev % | contacts | reached | x real time (wall / CPU) | targets |\n|" + "---|" * 9
 )
 
 
