@@ -238,6 +238,4 @@ def test_wall_clearance_by_hand() -> None:
     space = FreeSpace(build_graph(problem), 1.0, None)
     pts = np.array([[0.5, 0.0], [2.0, 1.2], [3.0, 1.0], [2.0, 3.0]])
     # the wall y = -0.5, the square, its corner (2.5, 0.5), the wall y = 4.5
-    np.testing.assert_allclose(
-        space.wall_clearance(pts), [0.5, 0.7, math.hypot(0.5, 0.5), 1.5]
-    )
+    np.testing.assert_allclose(space.wall_clearance(pts), [0.5, 0.7, math.hypot(0.5, 0.5), 1.5])

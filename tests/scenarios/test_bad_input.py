@@ -95,6 +95,11 @@ CASES: list[tuple[str, str | None, tuple[str, ...], str]] = [
     ("robot-mass-zero", None, ("robot.mass=0",), "robot.mass"),
     ("controller-speed-negative", None, ("controller.cruise_speed=-1",), "controller.cruise_speed"),
     ("fault-grip-negative", None, ("faults.grip_scale=-0.5",), "faults.grip_scale"),
+    ("corners-unknown", None, ("controller.corners='round'",), "controller.corners"),
+    ("sensing-profile-unknown", None, ("sensing.profile='perfect'",), "sensing.profile"),
+    ("sensing-latency-negative", None, ("sensing.latency=-0.1",), "sensing.latency"),
+    ("sensing-rate-too-low", None, ("sensing.rate=0.5",), "sensing.rate"),
+    ("sensing-unknown-key", None, ("sensing.delay=0.1",), "sensing.delay"),
     ("override-without-equals", None, ("planner.ants",), "planner.ants"),
 ]
 

@@ -51,8 +51,13 @@ def test_plan_json_has_the_contract_keys(
         "best_iteration",
         "history",
         "time_s",
+        "smoothed_length",
+        "smoothed_cost",
     ):
         assert key in plan, key
+    assert "smoothed: length" in table
+    assert plan["smoothed_cost"] <= plan["cost"] * (1 + 1e-9)
+    assert plan["smoothed_length"] <= plan["length"] + 1e-9
     assert plan["waypoints"][0] == [0.0, 0.0] and plan["waypoints"][-1] == [40.0, 40.0]
     assert plan["cost"] >= plan["optimal_cost"] * (1 - 1e-12)
     assert plan["gap"] == pytest.approx(plan["cost"] / plan["optimal_cost"] - 1)
@@ -126,9 +131,15 @@ def test_run_writes_recording_and_json(tmp_path: Path, capsys: pytest.CaptureFix
         "min_clearance_m",
         "contacts",
         "reached_goal",
+        "speed_deviation",
+        "plan_deviation_max_m",
+        "corner_overshoot_m",
+        "time_overhead",
     ):
         assert key in data["tracking"], key
     assert data["tracking"]["reached_goal"] is True
+    assert data["scenario"]["corners"] == "smooth" and data["scenario"]["sensing"] == "ideal"
+    assert "speed deviation from cruise" in out and "driving: corners smooth" in out
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []
 
 
