@@ -60,6 +60,7 @@ class Trajectory:
     cross_track : distance to the followed reference, m
     energy : cumulative electrical energy drawn, J
     arc_length : arc length of the robot's projection on the reference, m
+    plan_deviation : distance to the grid plan, m
     """
 
     t: NDArray[np.float64]
@@ -79,6 +80,7 @@ class Trajectory:
     cross_track: NDArray[np.float64]
     energy: NDArray[np.float64]
     arc_length: NDArray[np.float64]
+    plan_deviation: NDArray[np.float64]
 
     def arrays(self) -> dict[str, NDArray[np.float64]]:
         """The arrays by name."""
@@ -327,6 +329,7 @@ def drive(
         cross_track=cross_track(xy, path),
         energy=rec[14],
         arc_length=rec[15],
+        plan_deviation=cross_track(xy, grid_plan),
     )
     s_plan, v_plan = pp.planned_speed()
     cruise_floor = ctrl.cruise_speed * (1.0 - 1e-9)

@@ -45,6 +45,7 @@ ENTITIES: dict[str, str] = {
     "world/robot/trail": "path driven so far (sim_time)",
     "world/robot/lookahead": "pure-pursuit lookahead point (sim_time)",
     "plots/cross_track_error": "distance from the robot to the path it follows, m (sim_time)",
+    "plots/plan_deviation": "distance from the robot to the grid plan, m (sim_time)",
     "plots/speed": "robot forward speed, m/s (sim_time)",
     "plots/wheel_speed": "wheel speeds and their set-points (sim_time)",
     "plots/motor_torque": "motor torques, N m (sim_time)",
@@ -69,7 +70,10 @@ def default_blueprint() -> rrb.Blueprint:
             ),
             plot("plots/aco/arrival_rate", "Arrival rate"),
         ),
-        plot("plots/cross_track_error", "Cross-track error (m)"),
+        rrb.Horizontal(
+            plot("plots/cross_track_error", "Cross-track error to the reference (m)"),
+            plot("plots/plan_deviation", "Distance from the grid plan (m)"),
+        ),
         rrb.Horizontal(
             plot("plots/speed", "Speed (m/s)"),
             plot("plots/wheel_speed", "Wheel speed"),

@@ -382,6 +382,9 @@ def log_drive(rec: rr.RecordingStream, scenario: Any, drive: Any) -> None:
     cte = _field(tr, "cross_track")
     if cte is not None:
         _scalars(rec, "plots/cross_track_error", col, cte, ["cross-track error (m)"])
+    dev = _field(tr, "plan_deviation")
+    if dev is not None:
+        _scalars(rec, "plots/plan_deviation", col, dev, ["distance from the grid plan (m)"])
     v = _field(tr, "v")
     if v is not None:
         _scalars(rec, "plots/speed", col, v, ["v (m/s)"])
