@@ -200,6 +200,32 @@ def _curve(v, h_in: float, turn: float, kappa: float, spacing: float):
     return t, xy[1:], h_in + h[1:], k[1:]
 
 
+def _departure(start, heading: float, target, kappa: float, spacing: float):
+    """A curve from ``(start, heading)`` whose end tangent points at ``target``, or None.
+
+    Fixed-point iteration on the turn angle (the curve's end moves with it); None when it
+    does not converge or would turn more than :data:`MAX_ROUND_ANGLE`.
+    """
+    d = target - start
+    turn = float(wrap(math.atan2(d[1], d[0]) - heading))
+    sgn, theta = (1.0 if turn > 0 else -1.0), abs(turn)
+    c, s = math.cos(heading), math.sin(heading)
+    for _ in range(60):
+        if not 1e-9 < theta < MAX_ROUND_ANGLE:
+            return None
+        x, y, h, k = clothoid_pair(theta, kappa, spacing)
+        y = sgn * y
+        xy = np.column_stack((start[0] + c * x - s * y, start[1] + s * x + c * y))
+        e = target - xy[-1]
+        if math.hypot(*e) <= spacing:
+            return None
+        new = float(wrap(math.atan2(e[1], e[0]) - heading)) * sgn
+        if abs(new - theta) < 1e-12:
+            return xy[1:], heading + sgn * h[1:], sgn * k[1:]
+        theta = new
+    return None
+
+
 def smooth(
     graph: Graph,
     waypoints: ArrayLike,
@@ -217,7 +243,9 @@ def smooth(
     config : SmoothingConfig, optional
     start_heading : float, optional
         Heading of the robot at the first waypoint, rad. When it differs from the first
-        segment (by more than 1e-6 rad) the reference starts with a turn in place (stop 0).
+        segment (by more than 1e-6 rad) the reference starts with a curve from that heading
+        onto a straight towards the second vertex (radius as for corners, the same usability
+        and cost budget); when none fits, with a turn in place (stop 0).
 
     Returns
     -------
@@ -233,21 +261,40 @@ def smooth(
     space = FreeSpace(graph, cfg.footprint_radius, plan)
     w = shortcut(pts, graph, space) if cfg.shortcut else pts
     slack = plan_cost - path_cost(w, p.threats, p.weight)[0]
+    k_nominal = 1.0 / cfg.min_turn_radius if cfg.min_turn_radius > 0.0 else 0.0
+    k_cap = 1.0 / cfg.min_radius
+    start = w[0]
+    h_first = math.atan2(*(w[1] - w[0])[::-1])
+    off = 0.0 if start_heading is None else float(wrap(start_heading - h_first))
+    b = _Builder(start, h_first + off, cfg.spacing)
+    if abs(off) > 1e-6:
+        kappa = max(k_nominal, 4.0 / math.hypot(*(w[1] - w[0])))
+        while kappa <= k_cap * (1.0 + 1e-12):
+            dep = _departure(start, h_first + off, w[1], kappa, cfg.spacing)
+            if dep is not None:
+                xy, hs, ks = dep
+                old = path_cost(w[:2], p.threats, p.weight)[0]
+                new = path_cost(np.vstack((start, xy, w[1])), p.threats, p.weight)[0]
+                if (new - old <= slack and space.points_ok(xy)
+                        and space.segment_ok(xy[-1], w[1])):  # fmt: skip
+                    b.add(xy, hs, ks)
+                    w = np.vstack((xy[-1], w[1:]))
+                    slack -= new - old
+                    break
+            kappa *= TIGHTEN
+        else:
+            b.stops.append(0)
     d = np.diff(w, axis=0)
     seg_len = np.hypot(d[:, 0], d[:, 1])
     seg_h = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
+    seg_h += 2.0 * math.pi * round((b.heading - seg_h[0]) / (2.0 * math.pi))
+    if b.stops:
+        b.heading = float(seg_h[0])
     turns = wrap(np.diff(seg_h))
     unit_t = np.array([unit_tangent_length(abs(a)) if 1e-9 < abs(a) < MAX_ROUND_ANGLE else 0.0
                        for a in turns])  # fmt: skip
     ends = np.concatenate(([0.0], unit_t, [0.0]))  # unit tangent length per vertex
     share = seg_len / np.maximum(ends[:-1] + ends[1:], 1e-300)  # room per unit tangent length
-    h0 = float(seg_h[0])
-    b = _Builder(w[0], h0, cfg.spacing)
-    if start_heading is not None and abs(float(wrap(start_heading - h0))) > 1e-6:
-        b.h[0] = np.array([h0 + float(wrap(start_heading - h0))])
-        b.stops.append(0)
-    k_nominal = 1.0 / cfg.min_turn_radius if cfg.min_turn_radius > 0.0 else 0.0
-    k_cap = 1.0 / cfg.min_radius
     slowed = sharp = 0
     for i, turn in enumerate(turns):
         v, h_in = w[i + 1], float(seg_h[i])

@@ -109,12 +109,33 @@ def test_a_narrow_corner_is_rounded_tighter_and_counted_as_slowed() -> None:
     assert space.wall_clearance(sm.reference.points).min() >= 0.3
 
 
-def test_a_start_heading_off_the_path_is_a_turn_in_place() -> None:
+def test_a_start_heading_off_the_path_without_budget_is_a_turn_in_place() -> None:
+    # the plan's own first segment is its cheapest start: a departure curve would cost more
+    # and no shortcut saved anything to pay for it
     graph, plan = l_shape_graph()
     sm = smooth(graph, plan, start_heading=math.pi / 2)
     assert sm.reference.stops.tolist() == [0]
     assert sm.reference.heading[0] == pytest.approx(math.pi / 2)
     assert sm.reference.heading[1] == pytest.approx(0.0)
+    assert sm.cost <= sm.plan_cost
+
+
+def test_a_start_heading_off_the_path_becomes_a_departure_curve() -> None:
+    # a shortcut saves cost (no threat near the diagonal), which pays for a curve that
+    # starts on the robot's heading (+y) and turns onto the straight to the goal
+    graph, plan = l_shape_graph(threat=(9.0, 1.5))
+    sm = smooth(graph, plan, start_heading=math.pi / 2)
+    ref = sm.reference
+    assert ref.stops.tolist() == []
+    assert ref.heading[0] == pytest.approx(math.pi / 2)
+    ds = np.diff(ref.s)
+    assert np.all(np.abs(np.diff(ref.heading)) <= 1.001 * ds)  # curvature 1: tangent continuous
+    assert np.abs(ref.curvature).max() == pytest.approx(1.0)
+    x, y, h, _ = ref.pose_at(ref.length)
+    assert (x, y) == pytest.approx((10.0, 10.0))
+    chord = math.atan2(ref.y[-1] - ref.y[-2], ref.x[-1] - ref.x[-2])
+    assert h == pytest.approx(chord)
+    assert sm.cost <= sm.plan_cost
 
 
 def test_simplify_drops_collinear_and_repeated_vertices() -> None:
@@ -150,14 +171,11 @@ def test_splice_of_a_smoothed_tail_keeps_heading_continuous() -> None:
     tail = smooth(graph, np.array([[x, y], [10, 0], [10, 10]]), start_heading=h).reference
     joined = ref.splice(4.0, tail)
     assert joined.length == pytest.approx(4.0 + tail.length, abs=1e-12)
-    # the tail's shortcut leaves (4, 0) diagonally: the join is a turn in place (a stop), and
-    # position and heading are continuous everywhere else
-    n = len(ref.head(4.0).s) - 1
-    assert joined.stops.tolist() == [n]
-    assert joined.heading[n] == pytest.approx(h)
+    # the tail's shortcut leaves (4, 0) diagonally: it starts with a departure curve from
+    # the current heading, so position and heading are continuous through the join
+    assert len(joined.stops) == 0
     ds = np.diff(joined.s)
-    jumps = np.abs(np.diff(joined.heading)) > np.abs(joined.curvature).max() * ds + 1e-9
-    assert np.flatnonzero(jumps).tolist() == [n]
+    assert np.all(np.abs(np.diff(joined.heading)) <= 1.001 * np.abs(joined.curvature).max() * ds)
     assert np.hypot(*np.diff(joined.points, axis=0).T).max() <= 0.05 + 1e-12
 
 
@@ -179,14 +197,16 @@ def small_maps(draw: st.DrawFn):
                       start=(0.0, 0.0), goal=((nx - 1) * grid, (ny - 1) * grid),
                       weight=draw(st.sampled_from([0.0, 0.5, 0.9, 0.99, 1.0])),
                       safety_radius=draw(st.sampled_from([0.0, 0.3, 1.0])))  # fmt: skip
-    return problem, draw(st.sampled_from([0.0, 0.0, 0.5, 4.0])), draw(st.sampled_from([0.3, 1.0]))
+    heading = draw(st.one_of(st.none(), st.floats(-math.pi, math.pi)))
+    return (problem, draw(st.sampled_from([0.0, 0.0, 0.5, 4.0])),
+            draw(st.sampled_from([0.3, 1.0])), heading)  # fmt: skip
 
 
 @settings(max_examples=120, deadline=None, derandomize=True, database=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])  # fmt: skip
 @given(small_maps())
 def test_smoothed_cost_is_never_above_the_plan(case) -> None:
-    problem, r_critical, radius = case
+    problem, r_critical, radius, heading = case
     try:
         graph = build_graph(problem, r_critical)
     except ValueError:  # start or goal not usable
@@ -195,7 +215,8 @@ def test_smoothed_cost_is_never_above_the_plan(case) -> None:
     if exact.status != "solved":
         return
     plan = graph.path_xy(exact.nodes)
-    sm = smooth(graph, plan, SmoothingConfig(min_turn_radius=radius, footprint_radius=0.2))
+    cfg = SmoothingConfig(min_turn_radius=radius, footprint_radius=0.2)
+    sm = smooth(graph, plan, cfg, start_heading=heading)
     cost = path_cost(plan, problem.threats, problem.weight)[0]
     assert sm.plan_cost == cost
     assert sm.cost <= cost * (1.0 + 1e-9) + 1e-12
@@ -203,9 +224,15 @@ def test_smoothed_cost_is_never_above_the_plan(case) -> None:
     ref = sm.reference
     assert np.hypot(ref.x[0] - plan[0, 0], ref.y[0] - plan[0, 1]) < 1e-12
     assert np.hypot(ref.x[-1] - plan[-1, 0], ref.y[-1] - plan[-1, 1]) < 1e-9
-    if radius > 0:
+    if radius > 0 and heading is None:
         k = np.abs(ref.curvature)
         assert sm.slowed or k.max() <= 1.0 / radius + 1e-9
+    if heading is not None:  # starts on the given heading: a turn in place or a curve from it
+        assert (
+            ref.stops[:1].tolist() == [0]
+            or abs(ref.heading[0] - heading) < 1e-6
+            or (abs(np.angle(np.exp(1j * (ref.heading[0] - heading)))) < 1e-6)
+        )
 
 
 @pytest.mark.parametrize("weight", [0.5, 1.0])
