@@ -75,7 +75,7 @@ def plan(scenario: Scenario | str | Path) -> PlanResult:
 
 
 def run(scenario: Scenario | str | Path, *, simulate: bool = True) -> RunResult:
-    """Plan and drive the simulated robot along the plan, headless, as ``antpath run`` does.
+    """Plan, smooth and drive the simulated robot along the plan, headless, as ``antpath run``.
 
     Nothing is written to disk; use :func:`antpath.scenarios.recording.write_recording` or
     ``RunResult.to_dict()`` for outputs.
@@ -90,8 +90,10 @@ def run(scenario: Scenario | str | Path, *, simulate: bool = True) -> RunResult:
     Returns
     -------
     RunResult
-        ``plan`` (PlanResult), ``drive`` (the closed-loop result with ``metrics``: tracking
-        errors in metres) and ``to_dict()`` (the JSON the CLI writes).
+        ``plan`` (PlanResult, the grid plan of record), ``smoothed`` (the smoothed path:
+        ``reference``, ``length``, ``cost``, corner counts), ``drive`` (the closed-loop result
+        with ``metrics``: tracking errors in metres, to the reference the robot followed) and
+        ``to_dict()`` (the JSON the CLI writes).
     """
     from antpath.scenarios.runner import run_scenario
 
