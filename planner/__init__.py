@@ -1,9 +1,10 @@
 """ACO path planning with a guidance factor on a threat grid, and its yardsticks.
 
 Public API: :class:`Problem`, :class:`PlannerConfig`, :func:`build_graph`, :func:`plan`,
-:class:`PlanResult`, the cost model in :mod:`planner.cost`, and the smoothing stage
-(:func:`smooth`, :class:`SmoothingConfig`, :class:`Smoothed`) with the dense
-:class:`Reference` a controller follows.
+:class:`PlanResult`, the cost model in :mod:`planner.cost`, the map readers
+(:func:`load_occupancy`: Moving AI, ROS map_server YAML, PGM / PNG; :func:`node_grid`), and
+the smoothing stage (:func:`smooth`, :class:`SmoothingConfig`, :class:`Smoothed`) with the
+dense :class:`Reference` a controller follows.
 """
 
 from antpath.planner.api import plan
@@ -13,6 +14,7 @@ from antpath.planner.dijkstra import ExactResult, solve_exact
 from antpath.planner.errors import ConfigError, MapFormatError
 from antpath.planner.graph import Graph, build_graph
 from antpath.planner.movingai import load_map, parse_map
+from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
 from antpath.planner.problem import Problem
 from antpath.planner.reference import Reference
 from antpath.planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
@@ -27,6 +29,8 @@ __all__ = [
     "Graph",
     "History",
     "MapFormatError",
+    "NodeGrid",
+    "OccupancyMap",
     "PheromoneSnapshots",
     "PlanResult",
     "PlannerConfig",
@@ -37,6 +41,8 @@ __all__ = [
     "build_graph",
     "edge_cost",
     "load_map",
+    "load_occupancy",
+    "node_grid",
     "node_threat",
     "parse_map",
     "path_cost",

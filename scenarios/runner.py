@@ -141,7 +141,10 @@ class RunResult:
     smoothed: Smoothed | None = None
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary: scenario identification, plan and tracking figures."""
+        """JSON-ready summary: scenario identification, the grid (snapped start and goal),
+        plan and tracking figures."""
+        from antpath.scenarios.lattice import grid_report
+
         s = self.scenario
         plan = self.plan.to_dict()
         sm = self.smoothed
@@ -152,6 +155,7 @@ class RunResult:
         out: dict[str, Any] = {
             "scenario": {"name": s.name, "seed": s.seed, "source": str(s.source),
                          "corners": s.controller.corners, "sensing": s.sensing.profile},
+            "grid": grid_report(s, self.graph.problem).to_dict(),
             "plan": plan,
         }  # fmt: skip
         if self.drive is not None:
