@@ -228,7 +228,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
         rrd = args.out / f"{scenario.name}.rrd"
         write_recording(rrd, scenario, run.graph, run.plan, run.drive, smoothed=run.smoothed)
         written.append(rrd)
-    from antpath.scenarios.exports import write_trajectory_csv, write_waypoints_csv
+    from antpath.scenarios.exports import (
+        write_reference_csv,
+        write_trajectory_csv,
+        write_waypoints_csv,
+    )
 
     csvs = {
         "waypoints_csv": write_waypoints_csv(
@@ -238,6 +242,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
             args.out / f"{scenario.name}_trajectory.csv", run.drive.trajectory
         ),
     }
+    if run.smoothed is not None:
+        csvs["reference_csv"] = write_reference_csv(
+            args.out / f"{scenario.name}_reference.csv", run.smoothed.reference
+        )
     written += csvs.values()
     for target in [args.out / f"{scenario.name}.json", args.json]:
         if target is not None:  # CSV paths relative to the JSON's own folder

@@ -1,4 +1,5 @@
-"""CSV exports of a run: the planned waypoints and the driven trajectory (SI units).
+"""CSV exports of a run: the planned waypoints, the smoothed reference and the driven
+trajectory (SI units).
 
 Each file has one header line whose names carry the unit (``x_m``, ``t_s``); values are
 written in Python's shortest round-trip form, so a CSV value equals the JSON value exactly.
@@ -54,6 +55,23 @@ def write_trajectory_csv(path: Path, trajectory: Any) -> Path:
     cols = [np.asarray(getattr(trajectory, a), dtype=np.float64).tolist()
             for a in TRAJECTORY_COLUMNS.values()]  # fmt: skip
     return _write(path, tuple(TRAJECTORY_COLUMNS), zip(*cols, strict=True))
+
+
+#: Header of the smoothed-reference file and the :class:`~planner.Reference` array of each.
+REFERENCE_COLUMNS = {
+    "s_m": "s",
+    "x_m": "x",
+    "y_m": "y",
+    "heading_rad": "heading",
+    "curvature_1_m": "curvature",
+}
+
+
+def write_reference_csv(path: Path, reference: Any) -> Path:
+    """Write the smoothed reference (one row per sample) with :data:`REFERENCE_COLUMNS`."""
+    cols = [np.asarray(getattr(reference, a), dtype=np.float64).tolist()
+            for a in REFERENCE_COLUMNS.values()]  # fmt: skip
+    return _write(path, tuple(REFERENCE_COLUMNS), zip(*cols, strict=True))
 
 
 def read_csv_columns(path: Path, required: tuple[str, ...]) -> dict[str, NDArray[np.float64]]:

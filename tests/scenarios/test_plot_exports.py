@@ -33,7 +33,13 @@ def test_run_writes_csvs_that_match_the_json(tmp_path: Path, capsys) -> None:
     assert data["files"] == {
         "waypoints_csv": "paper_table1_waypoints.csv",
         "trajectory_csv": "paper_table1_trajectory.csv",
+        "reference_csv": "paper_table1_reference.csv",
     }
+    ref = _rows(tmp_path / "paper_table1_reference.csv")
+    assert ref[0] == ["s_m", "x_m", "y_m", "heading_rad", "curvature_1_m"]
+    ref_arr = np.array(ref[1:], dtype=float)
+    assert ref_arr[-1, 0] == pytest.approx(data["plan"]["smoothed_length"])
+    assert (ref_arr[0, 1], ref_arr[0, 2]) == tuple(data["plan"]["waypoints"][0])
     # the copy elsewhere names the same files, relative to its own folder
     files = json.loads(other.read_text())["files"]
     assert (other.parent / files["trajectory_csv"]).resolve() == (
