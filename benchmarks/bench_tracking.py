@@ -182,13 +182,16 @@ def main(argv: list[str] | None = None) -> int:
           f"pure pursuit 60 Hz): wall clock median {rtf:.0f}x (min {min(wall):.0f}, max "
           f"{max(wall):.0f}); per CPU second median {statistics.median(cpu):.0f}x "
           f"(target >= {RTF_TARGET:.0f}x: {verdict(rtf >= RTF_TARGET)})")  # fmt: skip
+    fault_missed = 0
     if args.faults:
-        print("\n## Faults (Table I weight 0.99)\n")
+        print("\n## Faults (Table I weight 0.99; the ideal-sensing targets for reference)\n")
         print(IDEAL_HEADER)
         for f in ("low_grip", "pose_noise", "push", "weak_motor"):
             fsc = load_scenario(f"fault_{f}")
-            print(ideal_row(f"fault_{f}", fsc, run_scenario(fsc, snapshots=False))[0])
-    print(f"\n{missed} target rows missed")
+            line, ok = ideal_row(f"fault_{f}", fsc, run_scenario(fsc, snapshots=False))
+            fault_missed += not ok
+            print(line)
+    print(f"\n{missed} target rows missed (faults: {fault_missed} of 4 miss the ideal targets)")
     return 0
 
 
