@@ -29,6 +29,8 @@ DPI = 150
 BLOCKED_COLOUR, OCCUPIED_COLOUR, UNKNOWN_COLOUR = "#4a4a5e", "black", "#9c9cb0"
 #: Colours of the plan, the exact optimum and the driven trajectory.
 PLAN_COLOUR, OPTIMUM_COLOUR, DRIVEN_COLOUR = "tab:blue", "black", "tab:green"
+#: Colour of the smoothed reference the robot follows.
+REFERENCE_COLOUR = "tab:orange"
 _OUTLINE = patheffects.withStroke(linewidth=2, foreground="white")
 
 
@@ -163,8 +165,9 @@ def plot_plan(
     exact: Any,
     driven: NDArray[np.float64] | None = None,
     tracking: dict[str, Any] | None = None,
+    smoothed: Any = None,
 ) -> Figure:
-    """The map with the plan, the exact optimum and (optionally) the driven trajectory.
+    """The map with the plan, the exact optimum, the smoothed reference and the driven path.
 
     Parameters
     ----------
@@ -177,6 +180,8 @@ def plot_plan(
         Driven robot positions in metres.
     tracking : dict, optional
         Tracking metrics (``rms_m``, ``final_error_m``, ... in metres) for the title.
+    smoothed : Smoothed, optional
+        The smoothed plan; its reference is drawn over the plan.
 
     Returns
     -------
@@ -190,6 +195,11 @@ def plot_plan(
     ax = fig.subplots()
     im = draw_map(ax, graph, scenario)
     draw_paths(ax, plan, exact, f"plan ({plan.algorithm}), {len(plan.waypoints)} waypoints")
+    if smoothed is not None:
+        ref = smoothed.reference
+        ax.plot(ref.x, ref.y, "-", color=REFERENCE_COLOUR, lw=1.4, zorder=4.5,
+                label=f"smoothed ({smoothed.length:.1f} m, {smoothed.corners} corners, "
+                f"{smoothed.slowed} slowed)")  # fmt: skip
     if driven is not None and len(driven):
         ax.plot(
             *np.asarray(driven).T,
@@ -316,10 +326,11 @@ def write_plot(scenario: Any, out: Path, run_json: Path | None = None) -> tuple[
     """
     from antpath.scenarios.io import atomic_path
     from antpath.scenarios.loader import with_planner
-    from antpath.scenarios.runner import plan_scenario
+    from antpath.scenarios.runner import plan_scenario, smooth_plan
 
     run = read_run(run_json, scenario) if run_json is not None else None  # fail before work
     graph, plan = plan_scenario(scenario)
+    smoothed = smooth_plan(scenario, graph, plan)
     exact = plan
     if plan.algorithm != "dijkstra":
         _, exact = plan_scenario(with_planner(scenario, algorithm="dijkstra"), graph=graph)
@@ -328,7 +339,7 @@ def write_plot(scenario: Any, out: Path, run_json: Path | None = None) -> tuple[
         assert run_json is not None
         check_run_plan(run_json, run[0], plan)
         driven, tracking = run[1], run[0].get("tracking") or {}
-    fig = plot_plan(scenario, graph, plan, exact, driven, tracking)
+    fig = plot_plan(scenario, graph, plan, exact, driven, tracking, smoothed)
     with atomic_path(out) as tmp:
         fig.savefig(tmp, dpi=DPI, format="png")
     return Path(out), plan
