@@ -200,6 +200,32 @@ def _curve(v, h_in: float, turn: float, kappa: float, spacing: float):
     return t, xy[1:], h_in + h[1:], k[1:]
 
 
+def allocate(seg_len: NDArray[np.float64], unit_t: NDArray[np.float64], kappa: float):
+    """Tangent length for each corner: as wanted at ``kappa`` where the segments allow.
+
+    ``unit_t[i]`` is corner ``i``'s tangent length at curvature 1 (0: not rounded), between
+    segments ``i`` and ``i + 1``. Starts from each segment split in proportion to its two
+    corners' needs (feasible), then lets each corner take what its neighbours leave, up to
+    ``unit_t / kappa`` (no limit for ``kappa = 0``), sweeping until nothing grows.
+    """
+    n = len(unit_t)
+    want = np.where(unit_t > 0, unit_t / kappa if kappa > 0 else np.inf, 0.0)
+    ends = np.concatenate(([0.0], unit_t, [0.0]))
+    share = seg_len / np.maximum(ends[:-1] + ends[1:], 1e-300)
+    t = np.minimum(unit_t * np.minimum(share[:-1], share[1:]), want)
+    for _ in range(50):
+        grew = False
+        for i in np.flatnonzero(unit_t > 0):
+            left = seg_len[i] - (t[i - 1] if i > 0 else 0.0)
+            right = seg_len[i + 1] - (t[i + 1] if i + 1 < n else 0.0)
+            new = min(want[i], left, right)
+            if new > t[i] * (1.0 + 1e-12):
+                t[i], grew = new, True
+        if not grew:
+            break
+    return t
+
+
 def _departure(start, heading: float, target, kappa: float, spacing: float):
     """A curve from ``(start, heading)`` whose end tangent points at ``target``, or None.
 
@@ -293,14 +319,13 @@ def smooth(
     turns = wrap(np.diff(seg_h))
     unit_t = np.array([unit_tangent_length(abs(a)) if 1e-9 < abs(a) < MAX_ROUND_ANGLE else 0.0
                        for a in turns])  # fmt: skip
-    ends = np.concatenate(([0.0], unit_t, [0.0]))  # unit tangent length per vertex
-    share = seg_len / np.maximum(ends[:-1] + ends[1:], 1e-300)  # room per unit tangent length
+    room = allocate(seg_len, unit_t, k_nominal)
     slowed = sharp = 0
     for i, turn in enumerate(turns):
         v, h_in = w[i + 1], float(seg_h[i])
         done = False
         if unit_t[i] > 0.0:
-            kappa = max(k_nominal, 1.0 / min(share[i], share[i + 1]))
+            kappa = max(k_nominal, unit_t[i] / room[i])
             while kappa <= k_cap * (1.0 + 1e-12) and not done:
                 t, xy, hs, ks = _curve(v, h_in, float(turn), kappa, cfg.spacing)
                 a = v - t * np.array([math.cos(h_in), math.sin(h_in)])

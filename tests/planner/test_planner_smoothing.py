@@ -266,3 +266,17 @@ def test_wall_clearance_by_hand() -> None:
     pts = np.array([[0.5, 0.0], [2.0, 1.2], [3.0, 1.0], [2.0, 3.0]])
     # the wall y = -0.5, the square, its corner (2.5, 0.5), the wall y = 4.5
     np.testing.assert_allclose(space.wall_clearance(pts), [0.5, 0.7, math.hypot(0.5, 0.5), 1.5])
+
+
+def test_room_a_corner_cannot_use_goes_to_its_neighbour() -> None:
+    from antpath.planner.smoothing import allocate
+
+    t90 = unit_tangent_length(math.pi / 2)  # 1.26 m at kappa = 1
+    seg = np.array([0.5, 2.0, 10.0])
+    # proportional split: A gets 0.5 (its first segment is short), B 2.0 / 2 = 1.0; B then
+    # takes what A leaves on the middle segment, up to what it wants at kappa = 1
+    t = allocate(seg, np.array([t90, t90]), 1.0)
+    np.testing.assert_allclose(t, [0.5, t90])
+    assert t[0] + t[1] <= seg[1]
+    # without a turn radius (kappa 0) a corner takes all the room there is
+    np.testing.assert_allclose(allocate(seg, np.array([t90, t90]), 0.0), [0.5, 1.5])
