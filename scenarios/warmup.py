@@ -27,8 +27,9 @@ def warm_up() -> dict[str, float]:
     t1 = time.perf_counter()
     from antpath.scenarios.closed_loop import drive
 
-    scenario = load_scenario("paper_table1")
     waypoints = np.array([[0.0, 0.0], [2.0, 2.0], [4.0, 2.0]])
-    drive(scenario, waypoints, np.random.default_rng(0))
+    for corners in ("smooth", "stop-turn"):  # both pursuit kernels
+        scenario = load_scenario("paper_table1", [f"controller.corners='{corners}'"])
+        drive(scenario, waypoints, np.random.default_rng(0))
     t2 = time.perf_counter()
     return {"planner": planner_s, "closed_loop": t2 - t1, "total": t2 - t0}
