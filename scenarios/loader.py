@@ -18,6 +18,7 @@ import numpy as np
 from antpath.controller.config import ControllerConfig
 from antpath.planner import ConfigError, MapFormatError, PlannerConfig, Problem
 from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
+from antpath.scenarios.catalog import DATA_DIR, bundled
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
@@ -30,8 +31,6 @@ from antpath._input import InputFileError, read_input
 UNKNOWN = ("blocked", "free")
 #: Largest scenario file read, bytes.
 MAX_SCENARIO_BYTES = 1024**2
-#: Folder of the bundled scenarios.
-DATA_DIR = Path(__file__).resolve().parent / "data"
 
 
 @dataclass(frozen=True)
@@ -210,11 +209,6 @@ class Scenario:
             return Problem.from_bounds(m.bounds, m.grid, **kwargs)
         except ConfigError as exc:
             raise ScenarioError(str(self.source), exc.field, exc.message) from None
-
-
-def bundled() -> list[Path]:
-    """Paths of the bundled scenario files, sorted by name."""
-    return sorted(DATA_DIR.glob("*.toml"))
 
 
 def resolve(name_or_path: str | Path) -> Path:

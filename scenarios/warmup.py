@@ -1,8 +1,9 @@
-"""Compile every numba kernel once, so that later runs load them from numba's disk cache.
+"""Compile every numba kernel once, so that later runs load them from the kernel cache.
 
-Numba compiles on first use and caches the machine code beside the sources (``__pycache__``);
-the first run after installing (or after a code change) pays that cost, every later run does
-not. ``antpath warmup`` pays it up front, as the last step of installation.
+Numba compiles on first use and caches the machine code in the per-user kernel cache
+(:mod:`antpath._numba`); the first run of a version pays that cost (about 30 s), every later
+run does not. ``antpath warmup`` is optional: it pays the cost up front, e.g. in a container
+build or before timing benchmarks; ``antpath run`` compiles what it needs by itself.
 """
 
 from __future__ import annotations
@@ -26,10 +27,11 @@ def warm_up() -> dict[str, float]:
     planner_s = warm_up_planner()
     t1 = time.perf_counter()
     from antpath.scenarios.closed_loop import drive
+    from antpath.scenarios.runner import rngs
 
     waypoints = np.array([[0.0, 0.0], [2.0, 2.0], [4.0, 2.0]])
     for corners in ("smooth", "stop-turn"):  # both pursuit kernels
         scenario = load_scenario("paper_table1", [f"controller.corners='{corners}'"])
-        drive(scenario, waypoints, np.random.default_rng(0))
+        drive(scenario, waypoints, rngs(scenario.seed)[1])
     t2 = time.perf_counter()
     return {"planner": planner_s, "closed_loop": t2 - t1, "total": t2 - t0}
