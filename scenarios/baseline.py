@@ -123,7 +123,7 @@ class Finding:
 
 
 #: Tracking figures stored in metres and printed in millimetres.
-_MM = ("rms_m", "max_m", "steady_state_m", "final_error_m")
+_MM = ("rms_m", "max_m", "steady_state_m", "final_error_m", "plan_deviation_max_m")
 
 
 def _show(v: Any, mm: bool = False) -> str:
@@ -218,7 +218,8 @@ def _tracking_findings(label: str, old: dict[str, Any], new: dict[str, Any]) -> 
     out = []
     for key, (rel, floor) in TOLERANCES.items():
         a, b = float(old[key]), float(new[key])
-        tol = f"+{rel:.0%} + {1000 * floor:g} mm" if key in _MM else f"+{rel:.0%} + {floor:g} s"
+        unit = " s" if key.endswith("_s") else ""
+        tol = f"+{rel:.0%} + {1000 * floor:g} mm" if key in _MM else f"+{rel:.0%} + {floor:g}{unit}"
         if not b <= a * (1.0 + rel) + floor:  # also catches NaN
             out.append(Finding(label, key, a, b, tol, True, "worse"))
         elif b < a * (1.0 - rel) - floor:
