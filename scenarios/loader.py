@@ -9,7 +9,9 @@ without their path or suffix.
 from __future__ import annotations
 
 import math
+import tempfile
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -272,15 +274,49 @@ def load_scenario(
     src = str(path)
     try:
         text = read_input(path, limit=MAX_SCENARIO_BYTES, what="scenario file").decode("utf-8")
-        data = tomllib.loads(text)
     except InputFileError as exc:
         raise ScenarioError(src, "", str(exc).removeprefix(f"{path}: ")) from None
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(src, "", f"invalid TOML: {exc}") from None
     except UnicodeDecodeError as exc:
         raise ScenarioError(src, "", f"cannot read the file ({exc})") from None
-    for text in overrides:
-        parts, value = parse_override(text)
+    return scenario_from_text(text, path, overrides, seed)
+
+
+def scenario_from_text(
+    text: str,
+    path: Path,
+    overrides: list[str] | tuple[str, ...] = (),
+    seed: int | None = None,
+    files: Mapping[str, bytes] | None = None,
+) -> Scenario:
+    """Validate a scenario given as TOML text (what :func:`load_scenario` does after reading).
+
+    Parameters
+    ----------
+    text : str
+        The scenario file's contents.
+    path : pathlib.Path
+        Where the text came from: names the scenario in messages, and ``map.occupancy`` is
+        read relative to its folder unless ``maps`` has it.
+    overrides : list of str
+        ``key=value`` strings (``--set``), applied before validation.
+    seed : int, optional
+        Replaces the scenario's ``seed``.
+    files : mapping of str to bytes, optional
+        Contents of the files the scenario references (``map.occupancy`` and, for a map
+        YAML, its image) by path relative to the scenario's folder, so a scenario can be
+        validated where its files are not (a remote worker). No file is then read.
+
+    Returns
+    -------
+    Scenario
+    """
+    src = str(path)
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(src, "", f"invalid TOML: {exc}") from None
+    for item in overrides:
+        parts, value = parse_override(item)
         node = data
         for part in parts[:-1]:
             node = node.setdefault(part, {})
@@ -305,7 +341,12 @@ def load_scenario(
         raise ScenarioError(src, "seed", f"must be an integer in [0, 2**63), got {seed_v}")
     tables = {k: bind(cls, data.get(k, {}), f"{k}.", src) for k, cls in TABLES.items()}
     m: MapConfig = tables["map"]
-    occ, lattice = _occupancy(m, path) if m.occupancy is not None else (None, None)
+    occ, lattice = (None, None)
+    if m.occupancy is not None and files is not None:
+        with tempfile.TemporaryDirectory(prefix="antpath-task-") as tmp:
+            occ, lattice = _occupancy(m, path, materialise(Path(tmp), files))
+    elif m.occupancy is not None:
+        occ, lattice = _occupancy(m, path, path.parent)
     if m.bounds is not None:
         _check_divides(m.bounds, m.grid, src)
     scenario = Scenario(
@@ -346,11 +387,38 @@ def _check_divides(bounds: tuple[float, float, float, float], grid: float, src: 
     )
 
 
-def _occupancy(m: MapConfig, path: Path) -> tuple[OccupancyMap, NodeGrid]:
-    """Read ``map.occupancy`` (any format) and sample it onto the ``map.grid`` lattice."""
+def materialise(folder: Path, files: Mapping[str, bytes]) -> Path:
+    """Write files given by paths relative to a scenario's folder below ``folder``.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        An empty temporary folder.
+    files : mapping of str to bytes
+        File contents by path relative to the scenario's folder (``../maps/x.map`` too).
+
+    Returns
+    -------
+    pathlib.Path
+        The folder that stands for the scenario's own: every relative path resolves below
+        ``folder``.
+    """
+    ups = max((Path(rel).parts.count("..") for rel in files), default=0)
+    base = folder.joinpath(*(["s"] * (ups + 1)))
+    for rel, content in files.items():
+        target = (base / rel).resolve()
+        if folder.resolve() not in target.parents:
+            raise ScenarioError(rel, "map.occupancy", "a shipped file must stay below its folder")
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(content)
+    return base
+
+
+def _occupancy(m: MapConfig, path: Path, folder: Path) -> tuple[OccupancyMap, NodeGrid]:
+    """Read ``map.occupancy`` (any format, relative to ``folder``) onto the ``map.grid`` lattice."""
     src = str(path)
     assert m.occupancy is not None
-    map_path = (path.parent / m.occupancy).resolve()
+    map_path = (folder / m.occupancy).resolve()
     try:
         occ = load_occupancy(map_path)
     except MapFormatError as exc:
