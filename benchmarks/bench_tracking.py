@@ -191,7 +191,8 @@ def main(argv: list[str] | None = None) -> int:
             line, ok = ideal_row(f"fault_{f}", fsc, run_scenario(fsc, snapshots=False))
             fault_missed += not ok
             print(line)
-    print(f"\n{missed} target rows missed (faults: {fault_missed} of 4 miss the ideal targets)")
+    faults = f" (faults: {fault_missed} of 4 miss the ideal targets)" if args.faults else ""
+    print(f"\n{missed} target rows missed{faults}")
     return 0
 
 
