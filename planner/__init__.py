@@ -1,8 +1,10 @@
 """ACO path planning with a guidance factor on a threat grid, and its yardsticks.
 
 Public API: :class:`Problem`, :class:`PlannerConfig`, :func:`build_graph`, :func:`plan`,
-:class:`PlanResult`, the cost model in :mod:`planner.cost`, and the map readers
-(:func:`load_occupancy`: Moving AI, ROS map_server YAML, PGM / PNG; :func:`node_grid`).
+:class:`PlanResult`, the cost model in :mod:`planner.cost`, the map readers
+(:func:`load_occupancy`: Moving AI, ROS map_server YAML, PGM / PNG; :func:`node_grid`), and
+the smoothing stage (:func:`smooth`, :class:`SmoothingConfig`, :class:`Smoothed`) with the
+dense :class:`Reference` a controller follows.
 """
 
 from __future__ import annotations
@@ -21,7 +23,9 @@ if TYPE_CHECKING:  # pragma: no cover
     from antpath.planner.movingai import load_map, parse_map
     from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
     from antpath.planner.problem import Problem
+    from antpath.planner.reference import Reference
     from antpath.planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
+    from antpath.planner.smoothing import Smoothed, SmoothingConfig, smooth
 
 __all__ = [
     "ALGORITHMS",
@@ -38,6 +42,9 @@ __all__ = [
     "PlanResult",
     "PlannerConfig",
     "Problem",
+    "Reference",
+    "Smoothed",
+    "SmoothingConfig",
     "build_graph",
     "edge_cost",
     "load_map",
@@ -48,6 +55,7 @@ __all__ = [
     "path_cost",
     "plan",
     "segment_threat",
+    "smooth",
     "solve_exact",
 ]
 
@@ -66,6 +74,9 @@ _WHERE = {
     "PlanResult": "result",
     "PlannerConfig": "config",
     "Problem": "problem",
+    "Reference": "reference",
+    "Smoothed": "smoothing",
+    "SmoothingConfig": "smoothing",
     "build_graph": "graph",
     "edge_cost": "cost",
     "load_map": "movingai",
@@ -78,6 +89,7 @@ _WHERE = {
     "path_cost": "cost",
     "plan": "api",
     "segment_threat": "cost",
+    "smooth": "smoothing",
     "solve_exact": "dijkstra",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _WHERE)

@@ -271,8 +271,13 @@ def _print_grid(scenario: Scenario, problem: object, say: Any) -> None:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
-    from antpath.scenarios.report import plan_rows
-    from antpath.scenarios.runner import RunResult, build_scenario_graph, plan_scenario
+    from antpath.scenarios.report import plan_rows, smoothing_line
+    from antpath.scenarios.runner import (
+        RunResult,
+        build_scenario_graph,
+        plan_scenario,
+        smooth_plan,
+    )
 
     scenario = _load(args)
     if args.json is not None:
@@ -282,20 +287,23 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     bar = Progress("planning")
     graph, result = plan_scenario(scenario, graph=graph, progress=bar)
     bar.close()
+    smoothed = smooth_plan(scenario, graph, result)
     say = _say(args)
     print(f"scenario {safe_text(scenario.name)} (seed {scenario.seed})", file=say)
     _print_grid(scenario, graph.problem, say)
     print(plan_rows([result]), file=say)
+    if smoothed is not None:
+        print(smoothing_line(result, smoothed), file=say)
     if not result.solved:
         print(f"no path: {result.message}", file=sys.stderr)
     if args.json is not None:
-        write_json(args.json, RunResult(scenario, graph, result).to_dict())
+        write_json(args.json, RunResult(scenario, graph, result, smoothed=smoothed).to_dict())
         print(f"wrote {_display(args.json)}", file=say)
     return 0 if result.solved else EXIT_NO_PATH
 
 
 def _cmd_run(args: argparse.Namespace) -> int:
-    from antpath.scenarios.report import plan_rows, tracking_rows
+    from antpath.scenarios.report import plan_rows, smoothing_line, tracking_rows
     from antpath.scenarios.runner import build_scenario_graph, run_scenario
 
     scenario = _load(args)
@@ -309,6 +317,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     csv_paths = {
         "waypoints_csv": args.out / f"{scenario.name}_waypoints.csv",
         "trajectory_csv": args.out / f"{scenario.name}_trajectory.csv",
+        "reference_csv": args.out / f"{scenario.name}_reference.csv",
     }
     outputs = [("--out", rrd, False)] if record else []
     outputs += [("--out", p, False) for p in (summary, *csv_paths.values())]
@@ -336,15 +345,24 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if not run.plan.solved:
         print(f"no path: {run.plan.message}; nothing written", file=sys.stderr)
         return EXIT_NO_PATH
-    print(file=say)
+    if run.smoothed is not None:
+        print(smoothing_line(run.plan, run.smoothed), file=say)
+    c, sens = scenario.controller, scenario.sensing
+    print(f"\ndriving: corners {c.corners}, sensing {sens.profile}"
+          + ("" if sens.ideal else f" (compensated: {str(sens.compensate).lower()})"),
+          file=say)  # fmt: skip
     print(tracking_rows(run.drive.metrics.to_dict()), file=say)
     written = []
     if record:
         from antpath.scenarios.recording import write_recording
 
-        write_recording(rrd, scenario, run.graph, run.plan, run.drive)
+        write_recording(rrd, scenario, run.graph, run.plan, run.drive, smoothed=run.smoothed)
         written.append(rrd)
-    from antpath.scenarios.exports import write_trajectory_csv, write_waypoints_csv
+    from antpath.scenarios.exports import (
+        write_reference_csv,
+        write_trajectory_csv,
+        write_waypoints_csv,
+    )
 
     csvs = {
         "waypoints_csv": write_waypoints_csv(
@@ -352,6 +370,10 @@ def _cmd_run(args: argparse.Namespace) -> int:
         ),
         "trajectory_csv": write_trajectory_csv(csv_paths["trajectory_csv"], run.drive.trajectory),
     }
+    if run.smoothed is not None:
+        csvs["reference_csv"] = write_reference_csv(
+            csv_paths["reference_csv"], run.smoothed.reference
+        )
     written += csvs.values()
     data = run.to_dict()
     for target in [summary, args.json]:

@@ -1,8 +1,8 @@
 """Scenario files (TOML): locate, parse, validate and turn into a planning problem.
 
 A scenario has top-level keys ``name``, ``description``, ``seed`` and the tables ``[map]``,
-``[cost]``, ``[planner]``, ``[robot]``, ``[controller]`` and ``[faults]``; every key is
-documented in the README. Bundled scenarios live in ``scenarios/data`` and can be named
+``[cost]``, ``[planner]``, ``[robot]``, ``[controller]``, ``[faults]`` and ``[sensing]``;
+every key is documented in the README. Bundled scenarios live in ``scenarios/data`` and can be named
 without their path or suffix.
 """
 
@@ -26,6 +26,7 @@ from antpath.scenarios.catalog import DATA_DIR, bundled
 from antpath.scenarios.errors import ScenarioError, safe_text
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
+from antpath.sim.sensing import SensingConfig
 from numpy.typing import NDArray
 
 from antpath.inputs import MAX_SCENARIO_BYTES, InputError, read_text_input
@@ -163,6 +164,7 @@ TABLES: dict[str, type] = {
     "robot": RobotConfig,
     "controller": ControllerConfig,
     "faults": FaultConfig,
+    "sensing": SensingConfig,
 }
 TOP_LEVEL = ("name", "description", "seed", *TABLES)
 
@@ -179,7 +181,7 @@ class Scenario:
         Seed of the run's ``numpy.random.Generator``.
     source : pathlib.Path
         The scenario file.
-    map, cost, planner, robot, controller, faults
+    map, cost, planner, robot, controller, faults, sensing
         The bound tables.
     blocked : numpy.ndarray of bool or None
         Node occupancy mask ``(ny, nx)``, row 0 at the bottom, when ``map.occupancy`` is given
@@ -204,6 +206,7 @@ class Scenario:
     robot: RobotConfig
     controller: ControllerConfig
     faults: FaultConfig
+    sensing: SensingConfig
     blocked: NDArray[np.bool_] | None = field(default=None, repr=False)
     node_origin: tuple[float, float] | None = None
     map_extent: tuple[float, float, float, float] | None = None

@@ -22,6 +22,7 @@ ORDER = {
     "occupancy": -20.0,
     "safety": 10.0,
     "plan": 20.0,
+    "reference": 22.0,
     "best_path": 25.0,
     "trail": 30.0,
     "threats": 40.0,
@@ -215,6 +216,23 @@ def log_world(rec: rr.RecordingStream, scenario: Any, graph: Any, plan: Any) -> 
         )
 
 
+def log_reference(rec: rr.RecordingStream, smoothed: Any) -> None:
+    """Static: the smoothed reference (shortcut and rounded corners) beside the grid plan."""
+    ref = smoothed.reference
+    rec.log(
+        "world/reference",
+        rr.LineStrips2D(
+            [np.column_stack((ref.x, ref.y))],
+            radii=0.08,
+            colors=[80, 255, 120],
+            labels=f"smoothed ({smoothed.length:.1f} m, {smoothed.slowed} slowed, "
+            f"{smoothed.sharp} sharp)",
+            draw_order=ORDER["reference"],
+        ),
+        static=True,
+    )
+
+
 def _scalars(
     rec: rr.RecordingStream,
     entity: str,
@@ -368,6 +386,9 @@ def log_drive(rec: rr.RecordingStream, scenario: Any, drive: Any) -> None:
     cte = _field(tr, "cross_track")
     if cte is not None:
         _scalars(rec, "plots/cross_track_error", col, cte, ["cross-track error (m)"])
+    dev = _field(tr, "plan_deviation")
+    if dev is not None:
+        _scalars(rec, "plots/plan_deviation", col, dev, ["distance from the grid plan (m)"])
     v = _field(tr, "v")
     if v is not None:
         _scalars(rec, "plots/speed", col, v, ["v (m/s)"])
