@@ -14,7 +14,7 @@ from antpath.planner.cost import path_cost
 from antpath.planner.dijkstra import ExactResult, solve_exact
 from antpath.planner.graph import Graph, build_graph
 from antpath.planner.problem import Problem
-from antpath.planner.result import NO_PATH, SOLVED, History, PlanResult
+from antpath.planner.result import NO_PATH, SOLVED, History, Pheromone, PlanResult
 
 #: Relative tolerance between ``path_cost`` and the sum of the graph's edge costs.
 _PRICE_RTOL = 1e-9
@@ -66,6 +66,8 @@ def plan(
     graph: Graph | None = None,
     snapshot_every: int = 0,
     progress: Callable[[int, int], None] | None = None,
+    warm: Pheromone | None = None,
+    stall: int = 0,
 ) -> PlanResult:
     """Plan a path with the algorithm named by ``config.algorithm``.
 
@@ -83,6 +85,12 @@ def plan(
         Record per-node pheromone every k-th iteration (0 = never; colonies only).
     progress : callable, optional
         ``progress(done_iterations, total)``, called between chunks of iterations.
+    warm : Pheromone, optional
+        Warm start of a colony from this pheromone, already on ``graph``'s edges
+        (:func:`planner.replan.map_pheromone`); ignored by ``dijkstra``.
+    stall : int
+        Colonies stop after this many iterations without a better path (0: the full budget;
+        see :func:`planner.colony.run_colony`).
 
     Returns
     -------
@@ -114,7 +122,10 @@ def plan(
     if config.algorithm == "dijkstra":
         return _from_exact(graph, config, exact, optimum, exact_time)
 
-    out = run_colony(graph, config, rng, snapshot_every=snapshot_every, progress=progress)
+    out = run_colony(
+        graph, config, rng, snapshot_every=snapshot_every, progress=progress, warm=warm,
+        stall=stall,
+    )  # fmt: skip
     extra = {
         "ant_steps": out.ant_steps,
         "walked_fraction": out.walked_fraction,
@@ -129,6 +140,7 @@ def plan(
         history=out.history,
         time_s=out.time_s,
         pheromone=out.pheromone,
+        final_pheromone=out.final,
         extra=extra,
     )
     if len(out.nodes) == 0:

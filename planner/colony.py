@@ -34,11 +34,14 @@ import numpy as np
 from antpath.planner import colony_kernel as ck
 from antpath.planner.config import PlannerConfig
 from antpath.planner.graph import Graph
-from antpath.planner.result import History, PheromoneSnapshots
+from antpath.planner.result import History, Pheromone, PheromoneSnapshots
 from numpy.typing import NDArray
 
 #: Path nodes per window of the ``aco-gf`` window re-routing (see ``docs/planner.md``).
 WINDOW = 64
+#: Relative improvement over ``stall`` iterations below which a colony with ``stall > 0``
+#: stops (rounding-level improvements of a converged colony do not keep it running).
+STALL_RTOL = 1e-4
 
 
 @dataclass(frozen=True)
@@ -83,6 +86,7 @@ class ColonyOutcome:
     walked_fraction: float
     pheromone: PheromoneSnapshots | None
     improvements: list[tuple[int, NDArray[np.int64]]]
+    final: Pheromone | None = None
 
 
 def _log_inverse(x: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -177,6 +181,8 @@ def run_colony(
     *,
     snapshot_every: int = 0,
     progress: Callable[[int, int], None] | None = None,
+    warm: Pheromone | None = None,
+    stall: int = 0,
 ) -> ColonyOutcome:
     """Run the colony named by ``config.algorithm`` on ``graph``.
 
@@ -193,6 +199,15 @@ def run_colony(
         Record per-node pheromone after every k-th iteration (0 = never).
     progress : callable, optional
         ``progress(done, total)`` called between chunks of iterations.
+    warm : Pheromone, optional
+        Start from this pheromone (already mapped onto ``graph``, see
+        :func:`planner.replan.map_pheromone`) and its bounds instead of ``tau0``; with MAX-MIN
+        bounds (``aco-gf``) it is rescaled to the new ``tau_max`` at the first improvement.
+    stall : int
+        Stop when the best path is less than :data:`STALL_RTOL` cheaper than ``stall``
+        iterations earlier (checked every ``stall // 4`` iterations; 0: run all
+        ``config.iterations``). Before the first arrival the colony runs on. The history then
+        covers the iterations run.
 
     Returns
     -------
@@ -210,6 +225,13 @@ def run_colony(
     tau = np.full((n, 8), rules.tau0)
     fstate = np.array([1.0, rules.tau_min, rules.tau_max, np.inf, -1.0])
     istate = np.zeros(10, dtype=np.int64)
+    if warm is not None:
+        if warm.tau.shape != (n, 8):
+            raise ValueError(f"warm pheromone has shape {warm.tau.shape}, the graph ({n}, 8)")
+        tau = np.array(warm.tau, dtype=np.float64)
+        if rules.mmas:
+            fstate[ck.F_TMIN], fstate[ck.F_TMAX] = warm.tau_min, warm.tau_max
+            istate[ck.I_INIT] = ck.WARM if np.isfinite(warm.tau_max) else 0
     hist = [np.full(iters, np.inf), np.full(iters, np.inf), np.zeros(iters)]
     ints = [np.zeros(n, np.int32), np.zeros(n, np.int32)]
     bufs = [np.zeros(cap, np.int64) for _ in range(5)]
@@ -236,6 +258,8 @@ def run_colony(
         chunk = max(1, -(-iters // 20))
     else:
         chunk = iters
+    if stall > 0:
+        chunk = min(chunk, max(1, stall // 4))
     snaps_it: list[int] = []
     snaps: list[NDArray[np.float32]] = []
     nbr = np.ascontiguousarray(graph.nbr)
@@ -308,6 +332,10 @@ def run_colony(
         done = reached
         if done < upto:
             continue
+        if stall > 0 and done > stall and hist[0][done - 1] >= hist[0][done - 1 - stall] * (
+            1.0 - STALL_RTOL
+        ):
+            break  # less than STALL_RTOL better than ``stall`` iterations ago (inf: no path)
         if snapshot_every > 0 and done % snapshot_every == 0:
             snaps_it.append(done)
             snaps.append(_snapshot(graph, tau, fstate))
@@ -326,8 +354,8 @@ def run_colony(
     return ColonyOutcome(
         nodes=nodes,
         edge_cost=float(fstate[ck.F_BEST]),
-        history=History(hist[0], hist[1], hist[2]),
-        arrival_rate=float(istate[ck.I_ARRIVALS]) / (config.ants * iters),
+        history=History(hist[0][:done], hist[1][:done], hist[2][:done]),
+        arrival_rate=float(istate[ck.I_ARRIVALS]) / (config.ants * max(done, 1)),
         best_iteration=int(istate[ck.I_BEST_IT]),
         time_s=elapsed,
         kernel_s=kernel_s,
@@ -337,4 +365,14 @@ def run_colony(
         improvements=[
             (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
         ],
+        final=final_pheromone(graph, tau, fstate),
     )
+
+
+def final_pheromone(
+    graph: Graph, tau: NDArray[np.float64], fstate: NDArray[np.float64]
+) -> Pheromone:
+    """The true (scaled back and clipped) pheromone of a run's state, 0 off the graph."""
+    lo, hi = float(fstate[ck.F_TMIN]), float(fstate[ck.F_TMAX])
+    true = np.clip(tau * fstate[ck.F_SCALE], lo, hi)
+    return Pheromone(np.where(graph.nbr >= 0, true, 0.0), lo, hi)

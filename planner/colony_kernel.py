@@ -27,6 +27,9 @@ from antpath._numba import njit
 
 #: Indices into the float state vector ``fstate``.
 F_SCALE, F_TMIN, F_TMAX, F_BEST, F_LAST_IN = 0, 1, 2, 3, 4
+#: ``istate[I_INIT]`` of a warm start (pheromone given): the first improvement rescales the
+#: given pheromone by ``new tau_max / given tau_max`` instead of resetting it to ``tau_max``.
+WARM = 2
 #: Indices into the integer state vector ``istate``.
 I_BEST_N, I_BEST_IT, I_STEPS, I_ARRIVALS, I_STAMP, I_INIT = 0, 1, 2, 3, 4, 5
 I_LAST_N, I_REF_N, I_NIMP, I_IMPLEN = 6, 7, 8, 9
@@ -330,6 +333,9 @@ def run_iterations(  # pragma: no cover - compiled
                 if istate[I_INIT] == 0:  # MMAS starts every edge at tau_max
                     istate[I_INIT] = 1
                     tau[:, :] = tmax / scale
+                elif istate[I_INIT] == WARM:  # a warm start: rescale to the new bounds
+                    istate[I_INIT] = 1
+                    tau *= tmax / fstate[F_TMAX]
         # pheromone update: tau <- clip(rho * tau + dep_coef * dtau)
         new_scale = scale * rho
         if deposit_all:

@@ -49,6 +49,24 @@ class PheromoneSnapshots:
 
 
 @dataclass(frozen=True, eq=False)
+class Pheromone:
+    """The pheromone of every directed edge at the end of a colony run (for a warm start).
+
+    Attributes
+    ----------
+    tau : numpy.ndarray, shape (n, 8)
+        True pheromone per edge ``(node, direction)``, clipped to the bounds; 0 where the graph
+        has no edge.
+    tau_min, tau_max : float
+        The bounds in force at the end of the run (``0`` and ``inf`` without bounds).
+    """
+
+    tau: NDArray[np.float64]
+    tau_min: float
+    tau_max: float
+
+
+@dataclass(frozen=True, eq=False)
 class PlanResult:
     """Outcome of one planning run.
 
@@ -80,6 +98,8 @@ class PlanResult:
         Why there is no path, or an empty string.
     pheromone : PheromoneSnapshots or None
         Snapshots when requested.
+    final_pheromone : Pheromone or None
+        The colony's pheromone at the end of the run (colonies only; a warm start's input).
     extra : dict
         Algorithm-specific figures. Colonies: ``ant_steps`` (steps taken by all ants),
         ``walked_fraction`` (share of usable nodes any ant stepped on), ``exact_status``,
@@ -101,6 +121,7 @@ class PlanResult:
     time_s: float
     message: str = ""
     pheromone: PheromoneSnapshots | None = None
+    final_pheromone: Pheromone | None = field(default=None, repr=False)
     extra: dict[str, Any] = field(default_factory=dict)
 
     @property

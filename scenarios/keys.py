@@ -11,7 +11,7 @@ import dataclasses
 import inspect
 import re
 
-from antpath.scenarios.loader import TABLES
+from antpath.scenarios.loader import ARRAYS, TABLES
 
 _TOP = [
     ("name", "file stem", "Names the output files (`recordings/<name>.rrd`, `.json`)."),
@@ -59,7 +59,9 @@ def reference_markdown() -> str:
     parts = ["| key | default | meaning |", "|---|---|---|"]
     parts += [f"| `{k}` | {d} | {m} |" for k, d, m in _TOP]
     lines = ["\n".join(parts)]
-    for table, cls in TABLES.items():
+    sections = [(f"[{t}]", t, c) for t, c in TABLES.items()]
+    sections += [(f"[[{t}]]", t, c) for t, c in ARRAYS.items()]
+    for title, table, cls in sections:
         docs = _param_docs(cls)
         rows = ["| key | default | meaning |", "|---|---|---|"]
         for f in dataclasses.fields(cls):
@@ -67,14 +69,14 @@ def reference_markdown() -> str:
                 continue
             meaning = docs.get(f.name, "").replace("``", "`").replace("|", "\\|")
             rows.append(f"| `{table}.{f.name}` | {_default(f)} | {meaning} |")
-        lines.append(f"`[{table}]`\n\n" + "\n".join(rows))
+        lines.append(f"`{title}`\n\n" + "\n".join(rows))
     return "\n\n".join(lines) + "\n"
 
 
 def undocumented() -> list[str]:
     """Keys whose dataclass docstring has no description (a test keeps this empty)."""
     missing = []
-    for table, cls in TABLES.items():
+    for table, cls in {**TABLES, **ARRAYS}.items():
         docs = _param_docs(cls)
         missing += [
             f"{table}.{f.name}" for f in dataclasses.fields(cls) if f.init and not docs.get(f.name)

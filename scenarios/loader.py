@@ -1,7 +1,8 @@
 """Scenario files (TOML): locate, parse, validate and turn into a planning problem.
 
 A scenario has top-level keys ``name``, ``description``, ``seed`` and the tables ``[map]``,
-``[cost]``, ``[planner]``, ``[robot]``, ``[controller]`` and ``[faults]``; every key is
+``[cost]``, ``[planner]``, ``[robot]``, ``[controller]``, ``[faults]`` and ``[replan]``, and
+the array ``[[events]]`` (:mod:`scenarios.events`); every key is
 documented in the README. Bundled scenarios live in ``scenarios/data`` and can be named
 without their path or suffix.
 """
@@ -18,6 +19,7 @@ import numpy as np
 from antpath.controller.config import ControllerConfig
 from antpath.planner import ConfigError, MapFormatError, PlannerConfig, Problem, load_map
 from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.events import EventConfig, ReplanConfig, parse_events
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
 from numpy.typing import NDArray
@@ -116,8 +118,11 @@ TABLES: dict[str, type] = {
     "robot": RobotConfig,
     "controller": ControllerConfig,
     "faults": FaultConfig,
+    "replan": ReplanConfig,
 }
-TOP_LEVEL = ("name", "description", "seed", *TABLES)
+#: Arrays of tables (``[[events]]``) and the dataclass each entry binds to.
+ARRAYS: dict[str, type] = {"events": EventConfig}
+TOP_LEVEL = ("name", "description", "seed", *TABLES, *ARRAYS)
 
 
 @dataclass(frozen=True, eq=False)
@@ -132,8 +137,10 @@ class Scenario:
         Seed of the run's ``numpy.random.Generator``.
     source : pathlib.Path
         The scenario file.
-    map, cost, planner, robot, controller, faults
+    map, cost, planner, robot, controller, faults, replan
         The bound tables.
+    events : tuple of EventConfig
+        The ``[[events]]`` tables in file order (empty: a static world).
     blocked : numpy.ndarray of bool or None
         Occupancy mask ``(ny, nx)``, row 0 at the bottom, when ``map.occupancy`` is given.
     """
@@ -148,6 +155,8 @@ class Scenario:
     robot: RobotConfig
     controller: ControllerConfig
     faults: FaultConfig
+    replan: ReplanConfig = ReplanConfig()
+    events: tuple[EventConfig, ...] = ()
     blocked: NDArray[np.bool_] | None = field(default=None, repr=False)
 
     def problem(self) -> Problem:
@@ -286,6 +295,10 @@ def load_scenario(
         blocked=blocked,
         **tables,
     )
+    if "events" in data:
+        bounds = scenario.problem().bounds
+        events = parse_events(data["events"], src, bounds, len(m.threats))
+        scenario = replace(scenario, events=events)
     return scenario
 
 

@@ -1,0 +1,251 @@
+"""Re-planning when the world changes: update the graph, move the start, carry the pheromone.
+
+The paper's case for ACO is that a new threat needs no roadmap rebuild. These functions make
+that cheap and exact:
+
+* :func:`add_threats` updates a :class:`~planner.graph.Graph` for new threat points in
+  ``O(edges)`` per threat: the node threat ``eps`` and every edge's threat integral gain the
+  new threat's term (the same operations, in the same order, as :func:`build_graph`, so the
+  result is bit-for-bit the rebuilt graph), and nodes or edges that now violate the safety
+  radius or ``R`` are dropped;
+* :func:`block_cells` blocks the cells under a rectangle, dropping their nodes and edges and
+  the diagonals that would cut their corners;
+* :func:`remove_threats` rebuilds (a removed threat can make any far node usable again; the
+  rebuild is exact and removal is not on the time-critical path);
+* :func:`with_start` re-roots the graph at the usable node nearest a pose whose straight link
+  from the pose is clear (the robot's position when the new plan is ready);
+* :func:`map_pheromone` carries a run's pheromone onto the updated graph for a warm start.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+from antpath.planner.cost import edge_cost, node_threat, point_segment_distance
+from antpath.planner.graph import DIRECTIONS, OPPOSITE, Graph, build_graph
+from antpath.planner.graph_kernels import add_threat_inplace
+from antpath.planner.problem import Problem
+from antpath.planner.result import Pheromone
+from numpy.typing import ArrayLike, NDArray
+
+
+def _frozen(
+    graph: Graph,
+    problem: Problem,
+    eps: NDArray[np.float64],
+    usable: NDArray[np.bool_],
+    nbr: NDArray[np.int32],
+    length: NDArray[np.float64],
+    threat: NDArray[np.float64],
+    cost: NDArray[np.float64] | None = None,
+) -> Graph:
+    """A graph from updated arrays (costs recomputed unless given; arrays frozen)."""
+    p = problem
+    if cost is None:
+        cost = np.where(nbr >= 0, edge_cost(length, threat, p.weight), np.inf)
+    for arr in (eps, usable, nbr, length, threat, cost):
+        arr.setflags(write=False)
+    return replace(
+        graph, problem=p, eps=eps, usable=usable, nbr=nbr, length=length, threat=threat, cost=cost
+    )
+
+
+def _drop_edges(
+    arrays: tuple[NDArray, ...], nbr: NDArray[np.int32], v: NDArray[np.int64], k: NDArray[np.int64]
+) -> None:
+    """Remove edges ``(v[i], k[i])`` (usable ones) and their reverse edges, in place."""
+    ok = nbr[v, k] >= 0
+    v, k = v[ok], k[ok]
+    j = nbr[v, k].astype(np.int64)
+    kr = OPPOSITE[k]
+    for arr in arrays:
+        arr[v, k] = np.inf
+        arr[j, kr] = np.inf
+    nbr[v, k] = -1
+    nbr[j, kr] = -1
+
+
+def add_threats(graph: Graph, points: ArrayLike) -> Graph:
+    """The graph of ``graph.problem`` with threat points appended (equal to a rebuild).
+
+    Parameters
+    ----------
+    graph : Graph
+        The current graph.
+    points : array_like, shape (K, 2)
+        New threat points in metres.
+
+    Returns
+    -------
+    Graph
+        ``build_graph(problem with the threats appended, graph.r_critical)`` with the same
+        start and goal nodes (which may now be unusable: check ``usable``).
+    """
+    pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+    p = graph.problem
+    problem = replace(p, threats=np.vstack([p.threats, pts]))
+    xy = p.node_xy(np.arange(p.n, dtype=np.int64))
+    eps, usable = np.array(graph.eps), np.array(graph.usable)
+    nbr, length, threat = np.array(graph.nbr), np.array(graph.length), np.array(graph.threat)
+    cost = np.array(graph.cost)
+    for tx, ty in pts:
+        add_threat_inplace(
+            xy, eps, usable, nbr, length, threat, cost, float(tx), float(ty),
+            float(p.safety_radius), float(graph.r_critical), float(p.weight),
+        )  # fmt: skip
+    return _frozen(graph, problem, eps, usable, nbr, length, threat, cost)
+
+
+def cells_under(graph: Graph, rect: tuple[float, float, float, float]) -> NDArray[np.bool_]:
+    """Mask (ny, nx) of the cells (squares of side ``grid`` centred on the nodes) that overlap
+    the interior of ``rect = (xmin, ymin, xmax, ymax)`` in metres."""
+    p = graph.problem
+    h = 0.5 * p.grid
+    cx = p.xmin + np.arange(p.nx) * p.grid
+    cy = p.ymin + np.arange(p.ny) * p.grid
+    x0, y0, x1, y1 = rect
+    colmask = (cx + h > x0) & (cx - h < x1)
+    rowmask = (cy + h > y0) & (cy - h < y1)
+    return rowmask[:, None] & colmask[None, :]
+
+
+def block_cells(graph: Graph, rect: tuple[float, float, float, float]) -> Graph:
+    """The graph with the cells under ``rect`` blocked (equal to a rebuild).
+
+    Only the nodes of the newly blocked cells and their 8-neighbours are visited: the edges
+    touching those cells and the diagonals that would cut their corners are removed.
+
+    Parameters
+    ----------
+    graph : Graph
+    rect : tuple of float
+        ``(xmin, ymin, xmax, ymax)`` in metres; every cell overlapping it is blocked.
+
+    Returns
+    -------
+    Graph
+    """
+    p = graph.problem
+    new = cells_under(graph, rect) & ~p.blocked
+    blocked = p.blocked | new
+    problem = replace(p, blocked=blocked)
+    usable = np.array(graph.usable) & ~new.reshape(-1)
+    nbr, length, threat = np.array(graph.nbr), np.array(graph.length), np.array(graph.threat)
+    cost = np.array(graph.cost)
+    rows, cols = np.nonzero(new)
+    if len(rows):
+        r = np.arange(max(rows.min() - 1, 0), min(rows.max() + 1, p.ny - 1) + 1)
+        c = np.arange(max(cols.min() - 1, 0), min(cols.max() + 1, p.nx - 1) + 1)
+        rr, cc = np.meshgrid(r, c, indexing="ij")
+        v = (cc + rr * p.nx).reshape(-1)
+        col, row = cc.reshape(-1), rr.reshape(-1)
+        drop = np.zeros((len(v), 8), bool)
+        sub = nbr[v]
+        ok = sub >= 0
+        drop |= ~usable[v][:, None] | (ok & ~usable[np.where(ok, sub, 0)])
+        for k in (1, 3, 5, 7):  # diagonals: no corner cutting past a blocked cell
+            dc, dr = DIRECTIONS[k]
+            e = ok[:, k]
+            drop[e, k] |= blocked[row[e], col[e] + dc] | blocked[row[e] + dr, col[e]]
+        vi, ki = np.nonzero(drop)
+        _drop_edges((length, threat, cost), nbr, v[vi], ki)
+    return _frozen(graph, problem, np.array(graph.eps), usable, nbr, length, threat, cost)
+
+
+def remove_threats(graph: Graph, indices: ArrayLike) -> Graph:
+    """The graph with the threats at ``indices`` (into ``problem.threats``) removed (rebuilt).
+
+    The start and goal nodes are kept; the rebuild cannot make them unusable.
+    """
+    p = graph.problem
+    keep = np.ones(len(p.threats), bool)
+    keep[np.asarray(indices, dtype=np.int64)] = False
+    problem = replace(p, threats=p.threats[keep])
+    g = build_graph(problem, graph.r_critical)
+    return replace(g, start=graph.start, goal=graph.goal)
+
+
+def _link_clear(graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+    """True when the segment a -> b crosses no blocked cell and keeps the safety radius."""
+    p = graph.problem
+    if len(p.threats) and p.safety_radius > 0.0:
+        d = point_segment_distance(p.threats, a, b)
+        if float(np.min(d)) < p.safety_radius:
+            return False
+    n = max(2, math.ceil(4.0 * float(np.hypot(*(b - a))) / p.grid) + 1)
+    s = np.linspace(0.0, 1.0, n)[:, None]
+    q = a + s * (b - a)
+    c = np.clip(np.rint((q[:, 0] - p.xmin) / p.grid).astype(np.int64), 0, p.nx - 1)
+    r = np.clip(np.rint((q[:, 1] - p.ymin) / p.grid).astype(np.int64), 0, p.ny - 1)
+    return not bool(p.blocked[r, c].any())
+
+
+def snap_start(
+    graph: Graph, pose: tuple[float, float, float], radius_cells: int = 2
+) -> tuple[int, bool]:
+    """The usable node to start a new plan from, for a robot at ``pose``.
+
+    Among usable nodes within ``radius_cells`` cells whose straight link from the pose is clear
+    (:func:`_link_clear`), the one minimising ``distance + grid * (1 - cos bearing)`` (ahead of
+    the robot is preferred over behind it); without any clear link, the nearest usable node.
+
+    Returns
+    -------
+    node : int
+        -1 when no usable node lies within the radius.
+    clear : bool
+        Whether the link from the pose to the node is clear.
+    """
+    p = graph.problem
+    x, y, h = pose
+    c0 = round((x - p.xmin) / p.grid)
+    r0 = round((y - p.ymin) / p.grid)
+    cs = np.arange(max(c0 - radius_cells, 0), min(c0 + radius_cells, p.nx - 1) + 1)
+    rs = np.arange(max(r0 - radius_cells, 0), min(r0 + radius_cells, p.ny - 1) + 1)
+    if len(cs) == 0 or len(rs) == 0:
+        return -1, False
+    cand = (cs[None, :] + rs[:, None] * p.nx).reshape(-1)
+    cand = cand[graph.usable[cand]]
+    if len(cand) == 0:
+        return -1, False
+    xy = p.node_xy(cand)
+    d = np.hypot(xy[:, 0] - x, xy[:, 1] - y)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cosb = np.where(
+            d > 1e-9, ((xy[:, 0] - x) * math.cos(h) + (xy[:, 1] - y) * math.sin(h)) / d, 1.0
+        )
+    score = d + p.grid * (1.0 - cosb)
+    here = np.array([x, y])
+    for i in np.argsort(score, kind="stable"):
+        if _link_clear(graph, here, xy[i]):
+            return int(cand[i]), True
+    return int(cand[int(np.argmin(d))]), False
+
+
+def with_start(graph: Graph, node: int) -> Graph:
+    """``graph`` re-rooted at ``node`` (its problem's ``start`` moved onto that node)."""
+    p = graph.problem
+    x, y = p.node_xy(node)
+    return replace(graph, problem=replace(p, start=(float(x), float(y))), start=int(node))
+
+
+def map_pheromone(old: Pheromone, graph: Graph) -> Pheromone:
+    """A run's pheromone carried onto an updated graph of the same lattice.
+
+    The node numbering is the lattice's, so the same ``(node, direction)`` entry is the same
+    edge; entries of edges the new graph lacks are dropped (0) and the rest clipped to the
+    old bounds (the colony rescales them to its own bounds at its first improvement).
+
+    Raises
+    ------
+    ValueError
+        If the graphs' lattices differ.
+    """
+    if old.tau.shape != graph.nbr.shape:
+        raise ValueError(
+            f"pheromone of shape {old.tau.shape} cannot map onto a graph of {graph.nbr.shape}"
+        )
+    tau = np.clip(old.tau, old.tau_min, old.tau_max)
+    return Pheromone(np.where(graph.nbr >= 0, tau, 0.0), old.tau_min, old.tau_max)
