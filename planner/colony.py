@@ -332,8 +332,10 @@ def run_colony(
         done = reached
         if done < upto:
             continue
-        if stall > 0 and done > stall and hist[0][done - 1] >= hist[0][done - 1 - stall] * (
-            1.0 - STALL_RTOL
+        if (
+            stall > 0
+            and done > stall
+            and hist[0][done - 1] >= hist[0][done - 1 - stall] * (1.0 - STALL_RTOL)
         ):
             break  # less than STALL_RTOL better than ``stall`` iterations ago (inf: no path)
         if snapshot_every > 0 and done % snapshot_every == 0:

@@ -17,6 +17,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 from antpath.controller.config import ControllerConfig
@@ -29,8 +30,12 @@ from antpath.controller.pursuit import (
     O_LX,
     O_LY,
     O_V,
+    O_S,
     O_W,
     T_PHASE,
+    T_SEG,
+    T_STOP,
+    TRACK,
     TrackPath,
     pursue,
     pursuit_params,
@@ -188,11 +193,27 @@ def time_limit(path: TrackPath, ctrl: ControllerConfig) -> float:
     )
 
 
+class Supervisor(Protocol):
+    """Changes the world and the reference while the robot drives (``scenarios.online``)."""
+
+    def tick(self, t: float, pose: tuple[float, float, float], v: float, s_ref: float,
+             path: TrackPath, sim: Simulator) -> NDArray[np.float64] | None:  # fmt: skip
+        """Called once per control tick; returns a new reference polyline to swap in, or None."""
+
+    def executed(self, path: TrackPath) -> NDArray[np.float64]:
+        """The reference actually followed (joined pieces; ``path`` is the last one)."""
+
+    @property
+    def stopped_short(self) -> bool:
+        """True when the last reference is a safe stop, not the goal."""
+
+
 def drive(
     scenario: Scenario,
     waypoints: NDArray[np.float64],
     rng: np.random.Generator,
     progress: ProgressFn | None = None,
+    supervisor: Supervisor | None = None,
 ) -> DriveResult:
     """Drive the simulated robot along ``waypoints`` and measure the tracking.
 
@@ -206,6 +227,9 @@ def drive(
         Source of the pose noise (unused without noise).
     progress : callable, optional
         ``progress(sim_time_s, time_limit_s)``, called about once per simulated second.
+    supervisor : Supervisor, optional
+        Called every control tick; a polyline it returns replaces the reference (the time
+        limit is extended for it). Metrics are then taken against the joined reference.
 
     Returns
     -------
@@ -233,7 +257,9 @@ def drive(
     goal_k, next_report = -1, 0.0
     wall0, cpu0 = time.perf_counter(), time.process_time()
     k = 0
-    for k in range(n_max):
+    while True:
+        if k >= n_max:
+            break
         s = sim.state()
         if progress is not None and s.t >= next_report:
             progress(s.t, limit)
@@ -243,6 +269,23 @@ def drive(
             n = rng.standard_normal(3)
             xo, yo, ho = xo + sig_p * n[0], yo + sig_p * n[1], ho + sig_h * n[2]
         pursue(pts, cum, hdg, vlim, stops, st, xo, yo, ho, prm, out)
+        if supervisor is not None:  # scenario events: maybe a new reference
+            new = supervisor.tick(s.t, (xo, yo, ho), s.v, out[O_S], path, sim)
+            if new is not None:
+                path = TrackPath.from_waypoints(new, ctrl)
+                pts, cum, hdg, vlim, stops = (
+                    path.points,
+                    path.cum,
+                    path.heading,
+                    path.vlim,
+                    path.stops,
+                )
+                st[T_SEG] = st[T_STOP] = 0.0
+                st[T_PHASE] = TRACK
+                limit = max(limit, s.t + time_limit(path, ctrl))
+                n_new = math.ceil((limit + SETTLE_TIME) / dt_c) + 1
+                rec = np.concatenate([rec, np.zeros((15, max(n_new - n_max, 0)))], axis=1)
+                n_max = max(n_max, n_new)
         wl, wr = wheel_setpoints(out[O_V], out[O_W], b, r, v_wheel)
         cbuf[C_SP_L], cbuf[C_SP_R] = wl, wr
         rec[:, k] = (
@@ -271,11 +314,14 @@ def drive(
         elif s.t >= limit:
             break
         sim.run_kernel(substeps, pi_drive_step, cbuf)
+        k += 1
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     if progress is not None:
         progress(min(rec[0, k], limit), limit)
+    k = min(k, n_max - 1)
     rec = rec[:, : k + 1]
-    reached = goal_k >= 0
+    reached = goal_k >= 0 and not (supervisor is not None and supervisor.stopped_short)
+    polyline = path.points if supervisor is None else supervisor.executed(path)
     end = goal_k if reached else k
     xy = rec[1:3].T
     traj = Trajectory(
@@ -293,14 +339,14 @@ def drive(
         torque_right=rec[11],
         lookahead_x=rec[12],
         lookahead_y=rec[13],
-        cross_track=cross_track(xy, path.points),
+        cross_track=cross_track(xy, polyline),
         energy=rec[14],
     )
     metrics = tracking_metrics(
         t=traj.t,
         xy=xy,
         energy=traj.energy,
-        polyline=path.points,
+        polyline=polyline,
         lookahead=ctrl.lookahead(ctrl.cruise_speed),
         end=end,
         reached_goal=reached,
@@ -311,7 +357,7 @@ def drive(
     return DriveResult(
         trajectory=traj,
         metrics=metrics,
-        waypoints=path.points,
+        waypoints=polyline,
         goal_index=end,
         time_limit_s=limit,
         contacts=dict(sim.contacts),

@@ -61,9 +61,7 @@ class EventConfig:
             )
         if self.detect_range is not None:
             if self.detect_range <= 0.0:
-                raise ConfigError(
-                    "detect_range", f"must be > 0 metres, got {self.detect_range!r}"
-                )
+                raise ConfigError("detect_range", f"must be > 0 metres, got {self.detect_range!r}")
             if self.remove_threat is not None:
                 raise ConfigError(
                     "detect_range", "applies to add_threat and block, not to remove_threat"
@@ -99,16 +97,27 @@ class ReplanConfig:
     warm_start : bool
         Start the new colony from the current pheromone mapped onto the updated graph
         (``false``: a cold start with the scenario's budget).
+    stall_iterations : int
+        A re-plan stops when its best path is less than 0.01 % cheaper than this many
+        iterations earlier (within the scenario's ``planner.iterations``); 0 runs the whole
+        budget.
     """
 
     latency: float = 0.2
     warm_start: bool = True
+    stall_iterations: int = 30
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.latency <= 60.0:
             raise ConfigError("replan.latency", f"must be in [0, 60] s, got {self.latency!r}")
         if not isinstance(self.warm_start, bool):
-            raise ConfigError("replan.warm_start", f"must be true or false, got {self.warm_start!r}")
+            raise ConfigError(
+                "replan.warm_start", f"must be true or false, got {self.warm_start!r}"
+            )
+        if self.stall_iterations < 0:
+            raise ConfigError(
+                "replan.stall_iterations", f"must be an integer >= 0, got {self.stall_iterations}"
+            )
 
 
 def parse_events(

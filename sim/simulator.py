@@ -232,3 +232,26 @@ class Simulator:
     def slipping(self) -> NDArray[np.bool_]:
         """Which wheels slip now, ``(left, right)``."""
         return self.buf[S_SLIP : S_SLIP + 2] != 0.0
+
+    # -- a changing world (scenario events) --------------------------------------------------
+
+    def add_post(self, x: float, y: float, radius: float) -> None:
+        """Add a threat post of ``radius`` (m) centred on ``(x, y)`` (m) to the world now."""
+        s = pymunk.Circle(self.space.static_body, float(radius), (float(x), float(y)))
+        s.collision_type, s.friction, s.elasticity = POST, 0.5, 0.0
+        self.space.add(s)
+
+    def add_box(self, x0: float, y0: float, x1: float, y1: float) -> None:
+        """Add a blocked rectangle ``[x0, x1] x [y0, y1]`` (m) to the world now."""
+        s = pymunk.Poly(self.space.static_body, [(x0, y0), (x1, y0), (x1, y1), (x0, y1)])
+        s.collision_type, s.friction, s.elasticity = BOX, 0.5, 0.0
+        self.space.add(s)
+
+    def remove_post(self, x: float, y: float) -> bool:
+        """Remove the post centred on ``(x, y)`` (m); False when there is none."""
+        for s in self.space.shapes:
+            if s.collision_type == POST and isinstance(s, pymunk.Circle):
+                if math.hypot(s.offset.x - x, s.offset.y - y) < 1e-9:
+                    self.space.remove(s)
+                    return True
+        return False
