@@ -23,7 +23,7 @@ import math
 from dataclasses import replace
 
 import numpy as np
-from antpath.planner.cost import edge_cost, node_threat, point_segment_distance
+from antpath.planner.cost import edge_cost, point_segment_distance
 from antpath.planner.graph import DIRECTIONS, OPPOSITE, Graph, build_graph
 from antpath.planner.graph_kernels import add_threat_inplace
 from antpath.planner.problem import Problem

@@ -155,7 +155,7 @@ class Scenario:
     robot: RobotConfig
     controller: ControllerConfig
     faults: FaultConfig
-    replan: ReplanConfig = ReplanConfig()
+    replan: ReplanConfig = field(default_factory=ReplanConfig)
     events: tuple[EventConfig, ...] = ()
     blocked: NDArray[np.bool_] | None = field(default=None, repr=False)
 

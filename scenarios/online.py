@@ -29,7 +29,6 @@ from typing import Any
 import numpy as np
 from antpath.controller.pursuit import TrackPath
 from antpath.planner import Graph, PlanResult, plan
-from antpath.planner.warmup import warm_up_replan
 from antpath.planner.replan import (
     add_threats,
     block_cells,
@@ -39,6 +38,7 @@ from antpath.planner.replan import (
     snap_start,
     with_start,
 )
+from antpath.planner.warmup import warm_up_replan
 from antpath.scenarios.events import EventConfig, detection_distance
 from antpath.scenarios.loader import Scenario
 from numpy.typing import NDArray
