@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from antpath.planner.cost import edge_cost, node_threat
 from antpath.planner.errors import ConfigError
-from antpath.planner.graph_kernels import edge_geometry
+from antpath.planner.graph_kernels import edge_geometry, edge_geometry_serial
 from antpath.planner.problem import Problem
 from numpy.typing import NDArray
 
@@ -28,6 +28,10 @@ DIRECTIONS = np.array(
     [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)], dtype=np.int64
 )
 OPPOSITE = np.array([4, 5, 6, 7, 0, 1, 2, 3], dtype=np.int64)
+#: Below this many (edge, threat) pairs per direction the edge geometry runs on one thread
+#: (same results bit for bit): waking the thread pool costs more than such work, tens of
+#: milliseconds on a loaded machine.
+SERIAL_PAIRS = 2_000_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -174,7 +178,8 @@ def build_graph(problem: Problem, r_critical: float = 0.0) -> Graph:
             keep &= ~blocked[rs, cs + dc] & ~blocked[rs + dr, cs]
         src, dst = src[keep], dst[keep]
         a, b = xy[src], xy[dst]
-        seg_threat, clearance = edge_geometry(a, b, threats)
+        small = len(src) * max(len(threats), 1) < SERIAL_PAIRS
+        seg_threat, clearance = (edge_geometry_serial if small else edge_geometry)(a, b, threats)
         # a segment through a threat point has an infinite threat integral: never usable
         # (this also keeps 0 * inf out of the cost when the weight is 0)
         clear = np.isfinite(seg_threat)

@@ -175,12 +175,19 @@ def _cmd_run(args: argparse.Namespace) -> int:
         return EXIT_NO_PATH
     print()
     print(tracking_rows(run.drive.metrics.to_dict()))
+    if run.replanner is not None:
+        from antpath.scenarios.report import event_rows
+
+        print()
+        print(event_rows([r.to_dict() for r in run.replanner.records]))
+        for warning in run.replanner.warnings:
+            print(f"warning: {warning}", file=sys.stderr)
     written = []
     if not args.no_record:
         from antpath.scenarios.recording import write_recording
 
         rrd = args.out / f"{scenario.name}.rrd"
-        write_recording(rrd, scenario, run.graph, run.plan, run.drive)
+        write_recording(rrd, scenario, run.graph, run.plan, run.drive, replanner=run.replanner)
         written.append(rrd)
     data = run.to_dict()
     written.append(write_json(args.out / f"{scenario.name}.json", data))
@@ -191,6 +198,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(f"wrote {_display(path)}")
     if not args.no_record:
         print(f"open the recording with: {_rerun_command()} {_display(written[0])}")
+    if run.status == "blocked":
+        print(f"blocked: {run.reason}", file=sys.stderr)
+        return EXIT_NO_PATH
     return 0
 
 

@@ -330,7 +330,8 @@ class Replanner:
         """The current reference cut short of the exclusion zone of the events in flight."""
         sc = self.scenario
         robot = sc.robot
-        margin = 0.5 * math.hypot(robot.length, robot.width)
+        # around a block: the safety radius, and at least the robot's half diagonal
+        margin = max(sc.map.safety_radius, 0.5 * math.hypot(robot.length, robot.width))
         s = np.arange(s_ref, float(path.cum[-1]) + STOP_STEP, STOP_STEP)
         xy = np.array([point_at(path, v)[0] for v in s])
         inside = np.zeros(len(s), bool)

@@ -19,6 +19,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 from antpath.scenarios.io import atomic_path
+from antpath.scenarios.recording_events import EVENT_ENTITIES, log_events
 from antpath.scenarios.recording_layers import log_colony, log_drive, log_world
 from numpy.typing import NDArray
 from rerun.error_utils import catch_and_log_exceptions
@@ -47,6 +48,7 @@ ENTITIES: dict[str, str] = {
     "plots/speed": "robot forward speed, m/s (sim_time)",
     "plots/wheel_speed": "wheel speeds and their set-points (sim_time)",
     "plots/motor_torque": "motor torques, N m (sim_time)",
+    **EVENT_ENTITIES,  # only in runs with [[events]]
 }
 
 #: Timelines of a recording.
@@ -90,6 +92,7 @@ def write_recording(
     plan: Any,
     drive: Any = None,
     *,
+    replanner: Any = None,
     app_id: str = "antpath",
     max_pheromone_bytes: int = 24 * 1024**2,
 ) -> Path:
@@ -112,6 +115,9 @@ def write_recording(
     drive : DriveResult, optional
         Closed-loop drive with a ``trajectory`` at the control rate; omitted -> no
         ``sim_time`` entities.
+    replanner : Replanner, optional
+        The run's re-planner (scenarios with ``[[events]]``): world changes, re-plans,
+        references and pheromone before/after on ``sim_time``.
     app_id : str
         Rerun application id (the viewer groups recordings by it).
     max_pheromone_bytes : int
@@ -139,6 +145,8 @@ def write_recording(
                 log_colony(rec, graph, plan, max_pheromone_bytes)
                 if drive is not None:
                     log_drive(rec, scenario, drive)
+                if drive is not None and replanner is not None:
+                    log_events(rec, replanner, plan.waypoints)
         finally:
             rec.disconnect()  # writes the footer; atomic_path renames only on success
     return path

@@ -78,3 +78,31 @@ def tracking_rows(metrics: dict[str, Any]) -> str:
             text = f"{value * scale:.3f}"
         rows.append((label, text, unit))
     return table(rows, ("tracking", "value", "unit"))
+
+
+def event_rows(events: Sequence[dict[str, Any]]) -> str:
+    """Table of the run's events (the run JSON's ``events`` entries)."""
+
+    def pct(x: float | None) -> str:
+        return _f(None if x is None else 100 * (x if abs(x) > 1e-9 else 0.0), ".2f")
+
+    rows = [
+        (
+            i,
+            e["kind"],
+            _f(e["time_s"], ".2f"),
+            _f(e["detected_s"], ".2f"),
+            _f(None if e["compute_s"] is None else 1000 * e["compute_s"], ".1f"),
+            e["iterations"],
+            _f(e["cost"], ".4f"),
+            _f(e["optimal_cost"], ".4f"),
+            pct(e["gap"]),
+            pct(e["cold_gap"]),
+            _f(e["extra_distance_m"], ".2f"),
+            _f(e["min_clearance_m"], ".2f"),
+        )
+        for i, e in enumerate(events)
+    ]
+    header = ("event", "kind", "time_s", "detected_s", "compute_ms", "iters", "cost", "optimum",
+              "gap_%", "cold_gap_%", "extra_m", "clearance_m")  # fmt: skip
+    return table(rows, header)
