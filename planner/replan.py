@@ -167,7 +167,7 @@ def remove_threats(graph: Graph, indices: ArrayLike) -> Graph:
     return replace(g, start=graph.start, goal=graph.goal)
 
 
-def _link_clear(graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+def link_clear(graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
     """True when the segment a -> b crosses no blocked cell and keeps the safety radius."""
     p = graph.problem
     if len(p.threats) and p.safety_radius > 0.0:
@@ -188,7 +188,7 @@ def snap_start(
     """The usable node to start a new plan from, for a robot at ``pose``.
 
     Among usable nodes within ``radius_cells`` cells whose straight link from the pose is clear
-    (:func:`_link_clear`), the one minimising ``distance + grid * (1 - cos bearing)`` (ahead of
+    (:func:`link_clear`), the one minimising ``distance + grid * (1 - cos bearing)`` (ahead of
     the robot is preferred over behind it); without any clear link, the nearest usable node.
 
     Returns
@@ -219,7 +219,7 @@ def snap_start(
     score = d + p.grid * (1.0 - cosb)
     here = np.array([x, y])
     for i in np.argsort(score, kind="stable"):
-        if _link_clear(graph, here, xy[i]):
+        if link_clear(graph, here, xy[i]):
             return int(cand[i]), True
     return int(cand[int(np.argmin(d))]), False
 

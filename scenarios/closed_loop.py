@@ -1,14 +1,18 @@
-"""Closed loop: regulated pure pursuit + wheel PI driving the simulated robot along a plan.
+"""Closed loop: regulated pure pursuit + wheel PI driving the simulated robot along a reference.
 
-The robot starts on ``waypoints[0]`` facing ``waypoints[1]``. Pure pursuit runs at
-``controller.control_rate`` on the pose (plus the configured sensor noise), the wheel PI at
-the physics rate inside :meth:`sim.Simulator.run_kernel`. A run ends when the robot has stopped
-at the goal or at the time limit ::
+The robot starts on the reference's first sample facing along it. Pure pursuit
+(:class:`~controller.pursuit.PurePursuit`) runs at ``controller.control_rate`` on the pose
+the controller believes: the true pose, or with ``[sensing] profile = "realistic"`` a
+sampled, noisy and delayed measurement carried forward to now by the
+:class:`~controller.compensation.LatencyCompensator` (``sensing.compensate``), plus the
+``[faults]`` pose noise. The wheel PI runs at the physics rate inside one compiled kernel per
+physics step (:func:`pi_drive_step`); the seam between Python and that kernel is the
+:class:`~controller.pid.WheelPI` state vector. A run ends when the robot has stopped at the
+goal or at the time limit ::
 
-    time_limit = time_limit_factor * (path_length / cruise_speed + 2 s * stops) + 10 s
+    time_limit = time_limit_factor * (path_length / cruise_speed + 2 s * (stops + 1)) + 10 s
 
-(``stops``: sharp corners taken stop-and-turn, plus the goal); a run that hits the limit has
-``reached_goal = False``.
+(``stops``: turns in place on the way); a run that hits the limit has ``reached_goal = False``.
 """
 
 from __future__ import annotations
@@ -17,35 +21,21 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Protocol
+from typing import NamedTuple, Protocol
 
 import numpy as np
+from antpath.controller.compensation import LatencyCompensator
 from antpath.controller.config import ControllerConfig
 from antpath.controller.design import MotorModel, design_pi
 from antpath.controller.metrics import TrackingMetrics, cross_track, tracking_metrics
-from antpath.controller.pid import C_SP_L, C_SP_R, PIGains, pi_step
-from antpath.controller.pursuit import (
-    DONE,
-    K_DT,
-    O_LX,
-    O_LY,
-    O_S,
-    O_V,
-    O_W,
-    T_PHASE,
-    T_SEG,
-    T_STOP,
-    TRACK,
-    TrackPath,
-    pursue,
-    pursuit_params,
-    tracker_state,
-    wheel_setpoints,
-)
+from antpath.controller.pid import PIGains, WheelPI, pi_step
+from antpath.controller.pursuit import Pose, PurePursuit, ReferencePath, wheel_setpoints
+from antpath.planner.reference import Reference
 from antpath.scenarios.loader import Scenario
 from antpath.sim import RobotConfig, Simulator, WorldGeometry, world_geometry
 from antpath.sim.drive import encoder, wheel_forces
-from numpy.typing import NDArray
+from antpath.sim.sensing import PoseSensor
+from numpy.typing import ArrayLike, NDArray
 
 from antpath._numba import njit
 
@@ -68,8 +58,9 @@ class Trajectory:
     setpoint_left, setpoint_right : wheel-speed set-points, rad/s
     torque_left, torque_right : motor torques, N m
     lookahead_x, lookahead_y : pure-pursuit carrot, m
-    cross_track : distance to the planned polyline, m
+    cross_track : distance to the followed reference, m
     energy : cumulative electrical energy drawn, J
+    arc_length : arc length of the robot's projection on the reference, m
     """
 
     t: NDArray[np.float64]
@@ -88,6 +79,7 @@ class Trajectory:
     lookahead_y: NDArray[np.float64]
     cross_track: NDArray[np.float64]
     energy: NDArray[np.float64]
+    arc_length: NDArray[np.float64]
 
     def arrays(self) -> dict[str, NDArray[np.float64]]:
         """The arrays by name."""
@@ -103,7 +95,8 @@ class DriveResult:
     trajectory : Trajectory
     metrics : TrackingMetrics
     waypoints : numpy.ndarray, shape (N, 2)
-        The polyline that was tracked, m.
+        The path that was followed (the smoothed reference's samples, or the plan with
+        stop-turn), m.
     goal_index : int
         Sample at which the goal was reached (the last sample when it was not).
     time_limit_s : float
@@ -114,6 +107,8 @@ class DriveResult:
     wall_time_s, cpu_time_s : float
         Host wall-clock and process CPU time of the loop (not part of the deterministic
         result; on a shared machine the CPU time is the steadier figure).
+    plan : numpy.ndarray, shape (K, 2) or None
+        The grid plan the reference came from.
     """
 
     trajectory: Trajectory
@@ -125,6 +120,7 @@ class DriveResult:
     gains: PIGains | None = None
     wall_time_s: float = 0.0
     cpu_time_s: float = 0.0
+    plan: NDArray[np.float64] | None = None
 
     @property
     def real_time_factor(self) -> float:
@@ -186,108 +182,143 @@ def scenario_geometry(scenario: Scenario) -> WorldGeometry:
     )
 
 
-def time_limit(path: TrackPath, ctrl: ControllerConfig) -> float:
+def time_limit(pp: PurePursuit, ctrl: ControllerConfig) -> float:
     """Simulated seconds after which an unfinished run stops (module docstring)."""
-    return (
-        ctrl.time_limit_factor * (path.cum[-1] / ctrl.cruise_speed + 2.0 * len(path.stops)) + 10.0
-    )
+    return ctrl.time_limit_factor * (pp.length / ctrl.cruise_speed + 2.0 * (pp.n_stops + 1)) + 10.0
+
+
+def as_reference(path: ReferencePath | ArrayLike, ctrl: ControllerConfig) -> ReferencePath:
+    """A reference as given, or a polyline ``(N, 2)`` as one (sharp corners as stops)."""
+    if hasattr(path, "curvature"):
+        return path  # type: ignore[return-value]
+    return Reference.from_polyline(np.asarray(path, dtype=float), stop_angle=ctrl.corner_angle)
+
+
+class Swap(NamedTuple):
+    """A reference swapped in while driving (:class:`Supervisor`).
+
+    ``full`` is the joined reference from the run's start (for the metrics), ``tail`` the
+    part from the robot on that the controller follows, ``offset`` the arc length (m) of
+    ``tail``'s start on ``full``.
+    """
+
+    full: ReferencePath
+    tail: ReferencePath
+    offset: float
 
 
 class Supervisor(Protocol):
     """Changes the world and the reference while the robot drives (``scenarios.online``)."""
 
     def tick(self, t: float, pose: tuple[float, float, float], v: float, s_ref: float,
-             path: TrackPath, sim: Simulator) -> NDArray[np.float64] | None:  # fmt: skip
-        """Called once per control tick; returns a new reference polyline to swap in, or None."""
-
-    def executed(self, path: TrackPath) -> NDArray[np.float64]:
-        """The reference actually followed (joined pieces; ``path`` is the last one)."""
+             ref: ReferencePath, sim: Simulator) -> Swap | None:  # fmt: skip
+        """Once per control tick (``s_ref``: the robot's arc length on ``ref``, the full
+        reference); a :class:`Swap` or None."""
 
     @property
     def stopped_short(self) -> bool:
-        """True when the last reference is a safe stop, not the goal."""
+        """True when the last reference ends at a safe stop, not at the goal."""
+
+    def grid_plan(self) -> NDArray[np.float64]:
+        """The grid plans actually followed, joined (for ``plan_deviation_max_m``)."""
 
 
 def drive(
     scenario: Scenario,
-    waypoints: NDArray[np.float64],
+    reference: ReferencePath | ArrayLike,
     rng: np.random.Generator,
     progress: ProgressFn | None = None,
+    plan: ArrayLike | None = None,
     supervisor: Supervisor | None = None,
 ) -> DriveResult:
-    """Drive the simulated robot along ``waypoints`` and measure the tracking.
+    """Drive the simulated robot along a reference and measure the tracking.
 
     Parameters
     ----------
     scenario : Scenario
-        Map, ``[robot]``, ``[controller]`` and ``[faults]``.
-    waypoints : numpy.ndarray, shape (N, 2)
-        The planned polyline in metres (N >= 2 distinct points).
+        Map, ``[robot]``, ``[controller]``, ``[faults]`` and ``[sensing]``.
+    reference : ReferencePath or numpy.ndarray
+        What the controller follows: the smoothed reference (``planner.Reference``) or, for
+        ``corners = "stop-turn"``, the plan as a polyline. An ``(N, 2)`` array is taken as a
+        polyline whose corners of at least ``corner_angle`` are stops.
     rng : numpy.random.Generator
-        Source of the pose noise (unused without noise).
+        Source of the sensing and fault noise (unused without noise).
     progress : callable, optional
         ``progress(sim_time_s, time_limit_s)``, called about once per simulated second.
+    plan : numpy.ndarray, shape (N, 2), optional
+        The grid plan, for ``plan_deviation_max_m`` (default: the reference itself).
     supervisor : Supervisor, optional
-        Called every control tick; a polyline it returns replaces the reference (the time
-        limit is extended for it). Metrics are then taken against the joined reference.
+        Called every control tick (scenario events); a :class:`Swap` it returns replaces the
+        reference (the speed carried over, the time limit extended), and the metrics are
+        then taken against the joined reference.
 
     Returns
     -------
     DriveResult
     """
     robot, ctrl, faults = scenario.robot, scenario.controller, scenario.faults
-    path = TrackPath.from_waypoints(waypoints, ctrl)
-    x0, y0 = path.points[0]
-    sim = Simulator(robot, scenario_geometry(scenario), faults, (x0, y0, path.heading[0]))
-    gains = wheel_gains(robot, ctrl)
-    cbuf = gains.buffer()
+    ref = as_reference(reference, ctrl)
     substeps = max(1, round(robot.physics_rate / ctrl.control_rate))
     dt_c = substeps * robot.dt
-    limit = time_limit(path, ctrl)
+    pp = PurePursuit(ref, ctrl, dt=dt_c)
+    path = pp.points
+    h0 = float(ref.heading[0]) if len(ref.stops) and ref.stops[0] == 0 else None
+    if h0 is None:
+        d = path[1] - path[0]
+        h0 = math.atan2(d[1], d[0])
+    sim = Simulator(robot, scenario_geometry(scenario), faults, (path[0, 0], path[0, 1], h0))
+    gains = wheel_gains(robot, ctrl)
+    pi = WheelPI(gains)
+    limit = time_limit(pp, ctrl)
     n_max = math.ceil((limit + SETTLE_TIME) / dt_c) + 1
-    rec = np.zeros((15, n_max))
-    prm = pursuit_params(ctrl)
-    prm[K_DT] = dt_c
-    st, out = tracker_state(), np.zeros(6)
-    pts, cum, hdg, vlim, stops = path.points, path.cum, path.heading, path.vlim, path.stops
+    rec = np.zeros((16, n_max))
     b, r = 0.5 * robot.track, robot.wheel_radius
     v_wheel = WHEEL_SPEED_FRACTION * robot.top_speed
     sig_p, sig_h = faults.position_noise, faults.heading_noise
     noisy = sig_p > 0.0 or sig_h > 0.0
+    sensing = scenario.sensing
+    sensor = None if sensing.ideal else PoseSensor(sensing, rng)
+    latency = sensing.values()[3]
+    comp = LatencyCompensator(latency) if sensor is not None and sensing.compensate else None
     goal_k, next_report = -1, 0.0
     wall0, cpu0 = time.perf_counter(), time.process_time()
     k = 0
-    while True:
-        if k >= n_max:
-            break
+    cmd_v = cmd_w = cmd_lx = cmd_ly = cmd_s = 0.0
+    full, s_off = ref, 0.0  # the joined reference and the arc offset of the followed part
+    while k < n_max:
         s = sim.state()
         if progress is not None and s.t >= next_report:
             progress(s.t, limit)
             next_report += PROGRESS_EVERY
         xo, yo, ho = s.x, s.y, s.heading
+        seen = True
+        if sensor is not None:
+            m = sensor.observe(s.t, xo, yo, ho)
+            if comp is not None:
+                comp.record(s.t, r * 0.5 * (s.wheel_left + s.wheel_right),
+                            r * (s.wheel_right - s.wheel_left) / robot.track)  # fmt: skip
+            if m is None:
+                seen = False
+            elif comp is not None:
+                xo, yo, ho = comp.predict(Pose(m[1], m[2], m[3]), m[0], s.t)
+            else:
+                xo, yo, ho = m[1], m[2], m[3]
         if noisy:
             n = rng.standard_normal(3)
             xo, yo, ho = xo + sig_p * n[0], yo + sig_p * n[1], ho + sig_h * n[2]
-        pursue(pts, cum, hdg, vlim, stops, st, xo, yo, ho, prm, out)
+        if seen:
+            cmd_v, cmd_w, cmd_lx, cmd_ly, _, cmd_s = pp.step(Pose(xo, yo, ho))
         if supervisor is not None:  # scenario events: maybe a new reference
-            new = supervisor.tick(s.t, (xo, yo, ho), s.v, out[O_S], path, sim)
-            if new is not None:
-                path = TrackPath.from_waypoints(new, ctrl)
-                pts, cum, hdg, vlim, stops = (
-                    path.points,
-                    path.cum,
-                    path.heading,
-                    path.vlim,
-                    path.stops,
-                )
-                st[T_SEG] = st[T_STOP] = 0.0
-                st[T_PHASE] = TRACK
-                limit = max(limit, s.t + time_limit(path, ctrl))
+            swap = supervisor.tick(s.t, (xo, yo, ho), s.v, s_off + cmd_s, full, sim)
+            if swap is not None:
+                full, s_off = swap.full, swap.offset
+                pp = PurePursuit(swap.tail, ctrl, dt=dt_c).carry_speed(pp)
+                limit = max(limit, s.t + time_limit(pp, ctrl))
                 n_new = math.ceil((limit + SETTLE_TIME) / dt_c) + 1
-                rec = np.concatenate([rec, np.zeros((15, max(n_new - n_max, 0)))], axis=1)
+                rec = np.concatenate([rec, np.zeros((16, max(n_new - n_max, 0)))], axis=1)
                 n_max = max(n_max, n_new)
-        wl, wr = wheel_setpoints(out[O_V], out[O_W], b, r, v_wheel)
-        cbuf[C_SP_L], cbuf[C_SP_R] = wl, wr
+        wl, wr = wheel_setpoints(cmd_v, cmd_w, b, r, v_wheel)
+        pi.set_setpoints(wl, wr)
         rec[:, k] = (
             s.t,
             s.x,
@@ -301,11 +332,12 @@ def drive(
             wr,
             s.torque_left,
             s.torque_right,
-            out[O_LX],
-            out[O_LY],
+            cmd_lx,
+            cmd_ly,
             s.energy,
+            s_off + cmd_s,
         )
-        if st[T_PHASE] == DONE:
+        if pp.done:
             if goal_k < 0:
                 goal_k = k
             stopped = abs(s.v) < STOPPED_SPEED and abs(s.omega) < STOPPED_SPEED
@@ -313,17 +345,20 @@ def drive(
                 break
         elif s.t >= limit:
             break
-        sim.run_kernel(substeps, pi_drive_step, cbuf)
+        sim.run_kernel(substeps, pi_drive_step, pi.buffer)
         k += 1
+    k = min(k, n_max - 1)
+    if supervisor is not None:  # measure against the joined reference and grid plans
+        pp = PurePursuit(full, ctrl, dt=dt_c)
+        path, plan = pp.points, supervisor.grid_plan()
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     if progress is not None:
         progress(min(rec[0, k], limit), limit)
-    k = min(k, n_max - 1)
     rec = rec[:, : k + 1]
     reached = goal_k >= 0 and not (supervisor is not None and supervisor.stopped_short)
-    polyline = path.points if supervisor is None else supervisor.executed(path)
     end = goal_k if reached else k
     xy = rec[1:3].T
+    grid_plan = path if plan is None else np.asarray(plan, dtype=float).reshape(-1, 2)
     traj = Trajectory(
         t=rec[0],
         x=rec[1],
@@ -339,29 +374,37 @@ def drive(
         torque_right=rec[11],
         lookahead_x=rec[12],
         lookahead_y=rec[13],
-        cross_track=cross_track(xy, polyline),
+        cross_track=cross_track(xy, path),
         energy=rec[14],
+        arc_length=rec[15],
     )
+    s_plan, v_plan = pp.planned_speed()
+    cruise_floor = ctrl.cruise_speed * (1.0 - 1e-9)
     metrics = tracking_metrics(
         t=traj.t,
         xy=xy,
         energy=traj.energy,
-        polyline=polyline,
+        polyline=path,
         lookahead=ctrl.lookahead(ctrl.cruise_speed),
         end=end,
         reached_goal=reached,
         contacts=sim.n_contacts,
         posts=scenario.map.threats,
         post_radius=scenario.map.threat_radius,
+        speed=traj.v,
+        cruise_expected=np.interp(traj.arc_length, s_plan, v_plan) >= cruise_floor,
+        cruise=ctrl.cruise_speed,
+        plan=grid_plan,
     )
     return DriveResult(
         trajectory=traj,
         metrics=metrics,
-        waypoints=polyline,
+        waypoints=path,
         goal_index=end,
         time_limit_s=limit,
         contacts=dict(sim.contacts),
         gains=gains,
         wall_time_s=wall,
         cpu_time_s=cpu,
+        plan=grid_plan,
     )

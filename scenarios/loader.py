@@ -1,8 +1,8 @@
 """Scenario files (TOML): locate, parse, validate and turn into a planning problem.
 
 A scenario has top-level keys ``name``, ``description``, ``seed`` and the tables ``[map]``,
-``[cost]``, ``[planner]``, ``[robot]``, ``[controller]``, ``[faults]`` and ``[replan]``, and
-the array ``[[events]]`` (:mod:`scenarios.events`); every key is
+``[cost]``, ``[planner]``, ``[robot]``, ``[controller]``, ``[faults]``, ``[sensing]`` and
+``[replan]``, and the array ``[[events]]`` (:mod:`scenarios.events`); every key is
 documented in the README. Bundled scenarios live in ``scenarios/data`` and can be named
 without their path or suffix.
 """
@@ -22,6 +22,7 @@ from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.events import EventConfig, ReplanConfig, parse_events
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
+from antpath.sim.sensing import SensingConfig
 from numpy.typing import NDArray
 
 #: Folder of the bundled scenarios.
@@ -118,6 +119,7 @@ TABLES: dict[str, type] = {
     "robot": RobotConfig,
     "controller": ControllerConfig,
     "faults": FaultConfig,
+    "sensing": SensingConfig,
     "replan": ReplanConfig,
 }
 #: Arrays of tables (``[[events]]``) and the dataclass each entry binds to.
@@ -137,7 +139,7 @@ class Scenario:
         Seed of the run's ``numpy.random.Generator``.
     source : pathlib.Path
         The scenario file.
-    map, cost, planner, robot, controller, faults, replan
+    map, cost, planner, robot, controller, faults, sensing, replan
         The bound tables.
     events : tuple of EventConfig
         The ``[[events]]`` tables in file order (empty: a static world).
@@ -155,6 +157,7 @@ class Scenario:
     robot: RobotConfig
     controller: ControllerConfig
     faults: FaultConfig
+    sensing: SensingConfig
     replan: ReplanConfig = field(default_factory=ReplanConfig)
     events: tuple[EventConfig, ...] = ()
     blocked: NDArray[np.bool_] | None = field(default=None, repr=False)

@@ -23,22 +23,25 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-from antpath.controller.pursuit import TrackPath
-from antpath.planner import Graph, PlanResult, plan
+from antpath.planner import Graph, PlanResult, Reference, plan
+from antpath.planner.cost import point_segment_distance
 from antpath.planner.replan import (
     add_threats,
     block_cells,
     cells_under,
+    link_clear,
     map_pheromone,
     remove_threats,
     snap_start,
     with_start,
 )
 from antpath.planner.warmup import warm_up_replan
+from antpath.scenarios.closed_loop import Swap
 from antpath.scenarios.events import EventConfig, detection_distance
 from antpath.scenarios.loader import Scenario
 from numpy.typing import NDArray
@@ -63,9 +66,9 @@ class EventRecord:
     extra_distance_m: float = math.nan
     min_clearance_m: float = math.nan
     swap_s: float = math.nan
+    remaining_m: float = math.nan  # length of the joined reference ahead of the robot at swap
     plan: PlanResult | None = field(default=None, repr=False)
     pheromone_before: NDArray[np.float32] | None = field(default=None, repr=False)
-    reference: NDArray[np.float64] | None = field(default=None, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
         """The issue's keys, SI units; ``None`` for what does not apply."""
@@ -96,8 +99,9 @@ class _InFlight:
     records: list[EventRecord]
     s_join: float  # arc length of the predicted pose on the reference planned from
     join_xy: NDArray[np.float64]
-    nodes_xy: NDArray[np.float64] | None  # None: no path (safe stop)
-    reason: str = ""
+    nodes_xy: NDArray[np.float64] | None  # the new polyline from the join point
+    reason: str = ""  # why there is no path
+    new_ref: Reference | None = None  # None: no path (safe stop)
 
 
 def apply_event(graph: Graph, scenario: Scenario, ev: EventConfig) -> Graph:
@@ -112,20 +116,26 @@ def apply_event(graph: Graph, scenario: Scenario, ev: EventConfig) -> Graph:
     return block_cells(graph, ev.block)
 
 
-def point_at(path: TrackPath, s: float) -> tuple[NDArray[np.float64], float]:
-    """Position (m) and heading (rad) at arc length ``s`` (m) on ``path``, clamped to it."""
-    s = min(max(s, 0.0), float(path.cum[-1]))
-    k = int(np.clip(np.searchsorted(path.cum, s, side="right") - 1, 0, len(path.heading) - 1))
-    h = float(path.heading[k])
-    return path.points[k] + (s - path.cum[k]) * np.array([math.cos(h), math.sin(h)]), h
+#: ``make_reference(graph, polyline, start_heading) -> Reference``: how a new plan becomes
+#: what the controller follows (smoothed, or the polyline with stop-turn corners).
+MakeReference = Callable[[Graph, NDArray[np.float64], float], Reference]
 
 
-def slice_path(path: TrackPath, s0: float, s1: float) -> NDArray[np.float64]:
-    """The vertices of ``path`` between arc lengths ``s0 <= s1`` (m), end points included."""
-    a, _ = point_at(path, s0)
-    b, _ = point_at(path, s1)
-    inner = path.points[(path.cum > s0) & (path.cum < s1)]
-    return np.vstack([a, inner, b])
+def tail(ref: Reference, s: float) -> tuple[Reference, float]:
+    """The part of ``ref`` from the sample at or before arc length ``s`` (m) to its end, and
+    that sample's arc length (the offset of the tail on ``ref``)."""
+    i = ref.index_at(s)
+    stops = ref.stops[ref.stops > i] - i
+    part = Reference(ref.x[i:], ref.y[i:], ref.heading[i:], ref.curvature[i:],
+                     ref.s[i:] - ref.s[i], stops)  # fmt: skip
+    return part, float(ref.s[i])
+
+
+def samples(ref: Reference, s0: float, step: float) -> tuple[NDArray[np.float64], NDArray]:
+    """Arc lengths from ``s0`` to the end every ``step`` m and the positions there."""
+    s = np.arange(s0, ref.length + step, step)
+    s = np.minimum(s, ref.length)
+    return s, np.column_stack([np.interp(s, ref.s, ref.x), np.interp(s, ref.s, ref.y)])
 
 
 class Replanner:
@@ -140,26 +150,35 @@ class Replanner:
         The initial plan (its pheromone seeds the first warm start).
     rng : numpy.random.Generator
         Draws one seed per re-plan (warm and cold runs share it).
+    make_reference : callable
+        ``make_reference(graph, polyline, start_heading) -> Reference`` (the runner's
+        smoothing, or the polyline with stop-turn corners).
     """
 
     def __init__(
-        self, scenario: Scenario, graph: Graph, first: PlanResult, rng: np.random.Generator
+        self,
+        scenario: Scenario,
+        graph: Graph,
+        first: PlanResult,
+        rng: np.random.Generator,
+        make_reference: MakeReference,
     ) -> None:
         self.scenario = scenario
         self.world = graph  # known world; its start stays the scenario's start
         self.pheromone = first.final_pheromone
         self.rng = rng
+        self.make_reference = make_reference
         self.records = [EventRecord(i, ev) for i, ev in enumerate(scenario.events)]
         self.order = sorted(range(len(scenario.events)), key=lambda i: scenario.events[i].time)
         self.physical: set[int] = set()
         self.detected: set[int] = set()
         self.queue: list[EventRecord] = []
         self.flight: _InFlight | None = None
-        self.pieces: list[tuple[float, NDArray[np.float64]]] = []  # (arc length used, points)
+        self.grid = np.asarray(first.waypoints, dtype=float)
         self.reason = ""
         self.stopped = False
-        self.first_plan = first
-        self.swaps: list[tuple[float, NDArray[np.float64]]] = []  # (time, new reference)
+        self.first_reference: NDArray[np.float64] | None = None
+        self.swaps: list[tuple[float, NDArray[np.float64]]] = []  # (time, new full reference)
         self.warnings: list[str] = []
         warm_up_replan()  # so that the first re-plan's compute time is not kernel loading
 
@@ -170,10 +189,9 @@ class Replanner:
         """True once the robot was sent to a safe stop (no path)."""
         return self.stopped
 
-    def executed(self, path: TrackPath) -> NDArray[np.float64]:
-        """The joined reference: each replaced piece up to its swap, then ``path``."""
-        parts = [pts for _, pts in self.pieces] + [path.points]
-        return np.vstack(parts)
+    def grid_plan(self) -> NDArray[np.float64]:
+        """The grid plans followed, joined at each re-plan's join point (m)."""
+        return self.grid
 
     def tick(
         self,
@@ -181,10 +199,12 @@ class Replanner:
         pose: tuple[float, float, float],
         v: float,
         s_ref: float,
-        path: TrackPath,
+        ref: Reference,
         sim: Any,
-    ) -> NDArray[np.float64] | None:
-        """One control tick (see the module docstring); a new reference or None."""
+    ) -> Swap | None:
+        """One control tick (see the module docstring); a :class:`Swap` or None."""
+        if self.first_reference is None:
+            self.first_reference = ref.points
         evs = self.scenario.events
         for i in self.order:
             ev = evs[i]
@@ -193,17 +213,17 @@ class Replanner:
             if i not in self.physical:
                 self.physical.add(i)
                 self._change_world(ev, sim)
-            if i not in self.detected and (
-                ev.detect_range is None
-                or detection_distance(ev, pose[0], pose[1]) <= ev.detect_range
-            ):
+            near = ev.detect_range is None or (
+                detection_distance(ev, pose[0], pose[1]) <= ev.detect_range
+            )
+            if i not in self.detected and near:
                 self.detected.add(i)
                 self.records[i].detected_s = t
                 self.queue.append(self.records[i])
         if self.flight is None and self.queue and not self.stopped:
-            self._start(t, pose, v, s_ref, path)
+            self._start(t, v, s_ref, ref)
         if self.flight is not None and t >= self.flight.ready_s - 1e-12:
-            return self._swap(t, s_ref, path)
+            return self._swap(t, s_ref, ref)
         return None
 
     # -- internals ---------------------------------------------------------------------------
@@ -227,56 +247,58 @@ class Replanner:
         x, y = p.xmin + c * p.grid, p.ymin + r * p.grid
         return np.column_stack([x - h, y - h, x + h, y + h])
 
-    def _update(self, ev: EventConfig) -> None:
-        self.world = apply_event(self.world, self.scenario, ev)
-
-    def _start(
-        self, t: float, pose: tuple[float, float, float], v: float, s_ref: float, path: TrackPath
-    ) -> None:
+    def _start(self, t: float, v: float, s_ref: float, ref: Reference) -> None:
         """Plan for the queued events now; the result takes over after the latency."""
         records, self.queue = self.queue, []
         latency = self.scenario.replan.latency
         t0 = time.perf_counter()
         for rec in records:
-            self._update(rec.event)
-        s_join = min(s_ref + max(v, 0.0) * latency, float(path.cum[-1]))
-        join_xy, heading = point_at(path, s_join)
-        node, clear = snap_start(self.world, (float(join_xy[0]), float(join_xy[1]), heading))
-        t_update = time.perf_counter() - t0
+            self.world = apply_event(self.world, self.scenario, rec.event)
+        s_join = min(s_ref + max(v, 0.0) * latency, ref.length)
+        x, y, heading, _ = ref.pose_at(s_join)
+        join_xy = np.array([x, y])
+        node, clear = snap_start(self.world, (x, y, heading))
         last = records[-1]
         if self.pheromone is not None:
             p = self.world.problem
-            per_node = self.pheromone.tau.sum(axis=1).reshape(p.ny, p.nx).astype(np.float32)
-            last.pheromone_before = per_node
+            last.pheromone_before = (
+                self.pheromone.tau.sum(axis=1).reshape(p.ny, p.nx).astype(np.float32)
+            )
+        f = _InFlight(t + latency, records, s_join, join_xy, None)
+        self.flight = f
         if node < 0:
-            reason = f"no usable node near the robot at ({join_xy[0]:.2f}, {join_xy[1]:.2f}) m"
-            self._no_path(t, records, s_join, join_xy, t_update, reason)
+            last.compute_s = time.perf_counter() - t0
+            f.reason = f"no usable node near the robot at ({x:.2f}, {y:.2f}) m"
             return
         graph = with_start(self.world, node)
-        if graph.start == graph.goal:
-            nodes_xy = graph.problem.node_xy([node])
-            self.flight = _InFlight(t + latency, records, s_join, join_xy, nodes_xy)
-            last.compute_s = t_update
-            return
-        cfg = self.scenario.planner
+        cfg, stall = self.scenario.planner, self.scenario.replan.stall_iterations
         seed = int(self.rng.integers(0, 2**63 - 1))
         warm = None
         if self.scenario.replan.warm_start and self.pheromone is not None:
             warm = map_pheromone(self.pheromone, graph)
-        stall = self.scenario.replan.stall_iterations
-        res = plan(graph.problem, cfg, np.random.default_rng(seed), graph=graph, warm=warm,
-                   stall=stall)  # fmt: skip
-        last.compute_s = t_update + res.time_s
-        last.plan = res
-        last.iterations = res.best_iteration
-        last.optimal_cost = res.optimal_cost
-        if not res.solved:
-            self._no_path(t, records, s_join, join_xy, last.compute_s, res.message)
+        t_update = time.perf_counter() - t0
+        if graph.start == graph.goal:
+            res = None
+        else:
+            res = plan(graph.problem, cfg, np.random.default_rng(seed), graph=graph, warm=warm,
+                       stall=stall)  # fmt: skip
+        t1 = time.perf_counter()
+        if res is not None and not res.solved:
+            last.compute_s = t_update + res.time_s
+            last.plan, last.iterations = res, res.best_iteration
+            f.reason = f"no path remains to the goal: {res.message}"
             return
-        cold = plan(graph.problem, cfg, np.random.default_rng(seed), graph=graph, stall=stall)
-        last.cost, last.gap = res.cost, res.gap
-        last.cold_gap = cold.gap if cold.solved else math.inf
-        self.pheromone = res.final_pheromone
+        nodes_xy = graph.problem.node_xy([node]) if res is None else res.waypoints
+        polyline = self._polyline(join_xy, heading, nodes_xy)
+        new_ref = self.make_reference(graph, polyline, heading)
+        last.compute_s = t_update + (0.0 if res is None else res.time_s) + time.perf_counter() - t1
+        f.nodes_xy, f.new_ref = polyline, new_ref
+        if res is not None:
+            cold = plan(graph.problem, cfg, np.random.default_rng(seed), graph=graph, stall=stall)
+            last.plan, last.iterations = res, res.best_iteration
+            last.cost, last.optimal_cost, last.gap = res.cost, res.optimal_cost, res.gap
+            last.cold_gap = cold.gap if cold.solved else math.inf
+            self.pheromone = res.final_pheromone
         if last.compute_s > latency:
             self.warnings.append(
                 f"event {last.index} ({last.event.kind} at t = {last.event.time:g} s): re-plan "
@@ -288,52 +310,49 @@ class Replanner:
                 f"event {last.index}: the link from the robot to the new plan's first node "
                 "crosses a safety zone or a blocked cell"
             )
-        self.flight = _InFlight(t + latency, records, s_join, join_xy, res.waypoints)
 
-    def _no_path(
-        self,
-        t: float,
-        records: list[EventRecord],
-        s_join: float,
-        join_xy: NDArray[np.float64],
-        compute_s: float,
-        reason: str,
-    ) -> None:
-        records[-1].compute_s = compute_s
-        latency = self.scenario.replan.latency
-        self.flight = _InFlight(t + latency, records, s_join, join_xy, None, reason)
+    def _polyline(
+        self, join_xy: NDArray[np.float64], heading: float, nodes_xy: NDArray[np.float64]
+    ) -> NDArray[np.float64]:
+        """The new path from the join point: a straight stub along the current heading
+        (halfway to the first node's projection on it, when that is ahead and clear), so that
+        the join can be rounded instead of turned in place, then the plan's nodes."""
+        u = np.array([math.cos(heading), math.sin(heading)])
+        ahead = float(np.dot(nodes_xy[0] - join_xy, u))
+        pts = [join_xy[None, :]]
+        if ahead > 1e-6:
+            stub = join_xy + 0.5 * ahead * u
+            if link_clear(self.world, join_xy, stub):
+                pts.append(stub[None, :])
+        pts.append(nodes_xy)
+        return np.vstack(pts)
 
-    def _swap(self, t: float, s_ref: float, path: TrackPath) -> NDArray[np.float64]:
+    def _swap(self, t: float, s_ref: float, ref: Reference) -> Swap:
         f = self.flight
         assert f is not None
         self.flight = None
         for rec in f.records:
             rec.swap_s = t
-        self.pieces.append((s_ref, slice_path(path, 0.0, s_ref)[:-1]))
-        if f.nodes_xy is None:
-            new = self._stop_reference(s_ref, path, f)
+        if f.new_ref is None:
+            full = self._stop_reference(s_ref, ref, f)
             self.stopped = True
         else:
-            head = slice_path(path, s_ref, max(f.s_join, s_ref))
-            new = np.vstack([head, f.nodes_xy])
-        keep = np.ones(len(new), bool)
-        keep[1:] = np.hypot(*np.diff(new, axis=0).T) > 1e-9
-        new = new[keep]
-        if len(new) < 2:  # already on the goal / stop point: a stub straight ahead
-            _, h = point_at(path, s_ref)
-            new = np.vstack([new[:1], new[:1] + 1e-3 * np.array([math.cos(h), math.sin(h)])])
-        f.records[-1].reference = new
-        self.swaps.append((t, new))
-        return new
+            full = ref.splice(f.s_join, f.new_ref) if f.s_join > 0.0 else f.new_ref
+            d = point_segment_distance(f.join_xy, self.grid[:-1], self.grid[1:])
+            i = int(np.argmin(d)) if len(d) else 0
+            self.grid = np.vstack([self.grid[: i + 1], f.nodes_xy])
+        part, offset = tail(full, s_ref)
+        f.records[-1].remaining_m = full.length - s_ref
+        self.swaps.append((t, full.points))
+        return Swap(full, part, offset)
 
-    def _stop_reference(self, s_ref: float, path: TrackPath, f: _InFlight) -> NDArray[np.float64]:
+    def _stop_reference(self, s_ref: float, ref: Reference, f: _InFlight) -> Reference:
         """The current reference cut short of the exclusion zone of the events in flight."""
         sc = self.scenario
         robot = sc.robot
         # around a block: the safety radius, and at least the robot's half diagonal
         margin = max(sc.map.safety_radius, 0.5 * math.hypot(robot.length, robot.width))
-        s = np.arange(s_ref, float(path.cum[-1]) + STOP_STEP, STOP_STEP)
-        xy = np.array([point_at(path, v)[0] for v in s])
+        s, xy = samples(ref, s_ref, STOP_STEP)
         inside = np.zeros(len(s), bool)
         for rec in f.records:
             ev = rec.event
@@ -342,26 +361,28 @@ class Replanner:
                 inside |= d < sc.map.safety_radius + STOP_STEP
             elif ev.block is not None:
                 for x0, y0, x1, y1 in self.block_boxes(ev.block):
-                    dx = np.maximum.reduce([x0 - xy[:, 0], np.zeros(len(s)), xy[:, 0] - x1])
-                    dy = np.maximum.reduce([y0 - xy[:, 1], np.zeros(len(s)), xy[:, 1] - y1])
+                    dx = np.maximum(np.maximum(x0 - xy[:, 0], 0.0), xy[:, 0] - x1)
+                    dy = np.maximum(np.maximum(y0 - xy[:, 1], 0.0), xy[:, 1] - y1)
                     inside |= np.hypot(dx, dy) < margin + STOP_STEP
         hit = np.flatnonzero(inside)
         ctrl = sc.controller
-        v = ctrl.cruise_speed
-        brake = v * v / (2.0 * ctrl.decel)
+        brake = ctrl.cruise_speed**2 / (2.0 * ctrl.decel)
+        last = f.records[-1]
+        what = f"event {last.index} ({last.event.kind} at t = {last.event.time:g} s): {f.reason}"
         if len(hit):
             s_stop = float(s[hit[0]]) - STOP_STEP
-            why = f"{f.reason}; stopped {s_stop - s_ref:.2f} m ahead, outside the exclusion zone"
+            self.reason = (
+                f"{what}; stopped {s_stop - s_ref:.2f} m ahead, outside the exclusion zone"
+            )
             if s_stop < s_ref + brake:
-                why = (
-                    f"{f.reason}; the exclusion zone is {s_stop - s_ref:.2f} m ahead, less than "
-                    f"the braking distance {brake:.2f} m: stopping as soon as possible"
+                self.reason = (
+                    f"{what}; the exclusion zone is {s_stop - s_ref:.2f} m ahead, less than the "
+                    f"braking distance {brake:.2f} m: stopping as soon as possible"
                 )
         else:
             s_stop = s_ref + brake
-            why = f"{f.reason}; stopping"
-        self.reason = why
-        return slice_path(path, s_ref, max(s_stop, s_ref))
+            self.reason = f"{what}; stopping"
+        return ref.head(min(max(s_stop, s_ref + 1e-3), ref.length))
 
     # -- after the run -----------------------------------------------------------------------
 
@@ -375,8 +396,8 @@ class Replanner:
         t, xy : numpy.ndarray
             Sample times (s) and robot positions (m).
         informed : list of float
-            Per event, the length (m) of the plan from the scenario's start with every event
-            up to and including it known from the start (``nan`` when there is none).
+            Per event, the length (m) of the reference from the scenario's start with every
+            event up to and including it known from the start (``nan`` when there is none).
         """
         m = self.scenario.map
         driven = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
@@ -387,17 +408,13 @@ class Replanner:
                 d = np.hypot(*(xy[after] - np.asarray(ev.add_threat)).T)
                 rec.min_clearance_m = float(d.min()) - m.threat_radius
             elif ev.block is not None and after.any():
-                boxes = self.block_boxes(ev.block)
                 p = xy[after]
                 best_d = math.inf
-                for x0, y0, x1, y1 in boxes:
+                for x0, y0, x1, y1 in self.block_boxes(ev.block):
                     dx = np.maximum(np.maximum(x0 - p[:, 0], 0.0), p[:, 0] - x1)
                     dy = np.maximum(np.maximum(y0 - p[:, 1], 0.0), p[:, 1] - y1)
                     best_d = min(best_d, float(np.hypot(dx, dy).min()))
                 rec.min_clearance_m = best_d
-            if rec.reference is not None and math.isfinite(rec.swap_s) and math.isfinite(best):
-                k = int(np.searchsorted(t, rec.swap_s))
-                k = min(k, len(driven) - 1)
-                ref = rec.reference
-                remaining = float(np.sum(np.hypot(*np.diff(ref, axis=0).T)))
-                rec.extra_distance_m = driven[k] + remaining - best
+            if math.isfinite(rec.remaining_m) and math.isfinite(best) and not self.stopped:
+                k = min(int(np.searchsorted(t, rec.swap_s)), len(driven) - 1)
+                rec.extra_distance_m = driven[k] + rec.remaining_m - best

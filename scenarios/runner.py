@@ -1,4 +1,4 @@
-"""The composition root: scenario -> planner -> controller + sim -> metrics -> outputs.
+"""The composition root: scenario -> planner (+ smoothing) -> controller + sim -> metrics.
 
 This is the only module that wires the packages together; each library package stays
 ignorant of the others' internals (the planner knows nothing of pymunk or rerun, the
@@ -13,9 +13,20 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
-from antpath.planner import ConfigError, Graph, PlanResult, build_graph
+from antpath.planner import (
+    ConfigError,
+    Graph,
+    PlanResult,
+    Reference,
+    Smoothed,
+    SmoothingConfig,
+    build_graph,
+    smooth,
+)
+from antpath.planner.reference import wrap
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario
+from numpy.typing import NDArray
 
 from antpath import planner
 
@@ -23,6 +34,9 @@ ProgressFn = Callable[[float, float], None]
 
 #: Most pheromone snapshots a run keeps for its recording.
 MAX_SNAPSHOTS = 100
+#: Clearance kept beyond the robot's footprint (half its diagonal) by the smoothed path, m:
+#: room for the tracking error.
+FOOTPRINT_MARGIN = 0.05
 
 
 def rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
@@ -90,6 +104,45 @@ def plan_scenario(
     return graph, result
 
 
+def smoothing_config(scenario: Scenario) -> SmoothingConfig:
+    """Smoothing for a scenario's robot: its turn radius and footprint (+ a margin)."""
+    r = scenario.robot
+    return SmoothingConfig(
+        min_turn_radius=scenario.controller.min_turn_radius,
+        footprint_radius=0.5 * math.hypot(r.length, r.width) + FOOTPRINT_MARGIN,
+    )
+
+
+def smooth_plan(scenario: Scenario, graph: Graph, plan: PlanResult) -> Smoothed | None:
+    """The smoothed plan (None without a path)."""
+    if not plan.solved:
+        return None
+    return smooth(graph, plan.waypoints, smoothing_config(scenario))
+
+
+def reference_for(scenario: Scenario, plan: PlanResult, smoothed: Smoothed | None) -> Reference:
+    """What the controller follows: the smoothed reference, or the plan with stop-turn."""
+    if scenario.controller.corners == "smooth" and smoothed is not None:
+        return smoothed.reference
+    return Reference.from_polyline(plan.waypoints)
+
+
+def replan_reference(
+    scenario: Scenario, graph: Graph, polyline: NDArray[np.float64], heading: float
+) -> Reference:
+    """What the controller follows after a re-plan: ``polyline`` (m, from the join point)
+    smoothed on the updated ``graph``, or with stop-turn corners; it starts at the join with
+    the robot's ``heading`` (rad), or with a turn in place onto the path."""
+    if scenario.controller.corners == "smooth":
+        return smooth(graph, polyline, smoothing_config(scenario), start_heading=heading).reference
+    r = Reference.from_polyline(polyline, stop_angle=scenario.controller.corner_angle)
+    if abs(float(wrap(r.heading[0] - heading))) <= 1e-6:
+        return r
+    hs = np.array(r.heading)
+    hs[0] = heading  # the heading of arrival at the join; a turn in place onto the path
+    return Reference(r.x, r.y, hs, r.curvature, r.s, np.append(0, r.stops))
+
+
 @dataclass(frozen=True, eq=False)
 class RunResult:
     """Everything one run produced.
@@ -101,12 +154,15 @@ class RunResult:
     plan : PlanResult
     drive : DriveResult or None
         The closed-loop simulation (None when the plan has no path or simulation was off).
+    smoothed : Smoothed or None
+        The smoothed plan (None without a path).
     """
 
     scenario: Scenario
     graph: Graph
     plan: PlanResult
     drive: Any = None
+    smoothed: Smoothed | None = None
     replanner: Any = None
 
     @property
@@ -126,10 +182,17 @@ class RunResult:
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary: scenario identification, plan, tracking figures and events."""
         s = self.scenario
+        plan = self.plan.to_dict()
+        sm = self.smoothed
+        if sm is not None:
+            plan["smoothed_length"] = float(sm.length)
+            plan["smoothed_cost"] = float(sm.cost)
+            plan["smoothing"] = {"corners": sm.corners, "slowed": sm.slowed, "sharp": sm.sharp}
         out: dict[str, Any] = {
-            "scenario": {"name": s.name, "seed": s.seed, "source": str(s.source)},
-            "plan": self.plan.to_dict(),
-        }
+            "scenario": {"name": s.name, "seed": s.seed, "source": str(s.source),
+                         "corners": s.controller.corners, "sensing": s.sensing.profile},
+            "plan": plan,
+        }  # fmt: skip
         if self.drive is not None:
             out["tracking"] = {
                 **self.drive.metrics.to_dict(),
@@ -152,28 +215,47 @@ def run_scenario(
 ) -> RunResult:
     """Plan and (when a path exists) drive the robot along it, headless."""
     graph, result = plan_scenario(scenario, snapshots=snapshots, progress=plan_progress)
+    smoothed = smooth_plan(scenario, graph, result)
     drive = sup = None
     if simulate and result.solved:
-        from antpath.scenarios.closed_loop import drive as drive_fn
-
-        _, sim_rng = rngs(scenario.seed)
         if scenario.events:
             from antpath.scenarios.online import Replanner
 
-            sup = Replanner(scenario, graph, result, replan_rng(scenario.seed))
-        drive = drive_fn(
-            scenario, result.waypoints, sim_rng, progress=drive_progress, supervisor=sup
-        )
+            sup = Replanner(scenario, graph, result, replan_rng(scenario.seed),
+                            lambda g, poly, h: replan_reference(scenario, g, poly, h))  # fmt: skip
+        drive = drive_plan(scenario, result, smoothed, progress=drive_progress, supervisor=sup)
         if sup is not None:
             traj = drive.trajectory
             sup.finish(traj.t, np.column_stack([traj.x, traj.y]), informed_lengths(scenario, graph))
-    return RunResult(scenario=scenario, graph=graph, plan=result, drive=drive, replanner=sup)
+    return RunResult(scenario=scenario, graph=graph, plan=result, drive=drive, smoothed=smoothed,
+                     replanner=sup)  # fmt: skip
+
+
+def drive_plan(
+    scenario: Scenario,
+    plan: PlanResult,
+    smoothed: Smoothed | None,
+    progress: ProgressFn | None = None,
+    supervisor: Any = None,
+) -> Any:
+    """Drive the robot along a solved plan (smoothed or stop-turn) with the simulation seed.
+
+    ``supervisor`` (a :class:`scenarios.online.Replanner`) changes the world and the
+    reference while the robot drives.
+    """
+    from antpath.scenarios.closed_loop import drive as drive_fn
+
+    _, sim_rng = rngs(scenario.seed)
+    ref = reference_for(scenario, plan, smoothed)
+    return drive_fn(
+        scenario, ref, sim_rng, progress=progress, plan=plan.waypoints, supervisor=supervisor
+    )
 
 
 def informed_lengths(scenario: Scenario, graph: Graph) -> list[float]:
-    """Per event, the length (m) of the plan the robot would have driven had it known every
-    event up to that one from the start (same planner, budget and seed; ``nan`` without a
-    path).
+    """Per event, the length (m) of the reference the robot would have driven had it known
+    every event up to that one from the start: the same planner, budget and seed, smoothed
+    like the run's own plan (``nan`` without a path).
 
     Parameters
     ----------
@@ -184,13 +266,13 @@ def informed_lengths(scenario: Scenario, graph: Graph) -> list[float]:
     """
     from antpath.scenarios.online import apply_event
 
-    out: list[float] = []
     order = sorted(range(len(scenario.events)), key=lambda i: scenario.events[i].time)
     lengths: dict[int, float] = {}
     g = graph
     for i in order:
         g = apply_event(g, scenario, scenario.events[i])
         res = planner.plan(g.problem, scenario.planner, rngs(scenario.seed)[0], graph=g)
-        lengths[i] = res.length if res.solved else math.nan
-    out = [lengths[i] for i in range(len(scenario.events))]
-    return out
+        lengths[i] = math.nan
+        if res.solved and g.usable[g.start]:
+            lengths[i] = reference_for(scenario, res, smooth_plan(scenario, g, res)).length
+    return [lengths[i] for i in range(len(scenario.events))]
