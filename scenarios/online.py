@@ -67,7 +67,10 @@ class EventRecord:
     min_clearance_m: float = math.nan
     swap_s: float = math.nan
     remaining_m: float = math.nan  # length of the joined reference ahead of the robot at swap
+    smooth_s: float = math.nan  # part of compute_s spent turning the plan into a reference
     plan: PlanResult | None = field(default=None, repr=False)
+    cold_plan: PlanResult | None = field(default=None, repr=False)
+    plan_graph: Graph | None = field(default=None, repr=False)  # the re-plan's graph
     pheromone_before: NDArray[np.float32] | None = field(default=None, repr=False)
 
     def to_dict(self) -> dict[str, Any]:
@@ -291,13 +294,15 @@ class Replanner:
         nodes_xy = graph.problem.node_xy([node]) if res is None else res.waypoints
         polyline = self._polyline(join_xy, heading, nodes_xy)
         new_ref = self.make_reference(graph, polyline, heading)
-        last.compute_s = t_update + (0.0 if res is None else res.time_s) + time.perf_counter() - t1
+        last.smooth_s = time.perf_counter() - t1
+        last.compute_s = t_update + (0.0 if res is None else res.time_s) + last.smooth_s
         f.nodes_xy, f.new_ref = polyline, new_ref
         if res is not None:
             cold = plan(graph.problem, cfg, np.random.default_rng(seed), graph=graph, stall=stall)
-            last.plan, last.iterations = res, res.best_iteration
+            last.plan, last.iterations, last.plan_graph = res, res.best_iteration, graph
             last.cost, last.optimal_cost, last.gap = res.cost, res.optimal_cost, res.gap
             last.cold_gap = cold.gap if cold.solved else math.inf
+            last.cold_plan = cold
             self.pheromone = res.final_pheromone
         if last.compute_s > latency:
             self.warnings.append(

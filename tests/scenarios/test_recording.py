@@ -13,6 +13,7 @@ from antpath.scenarios import closed_loop
 from antpath.scenarios import recording as recording
 from antpath.scenarios.loader import load_scenario
 from antpath.scenarios.recording import ENTITIES, read_recording_summary, write_recording
+from antpath.scenarios.recording_events import EVENT_ENTITIES
 from antpath.scenarios.recording_layers import quantise_pheromone, threat_field_image
 
 from antpath import planner
@@ -83,7 +84,8 @@ def test_entities_and_timelines(table1_rrd):
     assert s["application_id"] == "antpath"
     assert s["timelines"] == ["iteration", "sim_time"]
     assert s["blueprints"] == 1
-    assert set(s["entities"]) == set(ENTITIES) - {"world/occupancy"}
+    # the events layer appears only in runs with [[events]] (tests/scenarios/test_online.py)
+    assert set(s["entities"]) == set(ENTITIES) - {"world/occupancy"} - set(EVENT_ENTITIES)
     for static in (
         "world",
         "world/threats",
