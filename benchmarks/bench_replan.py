@@ -121,12 +121,12 @@ def main() -> None:
         comp = [e["compute_s"] for e in replans]
         over = sum(c > sc.replan.latency for c in comp)
         print(f"== {name}: {sc.description}")
+        clear = [e["min_clearance_m"] for e in evs if e["min_clearance_m"] is not None]
         print(
             f"  runs: reached {count['reached']}/{n}, blocked {count['blocked']}/{n}, timeout "
             f"{count['timeout']}/{n}; contacts {sum(r['contacts'] for r in runs)}; "
-            f"clearance to a new threat/block (m) min "
-            f"{min((e['min_clearance_m'] for e in evs if e['min_clearance_m'] is not None), default=math.nan):.2f}"
-        )  # noqa: E501
+            f"clearance to a new threat/block (m) min {min(clear, default=math.nan):.2f}"
+        )
         if count["blocked"]:
             reasons = {r["reason"] for r in runs if r["status"] == "blocked"}
             print(f"  blocked because: {sorted(reasons)[0]}")
@@ -138,14 +138,21 @@ def main() -> None:
                 f"warm {_stat([e['warm_it'] for e in replans], 1, '.0f')}, cold "
                 f"{_stat([e['cold_it'] for e in replans], 1, '.0f')}"
             )
-            tgt = f", target {1000 * target:.0f} ms" if target else ""
-            ratio = [e["compute_s"] / e["restart_s"] for e in replans if e.get("restart_s")]
+            tgt = f" (target {1000 * target:.0f} ms)" if target else ""
+            planning = [e["compute_s"] - e["smooth_s"] for e in replans]
+            ratio = [p / e["restart_s"] for p, e in zip(planning, replans, strict=True)
+                     if e.get("restart_s")]  # fmt: skip
             print(
-                f"  compute per re-plan ms: total {_stat(comp, 1000, '.1f')} (colony "
-                f"{_stat([e['colony_s'] for e in replans], 1000, '.1f')}, smoothing "
-                f"{_stat([e['smooth_s'] for e in replans], 1000, '.1f')}){tgt}; above the "
-                f"configured latency {1000 * sc.replan.latency:.0f} ms: {over}/{len(comp)}; "
-                f"vs rebuild + cold full-budget plan: {_stat(ratio, 1, '.2f')}"
+                f"  compute per re-plan ms: planning (graph update + snap + colony) "
+                f"{_stat(planning, 1000, '.1f')}{tgt}, of it the colony "
+                f"{_stat([e['colony_s'] for e in replans], 1000, '.1f')}; smoothing "
+                f"{_stat([e['smooth_s'] for e in replans], 1000, '.1f')}; total "
+                f"{_stat(comp, 1000, '.1f')}, above the configured latency "
+                f"{1000 * sc.replan.latency:.0f} ms: {over}/{len(comp)}"
+            )
+            print(
+                "  planning / (graph rebuild + cold full-budget plan, same run): "
+                f"{_stat(ratio, 1, '.2f')}"
             )
             print(
                 f"  extra distance over the informed plan m (per event): "
