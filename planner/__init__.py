@@ -3,7 +3,9 @@
 Public API: :class:`Problem`, :class:`PlannerConfig`, :func:`build_graph`, :func:`plan`,
 :class:`PlanResult`, the cost model in :mod:`planner.cost`, and the smoothing stage
 (:func:`smooth`, :class:`SmoothingConfig`, :class:`Smoothed`) with the dense
-:class:`Reference` a controller follows.
+:class:`Reference` a controller follows; re-planning when the world changes
+(:mod:`planner.replan`: :func:`add_threats`, :func:`remove_threats`, :func:`block_cells`,
+:func:`snap_start`, :func:`with_start`, :func:`map_pheromone`, :class:`Pheromone`).
 """
 
 from antpath.planner.api import plan
@@ -15,7 +17,22 @@ from antpath.planner.graph import Graph, build_graph
 from antpath.planner.movingai import load_map, parse_map
 from antpath.planner.problem import Problem
 from antpath.planner.reference import Reference
-from antpath.planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
+from antpath.planner.replan import (
+    add_threats,
+    block_cells,
+    map_pheromone,
+    remove_threats,
+    snap_start,
+    with_start,
+)
+from antpath.planner.result import (
+    NO_PATH,
+    SOLVED,
+    History,
+    Pheromone,
+    PheromoneSnapshots,
+    PlanResult,
+)
 from antpath.planner.smoothing import Smoothed, SmoothingConfig, smooth
 
 __all__ = [
@@ -27,6 +44,7 @@ __all__ = [
     "Graph",
     "History",
     "MapFormatError",
+    "Pheromone",
     "PheromoneSnapshots",
     "PlanResult",
     "PlannerConfig",
@@ -34,14 +52,20 @@ __all__ = [
     "Reference",
     "Smoothed",
     "SmoothingConfig",
+    "add_threats",
+    "block_cells",
     "build_graph",
     "edge_cost",
     "load_map",
+    "map_pheromone",
     "node_threat",
     "parse_map",
     "path_cost",
     "plan",
+    "remove_threats",
     "segment_threat",
     "smooth",
+    "snap_start",
     "solve_exact",
+    "with_start",
 ]

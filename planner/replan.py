@@ -155,9 +155,18 @@ def block_cells(graph: Graph, rect: tuple[float, float, float, float]) -> Graph:
 
 
 def remove_threats(graph: Graph, indices: ArrayLike) -> Graph:
-    """The graph with the threats at ``indices`` (into ``problem.threats``) removed (rebuilt).
+    """The graph with some threats removed (rebuilt: exact, and not time-critical).
 
-    The start and goal nodes are kept; the rebuild cannot make them unusable.
+    Parameters
+    ----------
+    graph : Graph
+    indices : array_like of int
+        Indices into ``graph.problem.threats``.
+
+    Returns
+    -------
+    Graph
+        With the same start and goal nodes (a removal cannot make them unusable).
     """
     p = graph.problem
     keep = np.ones(len(p.threats), bool)
@@ -168,7 +177,8 @@ def remove_threats(graph: Graph, indices: ArrayLike) -> Graph:
 
 
 def link_clear(graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
-    """True when the segment a -> b crosses no blocked cell and keeps the safety radius."""
+    """True when the segment ``a -> b`` (m) crosses no blocked cell (sampled at a quarter
+    cell) and keeps ``safety_radius`` from every threat."""
     p = graph.problem
     if len(p.threats) and p.safety_radius > 0.0:
         d = point_segment_distance(p.threats, a, b)
@@ -190,6 +200,15 @@ def snap_start(
     Among usable nodes within ``radius_cells`` cells whose straight link from the pose is clear
     (:func:`link_clear`), the one minimising ``distance + grid * (1 - cos bearing)`` (ahead of
     the robot is preferred over behind it); without any clear link, the nearest usable node.
+
+    Parameters
+    ----------
+    graph : Graph
+        The updated graph.
+    pose : tuple of float
+        ``(x, y, heading)`` of the robot in metres and radians.
+    radius_cells : int
+        Search radius in cells around the pose's nearest node.
 
     Returns
     -------
@@ -225,7 +244,19 @@ def snap_start(
 
 
 def with_start(graph: Graph, node: int) -> Graph:
-    """``graph`` re-rooted at ``node`` (its problem's ``start`` moved onto that node)."""
+    """``graph`` re-rooted at ``node``.
+
+    Parameters
+    ----------
+    graph : Graph
+    node : int
+        A usable node number; the problem's ``start`` moves onto its coordinates.
+
+    Returns
+    -------
+    Graph
+        Sharing every array with ``graph``.
+    """
     p = graph.problem
     x, y = p.node_xy(node)
     return replace(graph, problem=replace(p, start=(float(x), float(y))), start=int(node))
@@ -233,6 +264,13 @@ def with_start(graph: Graph, node: int) -> Graph:
 
 def map_pheromone(old: Pheromone, graph: Graph) -> Pheromone:
     """A run's pheromone carried onto an updated graph of the same lattice.
+
+    Parameters
+    ----------
+    old : Pheromone
+        ``PlanResult.final_pheromone`` of the run to continue.
+    graph : Graph
+        The updated graph (same lattice).
 
     The node numbering is the lattice's, so the same ``(node, direction)`` entry is the same
     edge; entries of edges the new graph lacks are dropped (0) and the rest clipped to the

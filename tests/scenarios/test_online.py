@@ -138,7 +138,7 @@ def test_new_threat_run_reaches_goal_without_contact(table1_event_run) -> None:
 
 def test_joined_reference_has_no_jump(table1_event_run) -> None:
     run = table1_event_run
-    (t_swap, pts) = run.replanner.swaps[0]
+    _, pts = run.replanner.swaps[0]
     steps = np.hypot(*np.diff(pts, axis=0).T)
     assert steps.max() < 0.5  # a dense, connected reference (no teleport at the join)
     d = np.diff(pts, axis=0)
