@@ -5,7 +5,7 @@ Takes the :class:`~scenarios.online.Replanner` of a finished run as input and lo
 * ``world/events/changes``: each added threat (its post and safety circle) or block from its
   ``time`` on, each removed threat crossed out from its ``time`` on;
 * ``world/events/log``: one text line per detection, re-plan and swap;
-* ``world/reference``: the reference being followed (the initial plan, then each joined
+* ``world/events/reference``: the reference being followed (the initial plan, then each joined
   reference from its swap on), and ``world/events/old_reference`` the one it replaced;
 * ``world/events/pheromone``: per-node pheromone before each re-plan (at detection) and after
   it (at the swap), uint8 levels of the largest value, with ``stage`` = before / after.
@@ -23,7 +23,7 @@ from antpath.scenarios.recording_layers import _circle, _depth_format, _place, q
 EVENT_ENTITIES: dict[str, str] = {
     "world/events/changes": "added threats and blocks (removed threats crossed) from their time",
     "world/events/log": "detections, re-plans and swaps as text (sim_time)",
-    "world/reference": "the reference being followed: the plan, then each joined re-plan",
+    "world/events/reference": "the reference being followed: the plan, then each joined re-plan",
     "world/events/old_reference": "the reference a re-plan replaced (sim_time)",
     "world/events/pheromone": "per-node pheromone before (detection) and after (swap) a re-plan",
 }
@@ -38,7 +38,8 @@ def _pheromone_image(replanner: Any, plan: Any) -> np.ndarray | None:
 
 
 def log_events(rec: rr.RecordingStream, replanner: Any, first_reference: np.ndarray) -> None:
-    """Log a run's events (module docstring)."""
+    """Log a run's events (module docstring); ``first_reference`` (m) is the fallback for the
+    reference at t = 0 when the re-planner did not record one."""
     sc = replanner.scenario
     m = sc.map
     red = [230, 40, 40]
@@ -97,12 +98,15 @@ def log_events(rec: rr.RecordingStream, replanner: Any, first_reference: np.ndar
             ],
         )
     rec.set_time("sim_time", duration=0.0)
-    rec.log("world/reference", rr.LineStrips2D([first_reference], colors=[0, 200, 255], radii=0.1))
+    blue = [0, 200, 255]
+    if replanner.first_reference is not None:
+        first_reference = replanner.first_reference  # what the robot followed at t = 0
+    rec.log("world/events/reference", rr.LineStrips2D([first_reference], colors=blue, radii=0.1))
     old = first_reference
     for t, new in replanner.swaps:
         rec.set_time("sim_time", duration=float(t))
         rec.log("world/events/old_reference", rr.LineStrips2D([old], colors=[120, 120, 120]))
-        rec.log("world/reference", rr.LineStrips2D([new], colors=[0, 200, 255], radii=0.1))
+        rec.log("world/events/reference", rr.LineStrips2D([new], colors=blue, radii=0.1))
         rec.log("world/events/log", rr.TextLog(f"new reference swapped in at t = {t:.2f} s"))
         old = new
     if replanner.stopped_short:
