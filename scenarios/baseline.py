@@ -210,8 +210,11 @@ def _plan_findings(label: str, old: dict[str, Any], new: dict[str, Any]) -> list
 def _tracking_findings(label: str, old: dict[str, Any], new: dict[str, Any]) -> list[Finding]:
     out = []
     for key, (rel, floor) in TOLERANCES.items():
-        a, b = float(old[key]), float(new[key])
+        # null = undefined (time to goal of a run that stopped short): equal when both are
+        a, b = (math.nan if v is None else float(v) for v in (old[key], new[key]))
         tol = f"+{rel:.0%} + {floor:g}"
+        if math.isnan(a) and math.isnan(b):
+            continue
         if not b <= a * (1.0 + rel) + floor:  # also catches NaN
             out.append(Finding(label, key, a, b, tol, True, "worse"))
         elif b < a * (1.0 - rel) - floor:

@@ -48,6 +48,9 @@ from numpy.typing import NDArray
 
 #: Spacing (m) of the samples along a reference when looking for the exclusion zone.
 STOP_STEP = 0.05
+#: Length of the straight stub a re-planned reference starts with, in turn radii
+#: (``controller.min_turn_radius``): room to round the turn onto the new plan.
+STUB_TURN_RADII = 1.5
 
 
 @dataclass
@@ -119,9 +122,10 @@ def apply_event(graph: Graph, scenario: Scenario, ev: EventConfig) -> Graph:
     return block_cells(graph, ev.block)
 
 
-#: ``make_reference(graph, polyline, start_heading) -> Reference``: how a new plan becomes
-#: what the controller follows (smoothed, or the polyline with stop-turn corners).
-MakeReference = Callable[[Graph, NDArray[np.float64], float], Reference]
+#: ``make_reference(graph, head, plan, start_heading) -> Reference``: how a new plan (``plan``,
+#: its grid waypoints from the snapped node) joined from ``head`` (the join point and a stub,
+#: fixed) becomes what the controller follows (smoothed, or with stop-turn corners).
+MakeReference = Callable[[Graph, NDArray[np.float64], NDArray[np.float64], float], Reference]
 
 
 def tail(ref: Reference, s: float) -> tuple[Reference, float]:
@@ -154,8 +158,8 @@ class Replanner:
     rng : numpy.random.Generator
         Draws one seed per re-plan (warm and cold runs share it).
     make_reference : callable
-        ``make_reference(graph, polyline, start_heading) -> Reference`` (the runner's
-        smoothing, or the polyline with stop-turn corners).
+        ``make_reference(graph, head, plan, start_heading) -> Reference`` (see
+        :data:`MakeReference`; the runner's smoothing or stop-turn corners).
     """
 
     def __init__(
@@ -260,7 +264,8 @@ class Replanner:
         s_join = min(s_ref + max(v, 0.0) * latency, ref.length)
         x, y, heading, _ = ref.pose_at(s_join)
         join_xy = np.array([x, y])
-        node, clear = snap_start(self.world, (x, y, heading))
+        head = self._head(join_xy, heading)
+        node, clear = snap_start(self.world, (head[-1, 0], head[-1, 1], heading))
         last = records[-1]
         if self.pheromone is not None:
             p = self.world.problem
@@ -291,9 +296,9 @@ class Replanner:
             last.plan, last.iterations = res, res.best_iteration
             f.reason = f"no path remains to the goal: {res.message}"
             return
-        nodes_xy = graph.problem.node_xy([node]) if res is None else res.waypoints
-        polyline = self._polyline(join_xy, heading, nodes_xy)
-        new_ref = self.make_reference(graph, polyline, heading)
+        nodes_xy = graph.problem.node_xy([node]).reshape(-1, 2) if res is None else res.waypoints
+        new_ref = self.make_reference(graph, head, nodes_xy, heading)
+        polyline = np.vstack([head, nodes_xy])
         last.smooth_s = time.perf_counter() - t1
         last.compute_s = t_update + (0.0 if res is None else res.time_s) + last.smooth_s
         f.nodes_xy, f.new_ref = polyline, new_ref
@@ -316,21 +321,22 @@ class Replanner:
                 "crosses a safety zone or a blocked cell"
             )
 
-    def _polyline(
-        self, join_xy: NDArray[np.float64], heading: float, nodes_xy: NDArray[np.float64]
-    ) -> NDArray[np.float64]:
-        """The new path from the join point: a straight stub along the current heading
-        (halfway to the first node's projection on it, when that is ahead and clear), so that
-        the join can be rounded instead of turned in place, then the plan's nodes."""
+    def _head(self, join_xy: NDArray[np.float64], heading: float) -> NDArray[np.float64]:
+        """The join point, then a straight stub along the robot's heading there: the new plan
+        starts at the stub's end, so the turn onto it is rounded ahead of the join instead of
+        taken in place. The stub is :data:`STUB_TURN_RADII` turn radii long (at least one
+        cell), shortened to a half and a quarter when it would cross a safety zone or a
+        blocked cell; shape (2, 2), or (1, 2) without a stub."""
+        p = self.world.problem
         u = np.array([math.cos(heading), math.sin(heading)])
-        ahead = float(np.dot(nodes_xy[0] - join_xy, u))
-        pts = [join_xy[None, :]]
-        if ahead > 1e-6:
-            stub = join_xy + 0.5 * ahead * u
-            if link_clear(self.world, join_xy, stub):
-                pts.append(stub[None, :])
-        pts.append(nodes_xy)
-        return np.vstack(pts)
+        d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, p.grid)
+        xmin, ymin, xmax, ymax = p.bounds
+        for f in (1.0, 0.5, 0.25):
+            end = join_xy + f * d * u
+            inside = xmin <= end[0] <= xmax and ymin <= end[1] <= ymax
+            if inside and link_clear(self.world, join_xy, end):
+                return np.vstack([join_xy, end])
+        return join_xy[None, :]
 
     def _swap(self, t: float, s_ref: float, ref: Reference) -> Swap:
         f = self.flight

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -128,13 +128,44 @@ def reference_for(scenario: Scenario, plan: PlanResult, smoothed: Smoothed | Non
 
 
 def replan_reference(
-    scenario: Scenario, graph: Graph, polyline: NDArray[np.float64], heading: float
+    scenario: Scenario,
+    graph: Graph,
+    head: NDArray[np.float64],
+    nodes: NDArray[np.float64],
+    heading: float,
 ) -> Reference:
-    """What the controller follows after a re-plan: ``polyline`` (m, from the join point)
-    smoothed on the updated ``graph``, or with stop-turn corners; it starts at the join with
-    the robot's ``heading`` (rad), or with a turn in place onto the path."""
+    """What the controller follows after a re-plan.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    graph : Graph
+        The updated graph the re-plan was made on.
+    head : numpy.ndarray, shape (1 or 2, 2)
+        The join point and, optionally, the end of a straight stub along the robot's heading
+        (m), from which the new plan starts; the stub is kept as it is, so that the
+        reference leaves the join along that heading.
+    nodes : numpy.ndarray, shape (N, 2)
+        The new plan's grid waypoints from the node snapped to the stub's end (m).
+    heading : float
+        The robot's heading at the join (rad); a reference leaving the join in another
+        direction starts with a turn in place.
+
+    Returns
+    -------
+    Reference
+        Smoothed (the plan shortcut from the stub's end, then the stub and that polyline with
+        its corners rounded), or with ``corners = "stop-turn"`` the polyline with stop-turn
+        corners.
+    """
+    polyline = np.vstack([head, nodes])
     if scenario.controller.corners == "smooth":
-        return smooth(graph, polyline, smoothing_config(scenario), start_heading=heading).reference
+        cfg = smoothing_config(scenario)
+        # shortcut from the stub's end over the plan, then round every corner (the stub kept)
+        w = smooth(graph, polyline[len(head) - 1 :], cfg).waypoints
+        pts = np.vstack([head[:-1], w])
+        rounded = replace(cfg, shortcut=False)
+        return smooth(graph, pts, rounded, start_heading=heading).reference
     r = Reference.from_polyline(polyline, stop_angle=scenario.controller.corner_angle)
     if abs(float(wrap(r.heading[0] - heading))) <= 1e-6:
         return r
@@ -221,8 +252,10 @@ def run_scenario(
         if scenario.events:
             from antpath.scenarios.online import Replanner
 
-            sup = Replanner(scenario, graph, result, replan_rng(scenario.seed),
-                            lambda g, poly, h: replan_reference(scenario, g, poly, h))  # fmt: skip
+            def make(g: Graph, hd: NDArray, w: NDArray, h: float) -> Reference:
+                return replan_reference(scenario, g, hd, w, h)
+
+            sup = Replanner(scenario, graph, result, replan_rng(scenario.seed), make)
         drive = drive_plan(scenario, result, smoothed, progress=drive_progress, supervisor=sup)
         if sup is not None:
             traj = drive.trajectory
