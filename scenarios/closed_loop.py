@@ -21,7 +21,6 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import NamedTuple, Protocol
 
 import numpy as np
 from antpath.controller.compensation import LatencyCompensator
@@ -32,6 +31,7 @@ from antpath.controller.pid import PIGains, WheelPI, pi_step
 from antpath.controller.pursuit import Pose, PurePursuit, ReferencePath, wheel_setpoints
 from antpath.planner.reference import Reference
 from antpath.scenarios.loader import Scenario
+from antpath.scenarios.supervisor import Supervisor
 from antpath.sim import RobotConfig, Simulator, WorldGeometry, world_geometry
 from antpath.sim.drive import encoder, wheel_forces
 from antpath.sim.sensing import PoseSensor
@@ -192,35 +192,6 @@ def as_reference(path: ReferencePath | ArrayLike, ctrl: ControllerConfig) -> Ref
     if hasattr(path, "curvature"):
         return path  # type: ignore[return-value]
     return Reference.from_polyline(np.asarray(path, dtype=float), stop_angle=ctrl.corner_angle)
-
-
-class Swap(NamedTuple):
-    """A reference swapped in while driving (:class:`Supervisor`).
-
-    ``full`` is the joined reference from the run's start (for the metrics), ``tail`` the
-    part from the robot on that the controller follows, ``offset`` the arc length (m) of
-    ``tail``'s start on ``full``.
-    """
-
-    full: ReferencePath
-    tail: ReferencePath
-    offset: float
-
-
-class Supervisor(Protocol):
-    """Changes the world and the reference while the robot drives (``scenarios.online``)."""
-
-    def tick(self, t: float, pose: tuple[float, float, float], v: float, s_ref: float,
-             ref: ReferencePath, sim: Simulator) -> Swap | None:  # fmt: skip
-        """Once per control tick (``s_ref``: the robot's arc length on ``ref``, the full
-        reference); a :class:`Swap` or None."""
-
-    @property
-    def stopped_short(self) -> bool:
-        """True when the last reference ends at a safe stop, not at the goal."""
-
-    def grid_plan(self) -> NDArray[np.float64]:
-        """The grid plans actually followed, joined (for ``plan_deviation_max_m``)."""
 
 
 def drive(

@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -41,9 +41,10 @@ from antpath.planner.replan import (
     with_start,
 )
 from antpath.planner.warmup import warm_up_replan
-from antpath.scenarios.closed_loop import Swap
+from antpath.scenarios.event_record import EventRecord, box_distance, fill_outcomes
 from antpath.scenarios.events import EventConfig, detection_distance
 from antpath.scenarios.loader import Scenario
+from antpath.scenarios.supervisor import Swap
 from numpy.typing import NDArray
 
 #: Spacing (m) of the samples along a reference when looking for the exclusion zone.
@@ -51,50 +52,6 @@ STOP_STEP = 0.05
 #: Length of the straight stub a re-planned reference starts with, in turn radii
 #: (``controller.min_turn_radius``): room to round the turn onto the new plan.
 STUB_TURN_RADII = 1.5
-
-
-@dataclass
-class EventRecord:
-    """What happened to one event (the run JSON's ``events`` entry, see :meth:`to_dict`)."""
-
-    index: int
-    event: EventConfig
-    detected_s: float = math.nan
-    compute_s: float = math.nan
-    iterations: int = 0
-    cost: float = math.nan
-    optimal_cost: float = math.nan
-    gap: float = math.nan
-    cold_gap: float = math.nan
-    extra_distance_m: float = math.nan
-    min_clearance_m: float = math.nan
-    swap_s: float = math.nan
-    remaining_m: float = math.nan  # length of the joined reference ahead of the robot at swap
-    smooth_s: float = math.nan  # part of compute_s spent turning the plan into a reference
-    plan: PlanResult | None = field(default=None, repr=False)
-    cold_plan: PlanResult | None = field(default=None, repr=False)
-    plan_graph: Graph | None = field(default=None, repr=False)  # the re-plan's graph
-    pheromone_before: NDArray[np.float32] | None = field(default=None, repr=False)
-
-    def to_dict(self) -> dict[str, Any]:
-        """The issue's keys, SI units; ``None`` for what does not apply."""
-
-        def num(x: float) -> float | None:
-            return float(x) if math.isfinite(x) else None
-
-        return {
-            "time_s": float(self.event.time),
-            "kind": self.event.kind,
-            "detected_s": num(self.detected_s),
-            "compute_s": num(self.compute_s),
-            "iterations": int(self.iterations),
-            "cost": num(self.cost),
-            "optimal_cost": num(self.optimal_cost),
-            "gap": num(self.gap),
-            "cold_gap": num(self.cold_gap),
-            "extra_distance_m": num(self.extra_distance_m),
-            "min_clearance_m": num(self.min_clearance_m),
-        }
 
 
 @dataclass
@@ -371,10 +328,7 @@ class Replanner:
                 d = np.hypot(*(xy - np.asarray(ev.add_threat)).T)
                 inside |= d < sc.map.safety_radius + STOP_STEP
             elif ev.block is not None:
-                for x0, y0, x1, y1 in self.block_boxes(ev.block):
-                    dx = np.maximum(np.maximum(x0 - xy[:, 0], 0.0), xy[:, 0] - x1)
-                    dy = np.maximum(np.maximum(y0 - xy[:, 1], 0.0), xy[:, 1] - y1)
-                    inside |= np.hypot(dx, dy) < margin + STOP_STEP
+                inside |= box_distance(xy, self.block_boxes(ev.block)) < margin + STOP_STEP
         hit = np.flatnonzero(inside)
         ctrl = sc.controller
         brake = ctrl.cruise_speed**2 / (2.0 * ctrl.decel)
@@ -400,32 +354,7 @@ class Replanner:
     def finish(
         self, t: NDArray[np.float64], xy: NDArray[np.float64], informed: list[float]
     ) -> None:
-        """Fill the clearance and extra-distance figures from the driven trajectory.
-
-        Parameters
-        ----------
-        t, xy : numpy.ndarray
-            Sample times (s) and robot positions (m).
-        informed : list of float
-            Per event, the length (m) of the reference from the scenario's start with every
-            event up to and including it known from the start (``nan`` when there is none).
-        """
-        m = self.scenario.map
-        driven = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
-        for rec, best in zip(self.records, informed, strict=True):
-            ev = rec.event
-            after = t >= ev.time
-            if ev.add_threat is not None and after.any():
-                d = np.hypot(*(xy[after] - np.asarray(ev.add_threat)).T)
-                rec.min_clearance_m = float(d.min()) - m.threat_radius
-            elif ev.block is not None and after.any():
-                p = xy[after]
-                best_d = math.inf
-                for x0, y0, x1, y1 in self.block_boxes(ev.block):
-                    dx = np.maximum(np.maximum(x0 - p[:, 0], 0.0), p[:, 0] - x1)
-                    dy = np.maximum(np.maximum(y0 - p[:, 1], 0.0), p[:, 1] - y1)
-                    best_d = min(best_d, float(np.hypot(dx, dy).min()))
-                rec.min_clearance_m = best_d
-            if math.isfinite(rec.remaining_m) and math.isfinite(best) and not self.stopped:
-                k = min(int(np.searchsorted(t, rec.swap_s)), len(driven) - 1)
-                rec.extra_distance_m = driven[k] + rec.remaining_m - best
+        """Fill the clearance and extra-distance figures from the driven trajectory
+        (:func:`scenarios.event_record.fill_outcomes`)."""
+        fill_outcomes(self.records, self.scenario.map, self.block_boxes, t, xy, informed,
+                      self.stopped)  # fmt: skip

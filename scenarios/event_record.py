@@ -1,0 +1,109 @@
+"""What a run reports per event (the run JSON's ``events``), and how it is measured."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from antpath.planner import Graph, PlanResult
+from antpath.scenarios.events import EventConfig
+from numpy.typing import NDArray
+
+
+@dataclass
+class EventRecord:
+    """What happened to one event (the run JSON's ``events`` entry, see :meth:`to_dict`)."""
+
+    index: int
+    event: EventConfig
+    detected_s: float = math.nan
+    compute_s: float = math.nan
+    iterations: int = 0
+    cost: float = math.nan
+    optimal_cost: float = math.nan
+    gap: float = math.nan
+    cold_gap: float = math.nan
+    extra_distance_m: float = math.nan
+    min_clearance_m: float = math.nan
+    swap_s: float = math.nan
+    remaining_m: float = math.nan  # length of the joined reference ahead of the robot at swap
+    smooth_s: float = math.nan  # part of compute_s spent turning the plan into a reference
+    plan: PlanResult | None = field(default=None, repr=False)
+    cold_plan: PlanResult | None = field(default=None, repr=False)
+    plan_graph: Graph | None = field(default=None, repr=False)  # the re-plan's graph
+    pheromone_before: NDArray[np.float32] | None = field(default=None, repr=False)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The issue's keys, SI units; ``None`` for what does not apply."""
+
+        def num(x: float) -> float | None:
+            return float(x) if math.isfinite(x) else None
+
+        return {
+            "time_s": float(self.event.time),
+            "kind": self.event.kind,
+            "detected_s": num(self.detected_s),
+            "compute_s": num(self.compute_s),
+            "iterations": int(self.iterations),
+            "cost": num(self.cost),
+            "optimal_cost": num(self.optimal_cost),
+            "gap": num(self.gap),
+            "cold_gap": num(self.cold_gap),
+            "extra_distance_m": num(self.extra_distance_m),
+            "min_clearance_m": num(self.min_clearance_m),
+        }
+
+
+def box_distance(xy: NDArray[np.float64], boxes: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Distance (m) from each point ``xy`` (P, 2) to the nearest box ``(x0, y0, x1, y1)``
+    (0 inside one; ``inf`` without boxes)."""
+    best = np.full(len(xy), np.inf)
+    for x0, y0, x1, y1 in boxes:
+        dx = np.maximum(np.maximum(x0 - xy[:, 0], 0.0), xy[:, 0] - x1)
+        dy = np.maximum(np.maximum(y0 - xy[:, 1], 0.0), xy[:, 1] - y1)
+        best = np.minimum(best, np.hypot(dx, dy))
+    return best
+
+
+def fill_outcomes(
+    records: list[EventRecord],
+    map_config: Any,
+    boxes_of: Callable[[tuple[float, float, float, float]], NDArray[np.float64]],
+    t: NDArray[np.float64],
+    xy: NDArray[np.float64],
+    informed: list[float],
+    stopped: bool,
+) -> None:
+    """Fill each record's clearance and extra distance from the driven trajectory.
+
+    Parameters
+    ----------
+    records : list of EventRecord
+        In event order.
+    map_config : MapConfig
+        ``threat_radius`` of the posts.
+    boxes_of : callable
+        The blocked-cell boxes (m) of a ``block`` rectangle.
+    t, xy : numpy.ndarray
+        Sample times (s) and robot positions (m).
+    informed : list of float
+        Per event, the length (m) of the reference from the scenario's start with every
+        event up to and including it known from the start (``nan`` when there is none).
+    stopped : bool
+        The run ended at a safe stop (no extra distance then).
+    """
+    driven = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(xy, axis=0).T))])
+    for rec, best in zip(records, informed, strict=True):
+        ev = rec.event
+        after = t >= ev.time
+        if ev.add_threat is not None and after.any():
+            d = np.hypot(*(xy[after] - np.asarray(ev.add_threat)).T)
+            rec.min_clearance_m = float(d.min()) - map_config.threat_radius
+        elif ev.block is not None and after.any():
+            rec.min_clearance_m = float(box_distance(xy[after], boxes_of(ev.block)).min())
+        if math.isfinite(rec.remaining_m) and math.isfinite(best) and not stopped:
+            k = min(int(np.searchsorted(t, rec.swap_s)), len(driven) - 1)
+            rec.extra_distance_m = driven[k] + rec.remaining_m - best
