@@ -30,11 +30,11 @@ from typing import Any
 import numpy as np
 from antpath.planner import Graph, PlanResult, Reference, plan
 from antpath.planner.cost import point_segment_distance
+from antpath.planner.free_space import FreeSpace
 from antpath.planner.replan import (
     add_threats,
     block_cells,
     cells_under,
-    link_clear,
     map_pheromone,
     remove_threats,
     snap_start,
@@ -282,16 +282,19 @@ class Replanner:
         """The join point, then a straight stub along the robot's heading there: the new plan
         starts at the stub's end, so the turn onto it is rounded ahead of the join instead of
         taken in place. The stub is :data:`STUB_TURN_RADII` turn radii long (at least one
-        cell), shortened to a half and a quarter when it would cross a safety zone or a
-        blocked cell; shape (2, 2), or (1, 2) without a stub."""
+        cell), shortened to a half and a quarter unless the robot's footprint along it stays
+        clear of blocked cells and walls, outside the safety radii and above ``R``
+        (:class:`planner.free_space.FreeSpace`); shape (2, 2), or (1, 2) without a stub."""
         p = self.world.problem
         u = np.array([math.cos(heading), math.sin(heading)])
         d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, p.grid)
         xmin, ymin, xmax, ymax = p.bounds
+        robot = self.scenario.robot
+        space = FreeSpace(self.world, 0.5 * math.hypot(robot.length, robot.width), None)
         for f in (1.0, 0.5, 0.25):
             end = join_xy + f * d * u
             inside = xmin <= end[0] <= xmax and ymin <= end[1] <= ymax
-            if inside and link_clear(self.world, join_xy, end):
+            if inside and space.segment_ok(join_xy, end):
                 return np.vstack([join_xy, end])
         return join_xy[None, :]
 
