@@ -1,25 +1,40 @@
 """The ``antpath`` command line.
 
-Exit codes: 0 success, 2 bad input (one line naming file and key), 3 no path found, 4 a
-regression check failed.
+Exit codes (also in ``antpath --help``): 0 success, 1 an output could not be written, 2 bad
+input (one line naming file and key), 3 no path found, 4 a regression check failed.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import shutil
 import sys
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, ScenarioError
-from antpath.scenarios.errors import (
-    EXIT_REGRESSION as EXIT_REGRESSION,  # re-exported: antpath baseline
-)
+# Only light modules at the top: `antpath --help` and `antpath list` must not pay for numpy,
+# numba, pymunk, python-control or rerun; each command imports what it needs when it runs.
+from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, EXIT_REGRESSION, ScenarioError
 from antpath.scenarios.io import write_json
-from antpath.scenarios.loader import Scenario, bundled, load_scenario
 from antpath.scenarios.progress import Progress
+
+if TYPE_CHECKING:  # pragma: no cover
+    from antpath.scenarios.loader import Scenario
+
+_EXIT_CODES = (
+    (0, "success"),
+    (1, "an output could not be written (disk full, permissions)"),
+    (EXIT_BAD_INPUT, "bad input: one line names the file, the key and what is allowed"),
+    (EXIT_NO_PATH, "no path found (plan, run)"),
+    (EXIT_REGRESSION, "a regression baseline failed (baseline)"),
+    (130, "interrupted (Ctrl-C)"),
+)
+EPILOG = "exit codes:\n" + "".join(f"  {code:<4} {text}\n" for code, text in _EXIT_CODES)
+
+_SET_HELP = "override one scenario key, e.g. --set planner.ants=64 (repeatable)"
 
 
 def _add_scenario_args(p: argparse.ArgumentParser) -> None:
@@ -31,19 +46,37 @@ def _add_scenario_args(p: argparse.ArgumentParser) -> None:
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help="override one key, e.g. --set planner.ants=64 (repeatable)",
+        help=_SET_HELP,
+    )
+
+
+def _add_out(p: argparse.ArgumentParser, default: str) -> None:
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=Path(default),
+        metavar="DIR",
+        help=f"output folder (default: {default})",
     )
 
 
 def _parser() -> argparse.ArgumentParser:
+    from antpath import __version__
+
     ap = argparse.ArgumentParser(
         prog="antpath",
         description="ACO path planning with a guidance factor, tracked by a simulated robot.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
     )
+    ap.add_argument("--version", action="version", version=f"antpath {__version__}")
     sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     sub.add_parser("list", help="list the bundled scenarios")
-    sub.add_parser("warmup", help="compile the numba kernels once (the last installation step)")
+    sub.add_parser(
+        "warmup",
+        help="optional: compile the numba kernels now (else the first run compiles them, once)",
+    )
 
     p = sub.add_parser("plan", help="plan a scenario and print the plan figures")
     _add_scenario_args(p)
@@ -51,24 +84,46 @@ def _parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("run", help="plan, simulate headless, write recording and JSON")
     _add_scenario_args(p)
-    p.add_argument(
-        "--out",
-        type=Path,
-        default=Path("recordings"),
-        metavar="DIR",
-        help="output folder (default: recordings)",
-    )
+    _add_out(p, "recordings")
     p.add_argument(
         "--json", type=Path, default=None, metavar="PATH", help="also write the JSON summary here"
     )
     p.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
 
-    p = sub.add_parser("tune", help="print the wheel-PID design and its measured step response")
+    p = sub.add_parser("tune", help="print the wheel-PI design and its measured step response")
     p.add_argument("scenario", help="scenario file or bundled name")
-    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE")
+    p.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help=_SET_HELP
+    )
+
+    p = sub.add_parser("plot", help="draw a scenario's map, threat field, plan and optimum (PNG)")
+    _add_scenario_args(p)
+    p.add_argument(
+        "--run",
+        type=Path,
+        default=None,
+        metavar="RESULT.json",
+        help="also draw the trajectory driven in this 'antpath run' result",
+    )
+    p.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        metavar="FILE.png",
+        help="output image (default: figures/<name>.png)",
+    )
 
     p = sub.add_parser("figures", help="write the paper's figures as PNG files")
-    p.add_argument("--out", type=Path, default=Path("figures"), metavar="DIR")
+    p.add_argument(
+        "scenario",
+        nargs="?",
+        default="paper_table1",
+        help="scenario file or bundled name (default: paper_table1)",
+    )
+    p.add_argument(
+        "--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE", help=_SET_HELP
+    )
+    _add_out(p, "figures")
     p.add_argument("--seeds", type=int, default=10, help="seeds per curve (default 10)")
 
     p = sub.add_parser("baseline", help="check (or --update) the tracking-regression baselines")
@@ -98,6 +153,8 @@ def _check_file(path: Path | None, option: str) -> None:
 
 
 def _load(args: argparse.Namespace) -> Scenario:
+    from antpath.scenarios.loader import load_scenario
+
     return load_scenario(args.scenario, args.overrides, seed=getattr(args, "seed", None))
 
 
@@ -117,13 +174,10 @@ def _rerun_command() -> str:
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
+    from antpath.scenarios.catalog import bundled_descriptions
     from antpath.scenarios.report import table
 
-    rows = []
-    for path in bundled():
-        s = load_scenario(path)
-        rows.append((path.stem, s.description))
-    print(table(rows, ("scenario", "description")))
+    print(table(bundled_descriptions(), ("scenario", "description")))
     return 0
 
 
@@ -136,17 +190,44 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
     return 0
 
 
+def _load_kernels(scenario: Scenario) -> None:
+    """Load (or compile) the planner kernels before the plan's timer starts; say if compiled."""
+    from antpath.scenarios.runner import load_kernels
+
+    from antpath import _numba
+
+    before = _numba.compiles()
+    seconds = load_kernels(scenario)
+    if _numba.compiles() > before:
+        print(
+            f"antpath: kernels compiled in {seconds:.1f} s (once per version; not in time_ms)",
+            file=sys.stderr,
+        )
+
+
+def _print_grid(scenario: Scenario, problem: object) -> None:
+    """The lattice and where start and goal went; a warning line for each change."""
+    from antpath.scenarios.lattice import grid_report
+
+    report = grid_report(scenario, problem)  # type: ignore[arg-type]  (None: built here)
+    for line in report.warnings():
+        print(f"antpath: warning: {line}", file=sys.stderr)
+    print("\n".join(report.summary()))
+
+
 def _cmd_plan(args: argparse.Namespace) -> int:
     from antpath.scenarios.report import plan_rows, smoothing_line
     from antpath.scenarios.runner import RunResult, plan_scenario, smooth_plan
 
     scenario = _load(args)
     _check_file(args.json, "--json")
+    _load_kernels(scenario)
     bar = Progress("planning")
     graph, result = plan_scenario(scenario, progress=bar)
     bar.close()
     smoothed = smooth_plan(scenario, graph, result)
     print(f"scenario {scenario.name} (seed {scenario.seed})")
+    _print_grid(scenario, graph.problem)
     print(plan_rows([result]))
     if smoothed is not None:
         print(smoothing_line(result, smoothed))
@@ -165,6 +246,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
     scenario = _load(args)
     _check_folder(args.out, "--out")
     _check_file(args.json, "--json")
+    _load_kernels(scenario)
     plan_bar, drive_bar = Progress("planning"), Progress("driving")
     try:
         run = run_scenario(scenario, plan_progress=plan_bar, drive_progress=drive_bar)
@@ -172,6 +254,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
         plan_bar.close()
         drive_bar.close()
     print(f"scenario {scenario.name} (seed {scenario.seed})")
+    _print_grid(scenario, run.graph.problem)
     print(plan_rows([run.plan]))
     if not run.plan.solved:
         print(f"no path: {run.plan.message}; nothing written", file=sys.stderr)
@@ -197,10 +280,29 @@ def _cmd_run(args: argparse.Namespace) -> int:
         write_recording(rrd, scenario, run.graph, run.plan, run.drive, smoothed=run.smoothed,
                         replanner=run.replanner)  # fmt: skip
         written.append(rrd)
-    data = run.to_dict()
-    written.append(write_json(args.out / f"{scenario.name}.json", data))
-    if args.json is not None:
-        written.append(write_json(args.json, data))
+    from antpath.scenarios.exports import (
+        write_reference_csv,
+        write_trajectory_csv,
+        write_waypoints_csv,
+    )
+
+    csvs = {
+        "waypoints_csv": write_waypoints_csv(
+            args.out / f"{scenario.name}_waypoints.csv", run.plan.waypoints, run.plan.nodes
+        ),
+        "trajectory_csv": write_trajectory_csv(
+            args.out / f"{scenario.name}_trajectory.csv", run.drive.trajectory
+        ),
+    }
+    if run.smoothed is not None:
+        csvs["reference_csv"] = write_reference_csv(
+            args.out / f"{scenario.name}_reference.csv", run.smoothed.reference
+        )
+    written += csvs.values()
+    for target in [args.out / f"{scenario.name}.json", args.json]:
+        if target is not None:  # CSV paths relative to the JSON's own folder
+            rel = {k: os.path.relpath(v, Path(target).parent) for k, v in csvs.items()}
+            written.append(write_json(target, run.to_dict() | {"files": rel}))
     print()
     for path in written:
         print(f"wrote {_display(path)}")
@@ -213,6 +315,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
 
 def _cmd_tune(args: argparse.Namespace) -> int:
+    from antpath.scenarios.loader import load_scenario
     from antpath.scenarios.tuning import format_tune, tune_report
 
     scenario = load_scenario(args.scenario, args.overrides)
@@ -220,15 +323,32 @@ def _cmd_tune(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_plot(args: argparse.Namespace) -> int:
+    from antpath.scenarios.plot import write_plot
+
+    scenario = _load(args)
+    out = args.out if args.out is not None else Path("figures") / f"{scenario.name}.png"
+    if out.suffix.lower() != ".png":
+        raise ScenarioError("--out", "", f"{out}: give a .png file name")
+    _check_file(out, "--out")
+    path, plan = write_plot(scenario, out, args.run)
+    print(f"scenario {scenario.name} (seed {scenario.seed})")
+    _print_grid(scenario, None)
+    print(f"wrote {_display(path)}")
+    return 0 if plan.solved else EXIT_NO_PATH
+
+
 def _cmd_figures(args: argparse.Namespace) -> int:
     from antpath.scenarios.figures import write_figures
+    from antpath.scenarios.loader import load_scenario
 
     if args.seeds < 1:
         raise ScenarioError("--seeds", "", f"must be >= 1, got {args.seeds}")
+    scenario = load_scenario(args.scenario, args.overrides)
     _check_folder(args.out, "--out")
     bar = Progress("figures")
     try:
-        paths = write_figures(args.out, seeds=args.seeds, progress=bar)
+        paths = write_figures(args.out, seeds=args.seeds, progress=bar, scenario=scenario)
     finally:
         bar.close()
     for path in paths:
@@ -248,6 +368,7 @@ COMMANDS = {
     "plan": _cmd_plan,
     "run": _cmd_run,
     "tune": _cmd_tune,
+    "plot": _cmd_plot,
     "figures": _cmd_figures,
     "baseline": _cmd_baseline,
 }

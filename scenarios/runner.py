@@ -65,6 +65,27 @@ def build_scenario_graph(scenario: Scenario) -> Graph:
         raise ScenarioError(str(scenario.source), exc.field, exc.message) from None
 
 
+def load_kernels(scenario: Scenario) -> float:
+    """Load (or, on a version's first use, compile) the kernels this scenario's plan calls.
+
+    :func:`plan_scenario` calls it before planning, so a plan's ``time_s`` never includes
+    numba's compile or cache load; call it first yourself to learn how long that took.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Its ``planner`` table selects the kernels.
+
+    Returns
+    -------
+    float
+        Seconds spent now (0.0 when this process has already loaded them).
+    """
+    from antpath.planner.warmup import load_kernels as load
+
+    return load(scenario.planner)
+
+
 def plan_scenario(
     scenario: Scenario,
     *,
@@ -90,6 +111,7 @@ def plan_scenario(
     graph : Graph
     plan : PlanResult
     """
+    load_kernels(scenario)
     graph = graph if graph is not None else build_scenario_graph(scenario)
     plan_rng, _ = rngs(scenario.seed)
     every = snapshot_interval(scenario.planner.iterations) if snapshots else 0
@@ -211,7 +233,10 @@ class RunResult:
         return self.replanner.reason if self.status == "blocked" else ""
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready summary: scenario identification, plan, tracking figures and events."""
+        """JSON-ready summary: scenario identification, the grid (snapped start and goal),
+        plan, tracking figures and events."""
+        from antpath.scenarios.lattice import grid_report
+
         s = self.scenario
         plan = self.plan.to_dict()
         sm = self.smoothed
@@ -222,6 +247,7 @@ class RunResult:
         out: dict[str, Any] = {
             "scenario": {"name": s.name, "seed": s.seed, "source": str(s.source),
                          "corners": s.controller.corners, "sensing": s.sensing.profile},
+            "grid": grid_report(s, self.graph.problem).to_dict(),
             "plan": plan,
         }  # fmt: skip
         if self.drive is not None:
