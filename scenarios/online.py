@@ -112,8 +112,9 @@ class Replanner:
         The graph of the initial plan (the known world before any event).
     first : PlanResult
         The initial plan (its pheromone seeds the first warm start).
-    rng : numpy.random.Generator
-        Draws one seed per re-plan (warm and cold runs share it).
+    rng_pair : callable
+        ``rng_pair() -> (warm, cold)``: two generators seeded alike for each re-plan (the
+        runner's, the only place that seeds; warm and cold runs share the seed).
     make_reference : callable
         ``make_reference(graph, head, plan, start_heading) -> Reference`` (see
         :data:`MakeReference`; the runner's smoothing or stop-turn corners).
@@ -124,13 +125,13 @@ class Replanner:
         scenario: Scenario,
         graph: Graph,
         first: PlanResult,
-        rng: np.random.Generator,
+        rng_pair: Callable[[], tuple[np.random.Generator, np.random.Generator]],
         make_reference: MakeReference,
     ) -> None:
         self.scenario = scenario
         self.world = graph  # known world; its start stays the scenario's start
         self.pheromone = first.final_pheromone
-        self.rng = rng
+        self.rng_pair = rng_pair
         self.make_reference = make_reference
         self.records = [EventRecord(i, ev) for i, ev in enumerate(scenario.events)]
         self.order = sorted(range(len(scenario.events)), key=lambda i: scenario.events[i].time)
@@ -237,7 +238,7 @@ class Replanner:
             return
         graph = with_start(self.world, node)
         cfg, stall = self.scenario.planner, self.scenario.replan.stall_iterations
-        seed = int(self.rng.integers(0, 2**63 - 1))
+        rng_warm, rng_cold = self.rng_pair()
         warm = None
         if self.scenario.replan.warm_start and self.pheromone is not None:
             warm = map_pheromone(self.pheromone, graph)
@@ -245,8 +246,7 @@ class Replanner:
         if graph.start == graph.goal:
             res = None
         else:
-            res = plan(graph.problem, cfg, np.random.default_rng(seed), graph=graph, warm=warm,
-                       stall=stall)  # fmt: skip
+            res = plan(graph.problem, cfg, rng_warm, graph=graph, warm=warm, stall=stall)
         t1 = time.perf_counter()
         if res is not None and not res.solved:
             last.compute_s = t_update + res.time_s
@@ -260,7 +260,7 @@ class Replanner:
         last.compute_s = t_update + (0.0 if res is None else res.time_s) + last.smooth_s
         f.nodes_xy, f.new_ref = polyline, new_ref
         if res is not None:
-            cold = plan(graph.problem, cfg, np.random.default_rng(seed), graph=graph, stall=stall)
+            cold = plan(graph.problem, cfg, rng_cold, graph=graph, stall=stall)
             last.plan, last.iterations, last.plan_graph = res, res.best_iteration, graph
             last.cost, last.optimal_cost, last.gap = res.cost, res.optimal_cost, res.gap
             last.cold_gap = cold.gap if cold.solved else math.inf

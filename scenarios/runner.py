@@ -45,10 +45,17 @@ def rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
     return np.random.default_rng(plan_seq), np.random.default_rng(sim_seq)
 
 
-def replan_rng(seed: int) -> np.random.Generator:
-    """The re-planner's generator: a third stream of the scenario seed (the first two, of
-    :func:`rngs`, are unchanged by it)."""
-    return np.random.default_rng(np.random.SeedSequence(seed).spawn(3)[2])
+def replan_rngs(seed: int) -> Callable[[], tuple[np.random.Generator, np.random.Generator]]:
+    """The re-planner's generators: each call gives two generators seeded alike (a warm and a
+    cold run of one re-plan), the seeds drawn from a third stream of the scenario seed (the
+    first two, of :func:`rngs`, are unchanged by it)."""
+    source = np.random.default_rng(np.random.SeedSequence(seed).spawn(3)[2])
+
+    def pair() -> tuple[np.random.Generator, np.random.Generator]:
+        s = int(source.integers(0, 2**63 - 1))
+        return np.random.default_rng(s), np.random.default_rng(s)
+
+    return pair
 
 
 def snapshot_interval(iterations: int, most: int = MAX_SNAPSHOTS) -> int:
@@ -281,7 +288,7 @@ def run_scenario(
             def make(g: Graph, hd: NDArray, w: NDArray, h: float) -> Reference:
                 return replan_reference(scenario, g, hd, w, h)
 
-            sup = Replanner(scenario, graph, result, replan_rng(scenario.seed), make)
+            sup = Replanner(scenario, graph, result, replan_rngs(scenario.seed), make)
         drive = drive_plan(scenario, result, smoothed, progress=drive_progress, supervisor=sup)
         if sup is not None:
             traj = drive.trajectory
