@@ -123,7 +123,7 @@ class Finding:
 
 
 #: Tracking figures stored in metres and printed in millimetres.
-_MM = ("rms_m", "max_m", "steady_state_m", "final_error_m")
+_MM = ("rms_m", "max_m", "steady_state_m", "final_error_m", "plan_deviation_max_m")
 
 
 def _show(v: Any, mm: bool = False) -> str:
@@ -219,7 +219,8 @@ def _tracking_findings(label: str, old: dict[str, Any], new: dict[str, Any]) -> 
     for key, (rel, floor) in TOLERANCES.items():
         # null = undefined (time to goal of a run that stopped short): equal when both are
         a, b = (math.nan if v is None else float(v) for v in (old[key], new[key]))
-        tol = f"+{rel:.0%} + {1000 * floor:g} mm" if key in _MM else f"+{rel:.0%} + {floor:g} s"
+        unit = " s" if key.endswith("_s") else ""
+        tol = f"+{rel:.0%} + {1000 * floor:g} mm" if key in _MM else f"+{rel:.0%} + {floor:g}{unit}"
         if math.isnan(a) and math.isnan(b):
             continue
         if not b <= a * (1.0 + rel) + floor:  # also catches NaN

@@ -113,9 +113,14 @@ def test_a_drive_recording_opens_on_sim_time_with_the_tracking_plots(table1_rrd)
     s = read_recording_summary(table1_rrd[0])
     assert s["timeline"] == "sim_time"
     assert s["active_tabs"] == [recording.TRACKING_TAB]
-    assert {"Cross-track error (m)", "Speed (m/s)", "Map (m)", recording.COLONY_TAB} <= set(
-        s["views"]
-    )
+    views = {
+        "Cross-track error to the reference (m)",
+        "Distance from the grid plan (m)",
+        "Speed (m/s)",
+        "Map (m)",
+        recording.COLONY_TAB,
+    }
+    assert views <= set(s["views"])
 
 
 def _luminance(rgb) -> float:
