@@ -15,7 +15,10 @@ the pheromone rules:
     ``tau <- rho tau + sum_k dtau_k``; no bounds.
 ``aco-gf`` (the product; keys ``gf_*`` of :class:`~planner.config.PlannerConfig`)
     ``eta = 1 / c_e`` (edge cost of Eq. 1) and a scale-free progress guidance
-    ``exp(gf_gamma cos theta)``; backtracking out of dead ends with a hop/length lookahead;
+    ``exp(gf_gamma cos theta)`` along the obstacle-aware distance field of
+    :mod:`planner.guidance` (straight-line where the goal is in sight; threats and the weight
+    ignored; built once per graph and cached with the weight tables); backtracking out of dead
+    ends with a hop/length lookahead;
     MAX-MIN bounds ``tau_max = q / best``, ``tau_min = gf_tau_ratio tau_max``; kept fraction
     ``gf_rho``; the iteration-best path is improved by a local search before it deposits
     (shortcuts, one-node re-routes, then re-routing of windows of ``WINDOW`` path nodes over
@@ -34,6 +37,7 @@ import numpy as np
 from antpath.planner import colony_kernel as ck
 from antpath.planner.config import PlannerConfig
 from antpath.planner.graph import Graph
+from antpath.planner.guidance import goal_distance, per_graph
 from antpath.planner.result import History, Pheromone, PheromoneSnapshots
 from numpy.typing import NDArray
 
@@ -72,7 +76,8 @@ class ColonyOutcome:
     ``time_s`` is the whole colony (weights, buffers, kernel); ``kernel_s`` the compiled loop.
     ``improvements`` lists ``(iteration, nodes)`` each time the best path improved (the last
     one is ``nodes``). ``walked_fraction`` is the share of usable nodes any ant of the run
-    stepped on: the subgraph the window re-routing may search.
+    stepped on: the subgraph the window re-routing may search; ``window_searches`` counts the
+    window re-routes run and ``window_expanded`` the nodes they expanded.
     """
 
     nodes: NDArray[np.int64]
@@ -84,6 +89,9 @@ class ColonyOutcome:
     kernel_s: float
     ant_steps: int
     walked_fraction: float
+    window_searches: int
+    window_expanded: int
+    window_improved: int
     pheromone: PheromoneSnapshots | None
     improvements: list[tuple[int, NDArray[np.int64]]]
     final: Pheromone | None = None
@@ -108,11 +116,19 @@ def edge_weights(
     none underflows to "excluded"; 0 where there is no edge. ``gamma`` replaces
     ``config.gf_gamma`` (``aco-gf`` only; the explorer ants' weights).
     """
+    return _weight_tables(graph, config, gamma, gamma)[0]
+
+
+def _weight_tables(
+    graph: Graph, config: PlannerConfig, gamma: float | None, gamma2: float | None
+) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+    """The weight tables of :func:`edge_weights` with ``gamma`` and with ``gamma2``."""
     p = graph.problem
     xy = p.node_xy(np.arange(graph.n))
     gxy = p.node_xy(graph.goal)
     d_goal = np.hypot(xy[:, 0] - gxy[0], xy[:, 1] - gxy[1])  # [m]
-    b_node = b_edge = g_inv = g_prog = 0.0
+    d_prog = d_goal
+    b_node = b_edge = g_inv = g_prog = g_prog2 = g = g2 = 0.0
     if config.algorithm == "paper":
         b_node, g_inv = config.beta, config.gamma
     elif config.algorithm == "ant-system":
@@ -123,18 +139,46 @@ def edge_weights(
         else:
             b_node = config.gf_beta
         g = config.gf_gamma if gamma is None else gamma
-        if config.gf_guidance == "progress":
-            g_prog = g
+        g2 = config.gf_gamma if gamma2 is None else gamma2
+        if config.gf_guidance in ("progress", "field"):
+            g_prog, g_prog2 = g, g2
+            if config.gf_guidance == "field":
+                d_prog = goal_distance(graph)
         elif config.gf_guidance == "inverse":
             g_inv = g
-    logw = ck.log_edge_weights(
+    args = (
         np.ascontiguousarray(graph.nbr), np.ascontiguousarray(graph.cost),
         np.ascontiguousarray(graph.length), _log_inverse(graph.eps), _log_inverse(d_goal),
-        d_goal, b_node, b_edge, g_inv, g_prog,
+        d_prog, b_node, b_edge, g_inv,
     )  # fmt: skip
-    out = np.exp(logw).astype(np.float32)
-    np.maximum(out, np.float32(1e-30), out=out, where=graph.nbr >= 0)
-    return out
+    if config.algorithm == "aco-gf" and g_inv == 0.0:
+        return ck.edge_weights32(*args, g_prog, g_prog2)
+
+    def table(gi: float, gp: float) -> NDArray[np.float32]:
+        out = np.exp(ck.log_edge_weights(*args[:-1], gi, gp)).astype(np.float32)
+        np.maximum(out, np.float32(1e-30), out=out, where=graph.nbr >= 0)
+        return out
+
+    first = table(g_inv, g_prog)
+    if config.algorithm != "aco-gf" or g2 == g:
+        return first, first
+    return first, table(g2, 0.0)  # the inverse guidance: explorers' exponent on 1 / d_jD
+
+
+def _weights(
+    graph: Graph, config: PlannerConfig, n_explore: int
+) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+    """The ants' and the explorer ants' weight tables, computed once per graph and setting."""
+    c = config
+    g2 = c.gf_explore_gamma if n_explore > 0 else c.gf_gamma
+    key = ("hw", c.algorithm, c.beta, c.gamma, c.gf_heuristic, c.gf_beta, c.gf_guidance,
+           c.gf_gamma, g2)  # fmt: skip
+    return per_graph(graph, key, lambda: _weight_tables(graph, config, None, g2))
+
+
+def edge_mask(graph: Graph) -> NDArray[np.uint8]:
+    """Bit ``k`` of entry ``v`` set when edge ``k`` of node ``v`` is usable, shape (n,)."""
+    return ((graph.nbr >= 0) << np.arange(8)).sum(axis=1).astype(np.uint8)
 
 
 def explorers(config: PlannerConfig) -> int:
@@ -216,9 +260,8 @@ def run_colony(
     t0 = time.perf_counter()
     rules = colony_rules(config)
     seed = int(rng.integers(0, 2**63 - 1))
-    hw = edge_weights(graph, config)
     n_explore = explorers(config)
-    hw_explore = edge_weights(graph, config, config.gf_explore_gamma) if n_explore > 0 else hw
+    hw, hw_explore = _weights(graph, config, n_explore)
     n = graph.n
     iters = config.iterations
     cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
@@ -248,6 +291,11 @@ def run_colony(
     par = np.empty(len(lab), np.int64)
     pdk = np.empty(len(lab), np.int64)
     seg = np.empty(cap if rules.window > 0 else 1, np.int64)
+    margin = max(2, rules.window // 4)
+    side = min(max(graph.problem.nx, graph.problem.ny), rules.window + 2 * margin + 1)
+    heap = 8 * side * side + 8 if rules.window > 0 else 1  # A* heap of the largest box
+    hk, hv = np.empty(heap), np.empty(heap, np.int64)
+    stats = np.zeros(3, np.int64)
     rpath = np.empty(len(seg), np.int64)
     rdir = np.empty(len(seg), np.int64)
     imp_log = np.zeros((iters, 3), np.int64)
@@ -263,7 +311,7 @@ def run_colony(
     snaps_it: list[int] = []
     snaps: list[NDArray[np.float32]] = []
     nbr = np.ascontiguousarray(graph.nbr)
-    emask = ((graph.nbr >= 0) << np.arange(8)).sum(axis=1).astype(np.uint8)
+    emask = per_graph(graph, "emask", lambda: edge_mask(graph))
     cost = np.ascontiguousarray(graph.cost)
     length = np.ascontiguousarray(graph.length)
     done = 0
@@ -317,8 +365,8 @@ def run_colony(
             touched,
             rules.window,
             seen,
-            (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-9),
-            (lab, lcount, dist, par, pdk, seg),
+            (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-12),
+            (lab, lcount, dist, par, pdk, seg, hk, hv, stats),
             rpath,
             rdir,
             imp_log,
@@ -363,6 +411,9 @@ def run_colony(
         kernel_s=kernel_s,
         ant_steps=int(istate[ck.I_STEPS]),
         walked_fraction=float(seen.sum()) / max(int(graph.usable.sum()), 1),
+        window_searches=int(stats[0]),
+        window_expanded=int(stats[1]),
+        window_improved=int(stats[2]),
         pheromone=pher,
         improvements=[
             (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
