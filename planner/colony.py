@@ -39,13 +39,11 @@ from antpath.planner.config import PlannerConfig
 from antpath.planner.graph import Graph
 from antpath.planner.guidance import goal_distance, per_graph
 from antpath.planner.result import History, Pheromone, PheromoneSnapshots
+from antpath.planner.warm_start import final_pheromone, initial_state, stalled
 from numpy.typing import NDArray
 
 #: Path nodes per window of the ``aco-gf`` window re-routing (see ``docs/planner.md``).
 WINDOW = 64
-#: Relative improvement over ``stall`` iterations below which a colony with ``stall > 0``
-#: stops (rounding-level improvements of a converged colony do not keep it running).
-STALL_RTOL = 1e-4
 
 
 @dataclass(frozen=True)
@@ -248,8 +246,8 @@ def run_colony(
         :func:`planner.replan.map_pheromone`) and its bounds instead of ``tau0``; with MAX-MIN
         bounds (``aco-gf``) it is rescaled to the new ``tau_max`` at the first improvement.
     stall : int
-        Stop when the best path is less than :data:`STALL_RTOL` cheaper than ``stall``
-        iterations earlier (checked every ``stall // 4`` iterations; 0: run all
+        Stop when the best path is less than ``planner.warm_start.STALL_RTOL`` cheaper than
+        ``stall`` iterations earlier (checked every ``stall // 4`` iterations; 0: run all
         ``config.iterations``). Before the first arrival the colony runs on. The history then
         covers the iterations run.
 
@@ -265,16 +263,8 @@ def run_colony(
     n = graph.n
     iters = config.iterations
     cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
-    tau = np.full((n, 8), rules.tau0)
-    fstate = np.array([1.0, rules.tau_min, rules.tau_max, np.inf, -1.0])
-    istate = np.zeros(10, dtype=np.int64)
-    if warm is not None:
-        if warm.tau.shape != (n, 8):
-            raise ValueError(f"warm pheromone has shape {warm.tau.shape}, the graph ({n}, 8)")
-        tau = np.array(warm.tau, dtype=np.float64)
-        if rules.mmas:
-            fstate[ck.F_TMIN], fstate[ck.F_TMAX] = warm.tau_min, warm.tau_max
-            istate[ck.I_INIT] = ck.WARM if np.isfinite(warm.tau_max) else 0
+    tau, fstate, istate = initial_state(n, rules.tau0, rules.tau_min, rules.tau_max,
+                                        rules.mmas, warm)  # fmt: skip
     hist = [np.full(iters, np.inf), np.full(iters, np.inf), np.zeros(iters)]
     ints = [np.zeros(n, np.int32), np.zeros(n, np.int32)]
     bufs = [np.zeros(cap, np.int64) for _ in range(5)]
@@ -380,12 +370,8 @@ def run_colony(
         done = reached
         if done < upto:
             continue
-        if (
-            stall > 0
-            and done > stall
-            and hist[0][done - 1] >= hist[0][done - 1 - stall] * (1.0 - STALL_RTOL)
-        ):
-            break  # less than STALL_RTOL better than ``stall`` iterations ago (inf: no path)
+        if stalled(hist[0], done, stall):
+            break
         if snapshot_every > 0 and done % snapshot_every == 0:
             snaps_it.append(done)
             snaps.append(_snapshot(graph, tau, fstate))
@@ -420,12 +406,3 @@ def run_colony(
         ],
         final=final_pheromone(graph, tau, fstate),
     )
-
-
-def final_pheromone(
-    graph: Graph, tau: NDArray[np.float64], fstate: NDArray[np.float64]
-) -> Pheromone:
-    """The true (scaled back and clipped) pheromone of a run's state, 0 off the graph."""
-    lo, hi = float(fstate[ck.F_TMIN]), float(fstate[ck.F_TMAX])
-    true = np.clip(tau * fstate[ck.F_SCALE], lo, hi)
-    return Pheromone(np.where(graph.nbr >= 0, true, 0.0), lo, hi)

@@ -1,0 +1,71 @@
+"""Warm starts and the stall stop of a colony run (:func:`planner.colony.run_colony`).
+
+A re-plan continues from the pheromone of the last run on the same lattice (mapped by
+:func:`planner.replan.map_pheromone`) and may stop early once it has converged.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from antpath.planner import colony_kernel as ck
+from antpath.planner.graph import Graph
+from antpath.planner.result import Pheromone
+from numpy.typing import NDArray
+
+#: Relative improvement over ``stall`` iterations below which a colony with ``stall > 0``
+#: stops (rounding-level improvements of a converged colony do not keep it running).
+STALL_RTOL = 1e-4
+
+
+def initial_state(
+    n: int, tau0: float, tau_min: float, tau_max: float, mmas: bool, warm: Pheromone | None
+) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
+    """The colony kernel's pheromone and state vectors at the start of a run.
+
+    Parameters
+    ----------
+    n : int
+        Graph nodes.
+    tau0, tau_min, tau_max : float
+        The colony's initial pheromone and bounds.
+    mmas : bool
+        MAX-MIN bounds from the best cost (``aco-gf``).
+    warm : Pheromone or None
+        Pheromone to start from instead of ``tau0`` (with its bounds; with MAX-MIN bounds it
+        is rescaled to the new ``tau_max`` at the first improvement, ``colony_kernel.WARM``).
+
+    Returns
+    -------
+    tau : numpy.ndarray, shape (n, 8)
+    fstate, istate : numpy.ndarray
+        The kernel's float and integer state vectors.
+    """
+    tau = np.full((n, 8), tau0)
+    fstate = np.array([1.0, tau_min, tau_max, np.inf, -1.0])
+    istate = np.zeros(10, dtype=np.int64)
+    if warm is not None:
+        if warm.tau.shape != (n, 8):
+            raise ValueError(f"warm pheromone has shape {warm.tau.shape}, the graph ({n}, 8)")
+        tau = np.array(warm.tau, dtype=np.float64)
+        if mmas:
+            fstate[ck.F_TMIN], fstate[ck.F_TMAX] = warm.tau_min, warm.tau_max
+            istate[ck.I_INIT] = ck.WARM if np.isfinite(warm.tau_max) else 0
+    return tau, fstate, istate
+
+
+def stalled(best_cost: NDArray[np.float64], done: int, stall: int) -> bool:
+    """True when ``stall > 0`` and the best cost after ``done`` iterations is less than
+    :data:`STALL_RTOL` below the one ``stall`` iterations earlier; never before the first
+    arrival (the best cost still ``inf``)."""
+    if stall <= 0 or done <= stall or not np.isfinite(best_cost[done - 1]):
+        return False
+    return bool(best_cost[done - 1] >= best_cost[done - 1 - stall] * (1.0 - STALL_RTOL))
+
+
+def final_pheromone(
+    graph: Graph, tau: NDArray[np.float64], fstate: NDArray[np.float64]
+) -> Pheromone:
+    """The true (scaled back and clipped) pheromone of a run's state, 0 off the graph."""
+    lo, hi = float(fstate[ck.F_TMIN]), float(fstate[ck.F_TMAX])
+    true = np.clip(tau * fstate[ck.F_SCALE], lo, hi)
+    return Pheromone(np.where(graph.nbr >= 0, true, 0.0), lo, hi)
