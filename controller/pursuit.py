@@ -268,6 +268,12 @@ class PurePursuit:
         stops = np.searchsorted(dense, s[self._stops[:-1]] - 1e-9)
         return dense, speed_profile(dense, kappa, stops, self.config, True)
 
+    def carry_speed(self, other: PurePursuit) -> PurePursuit:
+        """Start from ``other``'s last commanded speed and yaw rate (a reference swapped in
+        while the robot drives keeps its speed ramp); returns ``self``."""
+        self._st[_k.T_V], self._st[_k.T_W] = other._st[_k.T_V], other._st[_k.T_W]
+        return self
+
     def step(self, pose: Pose) -> Command:
         """One control tick from the believed pose; returns the command."""
         x, y, h = pose

@@ -4,7 +4,9 @@ Public API: :class:`Problem`, :class:`PlannerConfig`, :func:`build_graph`, :func
 :class:`PlanResult`, the cost model in :mod:`planner.cost`, the map readers
 (:func:`load_occupancy`: Moving AI, ROS map_server YAML, PGM / PNG; :func:`node_grid`), and
 the smoothing stage (:func:`smooth`, :class:`SmoothingConfig`, :class:`Smoothed`) with the
-dense :class:`Reference` a controller follows.
+dense :class:`Reference` a controller follows, and re-planning when the world changes
+(:mod:`planner.replan`: :func:`add_threats`, :func:`remove_threats`, :func:`block_cells`,
+:func:`snap_start`, :func:`with_start`, :func:`map_pheromone`, :class:`Pheromone`).
 """
 
 from __future__ import annotations
@@ -24,7 +26,22 @@ if TYPE_CHECKING:  # pragma: no cover
     from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
     from antpath.planner.problem import Problem
     from antpath.planner.reference import Reference
-    from antpath.planner.result import NO_PATH, SOLVED, History, PheromoneSnapshots, PlanResult
+    from antpath.planner.replan import (
+        add_threats,
+        block_cells,
+        map_pheromone,
+        remove_threats,
+        snap_start,
+        with_start,
+    )
+    from antpath.planner.result import (
+        NO_PATH,
+        SOLVED,
+        History,
+        Pheromone,
+        PheromoneSnapshots,
+        PlanResult,
+    )
     from antpath.planner.smoothing import Smoothed, SmoothingConfig, smooth
 
 __all__ = [
@@ -38,6 +55,7 @@ __all__ = [
     "MapFormatError",
     "NodeGrid",
     "OccupancyMap",
+    "Pheromone",
     "PheromoneSnapshots",
     "PlanResult",
     "PlannerConfig",
@@ -45,18 +63,24 @@ __all__ = [
     "Reference",
     "Smoothed",
     "SmoothingConfig",
+    "add_threats",
+    "block_cells",
     "build_graph",
     "edge_cost",
     "load_map",
     "load_occupancy",
+    "map_pheromone",
     "node_grid",
     "node_threat",
     "parse_map",
     "path_cost",
     "plan",
+    "remove_threats",
     "segment_threat",
     "smooth",
+    "snap_start",
     "solve_exact",
+    "with_start",
 ]
 
 # Each name is imported from its submodule on first use (see antpath._lazy): importing the
@@ -70,6 +94,7 @@ _WHERE = {
     "Graph": "graph",
     "History": "result",
     "MapFormatError": "errors",
+    "Pheromone": "result",
     "PheromoneSnapshots": "result",
     "PlanResult": "result",
     "PlannerConfig": "config",
@@ -91,5 +116,11 @@ _WHERE = {
     "segment_threat": "cost",
     "smooth": "smoothing",
     "solve_exact": "dijkstra",
+    "add_threats": "replan",
+    "block_cells": "replan",
+    "map_pheromone": "replan",
+    "remove_threats": "replan",
+    "snap_start": "replan",
+    "with_start": "replan",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _WHERE)

@@ -38,7 +38,8 @@ from antpath.planner import colony_kernel as ck
 from antpath.planner.config import PlannerConfig
 from antpath.planner.graph import Graph
 from antpath.planner.guidance import goal_distance, per_graph
-from antpath.planner.result import History, PheromoneSnapshots
+from antpath.planner.result import History, Pheromone, PheromoneSnapshots
+from antpath.planner.warm_start import final_pheromone, initial_state, stalled
 from numpy.typing import NDArray
 
 #: Path nodes per window of the ``aco-gf`` window re-routing (see ``docs/planner.md``).
@@ -91,6 +92,7 @@ class ColonyOutcome:
     window_improved: int
     pheromone: PheromoneSnapshots | None
     improvements: list[tuple[int, NDArray[np.int64]]]
+    final: Pheromone | None = None
 
 
 def _log_inverse(x: NDArray[np.float64]) -> NDArray[np.float64]:
@@ -221,6 +223,8 @@ def run_colony(
     *,
     snapshot_every: int = 0,
     progress: Callable[[int, int], None] | None = None,
+    warm: Pheromone | None = None,
+    stall: int = 0,
 ) -> ColonyOutcome:
     """Run the colony named by ``config.algorithm`` on ``graph``.
 
@@ -237,6 +241,15 @@ def run_colony(
         Record per-node pheromone after every k-th iteration (0 = never).
     progress : callable, optional
         ``progress(done, total)`` called between chunks of iterations.
+    warm : Pheromone, optional
+        Start from this pheromone (already mapped onto ``graph``, see
+        :func:`planner.replan.map_pheromone`) and its bounds instead of ``tau0``; with MAX-MIN
+        bounds (``aco-gf``) it is rescaled to the new ``tau_max`` at the first improvement.
+    stall : int
+        Stop when the best path is less than ``planner.warm_start.STALL_RTOL`` cheaper than
+        ``stall`` iterations earlier (checked every ``stall // 4`` iterations; 0: run all
+        ``config.iterations``). Before the first arrival the colony runs on. The history then
+        covers the iterations run.
 
     Returns
     -------
@@ -250,9 +263,8 @@ def run_colony(
     n = graph.n
     iters = config.iterations
     cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
-    tau = np.full((n, 8), rules.tau0)
-    fstate = np.array([1.0, rules.tau_min, rules.tau_max, np.inf, -1.0])
-    istate = np.zeros(10, dtype=np.int64)
+    tau, fstate, istate = initial_state(n, rules.tau0, rules.tau_min, rules.tau_max,
+                                        rules.mmas, warm)  # fmt: skip
     hist = [np.full(iters, np.inf), np.full(iters, np.inf), np.zeros(iters)]
     ints = [np.zeros(n, np.int32), np.zeros(n, np.int32)]
     bufs = [np.zeros(cap, np.int64) for _ in range(5)]
@@ -284,6 +296,8 @@ def run_colony(
         chunk = max(1, -(-iters // 20))
     else:
         chunk = iters
+    if stall > 0:
+        chunk = min(chunk, max(1, stall // 4))
     snaps_it: list[int] = []
     snaps: list[NDArray[np.float32]] = []
     nbr = np.ascontiguousarray(graph.nbr)
@@ -356,6 +370,8 @@ def run_colony(
         done = reached
         if done < upto:
             continue
+        if stalled(hist[0], done, stall):
+            break
         if snapshot_every > 0 and done % snapshot_every == 0:
             snaps_it.append(done)
             snaps.append(_snapshot(graph, tau, fstate))
@@ -374,8 +390,8 @@ def run_colony(
     return ColonyOutcome(
         nodes=nodes,
         edge_cost=float(fstate[ck.F_BEST]),
-        history=History(hist[0], hist[1], hist[2]),
-        arrival_rate=float(istate[ck.I_ARRIVALS]) / (config.ants * iters),
+        history=History(hist[0][:done], hist[1][:done], hist[2][:done]),
+        arrival_rate=float(istate[ck.I_ARRIVALS]) / (config.ants * max(done, 1)),
         best_iteration=int(istate[ck.I_BEST_IT]),
         time_s=elapsed,
         kernel_s=kernel_s,
@@ -388,4 +404,5 @@ def run_colony(
         improvements=[
             (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
         ],
+        final=final_pheromone(graph, tau, fstate),
     )

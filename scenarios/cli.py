@@ -352,11 +352,19 @@ def _cmd_run(args: argparse.Namespace) -> int:
           + ("" if sens.ideal else f" (compensated: {str(sens.compensate).lower()})"),
           file=say)  # fmt: skip
     print(tracking_rows(run.drive.metrics.to_dict()), file=say)
+    if run.replanner is not None:
+        from antpath.scenarios.report import event_rows
+
+        print(file=say)
+        print(event_rows([r.to_dict() for r in run.replanner.records]), file=say)
+        for warning in run.replanner.warnings:
+            print(f"warning: {warning}", file=sys.stderr)
     written = []
     if record:
         from antpath.scenarios.recording import write_recording
 
-        write_recording(rrd, scenario, run.graph, run.plan, run.drive, smoothed=run.smoothed)
+        write_recording(rrd, scenario, run.graph, run.plan, run.drive, smoothed=run.smoothed,
+                        replanner=run.replanner)  # fmt: skip
         written.append(rrd)
     from antpath.scenarios.exports import (
         write_reference_csv,
@@ -391,6 +399,9 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(f"wrote {_display(path)}", file=say)
     if record:
         print(f"open the recording with: {_rerun_command()} {_display(rrd)}", file=say)
+    if run.status == "blocked":
+        print(f"blocked: {run.reason}", file=sys.stderr)
+        return EXIT_NO_PATH
     return 0
 
 

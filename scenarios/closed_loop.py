@@ -31,6 +31,7 @@ from antpath.controller.pid import PIGains, WheelPI, pi_step
 from antpath.controller.pursuit import Pose, PurePursuit, ReferencePath, wheel_setpoints
 from antpath.planner.reference import Reference
 from antpath.scenarios.loader import Scenario
+from antpath.scenarios.supervisor import Supervisor
 from antpath.sim import RobotConfig, Simulator, WorldGeometry, world_geometry
 from antpath.sim.drive import encoder, wheel_forces
 from antpath.sim.sensing import PoseSensor
@@ -201,6 +202,7 @@ def drive(
     rng: np.random.Generator,
     progress: ProgressFn | None = None,
     plan: ArrayLike | None = None,
+    supervisor: Supervisor | None = None,
 ) -> DriveResult:
     """Drive the simulated robot along a reference and measure the tracking.
 
@@ -218,6 +220,10 @@ def drive(
         ``progress(sim_time_s, time_limit_s)``, called about once per simulated second.
     plan : numpy.ndarray, shape (N, 2), optional
         The grid plan, for ``plan_deviation_max_m`` (default: the reference itself).
+    supervisor : Supervisor, optional
+        Called every control tick (scenario events); a :class:`Swap` it returns replaces the
+        reference (the speed carried over, the time limit extended), and the metrics are
+        then taken against the joined reference.
 
     Returns
     -------
@@ -251,7 +257,8 @@ def drive(
     wall0, cpu0 = time.perf_counter(), time.process_time()
     k = 0
     cmd_v = cmd_w = cmd_lx = cmd_ly = cmd_s = 0.0
-    for k in range(n_max):
+    full, s_off = ref, 0.0  # the joined reference and the arc offset of the followed part
+    while k < n_max:
         s = sim.state()
         if progress is not None and s.t >= next_report:
             progress(s.t, limit)
@@ -274,6 +281,15 @@ def drive(
             xo, yo, ho = xo + sig_p * n[0], yo + sig_p * n[1], ho + sig_h * n[2]
         if seen:
             cmd_v, cmd_w, cmd_lx, cmd_ly, _, cmd_s = pp.step(Pose(xo, yo, ho))
+        if supervisor is not None:  # scenario events: maybe a new reference
+            swap = supervisor.tick(s.t, (xo, yo, ho), s.v, s_off + cmd_s, full, sim)
+            if swap is not None:
+                full, s_off = swap.full, swap.offset
+                pp = PurePursuit(swap.tail, ctrl, dt=dt_c).carry_speed(pp)
+                limit = max(limit, s.t + time_limit(pp, ctrl))
+                n_new = math.ceil((limit + SETTLE_TIME) / dt_c) + 1
+                rec = np.concatenate([rec, np.zeros((16, max(n_new - n_max, 0)))], axis=1)
+                n_max = max(n_max, n_new)
         wl, wr = wheel_setpoints(cmd_v, cmd_w, b, r, v_wheel)
         pi.set_setpoints(wl, wr)
         rec[:, k] = (
@@ -292,7 +308,7 @@ def drive(
             cmd_lx,
             cmd_ly,
             s.energy,
-            cmd_s,
+            s_off + cmd_s,
         )
         if pp.done:
             if goal_k < 0:
@@ -303,11 +319,16 @@ def drive(
         elif s.t >= limit:
             break
         sim.run_kernel(substeps, pi_drive_step, pi.buffer)
+        k += 1
+    k = min(k, n_max - 1)
+    if supervisor is not None:  # measure against the joined reference and grid plans
+        pp = PurePursuit(full, ctrl, dt=dt_c)
+        path, plan = pp.points, supervisor.grid_plan()
     wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     if progress is not None:
         progress(min(rec[0, k], limit), limit)
     rec = rec[:, : k + 1]
-    reached = goal_k >= 0
+    reached = goal_k >= 0 and not (supervisor is not None and supervisor.stopped_short)
     end = goal_k if reached else k
     xy = rec[1:3].T
     grid_plan = path if plan is None else np.asarray(plan, dtype=float).reshape(-1, 2)

@@ -1,8 +1,9 @@
 """Scenario files (TOML): locate, parse, validate and turn into a planning problem.
 
 A scenario has top-level keys ``name``, ``description``, ``seed`` and the tables ``[map]``,
-``[cost]``, ``[planner]``, ``[robot]``, ``[controller]``, ``[faults]`` and ``[sensing]``;
-every key is documented in the README. Bundled scenarios live in ``scenarios/data`` and can be named
+``[cost]``, ``[planner]``, ``[robot]``, ``[controller]``, ``[faults]``, ``[sensing]`` and
+``[replan]``, and the array ``[[events]]`` (:mod:`scenarios.events`); every key is
+documented in the README. Bundled scenarios live in ``scenarios/data`` and can be named
 without their path or suffix.
 """
 
@@ -24,6 +25,7 @@ from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, no
 from antpath.planner.problem import max_nodes
 from antpath.scenarios.catalog import DATA_DIR, bundled
 from antpath.scenarios.errors import ScenarioError, safe_text
+from antpath.scenarios.events import EventConfig, ReplanConfig, parse_events
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
 from antpath.sim.sensing import SensingConfig
@@ -165,8 +167,11 @@ TABLES: dict[str, type] = {
     "controller": ControllerConfig,
     "faults": FaultConfig,
     "sensing": SensingConfig,
+    "replan": ReplanConfig,
 }
-TOP_LEVEL = ("name", "description", "seed", *TABLES)
+#: Arrays of tables (``[[events]]``) and the dataclass each entry binds to.
+ARRAYS: dict[str, type] = {"events": EventConfig}
+TOP_LEVEL = ("name", "description", "seed", *TABLES, *ARRAYS)
 
 
 @dataclass(frozen=True, eq=False)
@@ -181,8 +186,10 @@ class Scenario:
         Seed of the run's ``numpy.random.Generator``.
     source : pathlib.Path
         The scenario file.
-    map, cost, planner, robot, controller, faults, sensing
+    map, cost, planner, robot, controller, faults, sensing, replan
         The bound tables.
+    events : tuple of EventConfig
+        The ``[[events]]`` tables in file order (empty: a static world).
     blocked : numpy.ndarray of bool or None
         Node occupancy mask ``(ny, nx)``, row 0 at the bottom, when ``map.occupancy`` is given
         (the map sampled onto the grid, see :func:`planner.occupancy.node_grid`).
@@ -207,6 +214,8 @@ class Scenario:
     controller: ControllerConfig
     faults: FaultConfig
     sensing: SensingConfig
+    replan: ReplanConfig = field(default_factory=ReplanConfig)
+    events: tuple[EventConfig, ...] = ()
     blocked: NDArray[np.bool_] | None = field(default=None, repr=False)
     node_origin: tuple[float, float] | None = None
     map_extent: tuple[float, float, float, float] | None = None
@@ -438,6 +447,10 @@ def scenario_from_text(
         map_file=map_path,
         **tables,
     )
+    if "events" in data:
+        bounds = scenario.problem().bounds
+        events = parse_events(data["events"], src, bounds, len(m.threats))
+        scenario = replace(scenario, events=events)
     return scenario
 
 

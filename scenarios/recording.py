@@ -24,6 +24,7 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 from antpath.scenarios.io import atomic_path
+from antpath.scenarios.recording_events import EVENT_ENTITIES, log_events
 from antpath.scenarios.recording_layers import log_colony, log_drive, log_reference, log_world
 from numpy.typing import NDArray
 from rerun.error_utils import catch_and_log_exceptions
@@ -56,6 +57,7 @@ ENTITIES: dict[str, str] = {
     "plots/speed": "robot forward speed, m/s (sim_time)",
     "plots/wheel_speed": "wheel speeds and their set-points (sim_time)",
     "plots/motor_torque": "motor torques, N m (sim_time)",
+    **EVENT_ENTITIES,  # only in runs with [[events]]
 }
 
 #: Timelines of a recording.
@@ -126,6 +128,7 @@ def write_recording(
     drive: Any = None,
     *,
     smoothed: Any = None,
+    replanner: Any = None,
     app_id: str = "antpath",
     max_pheromone_bytes: int = 24 * 1024**2,
     stall_s: float = 20.0,
@@ -151,6 +154,9 @@ def write_recording(
         ``sim_time`` entities.
     smoothed : Smoothed, optional
         The smoothed plan; its reference is drawn beside the grid plan.
+    replanner : Replanner, optional
+        The run's re-planner (scenarios with ``[[events]]``): world changes, re-plans,
+        references and pheromone before/after on ``sim_time``.
     app_id : str
         Rerun application id (the viewer groups recordings by it).
     max_pheromone_bytes : int
@@ -194,6 +200,8 @@ def write_recording(
                     log_colony(rec, graph, plan, max_pheromone_bytes)
                     if drive is not None:
                         log_drive(rec, scenario, drive)
+                    if drive is not None and replanner is not None:
+                        log_events(rec, replanner, plan.waypoints)
             except RuntimeError as exc:  # rerun's sink failing mid-write is not the data's fault
                 (sink_error if "os error" in str(exc) else error).append(exc)
             except BaseException as exc:  # reported by the waiting thread

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
@@ -23,9 +23,11 @@ from antpath.planner import (
     build_graph,
     smooth,
 )
+from antpath.planner.reference import wrap
 from antpath.scenarios.budget import MAX_SNAPSHOTS, check_budget
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario
+from numpy.typing import NDArray
 
 from antpath import planner
 
@@ -40,6 +42,19 @@ def rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
     """The run's two independent generators (planner, simulation) from the scenario seed."""
     plan_seq, sim_seq = np.random.SeedSequence(seed).spawn(2)
     return np.random.default_rng(plan_seq), np.random.default_rng(sim_seq)
+
+
+def replan_rngs(seed: int) -> Callable[[], tuple[np.random.Generator, np.random.Generator]]:
+    """The re-planner's generators: each call gives two generators seeded alike (a warm and a
+    cold run of one re-plan), the seeds drawn from a third stream of the scenario seed (the
+    first two, of :func:`rngs`, are unchanged by it)."""
+    source = np.random.default_rng(np.random.SeedSequence(seed).spawn(3)[2])
+
+    def pair() -> tuple[np.random.Generator, np.random.Generator]:
+        s = int(source.integers(0, 2**63 - 1))
+        return np.random.default_rng(s), np.random.default_rng(s)
+
+    return pair
 
 
 def snapshot_interval(iterations: int, most: int = MAX_SNAPSHOTS) -> int:
@@ -168,6 +183,53 @@ def reference_for(scenario: Scenario, plan: PlanResult, smoothed: Smoothed | Non
     return Reference.from_polyline(plan.waypoints)
 
 
+def replan_reference(
+    scenario: Scenario,
+    graph: Graph,
+    head: NDArray[np.float64],
+    nodes: NDArray[np.float64],
+    heading: float,
+) -> Reference:
+    """What the controller follows after a re-plan.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    graph : Graph
+        The updated graph the re-plan was made on.
+    head : numpy.ndarray, shape (1 or 2, 2)
+        The join point and, optionally, the end of a straight stub along the robot's heading
+        (m), from which the new plan starts; the stub is kept as it is, so that the
+        reference leaves the join along that heading.
+    nodes : numpy.ndarray, shape (N, 2)
+        The new plan's grid waypoints from the node snapped to the stub's end (m).
+    heading : float
+        The robot's heading at the join (rad); a reference leaving the join in another
+        direction starts with a turn in place.
+
+    Returns
+    -------
+    Reference
+        Smoothed (the plan shortcut from the stub's end, then the stub and that polyline with
+        its corners rounded), or with ``corners = "stop-turn"`` the polyline with stop-turn
+        corners.
+    """
+    polyline = np.vstack([head, nodes])
+    if scenario.controller.corners == "smooth":
+        cfg = smoothing_config(scenario)
+        # shortcut from the stub's end over the plan, then round every corner (the stub kept)
+        w = smooth(graph, polyline[len(head) - 1 :], cfg).waypoints
+        pts = np.vstack([head[:-1], w])
+        rounded = replace(cfg, shortcut=False)
+        return smooth(graph, pts, rounded, start_heading=heading).reference
+    r = Reference.from_polyline(polyline, stop_angle=scenario.controller.corner_angle)
+    if abs(float(wrap(r.heading[0] - heading))) <= 1e-6:
+        return r
+    hs = np.array(r.heading)
+    hs[0] = heading  # the heading of arrival at the join; a turn in place onto the path
+    return Reference(r.x, r.y, hs, r.curvature, r.s, np.append(0, r.stops))
+
+
 @dataclass(frozen=True, eq=False)
 class RunResult:
     """Everything one run produced.
@@ -188,10 +250,25 @@ class RunResult:
     plan: PlanResult
     drive: Any = None
     smoothed: Smoothed | None = None
+    replanner: Any = None
+
+    @property
+    def status(self) -> str:
+        """``"reached"``, ``"blocked"`` (a safe stop: no path remained) or ``"timeout"``."""
+        if self.replanner is not None and self.replanner.stopped_short:
+            return "blocked"
+        return (
+            "reached" if self.drive is not None and self.drive.metrics.reached_goal else "timeout"
+        )
+
+    @property
+    def reason(self) -> str:
+        """Why the run is ``blocked`` (empty otherwise)."""
+        return self.replanner.reason if self.status == "blocked" else ""
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready summary: scenario identification, the grid (snapped start and goal),
-        plan and tracking figures."""
+        plan, tracking figures and events."""
         from antpath.scenarios.lattice import grid_report
 
         s = self.scenario
@@ -208,7 +285,14 @@ class RunResult:
             "plan": plan,
         }  # fmt: skip
         if self.drive is not None:
-            out["tracking"] = self.drive.metrics.to_dict()
+            out["tracking"] = {
+                **self.drive.metrics.to_dict(),
+                "status": self.status,
+                "reason": self.reason,
+            }
+        if self.replanner is not None:
+            out["events"] = [r.to_dict() for r in self.replanner.records]
+            out["replan_warnings"] = list(self.replanner.warnings)
         return out
 
 
@@ -231,11 +315,22 @@ def run_scenario(
         scenario, graph=graph, snapshots=snapshots, progress=plan_progress
     )
     smoothed = smooth_plan(scenario, graph, result)
-    drive = None
+    drive = sup = None
     if simulate and result.solved:
         check_budget(scenario, snapshots=snapshots, simulate=True, path_length=result.length)
-        drive = drive_plan(scenario, result, smoothed, progress=drive_progress)
-    return RunResult(scenario=scenario, graph=graph, plan=result, drive=drive, smoothed=smoothed)
+        if scenario.events:
+            from antpath.scenarios.online import Replanner
+
+            def make(g: Graph, hd: NDArray, w: NDArray, h: float) -> Reference:
+                return replan_reference(scenario, g, hd, w, h)
+
+            sup = Replanner(scenario, graph, result, replan_rngs(scenario.seed), make)
+        drive = drive_plan(scenario, result, smoothed, progress=drive_progress, supervisor=sup)
+        if sup is not None:
+            traj = drive.trajectory
+            sup.finish(traj.t, np.column_stack([traj.x, traj.y]), informed_lengths(scenario, graph))
+    return RunResult(scenario=scenario, graph=graph, plan=result, drive=drive, smoothed=smoothed,
+                     replanner=sup)  # fmt: skip
 
 
 def drive_plan(
@@ -243,10 +338,43 @@ def drive_plan(
     plan: PlanResult,
     smoothed: Smoothed | None,
     progress: ProgressFn | None = None,
+    supervisor: Any = None,
 ) -> Any:
-    """Drive the robot along a solved plan (smoothed or stop-turn) with the simulation seed."""
+    """Drive the robot along a solved plan (smoothed or stop-turn) with the simulation seed.
+
+    ``supervisor`` (a :class:`scenarios.online.Replanner`) changes the world and the
+    reference while the robot drives.
+    """
     from antpath.scenarios.closed_loop import drive as drive_fn
 
     _, sim_rng = rngs(scenario.seed)
     ref = reference_for(scenario, plan, smoothed)
-    return drive_fn(scenario, ref, sim_rng, progress=progress, plan=plan.waypoints)
+    return drive_fn(
+        scenario, ref, sim_rng, progress=progress, plan=plan.waypoints, supervisor=supervisor
+    )
+
+
+def informed_lengths(scenario: Scenario, graph: Graph) -> list[float]:
+    """Per event, the length (m) of the reference the robot would have driven had it known
+    every event up to that one from the start: the same planner, budget and seed, smoothed
+    like the run's own plan (``nan`` without a path).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A scenario with ``[[events]]``.
+    graph : Graph
+        Its initial graph.
+    """
+    from antpath.scenarios.online import apply_event
+
+    order = sorted(range(len(scenario.events)), key=lambda i: scenario.events[i].time)
+    lengths: dict[int, float] = {}
+    g = graph
+    for i in order:
+        g = apply_event(g, scenario, scenario.events[i])
+        res = planner.plan(g.problem, scenario.planner, rngs(scenario.seed)[0], graph=g)
+        lengths[i] = math.nan
+        if res.solved and g.usable[g.start]:
+            lengths[i] = reference_for(scenario, res, smooth_plan(scenario, g, res)).length
+    return [lengths[i] for i in range(len(scenario.events))]

@@ -1,0 +1,363 @@
+"""Online re-planning while the robot drives: the supervisor of the closed loop's events.
+
+Each control tick :meth:`Replanner.tick`
+
+1. changes the physical world at each event's ``time`` (a post or a box appears, a post goes);
+2. detects events: at ``time``, or with ``detect_range`` once the robot is that close;
+3. on detection updates the known graph incrementally (:mod:`planner.replan`), predicts the
+   pose at which the new plan will be ready (``replan.latency`` further along the current
+   reference at the current speed), snaps it to a usable node with a clear link, and re-plans
+   from there, warm-started from the current pheromone; the compute time is measured (wall
+   clock) but the simulation charges the configured latency, so runs stay deterministic;
+4. when the latency has elapsed, swaps in the joined reference: the current reference from the
+   robot to the predicted pose, then the link to the node and the new plan (no jump in
+   position; the heading follows the old reference up to the join);
+5. when no path remains, swaps in the current reference cut short of the exclusion zone of
+   the change (the safety radius of a threat, the robot's half diagonal around a block); the
+   controller brakes onto its end and the run ends ``blocked``.
+
+Events detected while a re-plan is in flight wait for it and are planned together next.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from antpath.planner import Graph, PlanResult, Reference, plan
+from antpath.planner.cost import point_segment_distance
+from antpath.planner.free_space import FreeSpace
+from antpath.planner.replan import (
+    add_threats,
+    block_cells,
+    cells_under,
+    map_pheromone,
+    remove_threats,
+    snap_start,
+    with_start,
+)
+from antpath.planner.warmup import warm_up_replan
+from antpath.scenarios.event_record import EventRecord, box_distance, fill_outcomes
+from antpath.scenarios.events import EventConfig, detection_distance
+from antpath.scenarios.loader import Scenario
+from antpath.scenarios.supervisor import Swap
+from numpy.typing import NDArray
+
+#: Spacing (m) of the samples along a reference when looking for the exclusion zone.
+STOP_STEP = 0.05
+#: Length of the straight stub a re-planned reference starts with, in turn radii
+#: (``controller.min_turn_radius``): room to round the turn onto the new plan.
+STUB_TURN_RADII = 1.5
+
+
+@dataclass
+class _InFlight:
+    """A re-plan computed at detection, waiting for the latency to elapse."""
+
+    ready_s: float
+    records: list[EventRecord]
+    s_join: float  # arc length of the predicted pose on the reference planned from
+    join_xy: NDArray[np.float64]
+    nodes_xy: NDArray[np.float64] | None  # the new polyline from the join point
+    reason: str = ""  # why there is no path
+    new_ref: Reference | None = None  # None: no path (safe stop)
+
+
+def apply_event(graph: Graph, scenario: Scenario, ev: EventConfig) -> Graph:
+    """``graph`` updated for event ``ev`` of ``scenario`` (:mod:`planner.replan`)."""
+    if ev.add_threat is not None:
+        return add_threats(graph, [ev.add_threat])
+    if ev.remove_threat is not None:
+        x, y = scenario.map.threats[ev.remove_threat]
+        idx = np.flatnonzero(np.hypot(*(graph.problem.threats - (x, y)).T) < 1e-9)
+        return remove_threats(graph, idx[:1])
+    assert ev.block is not None
+    return block_cells(graph, ev.block)
+
+
+#: ``make_reference(graph, head, plan, start_heading) -> Reference``: how a new plan (``plan``,
+#: its grid waypoints from the snapped node) joined from ``head`` (the join point and a stub,
+#: fixed) becomes what the controller follows (smoothed, or with stop-turn corners).
+MakeReference = Callable[[Graph, NDArray[np.float64], NDArray[np.float64], float], Reference]
+
+
+def tail(ref: Reference, s: float) -> tuple[Reference, float]:
+    """The part of ``ref`` from the sample at or before arc length ``s`` (m) to its end, and
+    that sample's arc length (the offset of the tail on ``ref``)."""
+    i = ref.index_at(s)
+    stops = ref.stops[ref.stops > i] - i
+    part = Reference(ref.x[i:], ref.y[i:], ref.heading[i:], ref.curvature[i:],
+                     ref.s[i:] - ref.s[i], stops)  # fmt: skip
+    return part, float(ref.s[i])
+
+
+def samples(ref: Reference, s0: float, step: float) -> tuple[NDArray[np.float64], NDArray]:
+    """Arc lengths from ``s0`` to the end every ``step`` m and the positions there."""
+    s = np.arange(s0, ref.length + step, step)
+    s = np.minimum(s, ref.length)
+    return s, np.column_stack([np.interp(s, ref.s, ref.x), np.interp(s, ref.s, ref.y)])
+
+
+class Replanner:
+    """The closed loop's supervisor for a scenario with ``[[events]]`` (module docstring).
+
+    Parameters
+    ----------
+    scenario : Scenario
+    graph : Graph
+        The graph of the initial plan (the known world before any event).
+    first : PlanResult
+        The initial plan (its pheromone seeds the first warm start).
+    rng_pair : callable
+        ``rng_pair() -> (warm, cold)``: two generators seeded alike for each re-plan (the
+        runner's, the only place that seeds; warm and cold runs share the seed).
+    make_reference : callable
+        ``make_reference(graph, head, plan, start_heading) -> Reference`` (see
+        :data:`MakeReference`; the runner's smoothing or stop-turn corners).
+    """
+
+    def __init__(
+        self,
+        scenario: Scenario,
+        graph: Graph,
+        first: PlanResult,
+        rng_pair: Callable[[], tuple[np.random.Generator, np.random.Generator]],
+        make_reference: MakeReference,
+    ) -> None:
+        self.scenario = scenario
+        self.world = graph  # known world; its start stays the scenario's start
+        self.pheromone = first.final_pheromone
+        self.rng_pair = rng_pair
+        self.make_reference = make_reference
+        self.records = [EventRecord(i, ev) for i, ev in enumerate(scenario.events)]
+        self.order = sorted(range(len(scenario.events)), key=lambda i: scenario.events[i].time)
+        self.physical: set[int] = set()
+        self.detected: set[int] = set()
+        self.queue: list[EventRecord] = []
+        self.flight: _InFlight | None = None
+        self.grid = np.asarray(first.waypoints, dtype=float)
+        self.reason = ""
+        self.stopped = False
+        self.first_reference: NDArray[np.float64] | None = None
+        self.swaps: list[tuple[float, NDArray[np.float64]]] = []  # (time, new full reference)
+        self.warnings: list[str] = []
+        warm_up_replan()  # so that the first re-plan's compute time is not kernel loading
+
+    # -- the closed loop's hooks -------------------------------------------------------------
+
+    @property
+    def stopped_short(self) -> bool:
+        """True once the robot was sent to a safe stop (no path)."""
+        return self.stopped
+
+    def grid_plan(self) -> NDArray[np.float64]:
+        """The grid plans followed, joined at each re-plan's join point (m)."""
+        return self.grid
+
+    def tick(
+        self,
+        t: float,
+        pose: tuple[float, float, float],
+        v: float,
+        s_ref: float,
+        ref: Reference,
+        sim: Any,
+    ) -> Swap | None:
+        """One control tick (see the module docstring); a :class:`Swap` or None."""
+        if self.first_reference is None:
+            self.first_reference = ref.points
+        evs = self.scenario.events
+        for i in self.order:
+            ev = evs[i]
+            if ev.time > t:
+                break
+            if i not in self.physical:
+                self.physical.add(i)
+                self._change_world(ev, sim)
+            near = ev.detect_range is None or (
+                detection_distance(ev, pose[0], pose[1]) <= ev.detect_range
+            )
+            if i not in self.detected and near:
+                self.detected.add(i)
+                self.records[i].detected_s = t
+                self.queue.append(self.records[i])
+        if self.flight is None and self.queue and not self.stopped:
+            self._start(t, v, s_ref, ref)
+        if self.flight is not None and t >= self.flight.ready_s - 1e-12:
+            return self._swap(t, s_ref, ref)
+        return None
+
+    # -- internals ---------------------------------------------------------------------------
+
+    def _change_world(self, ev: EventConfig, sim: Any) -> None:
+        m = self.scenario.map
+        if ev.add_threat is not None:
+            sim.add_post(ev.add_threat[0], ev.add_threat[1], m.threat_radius)
+        elif ev.remove_threat is not None:
+            x, y = m.threats[ev.remove_threat]
+            sim.remove_post(x, y)
+        elif ev.block is not None:
+            for x0, y0, x1, y1 in self.block_boxes(ev.block):
+                sim.add_box(x0, y0, x1, y1)
+
+    def block_boxes(self, rect: tuple[float, float, float, float]) -> NDArray[np.float64]:
+        """The blocked cells under ``rect`` as boxes ``(x0, y0, x1, y1)`` in metres."""
+        p = self.world.problem
+        r, c = np.nonzero(cells_under(self.world, rect))
+        h = 0.5 * p.grid
+        x, y = p.xmin + c * p.grid, p.ymin + r * p.grid
+        return np.column_stack([x - h, y - h, x + h, y + h])
+
+    def _start(self, t: float, v: float, s_ref: float, ref: Reference) -> None:
+        """Plan for the queued events now; the result takes over after the latency."""
+        records, self.queue = self.queue, []
+        latency = self.scenario.replan.latency
+        t0 = time.perf_counter()
+        for rec in records:
+            self.world = apply_event(self.world, self.scenario, rec.event)
+        s_join = min(s_ref + max(v, 0.0) * latency, ref.length)
+        x, y, heading, _ = ref.pose_at(s_join)
+        join_xy = np.array([x, y])
+        head = self._head(join_xy, heading)
+        node, clear = snap_start(self.world, (head[-1, 0], head[-1, 1], heading))
+        last = records[-1]
+        if self.pheromone is not None:
+            p = self.world.problem
+            last.pheromone_before = (
+                self.pheromone.tau.sum(axis=1).reshape(p.ny, p.nx).astype(np.float32)
+            )
+        f = _InFlight(t + latency, records, s_join, join_xy, None)
+        self.flight = f
+        if node < 0:
+            last.compute_s = time.perf_counter() - t0
+            f.reason = f"no usable node near the robot at ({x:.2f}, {y:.2f}) m"
+            return
+        graph = with_start(self.world, node)
+        cfg, stall = self.scenario.planner, self.scenario.replan.stall_iterations
+        rng_warm, rng_cold = self.rng_pair()
+        warm = None
+        if self.scenario.replan.warm_start and self.pheromone is not None:
+            warm = map_pheromone(self.pheromone, graph)
+        t_update = time.perf_counter() - t0
+        if graph.start == graph.goal:
+            res = None
+        else:
+            res = plan(graph.problem, cfg, rng_warm, graph=graph, warm=warm, stall=stall)
+        t1 = time.perf_counter()
+        if res is not None and not res.solved:
+            last.compute_s = t_update + res.time_s
+            last.plan, last.iterations = res, res.best_iteration
+            f.reason = f"no path remains to the goal: {res.message}"
+            return
+        nodes_xy = graph.problem.node_xy([node]).reshape(-1, 2) if res is None else res.waypoints
+        new_ref = self.make_reference(graph, head, nodes_xy, heading)
+        polyline = np.vstack([head, nodes_xy])
+        last.smooth_s = time.perf_counter() - t1
+        last.compute_s = t_update + (0.0 if res is None else res.time_s) + last.smooth_s
+        f.nodes_xy, f.new_ref = polyline, new_ref
+        if res is not None:
+            cold = plan(graph.problem, cfg, rng_cold, graph=graph, stall=stall)
+            last.plan, last.iterations, last.plan_graph = res, res.best_iteration, graph
+            last.cost, last.optimal_cost, last.gap = res.cost, res.optimal_cost, res.gap
+            last.cold_gap = cold.gap if cold.solved else math.inf
+            last.cold_plan = cold
+            self.pheromone = res.final_pheromone
+        if last.compute_s > latency:
+            self.warnings.append(
+                f"event {last.index} ({last.event.kind} at t = {last.event.time:g} s): re-plan "
+                f"took {1000 * last.compute_s:.1f} ms, more than replan.latency = "
+                f"{1000 * latency:.0f} ms charged in the simulation"
+            )
+        if not clear:
+            self.warnings.append(
+                f"event {last.index}: the link from the robot to the new plan's first node "
+                "crosses a safety zone or a blocked cell"
+            )
+
+    def _head(self, join_xy: NDArray[np.float64], heading: float) -> NDArray[np.float64]:
+        """The join point, then a straight stub along the robot's heading there: the new plan
+        starts at the stub's end, so the turn onto it is rounded ahead of the join instead of
+        taken in place. The stub is :data:`STUB_TURN_RADII` turn radii long (at least one
+        cell), shortened to a half and a quarter unless the robot's footprint along it stays
+        clear of blocked cells and walls, outside the safety radii and above ``R``
+        (:class:`planner.free_space.FreeSpace`); shape (2, 2), or (1, 2) without a stub."""
+        p = self.world.problem
+        u = np.array([math.cos(heading), math.sin(heading)])
+        d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, p.grid)
+        xmin, ymin, xmax, ymax = p.bounds
+        robot = self.scenario.robot
+        space = FreeSpace(self.world, 0.5 * math.hypot(robot.length, robot.width), None)
+        for f in (1.0, 0.5, 0.25):
+            end = join_xy + f * d * u
+            inside = xmin <= end[0] <= xmax and ymin <= end[1] <= ymax
+            if inside and space.segment_ok(join_xy, end):
+                return np.vstack([join_xy, end])
+        return join_xy[None, :]
+
+    def _swap(self, t: float, s_ref: float, ref: Reference) -> Swap:
+        f = self.flight
+        assert f is not None
+        self.flight = None
+        for rec in f.records:
+            rec.swap_s = t
+        if f.new_ref is None:
+            full = self._stop_reference(s_ref, ref, f)
+            self.stopped = True
+        else:
+            full = ref.splice(f.s_join, f.new_ref) if f.s_join > 0.0 else f.new_ref
+            d = point_segment_distance(f.join_xy, self.grid[:-1], self.grid[1:])
+            i = int(np.argmin(d)) if len(d) else 0
+            self.grid = np.vstack([self.grid[: i + 1], f.nodes_xy])
+        part, offset = tail(full, s_ref)
+        f.records[-1].remaining_m = full.length - s_ref
+        self.swaps.append((t, full.points))
+        return Swap(full, part, offset)
+
+    def _stop_reference(self, s_ref: float, ref: Reference, f: _InFlight) -> Reference:
+        """The current reference cut short of the exclusion zone of the events in flight."""
+        sc = self.scenario
+        robot = sc.robot
+        # around a block: the safety radius, and at least the robot's half diagonal
+        margin = max(sc.map.safety_radius, 0.5 * math.hypot(robot.length, robot.width))
+        s, xy = samples(ref, s_ref, STOP_STEP)
+        inside = np.zeros(len(s), bool)
+        for rec in f.records:
+            ev = rec.event
+            if ev.add_threat is not None:
+                d = np.hypot(*(xy - np.asarray(ev.add_threat)).T)
+                inside |= d < sc.map.safety_radius + STOP_STEP
+            elif ev.block is not None:
+                inside |= box_distance(xy, self.block_boxes(ev.block)) < margin + STOP_STEP
+        hit = np.flatnonzero(inside)
+        ctrl = sc.controller
+        brake = ctrl.cruise_speed**2 / (2.0 * ctrl.decel)
+        last = f.records[-1]
+        what = f"event {last.index} ({last.event.kind} at t = {last.event.time:g} s): {f.reason}"
+        if len(hit):
+            s_stop = float(s[hit[0]]) - STOP_STEP
+            self.reason = (
+                f"{what}; stopped {s_stop - s_ref:.2f} m ahead, outside the exclusion zone"
+            )
+            if s_stop < s_ref + brake:
+                self.reason = (
+                    f"{what}; the exclusion zone is {s_stop - s_ref:.2f} m ahead, less than the "
+                    f"braking distance {brake:.2f} m: stopping as soon as possible"
+                )
+        else:
+            s_stop = s_ref + brake
+            self.reason = f"{what}; stopping"
+        return ref.head(min(max(s_stop, s_ref + 1e-3), ref.length))
+
+    # -- after the run -----------------------------------------------------------------------
+
+    def finish(
+        self, t: NDArray[np.float64], xy: NDArray[np.float64], informed: list[float]
+    ) -> None:
+        """Fill the clearance and extra-distance figures from the driven trajectory
+        (:func:`scenarios.event_record.fill_outcomes`)."""
+        fill_outcomes(self.records, self.scenario.map, self.block_boxes, t, xy, informed,
+                      self.stopped)  # fmt: skip
