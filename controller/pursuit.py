@@ -31,6 +31,8 @@ from antpath.controller._pursuit_kernels import curvature
 from antpath.controller.config import ControllerConfig
 from numpy.typing import NDArray
 
+from antpath._polyline import distinct_points
+
 __all__ = [
     "Command",
     "Pose",
@@ -132,12 +134,7 @@ class TrackPath:
     @classmethod
     def from_waypoints(cls, waypoints: NDArray[np.float64], cfg: ControllerConfig) -> TrackPath:
         """Prepare ``waypoints`` (N, 2) in metres; needs two distinct points."""
-        p = np.asarray(waypoints, dtype=float).reshape(-1, 2)
-        keep = np.ones(len(p), dtype=bool)
-        keep[1:] = np.hypot(*np.diff(p, axis=0).T) > 1e-9
-        p = p[keep]
-        if len(p) < 2:
-            raise ValueError("the path needs at least two distinct waypoints")
+        p = distinct_points(waypoints)
         d = np.diff(p, axis=0)
         cum = np.concatenate(([0.0], np.cumsum(np.hypot(d[:, 0], d[:, 1]))))
         turn = turn_angles(p)

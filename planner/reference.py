@@ -20,6 +20,8 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from antpath._polyline import distinct_points
+
 #: Largest position (m) and heading (rad) jump :meth:`Reference.splice` accepts by default.
 SPLICE_POSITION_TOL = 1e-6
 SPLICE_HEADING_TOL = 1e-6
@@ -89,12 +91,7 @@ class Reference:
         stop_angle : float
             Vertices turning by at least this much (rad) become stops; ``inf`` means none.
         """
-        p = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        keep = np.ones(len(p), dtype=bool)
-        keep[1:] = np.hypot(*np.diff(p, axis=0).T) > 1e-9
-        p = p[keep]
-        if len(p) < 2:
-            raise ValueError("the path needs at least two distinct waypoints")
+        p = distinct_points(points)
         d = np.diff(p, axis=0)
         h = np.unwrap(np.arctan2(d[:, 1], d[:, 0]))
         heading = np.concatenate((h[:1], h))  # the heading of arrival at each vertex
