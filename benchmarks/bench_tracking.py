@@ -134,6 +134,10 @@ def main(argv: list[str] | None = None) -> int:
     print(IDEAL_HEADER)
     runs: dict[str, tuple[Scenario, RunResult]] = {}
     missed = 0
+    # Scenarios with [[events]] re-plan while driving: their rows follow in a table of their
+    # own (the targets printed for reference, not counted: bench_replan.py measures them).
+    events = [(n, sc) for n, sc in cases if sc.events]
+    cases = [(n, sc) for n, sc in cases if not sc.events]
     for name, sc in cases:
         run = run_scenario(sc, snapshots=False)
         if not run.plan.solved:
@@ -143,6 +147,13 @@ def main(argv: list[str] | None = None) -> int:
         line, ok = ideal_row(name, sc, run)
         missed += not ok
         print(line)
+    print("\n## Scenarios with events (re-planning in the loop; not counted above)\n")
+    print(IDEAL_HEADER)
+    for name, sc in events:
+        run = run_scenario(sc, snapshots=False)
+        status = run.status if run.plan.solved else "no path"
+        line = ideal_row(name, sc, run)[0] if run.plan.solved else f"| {name} | no path |"
+        print(line.replace(f"| {name} |", f"| {name} ({status}) |", 1))
     print("\n## Stop-and-turn on the same plans (before issue 9)\n")
     print("| run | time s | RMS mm | max mm | speed dev % |\n|---|---|---|---|---|")
     for name, (sc, run) in runs.items():
