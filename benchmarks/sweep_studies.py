@@ -34,12 +34,12 @@ SMALL = ["paper_table1", "arena_threats", "random64_threats"]
 LS = "planner.gf_local_search=true,false"
 #: name -> arguments of ``antpath sweep`` (without --out and --scheduler).
 STUDIES: dict[str, list[str]] = {
-    "guidance": [*SMALL, "--grid", "planner.gf_guidance=progress,inverse,none", "--grid", LS],
-    "gamma": [*SMALL, "--grid", "planner.gf_gamma=1,3,6,10", "--grid", LS],
+    "guidance": [*SMALL, "--grid", "planner.gf_guidance=field,progress,inverse,none", "--grid", LS],
+    "gamma": [*SMALL, "--grid", "planner.gf_gamma=1,2,4,6,10", "--grid", LS],
     "rho": [*SMALL, "--grid", "planner.gf_rho=0.15,0.8,0.95,0.98", "--grid", LS],
     "explore": [*SMALL, "--grid", "planner.gf_explore_fraction=0,0.25,0.5", "--grid", LS],
     "dead_end": [*SMALL, "--grid", "planner.gf_dead_end=backtrack,die", "--grid", LS],
-    "heldout_gamma": ["berlin_threats", "--grid", "planner.gf_gamma=1,3,6,10", "--seeds", "5"],
+    "heldout_gamma": ["berlin_threats", "--grid", "planner.gf_gamma=1,2,4,6,10", "--seeds", "5"],
     "fig1_weight": [
         "paper_table1", "--grid", "cost.weight=0,0.25,0.5,0.75,0.9,0.99,1",
         "--run", "--seeds", "30",
