@@ -125,7 +125,14 @@ def test_a_recording_without_footer_is_refused(tmp_path: Path) -> None:
 def test_signals_end_cleanly_at_any_moment(tmp_path: Path, sig, code: int, delay: float) -> None:
     # from the first line of antpath on (the interpreter's own start-up, the first ~0.1 s,
     # still has Python's default handlers): during imports, kernel loading, planning, driving
-    path = scenario_file(tmp_path, BASE.replace("iterations = 5", "iterations = 400"))
+    # long enough that no run ends before the last signal (a skip would test nothing)
+    slow = (
+        BASE.replace("iterations = 5", "iterations = 5000")
+        .replace("bounds = [0, 0, 20, 20]", "bounds = [0, 0, 40, 40]")
+        .replace("goal = [20, 20]", "goal = [40, 40]")
+        + "[controller]\ncruise_speed = 0.05\n"  # about 1,100 s simulated: several s of wall
+    )
+    path = scenario_file(tmp_path, slow)
     child = subprocess.Popen(
         [sys.executable, "-m", "antpath", "run", path.name, "--out", "out"],
         cwd=tmp_path,
