@@ -336,7 +336,7 @@ def smooth(
                     b.straight(a)
                     b.add(xy, hs, ks)
                     slack -= delta
-                    slowed += kappa > k_nominal * (1.0 + 1e-9)
+                    slowed += int(kappa > k_nominal * (1.0 + 1e-9))
                     done = True
                 else:
                     kappa *= TIGHTEN

@@ -24,6 +24,8 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from antpath.scenarios.errors import ScenarioError
 
 from antpath import _cleanup
@@ -121,8 +123,11 @@ def json_ready(data: Any) -> Any:
     """``data`` with every non-finite float (inf, nan) replaced by None (JSON null).
 
     JSON has no infinity: a figure that is infinite or undefined (the clearance to threat posts
-    on a map without any, the cost of a missing path) is written as null.
+    on a map without any, the cost of a missing path) is written as null. A numpy scalar
+    becomes the Python number it holds (``json`` refuses ``numpy.int64``).
     """
+    if isinstance(data, np.generic):
+        data = data.item()
     if isinstance(data, float):
         return data if math.isfinite(data) else None
     if isinstance(data, dict):

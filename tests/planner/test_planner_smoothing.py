@@ -100,6 +100,8 @@ def test_a_narrow_corner_is_rounded_tighter_and_counted_as_slowed() -> None:
     graph, plan = l_shape_graph(blocked, threat=(3.0, 8.0))
     sm = smooth(graph, plan, SmoothingConfig(min_turn_radius=1.0, footprint_radius=0.3))
     assert (sm.corners, sm.slowed, sm.sharp) == (1, 1, 0)
+    # plain ints: the counts go into the run's JSON (a numpy int64 crashed json.dumps)
+    assert all(type(n) is int for n in (sm.corners, sm.slowed, sm.sharp))
     kmax = np.abs(sm.reference.curvature).max()
     assert kmax > 1.0
     # and still clear: every sample at least 0.3 m from the blocked squares and walls

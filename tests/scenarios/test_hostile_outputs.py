@@ -171,3 +171,14 @@ def test_a_signal_while_writing_removes_the_temporary_file(tmp_path: Path, sig, 
     assert child.returncode == code, err
     assert "Traceback" not in err
     assert no_temp_files(out) and not (out / "t.rrd").exists()
+
+
+def test_json_ready_turns_numpy_scalars_into_python_numbers() -> None:
+    import numpy as np
+
+    from antpath.scenarios.io import json_ready
+
+    out = json_ready({"n": np.int64(2), "x": np.float64(0.5), "inf": np.float64("inf")})
+    assert out == {"n": 2, "x": 0.5, "inf": None}
+    assert type(out["n"]) is int and type(out["x"]) is float
+    assert json.loads(json.dumps(out, allow_nan=False)) == out
