@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
@@ -87,6 +88,8 @@ def tracking_rows(metrics: dict[str, Any]) -> str:
         label, scale, unit = labels.get(key, (key, 1, ""))
         if isinstance(value, bool) or value is None:
             text = str(value).lower() if value is not None else "-"
+        elif not math.isfinite(value):  # undefined (no goal reached) or none (no posts)
+            text = "-"
         elif isinstance(value, int):
             text = str(value)
         else:

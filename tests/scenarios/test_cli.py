@@ -150,3 +150,16 @@ def test_run_without_threats_writes_null_clearance(tmp_path: Path) -> None:
     data = json.loads((tmp_path / "paper_table1.json").read_text())
     assert data["tracking"]["min_clearance_m"] is None
     assert data["tracking"]["reached_goal"] is True
+
+
+def test_tracking_table_prints_undefined_figures_as_a_dash() -> None:
+    from antpath.scenarios.report import tracking_rows
+
+    text = tracking_rows(
+        {"rms_m": 0.0015, "time_to_goal_s": float("nan"), "min_clearance_m": float("inf")}
+    )
+    lines = {line.split("  ")[0]: line.split() for line in text.splitlines()[2:]}
+    assert lines["cross-track RMS"][-2:] == ["1.500", "mm"]
+    assert lines["time to goal"][-2:] == ["-", "s"]
+    assert lines["min clearance to a post"][-2:] == ["-", "m"]
+    assert "nan" not in text and "inf" not in text
