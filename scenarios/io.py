@@ -25,7 +25,6 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-
 from antpath.scenarios.errors import ScenarioError
 
 from antpath import _cleanup

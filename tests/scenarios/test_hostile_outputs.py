@@ -175,7 +175,6 @@ def test_a_signal_while_writing_removes_the_temporary_file(tmp_path: Path, sig, 
 
 def test_json_ready_turns_numpy_scalars_into_python_numbers() -> None:
     import numpy as np
-
     from antpath.scenarios.io import json_ready
 
     out = json_ready({"n": np.int64(2), "x": np.float64(0.5), "inf": np.float64("inf")})
