@@ -36,7 +36,9 @@ _EXIT_CODES = (
     (EXIT_BAD_INPUT, "bad input: one line names the file, the key and what is allowed"),
     (EXIT_NO_PATH, "no path found (plan, run)"),
     (EXIT_REGRESSION, "a regression baseline failed (baseline)"),
-    (130, "interrupted (Ctrl-C)"),
+    (130, "interrupted (Ctrl-C, SIGINT)"),
+    (143, "terminated (SIGTERM)"),
+    (129, "hung up (SIGHUP)"),
 )
 EPILOG = "exit codes:\n" + "".join(f"  {code:<4} {text}\n" for code, text in _EXIT_CODES)
 
