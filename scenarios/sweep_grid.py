@@ -21,7 +21,13 @@ from typing import Any
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario, load_scenario, resolve, scenario_from_text
 
-from antpath.inputs import MAX_MAP_BYTES, InputError, read_input
+from antpath.inputs import (
+    MAX_MAP_BYTES,
+    MAX_SCENARIO_BYTES,
+    InputError,
+    read_input,
+    read_text_input,
+)
 
 #: Scenario keys a grid may not sweep: the seed is swept by ``--seeds``.
 RESERVED = ("seed",)
@@ -211,7 +217,10 @@ def _names(error_key: str, key: str) -> bool:
 
 def read_source(name: str, path: Path, occupancies: Sequence[str]) -> ScenarioSource:
     """Read a scenario file and the occupancy maps its tasks use, as a :class:`ScenarioSource`."""
-    text = path.read_text(encoding="utf-8")
+    try:  # the bounded reader, as the loader's (the file may have changed since)
+        text = read_text_input(path, MAX_SCENARIO_BYTES, "scenario file")
+    except InputError as exc:
+        raise ScenarioError(str(path), "", str(exc)) from None
     maps: dict[str, bytes] = {}
     for occ in sorted(set(occupancies)):
         try:
