@@ -340,7 +340,8 @@ class Replanner:
         if len(hit):
             s_stop = float(s[hit[0]]) - STOP_STEP
             self.reason = (
-                f"{what}; stopped {s_stop - s_ref:.2f} m ahead, outside the exclusion zone"
+                f"{what}; stopped {s_stop - s_ref:.2f} m further along the path (from where the "
+                f"re-plan ended), outside the exclusion zone"
             )
             if s_stop < s_ref + brake:
                 self.reason = (
