@@ -24,7 +24,6 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-import numpy as np
 from antpath.scenarios.errors import ScenarioError
 
 from antpath import _cleanup
@@ -125,8 +124,8 @@ def json_ready(data: Any) -> Any:
     on a map without any, the cost of a missing path) is written as null. A numpy scalar
     becomes the Python number it holds (``json`` refuses ``numpy.int64``).
     """
-    if isinstance(data, np.generic):
-        data = data.item()
+    if type(data).__module__ == "numpy" and getattr(data, "shape", None) == ():
+        data = data.item()  # a numpy scalar (checked without importing numpy: light start)
     if isinstance(data, float):
         return data if math.isfinite(data) else None
     if isinstance(data, dict):
