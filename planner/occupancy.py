@@ -55,6 +55,9 @@ class OccupancyMap:
         otherwise.
     source : str
         The file, for messages.
+    image : str or None
+        The image file a map_server YAML names (an input no output may overwrite); None for
+        other formats.
     """
 
     blocked: NDArray[np.bool_]
@@ -63,6 +66,7 @@ class OccupancyMap:
     resolution: float | None = None
     origin: tuple[float, float] | None = None
     source: str = "<map>"
+    image: str | None = None
 
     @property
     def shape(self) -> tuple[int, int]:

@@ -199,4 +199,5 @@ def load_ros_map(path: str | Path) -> OccupancyMap:
         resolution=res,
         origin=(ox + 0.5 * res, oy + 0.5 * res),
         source=src,
+        image=str(image),
     )

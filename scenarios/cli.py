@@ -199,6 +199,9 @@ def _inputs(scenario: Scenario) -> list[tuple[str, Path]]:
     out = [("scenario file", scenario.source)]
     if scenario.map_file is not None:
         out.append(("occupancy map", scenario.map_file))
+    image = None if scenario.occupancy is None else scenario.occupancy.image
+    if image is not None and scenario.map_file is not None:  # a map_server YAML's image
+        out.append(("map image", Path(image)))
     return out
 
 

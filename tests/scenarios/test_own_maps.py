@@ -151,3 +151,13 @@ def test_moving_ai_map_with_its_own_resolution(tmp_path: Path) -> None:
     keys = 'occupancy = "m.map"\nresolution = 0.25\norigin = [0.125, 0.125]'
     s = load_scenario(_scenario(tmp_path, keys, start="[0.25, 0.25]", goal="[0.25, 0.25]"))
     assert s.blocked.tolist() == [[False, True]] and s.node_origin == (0.25, 0.25)
+
+
+def test_no_output_overwrites_the_image_a_map_yaml_names(tmp_path: Path, capsys) -> None:
+    _yaml(tmp_path)
+    before = (tmp_path / "m.pgm").read_bytes()
+    scenario = str(_scenario(tmp_path, 'occupancy = "m.yaml"'))
+    code = main(["plan", scenario, "--json", str(tmp_path / "m.pgm")])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "m.pgm" in err
+    assert (tmp_path / "m.pgm").read_bytes() == before
