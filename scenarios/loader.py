@@ -411,6 +411,8 @@ def scenario_from_text(
                 raise ScenarioError("--set", ".".join(parts), f"'{part}' is not a table")
         node[parts[-1]] = value
     if seed is not None:
+        if isinstance(seed, int | np.integer) and not 0 <= seed < 2**63:
+            raise ScenarioError("--seed", "", f"must be an integer in [0, 2**63), got {seed!r}")
         data["seed"] = seed
     check_keys(data, TOP_LEVEL, "", src)
     if "map" not in data:

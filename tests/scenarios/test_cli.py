@@ -163,3 +163,9 @@ def test_tracking_table_prints_undefined_figures_as_a_dash() -> None:
     assert lines["time to goal"][-2:] == ["-", "s"]
     assert lines["min clearance to a post"][-2:] == ["-", "m"]
     assert "nan" not in text and "inf" not in text
+
+
+def test_a_bad_seed_option_is_named_as_the_option(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["plan", "paper_table1", "--seed", "-1"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == "antpath: error: --seed: must be an integer in [0, 2**63), got -1"
