@@ -24,7 +24,7 @@ from antpath.scenarios.errors import (
     ScenarioError,
     safe_text,
 )
-from antpath.scenarios.io import check_outputs, is_stdout, write_json
+from antpath.scenarios.io import check_outputs, is_stdout, json_text, write_json, write_text
 from antpath.scenarios.progress import Progress
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -364,6 +364,20 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(event_rows([r.to_dict() for r in run.replanner.records]), file=say)
         for warning in run.replanner.warnings:
             print(f"warning: {warning}", file=sys.stderr)
+    # the JSON texts first: a figure that cannot be serialised fails before any file is written
+    csv_out = {
+        k: v for k, v in csv_paths.items() if k != "reference_csv" or run.smoothed is not None
+    }
+    data = run.to_dict()
+    texts = {}
+    for target in [summary, args.json]:
+        if target is None:
+            continue
+        if is_stdout(target):
+            files = {k: str(v) for k, v in csv_out.items()}
+        else:  # CSV paths relative to the JSON's own folder
+            files = {k: os.path.relpath(v, Path(target).parent) for k, v in csv_out.items()}
+        texts[target] = json_text(data | {"files": files})
     written = []
     if record:
         from antpath.scenarios.recording import write_recording
@@ -388,17 +402,7 @@ def _cmd_run(args: argparse.Namespace) -> int:
             csv_paths["reference_csv"], run.smoothed.reference
         )
     written += csvs.values()
-    data = run.to_dict()
-    for target in [summary, args.json]:
-        if target is None:
-            continue
-        if is_stdout(target):
-            written.append(
-                write_json(target, data | {"files": {k: str(v) for k, v in csvs.items()}})
-            )
-        else:  # CSV paths relative to the JSON's own folder
-            rel = {k: os.path.relpath(v, Path(target).parent) for k, v in csvs.items()}
-            written.append(write_json(target, data | {"files": rel}))
+    written += [write_text(target, text) for target, text in texts.items()]
     print(file=say)
     for path in written:
         print(f"wrote {_display(path)}", file=say)

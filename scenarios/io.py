@@ -35,6 +35,7 @@ __all__ = [
     "check_outputs",
     "is_stdout",
     "json_ready",
+    "json_text",
     "read_input",
     "read_text_input",
     "write_json",
@@ -135,9 +136,14 @@ def json_ready(data: Any) -> Any:
     return data
 
 
+def json_text(data: Any) -> str:
+    """``data`` as the indented JSON text :func:`write_json` writes (non-finite floats null)."""
+    return json.dumps(json_ready(data), indent=2, allow_nan=False) + "\n"
+
+
 def write_json(target: Path | str, data: Any) -> Path:
     """Write ``data`` as indented JSON (non-finite floats as null) with :func:`write_text`."""
-    return write_text(target, json.dumps(json_ready(data), indent=2, allow_nan=False) + "\n")
+    return write_text(target, json_text(data))
 
 
 def _same(a: Path, b: Path) -> bool:

@@ -169,3 +169,16 @@ def test_a_bad_seed_option_is_named_as_the_option(capsys: pytest.CaptureFixture[
     assert main(["plan", "paper_table1", "--seed", "-1"]) == 2
     err = capsys.readouterr().err.strip()
     assert err == "antpath: error: --seed: must be an integer in [0, 2**63), got -1"
+
+
+def test_run_serialises_its_json_before_writing_any_file(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    from antpath.scenarios.runner import RunResult
+
+    to_dict = RunResult.to_dict
+    monkeypatch.setattr(RunResult, "to_dict", lambda self: to_dict(self) | {"bad": object()})
+    out = tmp_path / "out"
+    with pytest.raises(TypeError):
+        main(["run", "paper_table1", "--out", str(out), "--set", "planner.iterations=5"])
+    assert not out.exists() or not any(out.iterdir())
