@@ -39,6 +39,7 @@ _EXIT_CODES = (
     (130, "interrupted (Ctrl-C, SIGINT)"),
     (143, "terminated (SIGTERM)"),
     (129, "hung up (SIGHUP)"),
+    (141, "the reader of standard output went away (e.g. | head)"),
 )
 EPILOG = "exit codes:\n" + "".join(f"  {code:<4} {text}\n" for code, text in _EXIT_CODES)
 

@@ -254,12 +254,13 @@ class RunResult:
 
     @property
     def status(self) -> str:
-        """``"reached"``, ``"blocked"`` (a safe stop: no path remained) or ``"timeout"``."""
+        """``"reached"``, ``"blocked"`` (a safe stop: no path remained), ``"timeout"``, or
+        ``"no_path"`` / ``"not_driven"`` when there was no drive (no plan, or planning only)."""
         if self.replanner is not None and self.replanner.stopped_short:
             return "blocked"
-        return (
-            "reached" if self.drive is not None and self.drive.metrics.reached_goal else "timeout"
-        )
+        if self.drive is None:
+            return "not_driven" if self.plan.solved else "no_path"
+        return "reached" if self.drive.metrics.reached_goal else "timeout"
 
     @property
     def reason(self) -> str:

@@ -85,6 +85,7 @@ def test_help_lists_the_exit_codes(capsys: pytest.CaptureFixture[str]) -> None:
         (130, "interrupted"),
         (143, "SIGTERM"),
         (129, "SIGHUP"),
+        (141, "standard output"),
     ):
         assert any(line.split()[:1] == [str(code)] and words in line for line in out.splitlines())
     assert (EXIT_BAD_INPUT, EXIT_NO_PATH, EXIT_REGRESSION) == (2, 3, 4)  # the documented codes
