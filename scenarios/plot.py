@@ -341,5 +341,5 @@ def write_plot(scenario: Any, out: Path, run_json: Path | None = None) -> tuple[
         driven, tracking = run[1], run[0].get("tracking") or {}
     fig = plot_plan(scenario, graph, plan, exact, driven, tracking, smoothed)
     with atomic_path(out) as tmp:
-        fig.savefig(tmp, dpi=DPI, format="png")
+        fig.savefig(tmp, dpi=DPI, format="png", bbox_inches="tight", pad_inches=0.15)
     return Path(out), plan
