@@ -35,6 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from antpath.planner import colony_kernel as ck
+from antpath.planner import local_search as ls
 from antpath.planner.config import PlannerConfig
 from antpath.planner.graph import Graph
 from antpath.planner.guidance import goal_distance, per_graph
@@ -75,7 +76,9 @@ class ColonyOutcome:
     ``improvements`` lists ``(iteration, nodes)`` each time the best path improved (the last
     one is ``nodes``). ``walked_fraction`` is the share of usable nodes any ant of the run
     stepped on: the subgraph the window re-routing may search; ``window_searches`` counts the
-    window re-routes run and ``window_expanded`` the nodes they expanded.
+    window re-routes run and ``window_expanded`` the nodes they expanded; ``window_reused``
+    the re-routes skipped by the memo of :mod:`planner.local_search` (not in
+    ``window_searches``).
     """
 
     nodes: NDArray[np.int64]
@@ -90,6 +93,7 @@ class ColonyOutcome:
     window_searches: int
     window_expanded: int
     window_improved: int
+    window_reused: int
     pheromone: PheromoneSnapshots | None
     improvements: list[tuple[int, NDArray[np.int64]]]
     final: Pheromone | None = None
@@ -285,7 +289,8 @@ def run_colony(
     side = min(max(graph.problem.nx, graph.problem.ny), rules.window + 2 * margin + 1)
     heap = 8 * side * side + 8 if rules.window > 0 else 1  # A* heap of the largest box
     hk, hv = np.empty(heap), np.empty(heap, np.int64)
-    stats = np.zeros(3, np.int64)
+    stats = np.zeros(4, np.int64)
+    memo = ls.new_memo(graph.problem.nx, graph.problem.ny)
     rpath = np.empty(len(seg), np.int64)
     rdir = np.empty(len(seg), np.int64)
     imp_log = np.zeros((iters, 3), np.int64)
@@ -363,6 +368,7 @@ def run_colony(
             imp_nodes,
             hw_explore,
             n_explore,
+            memo,
         )
         kernel_s += time.perf_counter() - tk
         if reached < upto:  # the improvement log is full
@@ -400,6 +406,7 @@ def run_colony(
         window_searches=int(stats[0]),
         window_expanded=int(stats[1]),
         window_improved=int(stats[2]),
+        window_reused=int(stats[3]),
         pheromone=pher,
         improvements=[
             (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]

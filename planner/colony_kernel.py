@@ -18,6 +18,7 @@ one 64-bit seed: results do not depend on how the iterations are split into chun
 from __future__ import annotations
 
 import numpy as np
+from antpath.planner.local_search import MEMO_SHIFT
 from antpath.planner.local_search import dir_to as _dir_to
 from antpath.planner.local_search import edge_sum as _edge_sum
 from antpath.planner.local_search import local_search as _local_search
@@ -109,6 +110,7 @@ def run_iterations(  # pragma: no cover - compiled
     imp_nodes,
     hw_explore,
     n_explore,
+    memo,
 ):
     """Run iterations ``it0 .. it1-1`` of a colony, updating the state arrays in place.
 
@@ -141,6 +143,8 @@ def run_iterations(  # pragma: no cover - compiled
     hw_explore : (n, 8) float32, the static weights of the explorer ants (weaker guidance).
     n_explore : the first ``n_explore`` ants of each iteration walk with ``hw_explore``
         instead of ``hw`` (0 = none).
+    memo : the window re-route memo (``local_search.new_memo``); the walk stamps its
+        first-walk record.
 
     Returns the iteration after the last one run: ``it1``, or earlier when ``imp_nodes`` has
     less than ``cap + 1`` free entries (grow it and call again from there).
@@ -156,6 +160,8 @@ def run_iterations(  # pragma: no cover - compiled
     off = np.empty(8, dtype=np.int64)
     for k in range(8):
         off[k] = _DC[k] + _DR[k] * nx
+    bwalk = memo[3]
+    nbx = memo[4]
     for it in range(it0, it1):
         if imp_nodes.shape[0] - istate[I_IMPLEN] < cap + 1:
             return it  # the improvement log is full: the caller grows it and resumes here
@@ -172,7 +178,9 @@ def run_iterations(  # pragma: no cover - compiled
             istate[I_STAMP] += 1
             stamp = istate[I_STAMP]
             path[0] = start
-            seen[start] = 1
+            if seen[start] == 0:
+                seen[start] = 1
+                bwalk[(start // nx >> MEMO_SHIFT) * nbx + (start % nx >> MEMO_SHIFT)] = it + 1
             cumlen[0] = 0.0
             visited[start] = stamp
             m = 1
@@ -264,10 +272,12 @@ def run_iterations(  # pragma: no cover - compiled
                     cumlen[m] = cumlen[m - 1] + length[v, chosen]
                 m += 1
                 visited[j] = stamp
-                seen[j] = 1
                 v = j
                 vc += _DC[chosen]
                 vr += _DR[chosen]
+                if seen[j] == 0:
+                    seen[j] = 1
+                    bwalk[(vr >> MEMO_SHIFT) * nbx + (vc >> MEMO_SHIFT)] = it + 1
             istate[I_STEPS] += steps
             if not ok:
                 continue
@@ -309,7 +319,7 @@ def run_iterations(  # pragma: no cover - compiled
                     g = (cost, length, nbr, nx, lb_step)
                     ib_n = _window_search(
                         ipath, idir, ib_n, g, seen, onpath, istate[I_STAMP], window, cap,
-                        max_length, ws,
+                        max_length, ws, memo, it + 1,
                     )  # fmt: skip
                     istate[I_REF_N] = ib_n
                     rpath[:ib_n] = ipath[:ib_n]

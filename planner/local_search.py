@@ -8,6 +8,16 @@ corridors are available, the search only straightens what the ants found).  Move
 usable grid edges, keep the path simple and within the node and length limits, and never look
 at the exact solver or a cost-to-go.  Compiled with numba and called from
 :mod:`planner.colony_kernel`.
+
+Re-route memo.  A window re-route is a small A*; most of them (about two thirds on the 256 x
+256 benchmark maps) search a segment that an earlier iteration already searched, between the
+same end nodes at the same cost, and found nothing cheaper.  The memo (:func:`new_memo`, one
+direct-mapped entry per ``(start node, end node)`` hash: the segment cost and the iteration of
+the search) skips such a search while no node of the window's box has been walked for the
+first time since: the walk stamps each ``MEMO_BLOCK x MEMO_BLOCK`` block of cells with the
+iteration in which an ant first stepped on one of its cells, and the skip needs every block the
+box touches to be older than the memo entry.  What it does not check is the rest of the path
+(whose nodes a re-route may not use), which may differ from the earlier search's.
 """
 
 from __future__ import annotations
@@ -15,6 +25,26 @@ from __future__ import annotations
 import numpy as np
 
 from antpath._numba import njit
+
+_DC = np.array([1, 1, 0, -1, -1, -1, 0, 1], dtype=np.int64)  # planner.graph.DIRECTIONS
+_DR = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
+#: log2 of the side (cells) of the blocks of the re-route memo's first-walk record.
+MEMO_SHIFT = 3
+#: Entries of the re-route memo (a power of two).
+MEMO_SIZE = 4096
+
+
+def new_memo(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+    """An empty re-route memo for an ``nx`` x ``ny`` grid (see the module notes).
+
+    Returns ``(key, cost, iteration, block_walked, blocks_per_row)``: ``key`` -1 where empty;
+    ``block_walked[b]`` is the iteration (1-based) in which a cell of block ``b`` was first
+    walked, 0 for none; the colony's walk keeps it.
+    """
+    nbx = (nx + (1 << MEMO_SHIFT) - 1) >> MEMO_SHIFT
+    nby = (ny + (1 << MEMO_SHIFT) - 1) >> MEMO_SHIFT
+    return (np.full(MEMO_SIZE, -1, np.int64), np.zeros(MEMO_SIZE), np.zeros(MEMO_SIZE, np.int64),
+            np.zeros(nbx * nby, np.int32), nbx)  # fmt: skip
 
 
 @njit(cache=True, inline="always")
@@ -50,6 +80,13 @@ def local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  # 
     ``p[:m]`` are the nodes, ``d[i]`` the direction used from ``p[i-1]`` to ``p[i]``.  Moves
     keep the path simple, on usable edges and within ``max_length`` (> 0).  Returns the new
     node count.
+
+    One pass walks the triples ``(a, mid, b)`` of consecutive nodes from the start: a shortcut
+    drops ``mid`` and looks at ``(a, b, next)``, a re-route replaces ``mid`` by ``c`` and moves
+    on to ``(c, b, next)``; passes repeat until one changes nothing.  A pass streams the path
+    through a write index that never overtakes the read index, so it costs O(m) however many
+    nodes it drops (shifting the tail at every shortcut made long ant paths O(m^2)).  Nodes
+    dropped stay marked in ``onpath`` (a re-route never uses them).
     """
     total_len = 0.0
     for i in range(1, m):
@@ -57,15 +94,18 @@ def local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  # 
     for i in range(m):
         onpath[p[i]] = stamp
     changed = True
-    while changed:
+    while changed and m >= 3:
         changed = False
-        i = 0
-        while i + 2 < m:
-            a = p[i]
-            mid = p[i + 1]
-            b = p[i + 2]
-            cur = cost[a, d[i + 1]] + cost[mid, d[i + 2]]
-            cur_len = length[a, d[i + 1]] + length[mid, d[i + 2]]
+        a = p[0]
+        mid = p[1]
+        dm = d[1]
+        b = p[2]
+        db = d[2]
+        w = 0  # p[:w + 1] is the output so far, ending at a
+        r = 3  # next node to read
+        while True:
+            cur = cost[a, dm] + cost[mid, db]
+            cur_len = length[a, dm] + length[mid, db]
             best = cur * (1.0 - 1e-12)
             move = -2  # -2 none, -1 shortcut, k >= 0: re-route through nbr[a, k]
             k2 = -1
@@ -88,50 +128,71 @@ def local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  # 
                         best = alt
                         move = k
                         k2 = kcb
-            if move == -1:
+            if move == -1:  # drop mid: (a, b, next)
                 total_len += length[a, kab] - cur_len
-                for t in range(i + 1, m - 1):
-                    p[t] = p[t + 1]
-                    d[t] = d[t + 1]
-                d[i + 1] = kab
-                m -= 1
+                mid = b
+                dm = kab
                 changed = True
-            elif move >= 0:
+            elif move >= 0:  # mid -> c, then (c, b, next)
                 c = nbr[a, move]
                 total_len += length[a, move] + length[c, k2] - cur_len
-                p[i + 1] = c
-                d[i + 1] = move
-                d[i + 2] = k2
                 onpath[c] = stamp
+                w += 1
+                p[w] = c
+                d[w] = move
+                a = c
+                mid = b
+                dm = k2
                 changed = True
-                i += 1
-            else:
-                i += 1
+            else:  # keep mid, then (mid, b, next)
+                w += 1
+                p[w] = mid
+                d[w] = dm
+                a = mid
+                mid = b
+                dm = db
+            if r >= m:
+                break
+            b = p[r]
+            db = d[r]
+            r += 1
+        w += 1
+        p[w] = mid
+        d[w] = dm
+        m = w + 1
     return m
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _heap_push(hk, hv, size, key, val):  # pragma: no cover - compiled
+    """Push ``(key, val)`` onto the binary min-heap ``hk[:size]``, ``hv[:size]``; new size.
+
+    Sift-up moves the hole, not the entry (the same final order as swapping, fewer stores).
+    """
     i = size
-    hk[i] = key
-    hv[i] = val
     while i > 0:
         par = (i - 1) >> 1
-        if hk[par] <= hk[i]:
+        if hk[par] <= key:
             break
-        hk[i], hk[par] = hk[par], hk[i]
-        hv[i], hv[par] = hv[par], hv[i]
+        hk[i] = hk[par]
+        hv[i] = hv[par]
         i = par
+    hk[i] = key
+    hv[i] = val
     return size + 1
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _heap_pop(hk, hv, size):  # pragma: no cover - compiled
+    """Pop the smallest ``(key, val)`` of the heap; returns ``(key, val, new size)``.
+
+    Sift-down moves the hole, not the last entry (the same final order as swapping).
+    """
     key = hk[0]
     val = hv[0]
     size -= 1
-    hk[0] = hk[size]
-    hv[0] = hv[size]
+    lk = hk[size]
+    lv = hv[size]
     i = 0
     while True:
         lo = 2 * i + 1
@@ -139,11 +200,13 @@ def _heap_pop(hk, hv, size):  # pragma: no cover - compiled
             break
         if lo + 1 < size and hk[lo + 1] < hk[lo]:
             lo += 1
-        if hk[i] <= hk[lo]:
+        if lk <= hk[lo]:
             break
-        hk[i], hk[lo] = hk[lo], hk[i]
-        hv[i], hv[lo] = hv[lo], hv[i]
+        hk[i] = hk[lo]
+        hv[i] = hv[lo]
         i = lo
+    hk[i] = lk
+    hv[i] = lv
     return key, val, size
 
 
@@ -157,16 +220,16 @@ def edge_sum(p, d, lo, hi, w):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _octile(v, gc, gr, nx, lb):  # pragma: no cover - compiled
-    """``lb`` x the octile step distance from node ``v`` to cell ``(gc, gr)``."""
-    dc = abs(v % nx - gc)
-    dr = abs(v // nx - gr)
+def _octile_cr(dc, dr, lb):  # pragma: no cover - compiled
+    """``lb`` x the octile step distance of a cell offset ``(dc, dr)``."""
+    dc = abs(dc)
+    dr = abs(dr)
     return lb * (max(dc, dr) + 0.41421356237309503 * min(dc, dr))
 
 
 @njit(cache=True)
 def _reroute(
-    p, d, m, i, j, g, seen, onpath, stamp, margin, cap, max_length, ws
+    p, d, m, i, j, g, seen, onpath, stamp, margin, cap, max_length, ws, memo, now
 ):  # pragma: no cover
     """Cheapest re-route of ``p[i..j]`` inside its bounding box (+ ``margin`` cells).
 
@@ -175,7 +238,8 @@ def _reroute(
     distance, which only prunes); ``ws = (lab, lcount, dist, par, pdk, seg, hk, hv, stats)`` is
     scratch (``hk``, ``hv``: the heap, allocated here when the box needs more than it holds;
     ``stats[0]`` counts the searches, ``stats[1]`` the nodes they expanded, ``stats[2]`` the
-    re-routes taken).
+    re-routes taken, ``stats[3]`` the searches the memo skipped); ``memo`` is
+    :func:`new_memo`'s tuple and ``now`` the current iteration (1-based).
     Only nodes some ant has walked (``seen``) and not elsewhere on the path are used.  The
     segment is replaced in place when strictly cheaper and the path stays within ``cap``
     nodes and ``max_length``.  Returns the new node count.
@@ -191,10 +255,26 @@ def _reroute(
         r1 = max(r1, p[t] // nx)
     c0, c1, r0, r1 = c0 - margin, c1 + margin, r0 - margin, r1 + margin
     old = edge_sum(p, d, i, j, cost)
-    for t in range(i + 1, j):
-        onpath[p[t]] = stamp - 1  # the segment's own nodes are free to reuse
     src = p[i]
     dst = p[j]
+    mkey, mcost, mit, bwalk, nbx = memo
+    mk = src * nbr.shape[0] + dst
+    h = ((src * 40503) ^ (dst * 2654435761)) & (mkey.shape[0] - 1)
+    if mkey[h] == mk and mcost[h] == old:
+        fresh = True  # no cell of the box walked for the first time since the entry's search
+        nby = bwalk.shape[0] // nbx
+        for br in range(max(r0, 0) >> MEMO_SHIFT, min(r1 >> MEMO_SHIFT, nby - 1) + 1):
+            for bc in range(max(c0, 0) >> MEMO_SHIFT, min(c1 >> MEMO_SHIFT, nbx - 1) + 1):
+                if bwalk[br * nbx + bc] > mit[h]:
+                    fresh = False
+                    break
+            if not fresh:
+                break
+        if fresh:
+            stats[3] += 1
+            return m
+    for t in range(i + 1, j):
+        onpath[p[t]] = stamp - 1  # the segment's own nodes are free to reuse
     lcount[0] += 1
     ls = lcount[0]
     area = (c1 - c0 + 1) * (r1 - r0 + 1)
@@ -207,33 +287,36 @@ def _reroute(
     par[src] = -1
     dc0 = dst % nx
     dr0 = dst // nx
-    size = _heap_push(hk, hv, 0, _octile(src, dc0, dr0, nx, lb), src)
+    size = _heap_push(hk, hv, 0, _octile_cr(src % nx - dc0, src // nx - dr0, lb), src)
     found = False
     while size > 0:
         key, v, size = _heap_pop(hk, hv, size)
         if key >= old * (1.0 - 1e-12):
             break  # no route through the rest can be accepted (strictly cheaper by 1e-12)
-        if key > dist[v] + _octile(v, dc0, dr0, nx, lb):
+        vc = v % nx  # the only divisions of an expansion: neighbours step from (vc, vr)
+        vr = v // nx
+        if key > dist[v] + _octile_cr(vc - dc0, vr - dr0, lb):
             continue  # stale entry
         if v == dst:
             found = True
             break
         stats[1] += 1
+        dv = dist[v]
         for k in range(8):
+            c = vc + _DC[k]
+            r = vr + _DR[k]
+            if c < c0 or c > c1 or r < r0 or r > r1:
+                continue
             w = nbr[v, k]
             if w < 0 or seen[w] == 0 or (onpath[w] == stamp and w != dst):
                 continue
-            c = w % nx
-            r = w // nx
-            if c < c0 or c > c1 or r < r0 or r > r1:
-                continue
-            nd = dist[v] + cost[v, k]
+            nd = dv + cost[v, k]
             if lab[w] != ls or nd < dist[w]:
                 lab[w] = ls
                 dist[w] = nd
                 par[w] = v
                 pdk[w] = k
-                size = _heap_push(hk, hv, size, nd + _octile(w, dc0, dr0, nx, lb), w)
+                size = _heap_push(hk, hv, size, nd + _octile_cr(c - dc0, r - dr0, lb), w)
     ns = 0
     new_len = 0.0
     improved = found and dist[dst] < old * (1.0 - 1e-12)
@@ -253,10 +336,14 @@ def _reroute(
         if improved and max_length > 0.0:
             total = edge_sum(p, d, 0, m - 1, length)
             improved = total - edge_sum(p, d, i, j, length) + new_len <= max_length
+    mkey[h] = mk
+    mit[h] = now
     if not improved:
+        mcost[h] = old
         for t in range(i + 1, j):
             onpath[p[t]] = stamp
         return m
+    mcost[h] = dist[dst]  # the new segment's cost, summed in the order edge_sum sums it
     stats[2] += 1
     shift = ns - (j - i)
     if shift > 0:
@@ -276,7 +363,9 @@ def _reroute(
 
 
 @njit(cache=True)
-def window_search(p, d, m, g, seen, onpath, stamp, window, cap, max_length, ws):  # pragma: no cover
+def window_search(
+    p, d, m, g, seen, onpath, stamp, window, cap, max_length, ws, memo, now
+):  # pragma: no cover
     """Iterated window re-routing of a path over the nodes the ants have walked.
 
     Windows of ``window`` path nodes, half-overlapping, are each replaced by the cheapest
@@ -285,7 +374,8 @@ def window_search(p, d, m, g, seen, onpath, stamp, window, cap, max_length, ws):
     changes nothing (at most 4), and a pass after the first re-routes only the windows that
     overlap the span of path indices changed by the pass before (the others would search the
     same segment in the same box again).  ``g = (cost, length, nbr, nx, lb)``; ``ws`` the
-    scratch of :func:`_reroute` (``lab <= lcount[0]`` everywhere).  ``onpath`` must hold
+    scratch of :func:`_reroute` (``lab <= lcount[0]`` everywhere), ``memo`` and ``now`` its
+    re-route memo and the current iteration.  ``onpath`` must hold
     ``stamp`` for the path's nodes and less for all others.  Returns the new node count.
     """
     margin = max(2, window // 4)
@@ -301,7 +391,9 @@ def window_search(p, d, m, g, seen, onpath, stamp, window, cap, max_length, ws):
             if j >= lo and i <= hi:
                 m0 = m
                 c0 = edge_sum(p, d, i, j, g[0])
-                m = _reroute(p, d, m, i, j, g, seen, onpath, stamp, margin, cap, max_length, ws)
+                m = _reroute(
+                    p, d, m, i, j, g, seen, onpath, stamp, margin, cap, max_length, ws, memo, now
+                )
                 shift = m - m0
                 if shift != 0 or edge_sum(p, d, i, j + shift, g[0]) != c0:
                     if hi > j:

@@ -244,12 +244,14 @@ def test_window_reroute_refuses_a_detour_longer_than_the_node_budget() -> None:
     onpath[p[:5]] = 2
     ws = (np.zeros(n, np.int64), np.zeros(1, np.int64), np.empty(n), np.empty(n, np.int64),
           np.empty(n, np.int64), np.empty(5, np.int64), np.empty(1), np.empty(1, np.int64),
-          np.zeros(3, np.int64))  # fmt: skip
+          np.zeros(4, np.int64))  # fmt: skip
     g = (cost, length, nbr, nx, 0.0)
     seen = np.ones(n, np.uint8)
-    m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 5, 0.0, ws)
+    memo = local_search.new_memo(nx, 3)
+    m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 5, 0.0, ws, memo, 1)
     assert m == 5 and list(p[:5]) == [5, 6, 7, 8, 9]
     # with room for the detour it is taken: 7 nodes over the top row
     ws = (*ws[:5], np.empty(8, np.int64), *ws[6:])
-    m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 7, 0.0, ws)
+    memo = local_search.new_memo(nx, 3)  # (the refused search above is in the old one)
+    m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 7, 0.0, ws, memo, 1)
     assert m == 7 and list(p[:7]) == [5, 10, 11, 12, 13, 14, 9]

@@ -1,0 +1,155 @@
+"""The local search and the window re-route memo of ``planner.local_search``."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from antpath.planner import PlannerConfig, Problem, build_graph, local_search
+from antpath.planner.colony import run_colony
+
+
+def _reference_local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):
+    """The earlier O(m^2) formulation (shift the tail at every shortcut), kept as the oracle."""
+    total_len = sum(length[p[i - 1], d[i]] for i in range(1, m))
+    for i in range(m):
+        onpath[p[i]] = stamp
+    changed = True
+    while changed:
+        changed = False
+        i = 0
+        while i + 2 < m:
+            a, mid, b = p[i], p[i + 1], p[i + 2]
+            cur = cost[a, d[i + 1]] + cost[mid, d[i + 2]]
+            cur_len = length[a, d[i + 1]] + length[mid, d[i + 2]]
+            best, move, k2 = cur * (1.0 - 1e-12), -2, -1
+            kab = local_search.dir_to.py_func(a, b, nx, nbr)
+            if kab >= 0 and cost[a, kab] < best:
+                if max_length <= 0.0 or total_len - cur_len + length[a, kab] <= max_length:
+                    best, move = cost[a, kab], -1
+            for k in range(8):
+                c = nbr[a, k]
+                if c < 0 or c == mid or onpath[c] == stamp:
+                    continue
+                kcb = local_search.dir_to.py_func(c, b, nx, nbr)
+                if kcb < 0:
+                    continue
+                alt = cost[a, k] + cost[c, kcb]
+                if alt < best:
+                    alt_len = length[a, k] + length[c, kcb]
+                    if max_length <= 0.0 or total_len - cur_len + alt_len <= max_length:
+                        best, move, k2 = alt, k, kcb
+            if move == -1:
+                total_len += length[a, kab] - cur_len
+                p[i + 1 : m - 1] = p[i + 2 : m].copy()
+                d[i + 1 : m - 1] = d[i + 2 : m].copy()
+                d[i + 1] = kab
+                m -= 1
+                changed = True
+            elif move >= 0:
+                c = nbr[a, move]
+                total_len += length[a, move] + length[c, k2] - cur_len
+                p[i + 1], d[i + 1], d[i + 2] = c, move, k2
+                onpath[c] = stamp
+                changed = True
+                i += 1
+            else:
+                i += 1
+    return m
+
+
+def _random_walk(graph, rng, steps):
+    """A self-avoiding random walk from the start: nodes and arrival directions."""
+    p, d = [graph.start], [0]
+    seen = {graph.start}
+    for _ in range(steps):
+        ks = [k for k in range(8) if graph.nbr[p[-1], k] >= 0 and graph.nbr[p[-1], k] not in seen]
+        if not ks:
+            break
+        k = int(rng.choice(ks))
+        p.append(int(graph.nbr[p[-1], k]))
+        d.append(k)
+        seen.add(p[-1])
+    return np.array(p, np.int64), np.array(d, np.int64)
+
+
+@pytest.mark.parametrize("max_length", [0.0, 1e9, 60.0])
+def test_streaming_local_search_equals_the_shifting_formulation(max_length: float) -> None:
+    rng = np.random.default_rng(5)
+    threats = rng.uniform(2, 38, size=(6, 2))
+    p = Problem.from_bounds((0, 0, 40, 40), 1.0, threats=threats, start=(0, 0), goal=(40, 40),
+                            weight=0.7)  # fmt: skip
+    g = build_graph(p, 0.0)
+    nbr = np.ascontiguousarray(g.nbr)
+    shortened = 0
+    for trial in range(40):
+        path, dirs = _random_walk(g, rng, 400)
+        if len(path) < 3:
+            continue
+        out = []
+        for fn in (local_search.local_search, _reference_local_search):
+            pp, dd = path.copy(), dirs.copy()
+            onpath = np.zeros(g.n, np.int64)
+            m = fn(pp, dd, len(pp), g.cost, g.length, nbr, p.nx, onpath, 7, max_length)
+            out.append((m, pp[:m].tolist(), dd[1:m].tolist(), onpath.tolist()))
+        assert out[0] == out[1], f"trial {trial}"
+        shortened += out[0][0] < len(path)
+    assert shortened >= 10  # the comparison is not vacuous: the searches changed paths
+
+
+def test_memo_skips_repeated_window_searches_and_keeps_the_result() -> None:
+    # a 96 x 96 open field with a few threats: the iteration-best paths repeat their segments
+    threats = np.array([[30.0, 40.0], [60.0, 55.0], [45.0, 20.0]])
+    p = Problem.from_bounds((0, 0, 95, 95), 1.0, threats=threats, start=(0, 0), goal=(95, 95),
+                            weight=0.5, safety_radius=1.0)  # fmt: skip
+    g = build_graph(p, 0.0)
+    out = run_colony(g, PlannerConfig(iterations=60), np.random.default_rng(1))
+    assert out.window_reused > 0
+    assert out.window_searches > 0
+    assert np.isfinite(out.edge_cost)
+
+
+def test_memo_entry_is_ignored_once_a_cell_of_its_box_is_newly_walked() -> None:
+    # 5 x 3 grid, axis moves only (as in test_window_reroute_...): the middle row costs 10
+    # per edge and the top row 1; with only the middle row walked there is no re-route, and
+    # the memo then skips the same search; walking the top row later (a newer block stamp)
+    # makes the search run again and take the detour.
+    nx, n = 5, 15
+    nbr = np.full((n, 8), -1, np.int32)
+    cost = np.full((n, 8), np.inf)
+    length = np.ones((n, 8))
+    for v in range(n):
+        c, r = v % nx, v // nx
+        for k, (dc, dr) in ((0, (1, 0)), (2, (0, 1)), (4, (-1, 0)), (6, (0, -1))):
+            if 0 <= c + dc < nx and 0 <= r + dr < 3:
+                nbr[v, k] = v + dc + dr * nx
+                cost[v, k] = 10.0 if r == 1 and dr == 0 else 1.0
+
+    def fresh_state():
+        p = np.zeros(8, np.int64)
+        d = np.zeros(8, np.int64)
+        p[:5] = [5, 6, 7, 8, 9]
+        onpath = np.zeros(n, np.int64)
+        onpath[p[:5]] = 2
+        return p, d, onpath
+
+    ws = (np.zeros(n, np.int64), np.zeros(1, np.int64), np.empty(n), np.empty(n, np.int64),
+          np.empty(n, np.int64), np.empty(8, np.int64), np.empty(1), np.empty(1, np.int64),
+          np.zeros(4, np.int64))  # fmt: skip
+    g = (cost, length, nbr, nx, 0.0)
+    memo = local_search.new_memo(nx, 3)
+    bwalk = memo[3]
+    seen = np.zeros(n, np.uint8)
+    seen[5:10] = 1  # the middle row only
+    bwalk[0] = 1  # walked in iteration 1
+    reroute = local_search._reroute.py_func
+    p, d, onpath = fresh_state()
+    assert reroute(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 8, 0.0, ws, memo, 1) == 5
+    assert ws[8][0] == 1 and ws[8][3] == 0  # searched, nothing found
+    p, d, onpath = fresh_state()
+    assert reroute(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 8, 0.0, ws, memo, 2) == 5
+    assert ws[8][0] == 1 and ws[8][3] == 1  # skipped by the memo
+    seen[10:15] = 1  # the top row is walked in iteration 3: the box's block gets stamp 3
+    bwalk[0] = 3
+    p, d, onpath = fresh_state()
+    m = reroute(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 8, 0.0, ws, memo, 3)
+    assert ws[8][0] == 2 and m == 7 and list(p[:7]) == [5, 10, 11, 12, 13, 14, 9]
