@@ -24,7 +24,7 @@ from antpath.scenarios.errors import (
     ScenarioError,
     safe_text,
 )
-from antpath.scenarios.io import check_outputs, is_stdout, json_text, write_json, write_text
+from antpath.scenarios.io import check_outputs, is_stdout, write_json
 from antpath.scenarios.progress import Progress
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -310,6 +310,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from antpath.scenarios.report import plan_rows, smoothing_line, tracking_rows
+    from antpath.scenarios.run_outputs import RunOutputs, write_run_outputs
     from antpath.scenarios.runner import build_scenario_graph, run_scenario
 
     scenario = _load(args)
@@ -318,18 +319,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     check_budget(scenario, snapshots=record, simulate=True)
     _check_folder(args.out, "--out")
-    rrd = args.out / f"{scenario.name}.rrd"
-    summary = args.out / f"{scenario.name}.json"
-    csv_paths = {
-        "waypoints_csv": args.out / f"{scenario.name}_waypoints.csv",
-        "trajectory_csv": args.out / f"{scenario.name}_trajectory.csv",
-        "reference_csv": args.out / f"{scenario.name}_reference.csv",
-    }
-    outputs = [("--out", rrd, False)] if record else []
-    outputs += [("--out", p, False) for p in (summary, *csv_paths.values())]
-    if args.json is not None:
-        outputs.append(("--json", args.json, True))
-    check_outputs(outputs, _inputs(scenario))
+    targets = RunOutputs.in_folder(args.out, scenario.name, record, args.json)
+    check_outputs(targets.checked(), _inputs(scenario))
     graph = build_scenario_graph(scenario)  # start/goal checks before any output exists
     _load_kernels(scenario)
     plan_bar, drive_bar = Progress("planning"), Progress("driving")
@@ -365,50 +356,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(event_rows([r.to_dict() for r in run.replanner.records]), file=say)
         for warning in run.replanner.warnings:
             print(f"warning: {warning}", file=sys.stderr)
-    # the JSON texts first: a figure that cannot be serialised fails before any file is written
-    csv_out = {
-        k: v for k, v in csv_paths.items() if k != "reference_csv" or run.smoothed is not None
-    }
-    data = run.to_dict()
-    texts = {}
-    for target in [summary, args.json]:
-        if target is None:
-            continue
-        if is_stdout(target):
-            files = {k: str(v) for k, v in csv_out.items()}
-        else:  # CSV paths relative to the JSON's own folder
-            files = {k: os.path.relpath(v, Path(target).parent) for k, v in csv_out.items()}
-        texts[target] = json_text(data | {"files": files})
-    written = []
-    if record:
-        from antpath.scenarios.recording import write_recording
-
-        write_recording(rrd, scenario, run.graph, run.plan, run.drive, smoothed=run.smoothed,
-                        replanner=run.replanner)  # fmt: skip
-        written.append(rrd)
-    from antpath.scenarios.exports import (
-        write_reference_csv,
-        write_trajectory_csv,
-        write_waypoints_csv,
-    )
-
-    csvs = {
-        "waypoints_csv": write_waypoints_csv(
-            csv_paths["waypoints_csv"], run.plan.waypoints, run.plan.nodes
-        ),
-        "trajectory_csv": write_trajectory_csv(csv_paths["trajectory_csv"], run.drive.trajectory),
-    }
-    if run.smoothed is not None:
-        csvs["reference_csv"] = write_reference_csv(
-            csv_paths["reference_csv"], run.smoothed.reference
-        )
-    written += csvs.values()
-    written += [write_text(target, text) for target, text in texts.items()]
+    written = write_run_outputs(run, targets)  # all of them, or none
     print(file=say)
     for path in written:
         print(f"wrote {_display(path)}", file=say)
-    if record:
-        print(f"open the recording with: {_rerun_command()} {_display(rrd)}", file=say)
+    if targets.recording is not None:
+        print(f"open the recording with: {_rerun_command()} {_display(targets.recording)}",
+              file=say)  # fmt: skip
     if run.status == "blocked":
         print(f"blocked: {run.reason}", file=sys.stderr)
         return EXIT_NO_PATH

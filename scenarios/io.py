@@ -7,6 +7,9 @@
   registered with :mod:`antpath._cleanup`, which removes them on a signal too).
 * :func:`check_outputs` refuses, before any work, an output that is one of the run's inputs,
   the same file as another output, a folder, or in a folder that cannot be written.
+* :func:`output_set` makes several outputs appear together: each is written under a temporary
+  name beside its target, and all are renamed onto their targets only once every one is
+  complete (a failure or a signal midway leaves none of them, and the older files untouched).
 
 Reading inputs is :func:`read_input` (re-exported from :mod:`antpath.inputs`).
 """
@@ -31,11 +34,13 @@ from antpath.inputs import InputError, read_input, read_text_input
 
 __all__ = [
     "InputError",
+    "OutputSet",
     "atomic_path",
     "check_outputs",
     "is_stdout",
     "json_ready",
     "json_text",
+    "output_set",
     "read_input",
     "read_text_input",
     "write_json",
@@ -57,13 +62,12 @@ def _special(target: Path) -> bool:
     return stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)
 
 
-@contextmanager
-def atomic_path(target: Path) -> Iterator[Path]:
-    """Yield a temporary path next to ``target``; rename it onto ``target`` on success.
+def _temporary_beside(target: Path) -> tuple[Path, Path]:
+    """``(temporary file, final target)``: a new registered file beside ``target``.
 
-    A symbolic link at ``target`` is followed (its target file is replaced, the link kept).
-    On any exception the temporary file is removed and the exception propagates, so no
-    half-written output is ever left under the target's name.
+    A symbolic link at ``target`` is followed (the final target is the file it names). The
+    temporary file has the usual permissions (``0666`` less the umask) and is registered with
+    :mod:`antpath._cleanup`, so a signal removes it.
     """
     target = Path(os.path.realpath(target)) if os.path.islink(target) else Path(target)
     target.parent.mkdir(parents=True, exist_ok=True)
@@ -78,12 +82,112 @@ def atomic_path(target: Path) -> Iterator[Path]:
         umask = os.umask(0)
         os.umask(umask)
         os.chmod(tmp, 0o666 & ~umask)  # mkstemp makes 0600; give the file the usual permissions
+    except BaseException:
+        _discard(tmp)
+        raise
+    return tmp, target
+
+
+def _discard(tmp: Path) -> None:
+    """Remove a temporary file (if it is still there) and forget it."""
+    try:
+        tmp.unlink()
+    except FileNotFoundError:
+        pass
+    finally:
+        _cleanup.unregister(tmp)
+
+
+@contextmanager
+def atomic_path(target: Path) -> Iterator[Path]:
+    """Yield a temporary path next to ``target``; rename it onto ``target`` on success.
+
+    A symbolic link at ``target`` is followed (its target file is replaced, the link kept).
+    On any exception the temporary file is removed and the exception propagates, so no
+    half-written output is ever left under the target's name.
+    """
+    tmp, target = _temporary_beside(Path(target))
+    try:
         yield tmp
         os.replace(tmp, target)
     finally:
-        if tmp.exists():
-            tmp.unlink()
-        _cleanup.unregister(tmp_name)
+        _discard(tmp)
+
+
+class OutputSet:
+    """Outputs that appear together, or not at all (see :func:`output_set`).
+
+    Regular files are written to temporary files beside their targets (:meth:`path`,
+    :meth:`text`); standard output, character devices and FIFOs cannot be replaced atomically,
+    so their texts are kept and written in place after the files are renamed.
+    """
+
+    def __init__(self) -> None:
+        self._files: list[tuple[Path, Path, Path]] = []  # (temporary, final, as named)
+        self._special: list[tuple[Path | str, str]] = []
+        #: The targets written by :meth:`commit`, as named.
+        self.written: list[Path] = []
+
+    def path(self, target: Path | str) -> Path:
+        """A temporary file to write ``target``'s contents to (renamed onto it by
+        :meth:`commit`)."""
+        tmp, final = _temporary_beside(Path(target))
+        self._files.append((tmp, final, Path(target)))
+        return tmp
+
+    def text(self, target: Path | str, text: str) -> None:
+        """Write ``text`` (UTF-8) to ``target``: ``-``, a device or FIFO at :meth:`commit`,
+        else to a temporary file now."""
+        if is_stdout(target) or _special(Path(target)):
+            self._special.append((target, text))
+            return
+        self.path(target).write_text(text, encoding="utf-8")
+
+    def commit(self) -> list[Path]:
+        """Rename every temporary file onto its target, then write the in-place outputs.
+
+        The renames run with the handled signals held, so a Ctrl-C cannot stop them midway.
+        Should a rename itself fail (it stays within one folder, so only a broken file system
+        makes it fail), the files not yet renamed are removed and the error propagates.
+
+        Returns
+        -------
+        list of pathlib.Path
+            The targets as named, files first, in the order they were added.
+        """
+        with _cleanup.signals_held():
+            while self._files:
+                tmp, final, named = self._files[0]
+                os.replace(tmp, final)
+                _cleanup.unregister(tmp)
+                self.written.append(named)
+                self._files.pop(0)
+        while self._special:
+            target, text = self._special.pop(0)
+            self.written.append(write_text(target, text))
+        return list(self.written)
+
+    def discard(self) -> None:
+        """Remove every temporary file not yet renamed (nothing reaches a target)."""
+        for tmp, _, _ in self._files:
+            _discard(tmp)
+        self._files = []
+        self._special = []
+
+
+@contextmanager
+def output_set() -> Iterator[OutputSet]:
+    """An :class:`OutputSet` whose outputs are all committed when the block succeeds.
+
+    On any exception (a failed write, ``KeyboardInterrupt``) every temporary file is removed
+    and no target is touched; the exception propagates.
+    """
+    outputs = OutputSet()
+    try:
+        yield outputs
+        outputs.commit()
+    finally:
+        outputs.discard()  # nothing left after a commit
 
 
 def _write_special(target: Path, data: bytes) -> None:

@@ -132,6 +132,7 @@ def write_recording(
     app_id: str = "antpath",
     max_pheromone_bytes: int = 24 * 1024**2,
     stall_s: float = 20.0,
+    shown_as: Path | str | None = None,
 ) -> Path:
     """Write a run to one ``.rrd`` file, atomically.
 
@@ -164,6 +165,9 @@ def write_recording(
     stall_s : float
         Seconds without the file growing after which the write is abandoned (rerun's sink
         does not report a full disk; see :func:`_run_with_stall_limit`).
+    shown_as : pathlib.Path or str, optional
+        The file name messages give (``path`` is then a temporary file of an output set,
+        :func:`scenarios.io.output_set`); default ``path``.
 
     Returns
     -------
@@ -179,6 +183,7 @@ def write_recording(
         ``path`` is kept).
     """
     path = Path(path)
+    shown = Path(shown_as) if shown_as is not None else path
     with atomic_path(path) as tmp:
         error: list[BaseException] = []
         sink_error: list[BaseException] = []
@@ -213,15 +218,15 @@ def write_recording(
             finally:
                 rec.disconnect()  # writes the footer
 
-        _run_with_stall_limit(work, tmp, stall_s, path)
+        _run_with_stall_limit(work, tmp, stall_s, shown)
         if error:
             raise error[0]
         if sink_error:
             raise RecordingError(
-                f"{path}: rerun could not write the recording ({sink_error[0]}); nothing was "
+                f"{shown}: rerun could not write the recording ({sink_error[0]}); nothing was "
                 "written"
             ) from None
-        verify_recording(tmp, path)
+        verify_recording(tmp, shown)
     return path
 
 

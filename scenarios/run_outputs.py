@@ -1,0 +1,103 @@
+"""The outputs of ``antpath run``: JSON summary, ``.rrd`` recording and three CSVs, as a set.
+
+Every file is written under a temporary name in its folder and all are renamed onto their
+names only once every one is complete (:func:`scenarios.io.output_set`): a failed write, a
+full disk or a Ctrl-C midway leaves none of the new files (and any older ones untouched),
+never a recording without its JSON or a JSON naming CSVs that are not there. ``--json -``
+(standard output), a device or a FIFO is written after the files.
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from antpath.scenarios.io import is_stdout, json_text, output_set
+
+
+@dataclass(frozen=True)
+class RunOutputs:
+    """Where one run's outputs go.
+
+    Attributes
+    ----------
+    summary : pathlib.Path
+        ``<out>/<name>.json``.
+    recording : pathlib.Path or None
+        ``<out>/<name>.rrd``; None with ``--no-record``.
+    csvs : dict of str to pathlib.Path
+        ``waypoints_csv``, ``trajectory_csv`` and ``reference_csv`` (the JSON ``files`` keys).
+    json : pathlib.Path or None
+        The ``--json`` target (``-``: standard output).
+    """
+
+    summary: Path
+    recording: Path | None
+    csvs: dict[str, Path]
+    json: Path | None = None
+
+    @classmethod
+    def in_folder(cls, out: Path, name: str, record: bool, json: Path | None) -> RunOutputs:
+        """The outputs of scenario ``name`` in folder ``out``."""
+        csvs = {k: out / f"{name}_{k.removesuffix('_csv')}.csv"
+                for k in ("waypoints_csv", "trajectory_csv", "reference_csv")}  # fmt: skip
+        return cls(out / f"{name}.json", out / f"{name}.rrd" if record else None, csvs, json)
+
+    def checked(self) -> list[tuple[str, Path, bool]]:
+        """``(option, path, special_ok)`` of every output (:func:`scenarios.io.check_outputs`)."""
+        out = [("--out", self.recording, False)] if self.recording is not None else []
+        out += [("--out", p, False) for p in (self.summary, *self.csvs.values())]
+        if self.json is not None:
+            out.append(("--json", self.json, True))
+        return out
+
+
+def write_run_outputs(run: Any, targets: RunOutputs) -> list[Path]:
+    """Write a solved run's outputs as one set (module docstring).
+
+    Parameters
+    ----------
+    run : RunResult
+        A run whose plan has a path (and so a drive).
+    targets : RunOutputs
+
+    Returns
+    -------
+    list of pathlib.Path
+        The outputs written: recording, CSVs, JSON summary, ``--json``.
+    """
+    from antpath.scenarios.exports import (
+        write_reference_csv,
+        write_trajectory_csv,
+        write_waypoints_csv,
+    )
+
+    smoothed = run.smoothed is not None
+    csvs = {k: v for k, v in targets.csvs.items() if k != "reference_csv" or smoothed}
+    # the JSON texts first: a figure that cannot be serialised fails before any file is written
+    data = run.to_dict()
+    texts = {}
+    for target in (targets.summary, targets.json):
+        if target is None:
+            continue
+        if is_stdout(target):
+            files = {k: str(v) for k, v in csvs.items()}
+        else:  # CSV paths relative to the JSON's own folder
+            files = {k: os.path.relpath(v, Path(target).parent) for k, v in csvs.items()}
+        texts[target] = json_text(data | {"files": files})
+    with output_set() as outputs:
+        if targets.recording is not None:
+            from antpath.scenarios.recording import write_recording
+
+            write_recording(outputs.path(targets.recording), run.scenario, run.graph, run.plan,
+                            run.drive, smoothed=run.smoothed, replanner=run.replanner,
+                            shown_as=targets.recording)  # fmt: skip
+        write_waypoints_csv(outputs.path(csvs["waypoints_csv"]), run.plan.waypoints, run.plan.nodes)
+        write_trajectory_csv(outputs.path(csvs["trajectory_csv"]), run.drive.trajectory)
+        if smoothed:
+            write_reference_csv(outputs.path(csvs["reference_csv"]), run.smoothed.reference)
+        for target, text in texts.items():
+            outputs.text(target, text)
+    return outputs.written

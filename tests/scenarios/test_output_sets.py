@@ -1,0 +1,83 @@
+"""Outputs that appear together: ``antpath run``'s set, ``antpath figures``' checks and set.
+
+A failure (or a Ctrl-C) while the outputs are written leaves none of the new files and the
+older ones untouched; ``antpath figures`` refuses unusable outputs before any work.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import pytest
+from antpath.scenarios.cli import main
+from hostile import no_temp_files, scenario_file
+
+OUTPUTS = ("t.json", "t.rrd", "t_waypoints.csv", "t_trajectory.csv", "t_reference.csv")
+
+
+def _fail(exc: BaseException):
+    def writer(*args, **kwargs):
+        raise exc
+
+    return writer
+
+
+@pytest.mark.parametrize(
+    ("writer", "exc", "code"),
+    [
+        ("write_trajectory_csv", OSError(28, "No space left on device"), 1),
+        ("write_reference_csv", OSError(28, "No space left on device"), 1),
+        ("write_reference_csv", KeyboardInterrupt(), 130),
+    ],
+    ids=["trajectory-csv-full-disk", "reference-csv-full-disk", "ctrl-c-at-the-last-csv"],
+)
+def test_a_failure_while_writing_leaves_no_half_set(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys, writer: str, exc, code: int
+) -> None:
+    import antpath.scenarios.exports as exports
+
+    path = scenario_file(tmp_path)
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "t.json").write_text("an older run")  # the older set is kept as it was
+    monkeypatch.setattr(exports, writer, _fail(exc))
+    assert main(["run", str(path), "--out", str(out)]) == code
+    assert sorted(p.name for p in out.iterdir()) == ["t.json"]
+    assert (out / "t.json").read_text() == "an older run"
+    assert no_temp_files(out)
+    assert "wrote" not in capsys.readouterr().out
+
+
+def test_run_writes_the_whole_set_and_json_to_stdout(tmp_path: Path, capsys) -> None:
+    path = scenario_file(tmp_path)
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out), "--json", "-"]) == 0
+    captured = capsys.readouterr()
+    data = json.loads(captured.out)  # stdout holds the JSON alone
+    assert sorted(p.name for p in out.iterdir()) == sorted(OUTPUTS)
+    assert no_temp_files(out)
+    for name in data["files"].values():
+        assert Path(name).is_file()
+    assert json.loads((out / "t.json").read_text())["plan"] == data["plan"]
+    assert "wrote standard output" in captured.err
+
+
+def test_output_set_commits_all_or_nothing(tmp_path: Path) -> None:
+    from antpath.scenarios.io import output_set
+
+    (tmp_path / "b.txt").write_text("old")
+    with pytest.raises(RuntimeError), output_set() as outputs:
+        outputs.text(tmp_path / "a.txt", "new a")
+        outputs.path(tmp_path / "b.txt").write_text("new b")
+        raise RuntimeError("a later output failed")
+    assert sorted(os.listdir(tmp_path)) == ["b.txt"]
+    assert (tmp_path / "b.txt").read_text() == "old"
+    with output_set() as outputs:
+        outputs.text(tmp_path / "a.txt", "new a")
+        outputs.path(tmp_path / "b.txt").write_text("new b")
+        assert sorted(os.listdir(tmp_path)) != ["a.txt", "b.txt"]  # not before the end
+    assert outputs.written == [tmp_path / "a.txt", tmp_path / "b.txt"]
+    assert [(tmp_path / n).read_text() for n in ("a.txt", "b.txt")] == ["new a", "new b"]
+    assert no_temp_files(tmp_path)
