@@ -22,6 +22,7 @@ from antpath.scenarios.errors import (
     EXIT_NO_PATH,
     EXIT_REGRESSION,
     ScenarioError,
+    from_override,
     safe_text,
 )
 from antpath.scenarios.io import check_outputs, is_stdout, write_json
@@ -487,7 +488,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return COMMANDS[args.command](args)
-    except ScenarioError as exc:
+    except ScenarioError as exc:  # checks after loading (budget, start, goal) may be --set's
+        exc = from_override(exc, getattr(args, "overrides", ()))
         print(f"antpath: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except BrokenPipeError:  # e.g. `antpath plan x | head -1`: the reader left

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 #: Exit codes of the ``antpath`` command: bad input, no path found, a baseline regressed.
 EXIT_BAD_INPUT = 2
 EXIT_NO_PATH = 3
@@ -38,3 +40,42 @@ class ScenarioError(ValueError):
         self.message = message
         where = f"{source}: {key}" if key else source
         super().__init__(safe_text(f"{where}: {message}"))
+
+
+def _covers(set_key: str, error_key: str) -> bool:
+    """True when an error about ``error_key`` is about the value ``--set set_key=...`` gave:
+    the key itself, a key or entry inside it (``events[0].time`` for ``events``), or the
+    table it would create (``foo`` for ``foo.bar``)."""
+    return (
+        error_key == set_key
+        or error_key.startswith((set_key + ".", set_key + "["))
+        or set_key.startswith(error_key + ".")
+    )
+
+
+def from_override(exc: ScenarioError, overrides: Sequence[str]) -> ScenarioError:
+    """``exc`` named against ``--set`` when the key at fault is one an override gave.
+
+    A scenario's values are checked after the ``--set key=value`` overrides are applied, so
+    an error naming the scenario file may really be about a value typed on the command
+    line; it is then reported as ``--set: <key>: <what is allowed>``.
+
+    Parameters
+    ----------
+    exc : ScenarioError
+        An error naming a scenario file (errors naming an option are returned as they are).
+    overrides : sequence of str
+        The ``key=value`` strings applied.
+
+    Returns
+    -------
+    ScenarioError
+        ``exc`` itself, or a new error with source ``--set``.
+    """
+    if not exc.key or exc.source.startswith("--"):
+        return exc
+    for item in overrides:
+        key = item.split("=", 1)[0].strip()
+        if key and _covers(key, exc.key):
+            return ScenarioError("--set", exc.key, exc.message)
+    return exc

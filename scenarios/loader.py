@@ -24,7 +24,7 @@ from antpath.planner import ConfigError, MapFormatError, PlannerConfig, Problem
 from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
 from antpath.planner.problem import max_nodes
 from antpath.scenarios.catalog import DATA_DIR, bundled
-from antpath.scenarios.errors import ScenarioError, safe_text
+from antpath.scenarios.errors import ScenarioError, from_override, safe_text
 from antpath.scenarios.events import EventConfig, ReplanConfig, parse_events
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
@@ -414,6 +414,18 @@ def scenario_from_text(
         if isinstance(seed, int | np.integer) and not 0 <= seed < 2**63:
             raise ScenarioError("--seed", "", f"must be an integer in [0, 2**63), got {seed!r}")
         data["seed"] = seed
+    try:
+        return _validated(data, path, files)
+    except ScenarioError as exc:  # a value typed after --set is named against --set
+        named = from_override(exc, overrides)
+        if named is exc:
+            raise
+        raise named from None
+
+
+def _validated(data: dict[str, Any], path: Path, files: Mapping[str, bytes] | None) -> Scenario:
+    """The scenario of parsed (and overridden) TOML ``data`` (see :func:`scenario_from_text`)."""
+    src = safe_text(str(path))
     check_keys(data, TOP_LEVEL, "", src)
     if "map" not in data:
         raise ScenarioError(

@@ -187,7 +187,7 @@ def test_cli_bad_input_exit_code_and_no_output(
     assert main(argv) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1
-    assert "planner.rho" in err[0] and str(path) in err[0]
+    assert err[0].startswith("antpath: error: --set: planner.rho: must be in (0, 1)")
     assert "Traceback" not in err[0]
     assert not out.exists() or not any(out.iterdir())
 

@@ -1,0 +1,66 @@
+"""A bad ``--set key=value`` is reported against ``--set``, not against the scenario file.
+
+The scenario's values are checked after the overrides are applied; the message must say the
+value came from the command line (option and key, what is allowed), exit 2, no traceback.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from antpath.scenarios.cli import main
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.loader import load_scenario
+from hostile import assert_clean, scenario_file
+from test_bad_input import BASE
+
+from antpath import load_scenario as api_load
+
+
+@pytest.mark.parametrize(
+    ("item", "line"),
+    [
+        ("planner.ants=abc", "--set: planner.ants: must be an integer, got 'abc'"),
+        ("cost.weight=2", "--set: cost.weight: must be in [0, 1], got 2.0"),
+        ("planner.ants=0", "--set: planner.ants: must be an integer >= 1, got 0"),
+        ("planner.nope=1", "--set: planner.nope: unknown key; allowed keys: algorithm, ants"),
+        ("foo.bar=1", "--set: foo: unknown key"),
+        ("events=3", "--set: events: must be an array of tables"),
+        ("map.grid=0.7", "--set: map.grid: G = 0.7 m does not divide map.bounds"),
+        # checked after loading: the budget, before any work
+        ("planner.iterations=2000000000", "--set: planner.iterations: would need about"),
+        ("planner.ants=1000000000", "--set: planner.ants: 1,000,000,000 ants x 5 iterations"),
+    ],
+)
+def test_a_bad_set_value_names_the_option_and_key(tmp_path: Path, capsys, item, line) -> None:
+    path = scenario_file(tmp_path)
+    code = main(["plan", str(path), "--set", item])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and "Traceback" not in err
+    assert len(err.splitlines()) == 1 and err.startswith(f"antpath: error: {line}"), err
+    assert str(path) not in err
+
+
+def test_a_bad_value_in_the_file_still_names_the_file(tmp_path: Path, capsys) -> None:
+    path = scenario_file(tmp_path, BASE.replace("weight = 0.5", "weight = 3"))
+    assert main(["plan", str(path), "--set", "planner.ants=8"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"antpath: error: {path}: cost.weight: must be in [0, 1], got 3.0"
+
+
+def test_the_api_and_the_loader_name_set_too() -> None:
+    with pytest.raises(ScenarioError, match=r"^--set: cost\.weight: must be in \[0, 1\]") as e:
+        api_load("paper_table1", overrides=["cost.weight=2"])
+    assert (e.value.source, e.value.key) == ("--set", "cost.weight")
+    with pytest.raises(ScenarioError, match=r"^--set: events\[0\]\.time: must be >= 0 s"):
+        load_scenario("paper_table1_new_threat", ["events=[{time = -1, remove_threat = 0}]"])
+
+
+def test_run_names_set_in_a_child_process(tmp_path: Path) -> None:
+    from hostile import antpath
+
+    path = scenario_file(tmp_path)
+    proc = antpath(tmp_path, "run", path.name, "--out", "out", "--set", "planner.ants=abc")
+    assert_clean(proc, 2, "antpath: error: --set: planner.ants: must be an integer, got 'abc'")
+    assert not (tmp_path / "out").exists()
