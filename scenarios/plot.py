@@ -172,7 +172,7 @@ def plot_plan(
     Parameters
     ----------
     scenario : Scenario
-        For the title.
+        For the title, and its ``[[events]]`` (:func:`scenarios.plot_events.draw_events`).
     graph : Graph
     plan, exact : PlanResult
         The planner's result and Dijkstra's on the same graph.
@@ -194,7 +194,10 @@ def plot_plan(
     fig = Figure(figsize=(width, height), layout="constrained")
     ax = fig.subplots()
     im = draw_map(ax, graph, scenario)
-    draw_paths(ax, plan, exact, f"plan ({plan.algorithm}), {len(plan.waypoints)} waypoints")
+    from antpath.scenarios.plot_events import draw_events
+
+    before = " before the events" if draw_events(ax, scenario) else ""
+    draw_paths(ax, plan, exact, f"plan{before} ({plan.algorithm}), {len(plan.waypoints)} waypoints")
     if smoothed is not None:
         ref = smoothed.reference
         ax.plot(ref.x, ref.y, "-", color=REFERENCE_COLOUR, lw=1.4, zorder=4.5,
