@@ -395,13 +395,14 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 
 def _cmd_figures(args: argparse.Namespace) -> int:
-    from antpath.scenarios.figures import write_figures
+    from antpath.scenarios.figures import FIGURE_FILES, write_figures
     from antpath.scenarios.loader import load_scenario
 
     if args.seeds < 1:
         raise ScenarioError("--seeds", "", f"must be >= 1, got {args.seeds}")
     scenario = load_scenario(args.scenario, args.overrides)
-    _check_folder(args.out, "--out")
+    _check_folder(args.out, "--out")  # then every file, before any work (as `antpath run`)
+    check_outputs([("--out", args.out / n, False) for n in FIGURE_FILES], _inputs(scenario))
     bar = Progress("figures")
     try:
         paths = write_figures(args.out, seeds=args.seeds, progress=bar, scenario=scenario)

@@ -44,6 +44,8 @@ CONVERGENCE = {
 VARIANTS: dict[str, dict[str, Any]] = {"no-limit": {"max_nodes": 0}}
 #: Matplotlib resolution of the PNGs, dots per inch.
 DPI = 150
+#: The files :func:`write_figures` writes into its folder (Fig. 3 only with ``tracking``).
+FIGURE_FILES = ("fig1_tracks.png", "fig2_convergence.png", "fig3_tracking.png")
 
 
 def _percent(gap: float) -> str:
@@ -224,10 +226,8 @@ def plot_tracking(
 
 
 def _save(fig: Figure, path: Path) -> Path:
-    from antpath.scenarios.io import atomic_path
-
-    with atomic_path(path) as tmp:
-        fig.savefig(tmp, dpi=DPI, format="png")
+    """Write ``fig`` as PNG to ``path`` (a temporary file of an output set)."""
+    fig.savefig(path, dpi=DPI, format="png")
     return path
 
 
@@ -294,11 +294,12 @@ def write_figures(
     Returns
     -------
     list of pathlib.Path
-        ``fig1_tracks.png``, ``fig2_convergence.png`` and, with ``tracking``,
-        ``fig3_tracking.png``.
+        ``fig1_tracks.png``, ``fig2_convergence.png`` and, with ``tracking`` (and a path to
+        drive), ``fig3_tracking.png`` (:data:`FIGURE_FILES`). They appear together, once all
+        are drawn (:func:`scenarios.io.output_set`): a failure leaves none of them.
     """
+    from antpath.scenarios.io import output_set
     from antpath.scenarios.loader import Scenario, load_scenario, with_planner
-    from antpath.scenarios.runner import build_scenario_graph, plan_scenario
 
     if seeds < 1:
         raise ValueError(f"seeds must be >= 1, got {seeds!r}")
@@ -316,8 +317,28 @@ def write_figures(
         if progress is not None:
             progress(done, total)
 
+    with output_set() as outputs:
+        _write_all(outputs, out, sc, seeds, weights, algorithms, tracking, tick)
+    return outputs.written
+
+
+def _write_all(
+    outputs: Any,
+    out: Path,
+    sc: Any,
+    seeds: int,
+    weights: Sequence[float],
+    algorithms: Sequence[str],
+    tracking: bool,
+    tick: Callable[[], None],
+) -> None:
+    """Draw the figures of :func:`write_figures` into temporary files of ``outputs``."""
+    from antpath.scenarios.loader import with_planner
+    from antpath.scenarios.runner import build_scenario_graph, plan_scenario
+
+    fig1, fig2, fig3 = (out / name for name in FIGURE_FILES)
     runs = fig1_runs(sc, weights, tick)
-    paths = [_save(plot_tracks(sc, runs), out / "fig1_tracks.png")]
+    _save(plot_tracks(sc, runs), outputs.path(fig1))
 
     graph = build_scenario_graph(sc)
     curves: dict[str, NDArray[np.float64]] = {}
@@ -336,7 +357,7 @@ def write_figures(
         curves[name], arrival[name] = np.vstack(rows), np.vstack(arr)
     title = f"{sc.name}, k = {sc.cost.weight:g}, {sc.planner.ants} ants"
     fig = plot_convergence(curves, optimum, title, arrival)
-    paths.append(_save(fig, out / "fig2_convergence.png"))
+    _save(fig, outputs.path(fig2))
 
     if tracking:
         from antpath.scenarios.runner import run_scenario
@@ -351,5 +372,4 @@ def write_figures(
                 run.drive.metrics.to_dict(),
                 f"{sc.name}, {run.plan.algorithm} plan",
             )
-            paths.append(_save(fig, out / "fig3_tracking.png"))
-    return paths
+            _save(fig, outputs.path(fig3))

@@ -81,3 +81,57 @@ def test_output_set_commits_all_or_nothing(tmp_path: Path) -> None:
     assert outputs.written == [tmp_path / "a.txt", tmp_path / "b.txt"]
     assert [(tmp_path / n).read_text() for n in ("a.txt", "b.txt")] == ["new a", "new b"]
     assert no_temp_files(tmp_path)
+
+
+# ---- antpath figures: outputs checked before any work ---------------------------------
+
+
+@pytest.fixture
+def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Planning fails the test: the outputs must be refused before any work."""
+    import antpath.scenarios.runner as runner
+
+    def plan(*args, **kwargs):
+        raise AssertionError("planned before the outputs were checked")
+
+    monkeypatch.setattr(runner, "plan_scenario", plan)
+
+
+@pytest.mark.parametrize("bad", ["folder", "fifo", "scenario"])
+def test_figures_refuses_unusable_outputs_before_any_work(
+    tmp_path: Path, capsys, no_work: None, bad: str
+) -> None:
+    out = tmp_path / "figs"
+    out.mkdir()
+    scenario = scenario_file(tmp_path)
+    target = out / {"folder": "fig2_convergence.png", "fifo": "fig3_tracking.png",
+                    "scenario": "fig1_tracks.png"}[bad]  # fmt: skip
+    if bad == "folder":
+        target.mkdir()
+    elif bad == "fifo":
+        os.mkfifo(target)
+    else:
+        scenario = scenario_file(out, name=target.name)
+    args = ["figures", str(scenario), "--seeds", "1", "--out", str(out)]
+    assert main(args) == 2
+    err = capsys.readouterr().err.strip()
+    why = {"folder": "is a folder", "fifo": "is a device or FIFO", "scenario": "scenario file"}
+    assert err.startswith(f"antpath: error: --out: {target}") and why[bad] in err, err
+    assert len(err.splitlines()) == 1
+
+
+def test_figures_refuses_an_out_that_is_a_file(tmp_path: Path, capsys, no_work: None) -> None:
+    (tmp_path / "figs").write_text("not a folder")
+    path = scenario_file(tmp_path)
+    assert main(["figures", str(path), "--out", str(tmp_path / "figs")]) == 2
+    assert "--out" in capsys.readouterr().err
+
+
+def test_figures_appear_together(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import antpath.scenarios.figures as figures
+
+    path = scenario_file(tmp_path)
+    out = tmp_path / "figs"
+    monkeypatch.setattr(figures, "plot_tracking", _fail(OSError(28, "No space left on device")))
+    assert main(["figures", str(path), "--seeds", "1", "--out", str(out)]) == 1
+    assert list(out.iterdir()) == []  # Fig. 1 and 2 were drawn, but none appears alone
