@@ -17,12 +17,16 @@
 :func:`check_budget` refuses the scenario with :class:`ScenarioError` (exit 2) when the
 memory or one kind of work is over its limit, naming the key to change, the estimate and the
 limit. It is called by the runner before it builds the graph and again, with the planned
-path's length, before the drive.
+path's length, before the drive. A check is made once per scenario: when a check that asks
+for at least as much (snapshots, a drive, a path at least as long) has already passed for
+the same :class:`Scenario` object, its estimate is returned without estimating again (the
+command line, the graph, the plan and the run each ask before their own work).
 """
 
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass, field
 
 from antpath.planner.problem import BYTES_PER_NODE, MAX_MEMORY_BYTES
@@ -180,6 +184,30 @@ def _grid_advice(scenario: Scenario) -> tuple[str, str]:
     return "map.grid", "use a larger map.grid or smaller map.bounds"
 
 
+#: Per scenario, the checks that passed: ``(snapshots, simulate, path m) -> Estimate``.
+_PASSED: weakref.WeakKeyDictionary[Scenario, dict[tuple[bool, bool, float], Estimate]] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _drive_length(scenario: Scenario, simulate: bool, path_length: float | None) -> float:
+    """The path length a check assumes, m (0 without a drive)."""
+    if not simulate:
+        return 0.0
+    if path_length is not None:
+        return float(path_length)
+    (x0, y0), (x1, y1) = scenario.map.start, scenario.map.goal
+    return math.hypot(x1 - x0, y1 - y0)
+
+
+def _passed(scenario: Scenario, snapshots: bool, simulate: bool, length: float) -> Estimate | None:
+    """The estimate of a passed check of ``scenario`` that asked for at least as much."""
+    for (snap, sim, path_m), est in _PASSED.get(scenario, {}).items():
+        if snap >= snapshots and sim >= simulate and (not simulate or path_m >= length):
+            return est
+    return None
+
+
 def check_budget(
     scenario: Scenario,
     *,
@@ -194,13 +222,27 @@ def check_budget(
     Returns
     -------
     Estimate
-        The estimate, when within the limits.
+        The estimate, when within the limits (that of an earlier passed check of the same
+        scenario asking for at least as much, when there is one: the module docstring).
 
     Raises
     ------
     ScenarioError
         Naming the key to change, the estimate and the limit (one line).
     """
+    length = _drive_length(scenario, simulate, path_length)
+    known = _passed(scenario, snapshots, simulate, length)
+    if known is not None:
+        return known
+    est = _check(scenario, snapshots, simulate, path_length)
+    _PASSED.setdefault(scenario, {})[(snapshots, simulate, length)] = est
+    return est
+
+
+def _check(
+    scenario: Scenario, snapshots: bool, simulate: bool, path_length: float | None
+) -> Estimate:
+    """The estimate of :func:`check_budget`, refused when over a limit."""
     est = estimate(scenario, snapshots=snapshots, simulate=simulate, path_length=path_length)
     src = str(scenario.source)
     p = scenario.planner
