@@ -115,3 +115,14 @@ def read_text_input(path: str | Path, limit: int, what: str = "input file") -> s
         raise InputError(
             f"{path}: the {what} is not UTF-8 text (byte {exc.start} is 0x{data[exc.start]:02x})"
         ) from None
+
+
+def rebased(root: str | Path, name: str | Path) -> Path:
+    """Where the absolute path ``name`` lies when the folder ``root`` stands for ``/``.
+
+    Files shipped to a machine that does not share this one's (a sweep's remote worker, see
+    :func:`scenarios.loader.materialise`) are written there below a temporary folder; an
+    absolute path a scenario or a map YAML names is then read below it. ``name`` is
+    normalised first (``/a/../b`` is ``/b``), so the result never leaves ``root``.
+    """
+    return Path(root).joinpath(*Path(os.path.normpath(name)).parts[1:])

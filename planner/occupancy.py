@@ -110,7 +110,9 @@ def map_format(path: str | Path) -> str:
     return FORMATS[suffix]
 
 
-def load_occupancy(path: str | Path, max_cells: int | None = None) -> OccupancyMap:
+def load_occupancy(
+    path: str | Path, max_cells: int | None = None, root: str | Path | None = None
+) -> OccupancyMap:
     """Read a map file of any supported format (see the module docstring).
 
     Parameters
@@ -120,6 +122,9 @@ def load_occupancy(path: str | Path, max_cells: int | None = None) -> OccupancyM
     max_cells : int, optional
         Largest number of cells of a Moving AI map, checked from its header before the rows
         are parsed (images have their own pixel limit, checked before decoding).
+    root : str or pathlib.Path, optional
+        A folder that stands for ``/``: an absolute image path in a map YAML is read below it
+        (maps shipped to a machine without this one's files; :func:`antpath.inputs.rebased`).
 
     Raises
     ------
@@ -135,7 +140,7 @@ def load_occupancy(path: str | Path, max_cells: int | None = None) -> OccupancyM
     if kind == "ros":
         from antpath.planner.rosmap import load_ros_map
 
-        return load_ros_map(path)
+        return load_ros_map(path, root=root)
     from antpath.planner.imagemap import load_image_map
 
     return load_image_map(path)

@@ -29,7 +29,7 @@ from antpath.planner.imagemap import occupancy_probability, read_grey
 from antpath.planner.occupancy import OccupancyMap
 from numpy.typing import NDArray
 
-from antpath.inputs import InputError, read_input
+from antpath.inputs import InputError, read_input, rebased
 
 #: Largest YAML file read, bytes.
 MAX_YAML_BYTES = 1024**2
@@ -144,8 +144,16 @@ def classify(
     return blocked, ~blocked & ~free
 
 
-def load_ros_map(path: str | Path) -> OccupancyMap:
+def load_ros_map(path: str | Path, root: str | Path | None = None) -> OccupancyMap:
     """Read a map_server YAML and its image.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The YAML; a relative ``image`` is read from its folder.
+    root : str or pathlib.Path, optional
+        A folder that stands for ``/``: an absolute ``image`` is read below it
+        (:func:`antpath.inputs.rebased`; maps shipped to a machine without this one's files).
 
     Returns
     -------
@@ -175,7 +183,11 @@ def load_ros_map(path: str | Path) -> OccupancyMap:
         where = f" at line {line + 1}" if line is not None else ""
         raise MapFormatError(f"{src}: invalid YAML{where}") from None
     m = parse_meta(meta, src)
-    image = (path.parent / m["image"]).resolve()
+    name = Path(m["image"])
+    image = path.parent / name
+    if root is not None and name.is_absolute():
+        image = rebased(root, name)
+    image = image.resolve()
     if image.suffix.lower() not in (".pgm", ".png"):
         raise MapFormatError(f"{src}: image: {m['image']!r} must be a .pgm or .png file")
     try:

@@ -31,7 +31,7 @@ from antpath.sim.config import FaultConfig, RobotConfig
 from antpath.sim.sensing import SensingConfig
 from numpy.typing import NDArray
 
-from antpath.inputs import MAX_SCENARIO_BYTES, InputError, read_text_input
+from antpath.inputs import MAX_SCENARIO_BYTES, InputError, read_text_input, rebased
 
 #: ``map.unknown`` values: how map cells of unknown occupancy are planned.
 UNKNOWN = ("blocked", "free")
@@ -443,7 +443,8 @@ def _validated(data: dict[str, Any], path: Path, files: Mapping[str, bytes] | No
     occ, lattice, map_path = None, None, None
     if m.occupancy is not None and files is not None:
         with tempfile.TemporaryDirectory(prefix="antpath-task-") as tmp:
-            occ, lattice = _occupancy(m, path, materialise(Path(tmp), files))
+            base = materialise(Path(tmp), files)
+            occ, lattice = _occupancy(m, path, base, root=Path(tmp) / SHIPPED_ROOT)
     elif m.occupancy is not None:
         map_path = path.parent / m.occupancy
         occ, lattice = _occupancy(m, path, path.parent)
@@ -492,26 +493,36 @@ def _check_divides(bounds: tuple[float, float, float, float], grid: float, src: 
     )
 
 
+#: Folder below a task's temporary folder that stands for ``/``: absolute paths a scenario or
+#: a map YAML names are written (and read) below it (:func:`antpath.inputs.rebased`).
+SHIPPED_ROOT = "root"
+
+
 def materialise(folder: Path, files: Mapping[str, bytes]) -> Path:
-    """Write files given by paths relative to a scenario's folder below ``folder``.
+    """Write files given by paths relative to a scenario's folder (or absolute) below ``folder``.
 
     Parameters
     ----------
     folder : pathlib.Path
         An empty temporary folder.
     files : mapping of str to bytes
-        File contents by path relative to the scenario's folder (``../maps/x.map`` too).
+        File contents by path relative to the scenario's folder (``../maps/x.map`` too), or
+        by absolute path: those go below ``folder / SHIPPED_ROOT``, which stands for ``/``.
 
     Returns
     -------
     pathlib.Path
         The folder that stands for the scenario's own: every relative path resolves below
-        ``folder``.
+        ``folder`` (and never into ``folder / SHIPPED_ROOT``).
     """
-    ups = max((Path(rel).parts.count("..") for rel in files), default=0)
+    relative = [rel for rel in files if not Path(rel).is_absolute()]
+    ups = max((Path(rel).parts.count("..") for rel in relative), default=0)
     base = folder.joinpath(*(["s"] * (ups + 1)))
     for rel, content in files.items():
-        target = (base / rel).resolve()
+        if Path(rel).is_absolute():
+            target = rebased(folder / SHIPPED_ROOT, rel).resolve()
+        else:
+            target = (base / rel).resolve()
         if folder.resolve() not in target.parents:
             raise ScenarioError(rel, "map.occupancy", "a shipped file must stay below its folder")
         target.parent.mkdir(parents=True, exist_ok=True)
@@ -519,13 +530,20 @@ def materialise(folder: Path, files: Mapping[str, bytes]) -> Path:
     return base
 
 
-def _occupancy(m: MapConfig, path: Path, folder: Path) -> tuple[OccupancyMap, NodeGrid]:
-    """Read ``map.occupancy`` (any format, relative to ``folder``) onto the ``map.grid`` lattice."""
+def _occupancy(
+    m: MapConfig, path: Path, folder: Path, root: Path | None = None
+) -> tuple[OccupancyMap, NodeGrid]:
+    """Read ``map.occupancy`` (any format, relative to ``folder``) onto the ``map.grid`` lattice.
+
+    With ``root`` (shipped files, :func:`materialise`), absolute paths are read below it.
+    """
     src = safe_text(str(path))
     assert m.occupancy is not None
     map_path = folder / m.occupancy
+    if root is not None and Path(m.occupancy).is_absolute():
+        map_path = rebased(root, m.occupancy)
     try:
-        occ = load_occupancy(map_path, max_cells=max_nodes())
+        occ = load_occupancy(map_path, max_cells=max_nodes(), root=root)
     except (MapFormatError, ValueError) as exc:
         raise ScenarioError(src, "map.occupancy", safe_text(str(exc))) from None
     if occ.kind == "ros":

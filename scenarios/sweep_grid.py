@@ -247,7 +247,8 @@ def referenced_files(folder: Path, occupancy: str) -> list[str]:
     Returns
     -------
     list of str
-        The occupancy file and, for a map_server YAML, the image it names.
+        The occupancy file and, for a map_server YAML, the image it names (an absolute path
+        as it is: it is shipped too, and read below the worker's stand-in for ``/``).
     """
     out = [occupancy]
     if Path(occupancy).suffix.lower() in (".yaml", ".yml"):
@@ -256,8 +257,7 @@ def referenced_files(folder: Path, occupancy: str) -> list[str]:
         meta = yaml.safe_load(read_input(folder / occupancy, limit=MAX_MAP_BYTES, what="map"))
         if isinstance(meta, dict) and isinstance(meta.get("image"), str):
             image = Path(meta["image"])
-            if not image.is_absolute():
-                out.append(str(Path(occupancy).parent / image))
+            out.append(str(image if image.is_absolute() else Path(occupancy).parent / image))
     return out
 
 

@@ -233,3 +233,36 @@ def test_batches_keep_one_scenario_and_a_bounded_size() -> None:
     assert all(len({t.scenario for t in b}) == 1 for b in batches)
     assert max(len(b) for b in batches) == 160 // 16 <= MAX_BATCH
     assert max(len(b) for b in _batches(sweep.tasks, workers=100)) == 1
+
+
+def _ros_study(tmp_path: Path, image: str, occupancy: str = "maps/wh.yaml") -> Path:
+    """A user's scenario on the warehouse map whose YAML names its image by ``image``."""
+    folder = tmp_path / "study"
+    (folder / "maps").mkdir(parents=True)
+    yaml_text = (DATA_DIR / "maps" / "warehouse.yaml").read_text()
+    assert yaml_text.startswith("image: warehouse.pgm\n")
+    (folder / "maps" / "wh.yaml").write_text(yaml_text.replace("warehouse.pgm", image, 1))
+    text = (DATA_DIR / "warehouse_threats.toml").read_text()
+    text = text.replace('name = "warehouse_threats"', 'name = "wh"')
+    (folder / "wh.toml").write_text(text.replace('"maps/warehouse.yaml"', f'"{occupancy}"'))
+    return folder / "wh.toml"
+
+
+@pytest.mark.parametrize("absolute", ["image", "image-and-yaml"])
+def test_absolute_map_paths_travel_with_the_task(tmp_path: Path, absolute: str) -> None:
+    elsewhere = tmp_path / "images" / "store"
+    elsewhere.mkdir(parents=True)
+    shutil.copy(DATA_DIR / "maps" / "warehouse.pgm", elsewhere / "w.pgm")
+    occupancy = "maps/wh.yaml"
+    if absolute == "image-and-yaml":
+        occupancy = str(tmp_path / "study" / "maps" / "wh.yaml")
+    path = _ros_study(tmp_path, str(elsewhere / "w.pgm"), occupancy)
+    sweep = plan_sweep([str(path)], ["cost.weight=0.5"], 1, fixed=TINY)
+    assert str(elsewhere / "w.pgm") in dict(sweep.sources["wh"].maps)
+    here = run_task(sweep.sources["wh"], sweep.tasks[0])
+    assert here["status"] == "solved", here["error"]
+    shutil.rmtree(tmp_path / "study")  # a remote worker has neither the scenario,
+    shutil.rmtree(tmp_path / "images")  # nor the map, nor the image at its absolute path
+    there = run_task(sweep.sources["wh"], sweep.tasks[0])
+    assert there["status"] == "solved", there["error"]
+    assert there["cost"] == here["cost"] and there["ant_steps"] == here["ant_steps"]
