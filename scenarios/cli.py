@@ -22,9 +22,10 @@ from antpath.scenarios.errors import (
     EXIT_NO_PATH,
     EXIT_REGRESSION,
     ScenarioError,
+    from_override,
     safe_text,
 )
-from antpath.scenarios.io import check_outputs, is_stdout, json_text, write_json, write_text
+from antpath.scenarios.io import check_outputs, is_stdout, write_json
 from antpath.scenarios.progress import Progress
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -310,6 +311,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
 
 def _cmd_run(args: argparse.Namespace) -> int:
     from antpath.scenarios.report import plan_rows, smoothing_line, tracking_rows
+    from antpath.scenarios.run_outputs import RunOutputs, write_run_outputs
     from antpath.scenarios.runner import build_scenario_graph, run_scenario
 
     scenario = _load(args)
@@ -318,18 +320,8 @@ def _cmd_run(args: argparse.Namespace) -> int:
 
     check_budget(scenario, snapshots=record, simulate=True)
     _check_folder(args.out, "--out")
-    rrd = args.out / f"{scenario.name}.rrd"
-    summary = args.out / f"{scenario.name}.json"
-    csv_paths = {
-        "waypoints_csv": args.out / f"{scenario.name}_waypoints.csv",
-        "trajectory_csv": args.out / f"{scenario.name}_trajectory.csv",
-        "reference_csv": args.out / f"{scenario.name}_reference.csv",
-    }
-    outputs = [("--out", rrd, False)] if record else []
-    outputs += [("--out", p, False) for p in (summary, *csv_paths.values())]
-    if args.json is not None:
-        outputs.append(("--json", args.json, True))
-    check_outputs(outputs, _inputs(scenario))
+    targets = RunOutputs.in_folder(args.out, scenario.name, record, args.json)
+    check_outputs(targets.checked(), _inputs(scenario))
     graph = build_scenario_graph(scenario)  # start/goal checks before any output exists
     _load_kernels(scenario)
     plan_bar, drive_bar = Progress("planning"), Progress("driving")
@@ -365,50 +357,13 @@ def _cmd_run(args: argparse.Namespace) -> int:
         print(event_rows([r.to_dict() for r in run.replanner.records]), file=say)
         for warning in run.replanner.warnings:
             print(f"warning: {warning}", file=sys.stderr)
-    # the JSON texts first: a figure that cannot be serialised fails before any file is written
-    csv_out = {
-        k: v for k, v in csv_paths.items() if k != "reference_csv" or run.smoothed is not None
-    }
-    data = run.to_dict()
-    texts = {}
-    for target in [summary, args.json]:
-        if target is None:
-            continue
-        if is_stdout(target):
-            files = {k: str(v) for k, v in csv_out.items()}
-        else:  # CSV paths relative to the JSON's own folder
-            files = {k: os.path.relpath(v, Path(target).parent) for k, v in csv_out.items()}
-        texts[target] = json_text(data | {"files": files})
-    written = []
-    if record:
-        from antpath.scenarios.recording import write_recording
-
-        write_recording(rrd, scenario, run.graph, run.plan, run.drive, smoothed=run.smoothed,
-                        replanner=run.replanner)  # fmt: skip
-        written.append(rrd)
-    from antpath.scenarios.exports import (
-        write_reference_csv,
-        write_trajectory_csv,
-        write_waypoints_csv,
-    )
-
-    csvs = {
-        "waypoints_csv": write_waypoints_csv(
-            csv_paths["waypoints_csv"], run.plan.waypoints, run.plan.nodes
-        ),
-        "trajectory_csv": write_trajectory_csv(csv_paths["trajectory_csv"], run.drive.trajectory),
-    }
-    if run.smoothed is not None:
-        csvs["reference_csv"] = write_reference_csv(
-            csv_paths["reference_csv"], run.smoothed.reference
-        )
-    written += csvs.values()
-    written += [write_text(target, text) for target, text in texts.items()]
+    written = write_run_outputs(run, targets)  # all of them, or none
     print(file=say)
     for path in written:
         print(f"wrote {_display(path)}", file=say)
-    if record:
-        print(f"open the recording with: {_rerun_command()} {_display(rrd)}", file=say)
+    if targets.recording is not None:
+        print(f"open the recording with: {_rerun_command()} {_display(targets.recording)}",
+              file=say)  # fmt: skip
     if run.status == "blocked":
         print(f"blocked: {run.reason}", file=sys.stderr)
         return EXIT_NO_PATH
@@ -440,13 +395,14 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 
 def _cmd_figures(args: argparse.Namespace) -> int:
-    from antpath.scenarios.figures import write_figures
+    from antpath.scenarios.figures import FIGURE_FILES, write_figures
     from antpath.scenarios.loader import load_scenario
 
     if args.seeds < 1:
         raise ScenarioError("--seeds", "", f"must be >= 1, got {args.seeds}")
     scenario = load_scenario(args.scenario, args.overrides)
-    _check_folder(args.out, "--out")
+    _check_folder(args.out, "--out")  # then every file, before any work (as `antpath run`)
+    check_outputs([("--out", args.out / n, False) for n in FIGURE_FILES], _inputs(scenario))
     bar = Progress("figures")
     try:
         paths = write_figures(args.out, seeds=args.seeds, progress=bar, scenario=scenario)
@@ -533,7 +489,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = _parser().parse_args(argv)
     try:
         return COMMANDS[args.command](args)
-    except ScenarioError as exc:
+    except ScenarioError as exc:  # checks after loading (budget, start, goal) may be --set's
+        exc = from_override(exc, getattr(args, "overrides", ()))
         print(f"antpath: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except BrokenPipeError:  # e.g. `antpath plan x | head -1`: the reader left
