@@ -148,10 +148,11 @@ def _weight_tables(
                 d_prog = goal_distance(graph)
         elif config.gf_guidance == "inverse":
             g_inv = g
+    unused = np.zeros(0)  # the node terms are read only when their exponent is not 0
     args = (
         np.ascontiguousarray(graph.nbr), np.ascontiguousarray(graph.cost),
-        np.ascontiguousarray(graph.length), _log_inverse(graph.eps), _log_inverse(d_goal),
-        d_prog, b_node, b_edge, g_inv,
+        np.ascontiguousarray(graph.length), _log_inverse(graph.eps) if b_node else unused,
+        _log_inverse(d_goal) if g_inv else unused, d_prog, b_node, b_edge, g_inv,
     )  # fmt: skip
     if config.algorithm == "aco-gf" and g_inv == 0.0:
         return ck.edge_weights32(*args, g_prog, g_prog2)
@@ -180,7 +181,7 @@ def _weights(
 
 def edge_mask(graph: Graph) -> NDArray[np.uint8]:
     """Bit ``k`` of entry ``v`` set when edge ``k`` of node ``v`` is usable, shape (n,)."""
-    return ((graph.nbr >= 0) << np.arange(8)).sum(axis=1).astype(np.uint8)
+    return np.packbits(graph.nbr >= 0, axis=1, bitorder="little").reshape(-1)
 
 
 def explorers(config: PlannerConfig) -> int:
@@ -267,7 +268,7 @@ def run_colony(
     n = graph.n
     iters = config.iterations
     cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
-    tau, fstate, istate = initial_state(n, rules.tau0, rules.tau_min, rules.tau_max,
+    tau, dep, fstate, istate = initial_state(n, rules.tau0, rules.tau_min, rules.tau_max,
                                         rules.mmas, warm)  # fmt: skip
     hist = [np.full(iters, np.inf), np.full(iters, np.inf), np.zeros(iters)]
     ints = [np.zeros(n, np.int32), np.zeros(n, np.int32)]
@@ -342,6 +343,7 @@ def run_colony(
             config.max_nodes,
             float(config.max_length),
             tau,
+            dep,
             fstate,
             istate,
             best,

@@ -27,7 +27,7 @@ from antpath.planner.local_search import window_search as _window_search
 from antpath._numba import njit
 
 #: Indices into the float state vector ``fstate``.
-F_SCALE, F_TMIN, F_TMAX, F_BEST, F_LAST_IN = 0, 1, 2, 3, 4
+F_SCALE, F_TMIN, F_TMAX, F_BEST, F_LAST_IN, F_BASE = 0, 1, 2, 3, 4, 5
 #: ``istate[I_INIT]`` of a warm start (pheromone given): the first improvement rescales the
 #: given pheromone by ``new tau_max / given tau_max`` instead of resetting it to ``tau_max``.
 WARM = 2
@@ -84,6 +84,7 @@ def run_iterations(  # pragma: no cover - compiled
     max_nodes,
     max_length,
     tau,
+    dep,
     fstate,
     istate,
     best_path,
@@ -119,6 +120,9 @@ def run_iterations(  # pragma: no cover - compiled
     nbr, cost, length : (n, 8) arrays of the graph (``planner.graph.Graph``).
     emask : (n,) uint8, bit k set when edge k of the node is usable.
     hw : (n, 8) float32, static weight of each edge (heuristic^beta x guidance^gamma).
+    tau : (n, 8) stored pheromone (see the module notes).  dep : (n,) uint8, 0 where every
+        edge of the node still holds the common value ``fstate[F_BASE]`` (never deposited on
+        since the last reset): the walk then reads that value instead of the node's row.
     alpha : pheromone exponent.  rho : kept fraction per iteration.  q : deposit intensity.
     dep_coef : factor of the deposit in the update (``1 - rho`` for Eq. 7, 1 for the AS).
     deposit_all : every arriving ant deposits (AS) instead of the iteration-best only.
@@ -160,14 +164,17 @@ def run_iterations(  # pragma: no cover - compiled
     off = np.empty(8, dtype=np.int64)
     for k in range(8):
         off[k] = _DC[k] + _DR[k] * nx
-    bwalk = memo[3]
-    nbx = memo[4]
+    bwalk = memo[4]
+    nbx = memo[5]
     for it in range(it0, it1):
         if imp_nodes.shape[0] - istate[I_IMPLEN] < cap + 1:
             return it  # the improvement log is full: the caller grows it and resumes here
         scale = fstate[F_SCALE]
         tmin = fstate[F_TMIN]
         tmax = fstate[F_TMAX]
+        tcom = min(tmax, max(tmin, fstate[F_BASE] * scale))  # a never-deposited edge's
+        if alpha != 1.0:
+            tcom = tcom**alpha
         ib_cost = np.inf
         ib_n = 0
         arrived = 0
@@ -206,6 +213,7 @@ def run_iterations(  # pragma: no cover - compiled
                     if chosen < 0:
                         total = 0.0
                         ncand = 0
+                        dv = dep[v] != 0
                         for k in range(8):
                             w = 0.0
                             j = v + off[k]
@@ -226,10 +234,12 @@ def run_iterations(  # pragma: no cover - compiled
                                         feasible = False
                                 if feasible:
                                     ncand += 1
-                                    t = tau[v, k] * scale
-                                    t = min(tmax, max(tmin, t))
-                                    if alpha != 1.0:
-                                        t = t**alpha
+                                    t = tcom
+                                    if dv:
+                                        t = tau[v, k] * scale
+                                        t = min(tmax, max(tmin, t))
+                                        if alpha != 1.0:
+                                            t = t**alpha
                                     w = t * hwa[v, k]
                             total += w
                             cum[k] = total
@@ -286,7 +296,7 @@ def run_iterations(  # pragma: no cover - compiled
             for i in range(1, m):
                 c += cost[path[i - 1], pdir[i]]
             if deposit_all:
-                dep = q / max(c, COST_FLOOR)
+                q_dep = q / max(c, COST_FLOOR)
                 for i in range(1, m):
                     e = path[i - 1] * 8 + pdir[i]
                     if dstamp[e] != it + 1:
@@ -294,7 +304,7 @@ def run_iterations(  # pragma: no cover - compiled
                         dtau[e] = 0.0
                         touched[nt] = e
                         nt += 1
-                    dtau[e] += dep
+                    dtau[e] += q_dep
             if c < ib_cost:
                 ib_cost = c
                 ib_n = m
@@ -343,10 +353,14 @@ def run_iterations(  # pragma: no cover - compiled
                 tmin = tau_ratio * tmax
                 if istate[I_INIT] == 0:  # MMAS starts every edge at tau_max
                     istate[I_INIT] = 1
-                    tau[:, :] = tmax / scale
+                    fstate[F_BASE] = tmax / scale
+                    tau[:, :] = fstate[F_BASE]
+                    dep[:] = 0
                 elif istate[I_INIT] == WARM:  # a warm start: rescale to the new bounds
                     istate[I_INIT] = 1
-                    tau *= tmax / fstate[F_TMAX]
+                    f = tmax / fstate[F_TMAX]
+                    tau *= f
+                    fstate[F_BASE] *= f
         # pheromone update: tau <- clip(rho * tau + dep_coef * dtau)
         new_scale = scale * rho
         if deposit_all:
@@ -356,15 +370,18 @@ def run_iterations(  # pragma: no cover - compiled
                 k = e % 8
                 old = min(tmax, max(tmin, tau[v, k] * scale))
                 tau[v, k] = min(tmax, max(tmin, rho * old + dep_coef * dtau[e])) / new_scale
+                dep[v] = 1
         elif ib_n > 0:
-            dep = q / max(ib_cost, COST_FLOOR)
+            q_dep = q / max(ib_cost, COST_FLOOR)
             for i in range(1, ib_n):
                 v = ipath[i - 1]
                 k = idir[i]
                 old = min(tmax, max(tmin, tau[v, k] * scale))
-                tau[v, k] = min(tmax, max(tmin, rho * old + dep_coef * dep)) / new_scale
+                tau[v, k] = min(tmax, max(tmin, rho * old + dep_coef * q_dep)) / new_scale
+                dep[v] = 1
         if new_scale < 1e-150:
             tau *= new_scale
+            fstate[F_BASE] *= new_scale
             new_scale = 1.0
         fstate[F_SCALE] = new_scale
         fstate[F_TMIN] = tmin
@@ -416,17 +433,23 @@ def edge_weights32(
 
     Returns ``(w, w2)``: the tables with ``g_prog`` and with ``g_prog2`` (the explorer ants'),
     each normalised to a largest entry of 1, valid edges floored at 1e-30 (none underflows to
-    "excluded"), 0 where there is no edge; two passes, no float64 table. Used by ``aco-gf``;
-    ``paper`` and ``ant-system`` keep the numpy path they were measured with.
+    "excluded"), 0 where there is no edge. The first pass keeps each edge's log terms in
+    float64 scratch (the second pass reads them back instead of taking the logs again: the
+    same values, so the same tables). Used by ``aco-gf``; ``paper`` and ``ant-system`` keep
+    the numpy path they were measured with.
     """
     n = nbr.shape[0]
     top = -np.inf
     top2 = -np.inf
+    bases = np.empty((n, 8))
+    progs = np.empty((n, 8))
     for v in range(n):
         for k in range(8):
             if nbr[v, k] >= 0:
                 base, prog = _log_terms(v, k, nbr, cost, length, log_eta, log_inv_d, d_goal,
                                         b_node, b_edge, g_inv)  # fmt: skip
+                bases[v, k] = base
+                progs[v, k] = prog
                 top = max(top, base + g_prog * prog)
                 top2 = max(top2, base + g_prog2 * prog)
     out = np.zeros((n, 8), dtype=np.float32)
@@ -435,8 +458,8 @@ def edge_weights32(
     for v in range(n):
         for k in range(8):
             if nbr[v, k] >= 0:
-                base, prog = _log_terms(v, k, nbr, cost, length, log_eta, log_inv_d, d_goal,
-                                        b_node, b_edge, g_inv)  # fmt: skip
+                base = bases[v, k]
+                prog = progs[v, k]
                 out[v, k] = max(np.float32(np.exp(base + g_prog * prog - top)), lo)
                 out2[v, k] = max(np.float32(np.exp(base + g_prog2 * prog - top2)), lo)
     return out, out2

@@ -13,11 +13,14 @@ Re-route memo.  A window re-route is a small A*; most of them (about two thirds 
 256 benchmark maps) search a segment that an earlier iteration already searched, between the
 same end nodes at the same cost, and found nothing cheaper.  The memo (:func:`new_memo`, one
 direct-mapped entry per ``(start node, end node)`` hash: the segment cost and the iteration of
-the search) skips such a search while no node of the window's box has been walked for the
-first time since: the walk stamps each ``MEMO_BLOCK x MEMO_BLOCK`` block of cells with the
-iteration in which an ant first stepped on one of its cells, and the skip needs every block the
-box touches to be older than the memo entry.  What it does not check is the rest of the path
-(whose nodes a re-route may not use), which may differ from the earlier search's.
+the search and the box of the nodes it expanded) skips such a search while no cell next to
+those nodes has been walked for the first time since.  Why that suffices: the A* expanded
+every node it could reach with an estimate below the segment's cost, so a cheaper route now
+needs a newly walked node, and the first one along it is next to an expanded node.  The walk
+stamps each ``2**MEMO_SHIFT``-cell square block with the iteration in which an ant first
+stepped on one of its cells; the skip needs every block of the expanded box, grown by one
+cell, to be older than the entry.  What it does not check is the rest of the path (whose
+nodes a re-route may not use), which may differ from the earlier search's.
 """
 
 from __future__ import annotations
@@ -37,14 +40,16 @@ MEMO_SIZE = 4096
 def new_memo(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
     """An empty re-route memo for an ``nx`` x ``ny`` grid (see the module notes).
 
-    Returns ``(key, cost, iteration, block_walked, blocks_per_row)``: ``key`` -1 where empty;
+    Returns ``(key, cost, iteration, region, block_walked, blocks_per_row)``: ``key`` -1
+    where empty; ``region[e]`` the cell box ``(c0, c1, r0, r1)`` of the nodes entry ``e``'s
+    search expanded;
     ``block_walked[b]`` is the iteration (1-based) in which a cell of block ``b`` was first
     walked, 0 for none; the colony's walk keeps it.
     """
     nbx = (nx + (1 << MEMO_SHIFT) - 1) >> MEMO_SHIFT
     nby = (ny + (1 << MEMO_SHIFT) - 1) >> MEMO_SHIFT
     return (np.full(MEMO_SIZE, -1, np.int64), np.zeros(MEMO_SIZE), np.zeros(MEMO_SIZE, np.int64),
-            np.zeros(nbx * nby, np.int32), nbx)  # fmt: skip
+            np.zeros((MEMO_SIZE, 4), np.int64), np.zeros(nbx * nby, np.int32), nbx)  # fmt: skip
 
 
 @njit(cache=True, inline="always")
@@ -87,23 +92,52 @@ def local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  # 
     through a write index that never overtakes the read index, so it costs O(m) however many
     nodes it drops (shifting the tail at every shortcut made long ant paths O(m^2)).  Nodes
     dropped stay marked in ``onpath`` (a re-route never uses them).
+
+    Without a length cap (``max_length <= 0``) a pass after the first looks only at triples
+    with an edge made by this pass or the one before: a triple of older edges found no move
+    then, and finds none now (edge costs are fixed and ``onpath`` only gains nodes, so the
+    candidate moves only shrink); skipping it gives the same path as looking.  With a length
+    cap the path's length, and with it what is allowed, changes with every move, and every
+    triple is looked at.
     """
     total_len = 0.0
     for i in range(1, m):
         total_len += length[p[i - 1], d[i]]
     for i in range(m):
         onpath[p[i]] = stamp
+    born = np.zeros(m, np.int64)  # the pass that made the edge into each path position
+    npass = 0
     changed = True
     while changed and m >= 3:
         changed = False
+        npass += 1
         a = p[0]
         mid = p[1]
         dm = d[1]
+        bm = born[1]
         b = p[2]
         db = d[2]
+        bb = born[2]
         w = 0  # p[:w + 1] is the output so far, ending at a
         r = 3  # next node to read
         while True:
+            if max_length <= 0.0 and npass > 1 and max(bm, bb) < npass - 1:
+                # old edges: no move (see above); keep mid, then (mid, b, next)
+                w += 1
+                p[w] = mid
+                d[w] = dm
+                born[w] = bm
+                a = mid
+                mid = b
+                dm = db
+                bm = bb
+                if r >= m:
+                    break
+                b = p[r]
+                db = d[r]
+                bb = born[r]
+                r += 1
+                continue
             cur = cost[a, dm] + cost[mid, db]
             cur_len = length[a, dm] + length[mid, db]
             best = cur * (1.0 - 1e-12)
@@ -132,6 +166,7 @@ def local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  # 
                 total_len += length[a, kab] - cur_len
                 mid = b
                 dm = kab
+                bm = npass
                 changed = True
             elif move >= 0:  # mid -> c, then (c, b, next)
                 c = nbr[a, move]
@@ -140,25 +175,31 @@ def local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  # 
                 w += 1
                 p[w] = c
                 d[w] = move
+                born[w] = npass
                 a = c
                 mid = b
                 dm = k2
+                bm = npass
                 changed = True
             else:  # keep mid, then (mid, b, next)
                 w += 1
                 p[w] = mid
                 d[w] = dm
+                born[w] = bm
                 a = mid
                 mid = b
                 dm = db
+                bm = bb
             if r >= m:
                 break
             b = p[r]
             db = d[r]
+            bb = born[r]
             r += 1
         w += 1
         p[w] = mid
         d[w] = dm
+        born[w] = bm
         m = w + 1
     return m
 
@@ -257,14 +298,18 @@ def _reroute(
     old = edge_sum(p, d, i, j, cost)
     src = p[i]
     dst = p[j]
-    mkey, mcost, mit, bwalk, nbx = memo
+    mkey, mcost, mit, mbox, bwalk, nbx = memo
     mk = src * nbr.shape[0] + dst
     h = ((src * 40503) ^ (dst * 2654435761)) & (mkey.shape[0] - 1)
     if mkey[h] == mk and mcost[h] == old:
-        fresh = True  # no cell of the box walked for the first time since the entry's search
+        # no cell next to the entry's expanded nodes walked for the first time since its search
+        fresh = True
         nby = bwalk.shape[0] // nbx
-        for br in range(max(r0, 0) >> MEMO_SHIFT, min(r1 >> MEMO_SHIFT, nby - 1) + 1):
-            for bc in range(max(c0, 0) >> MEMO_SHIFT, min(c1 >> MEMO_SHIFT, nbx - 1) + 1):
+        bc0 = max(mbox[h, 0] - 1, 0) >> MEMO_SHIFT
+        bc1 = min((mbox[h, 1] + 1) >> MEMO_SHIFT, nbx - 1)
+        for br in range(max(mbox[h, 2] - 1, 0) >> MEMO_SHIFT,
+                        min((mbox[h, 3] + 1) >> MEMO_SHIFT, nby - 1) + 1):  # fmt: skip
+            for bc in range(bc0, bc1 + 1):
                 if bwalk[br * nbx + bc] > mit[h]:
                     fresh = False
                     break
@@ -289,6 +334,8 @@ def _reroute(
     dr0 = dst // nx
     size = _heap_push(hk, hv, 0, _octile_cr(src % nx - dc0, src // nx - dr0, lb), src)
     found = False
+    ec0 = ec1 = src % nx  # the box of the expanded nodes
+    er0 = er1 = src // nx
     while size > 0:
         key, v, size = _heap_pop(hk, hv, size)
         if key >= old * (1.0 - 1e-12):
@@ -301,6 +348,10 @@ def _reroute(
             found = True
             break
         stats[1] += 1
+        ec0 = min(ec0, vc)
+        ec1 = max(ec1, vc)
+        er0 = min(er0, vr)
+        er1 = max(er1, vr)
         dv = dist[v]
         for k in range(8):
             c = vc + _DC[k]
@@ -336,8 +387,12 @@ def _reroute(
         if improved and max_length > 0.0:
             total = edge_sum(p, d, 0, m - 1, length)
             improved = total - edge_sum(p, d, i, j, length) + new_len <= max_length
-    mkey[h] = mk
+    mkey[h] = mk if improved or not found else -1  # (a refused route: no entry)
     mit[h] = now
+    mbox[h, 0] = ec0
+    mbox[h, 1] = ec1
+    mbox[h, 2] = er0
+    mbox[h, 3] = er1
     if not improved:
         mcost[h] = old
         for t in range(i + 1, j):

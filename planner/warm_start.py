@@ -19,7 +19,7 @@ STALL_RTOL = 1e-4
 
 def initial_state(
     n: int, tau0: float, tau_min: float, tau_max: float, mmas: bool, warm: Pheromone | None
-) -> tuple[NDArray[np.float64], NDArray[np.float64], NDArray[np.int64]]:
+) -> tuple[NDArray[np.float64], NDArray[np.uint8], NDArray[np.float64], NDArray[np.int64]]:
     """The colony kernel's pheromone and state vectors at the start of a run.
 
     Parameters
@@ -37,20 +37,25 @@ def initial_state(
     Returns
     -------
     tau : numpy.ndarray, shape (n, 8)
+    dep : numpy.ndarray of uint8, shape (n,)
+        0 where a node's edges all hold the common stored value ``fstate[F_BASE]`` (every
+        node of a cold start), 1 where they may not (every node of a warm start).
     fstate, istate : numpy.ndarray
         The kernel's float and integer state vectors.
     """
     tau = np.full((n, 8), tau0)
-    fstate = np.array([1.0, tau_min, tau_max, np.inf, -1.0])
+    fstate = np.array([1.0, tau_min, tau_max, np.inf, -1.0, tau0])
+    dep = np.zeros(n, np.uint8)
     istate = np.zeros(10, dtype=np.int64)
     if warm is not None:
         if warm.tau.shape != (n, 8):
             raise ValueError(f"warm pheromone has shape {warm.tau.shape}, the graph ({n}, 8)")
         tau = np.array(warm.tau, dtype=np.float64)
+        dep[:] = 1
         if mmas:
             fstate[ck.F_TMIN], fstate[ck.F_TMAX] = warm.tau_min, warm.tau_max
             istate[ck.I_INIT] = ck.WARM if np.isfinite(warm.tau_max) else 0
-    return tau, fstate, istate
+    return tau, dep, fstate, istate
 
 
 def stalled(best_cost: NDArray[np.float64], done: int, stall: int) -> bool:

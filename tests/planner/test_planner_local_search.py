@@ -137,7 +137,7 @@ def test_memo_entry_is_ignored_once_a_cell_of_its_box_is_newly_walked() -> None:
           np.zeros(4, np.int64))  # fmt: skip
     g = (cost, length, nbr, nx, 0.0)
     memo = local_search.new_memo(nx, 3)
-    bwalk = memo[3]
+    bwalk = memo[4]
     seen = np.zeros(n, np.uint8)
     seen[5:10] = 1  # the middle row only
     bwalk[0] = 1  # walked in iteration 1
