@@ -287,13 +287,15 @@ def _reroute(
     """
     cost, length, nbr, nx, lb = g
     lab, lcount, dist, par, pdk, seg, hk, hv, stats = ws
-    c0 = c1 = p[i] % nx
-    r0 = r1 = p[i] // nx
-    for t in range(i + 1, j + 1):
-        c0 = min(c0, p[t] % nx)
-        c1 = max(c1, p[t] % nx)
-        r0 = min(r0, p[t] // nx)
-        r1 = max(r1, p[t] // nx)
+    c = c0 = c1 = p[i] % nx
+    r = r0 = r1 = p[i] // nx
+    for t in range(i + 1, j + 1):  # cells stepped along the directions: no division
+        c += _DC[d[t]]
+        r += _DR[d[t]]
+        c0 = min(c0, c)
+        c1 = max(c1, c)
+        r0 = min(r0, r)
+        r1 = max(r1, r)
     c0, c1, r0, r1 = c0 - margin, c1 + margin, r0 - margin, r1 + margin
     old = edge_sum(p, d, i, j, cost)
     src = p[i]
