@@ -16,7 +16,14 @@ stale kernel is loaded.
 When no folder is writable at all, kernels are compiled in memory on every run (slow, but
 working). The first compile of a process prints one line on stderr (where to, and that it
 happens once); loading cached kernels prints nothing. ``ANTPATH_QUIET_COMPILE=1`` silences it.
-Kernel modules use :func:`njit` from here instead of ``numba.njit``.
+Kernel modules use :func:`njit` (and :data:`prange`) from here instead of numba's own.
+
+numba is imported here with its scipy probes deferred (:func:`_import_numba`): numba imports
+scipy when it starts and, through ``numba.np.arraymath``, all of ``scipy.linalg`` (0.2 to
+0.4 s, mostly numpy.f2py and numpy.testing pulled in by scipy's array-API layer) to learn
+whether BLAS is there. No antpath kernel calls BLAS or LAPACK; numba's ``np.dot``,
+``np.linalg.*`` and the rest import ``scipy.linalg`` themselves when a kernel using them is
+compiled, so only the moment scipy is imported changes.
 """
 
 from __future__ import annotations
@@ -28,12 +35,57 @@ import os
 import stat
 import sys
 import tempfile
+import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import numba
-from numba.core import caching, event
+from antpath import _startup
+
+
+class _Hidden:
+    """A ``sys.meta_path`` finder under which one top-level package cannot be imported by
+    the thread that made it (other threads import it as usual)."""
+
+    def __init__(self, package: str) -> None:
+        self.package = package
+        self.thread = threading.get_ident()
+
+    def find_spec(self, name: str, path: Any = None, target: Any = None) -> None:
+        if name.partition(".")[0] == self.package and threading.get_ident() == self.thread:
+            raise ModuleNotFoundError(f"{name} deferred by antpath._numba", name=name)
+
+
+def _import_numba() -> None:
+    """Import numba and its array-math registry with scipy hidden, then give numba the answer
+    its BLAS probe would have found.
+
+    ``import numba`` checks scipy's version (antpath requires scipy >= 1.11 itself) and
+    ``numba.np.arraymath`` sets ``_HAVE_BLAS`` by importing ``scipy.linalg.cython_blas``.
+    ``_HAVE_BLAS`` only selects how ``np.correlate`` and ``np.convolve`` take inner products
+    (through ``np.dot``, whose own typing imports scipy, or a loop); it is set to True when
+    scipy is installed, as numba's probe finds. Nothing is hidden when numba or scipy is
+    already imported (the user's process has started them) or scipy is not installed.
+    """
+    if "numba" in sys.modules or "scipy" in sys.modules or not importlib.util.find_spec("scipy"):
+        return
+    hidden = _Hidden("scipy")
+    sys.meta_path.insert(0, hidden)
+    try:
+        import numba.np.arraymath as arraymath
+    finally:
+        sys.meta_path.remove(hidden)
+    if getattr(arraymath, "_HAVE_BLAS", None) is False:
+        arraymath._HAVE_BLAS = True
+
+
+_import_numba()
+
+import numba  # noqa: E402
+from numba.core import caching, event  # noqa: E402
+
+#: ``numba.prange``, for kernel modules (so that numba is always imported through here).
+prange = numba.prange
 
 _ROOT: Path | None = None
 _RESOLVED = False
@@ -165,6 +217,7 @@ class _CompileListener(event.Listener):
         if module.startswith("antpath."):
             global _COMPILES
             _COMPILES += 1
+            _startup.resume_gc()  # a compile makes garbage cycles: collect them again
             _notice()
 
     def on_end(self, ev: event.Event) -> None:

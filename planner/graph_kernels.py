@@ -10,9 +10,8 @@ from __future__ import annotations
 
 import numpy as np
 from antpath.planner.cost import ON_LINE  # the same on-line test as segment_threat
-from numba import prange
 
-from antpath._numba import njit
+from antpath._numba import njit, prange
 
 
 @njit(cache=True, inline="always", error_model="numpy")
