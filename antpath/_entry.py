@@ -8,7 +8,7 @@ import sys
 
 def main() -> int:
     """Install the signal handlers before any heavy import, then run the command."""
-    from antpath import _cleanup
+    from antpath import _cleanup, _startup
 
     _cleanup.install_signal_handlers()
     # rerun's Rust log lines (e.g. three for one failed write) would bury the one-line error
@@ -16,7 +16,10 @@ def main() -> int:
     os.environ.setdefault("RUST_LOG", "off")
     from antpath.scenarios.cli import main as cli_main
 
+    _startup.state["exit_now"] = False
     code = cli_main()
+    if _startup.state["exit_now"] and not _cleanup.state["hard_exit"]:
+        _startup.exit_now(code)  # `antpath plan`: its output is written, skip the teardown
     if _cleanup.state["hard_exit"]:  # a rerun writer thread is stuck: no exit hook may wait
         _cleanup.remove_all()
         for stream in (sys.stdout, sys.stderr):

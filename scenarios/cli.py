@@ -277,19 +277,23 @@ def _print_grid(scenario: Scenario, problem: object, say: Any) -> None:
 
 
 def _cmd_plan(args: argparse.Namespace) -> int:
-    from antpath.scenarios.report import plan_rows, smoothing_line
-    from antpath.scenarios.runner import (
-        RunResult,
-        build_scenario_graph,
-        plan_scenario,
-        smooth_plan,
-    )
+    from antpath import _startup
 
-    scenario = _load(args)
-    if args.json is not None:
-        check_outputs([("--json", args.json, True)], _inputs(scenario))
-    graph = build_scenario_graph(scenario)  # budget and start/goal checks, before any output
-    _load_kernels(scenario)
+    _startup.state["exit_now"] = True  # no thread, no recording: nothing to wait for at exit
+    with _startup.gc_paused():  # start-up: numpy, numba, the scenario, the kernels
+        from antpath.scenarios.report import plan_rows, smoothing_line
+        from antpath.scenarios.runner import (
+            RunResult,
+            build_scenario_graph,
+            plan_scenario,
+            smooth_plan,
+        )
+
+        scenario = _load(args)
+        if args.json is not None:
+            check_outputs([("--json", args.json, True)], _inputs(scenario))
+        graph = build_scenario_graph(scenario)  # budget and start/goal checks, before output
+        _load_kernels(scenario)
     bar = Progress("planning")
     graph, result = plan_scenario(scenario, graph=graph, progress=bar)
     bar.close()

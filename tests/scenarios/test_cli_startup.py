@@ -6,6 +6,7 @@ from __future__ import annotations
 import argparse
 import importlib.metadata
 import json
+import os
 import subprocess
 import sys
 
@@ -15,7 +16,7 @@ from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, EXIT_REGRESSI
 
 import antpath
 
-HEAVY = ("numba", "pymunk", "control", "scipy", "matplotlib", "rerun")
+HEAVY = ("numba", "pymunk", "control", "scipy", "matplotlib", "rerun", "pandas", "pyarrow")
 
 
 def _modules_after(code: str) -> dict[str, bool]:
@@ -51,11 +52,50 @@ def test_loading_a_scenario_needs_numpy_only() -> None:
     assert loaded.pop("numpy") and not any(loaded.values())
 
 
-def test_planning_loads_no_simulator_controller_design_plotting_or_rerun() -> None:
-    # numba itself imports scipy.linalg (its BLAS check) when its CPU target starts
+def test_planning_loads_no_scipy_simulator_controller_design_plotting_or_rerun() -> None:
+    # numba's own scipy imports (version check, BLAS probe) are deferred by antpath._numba
     loaded = _modules_after("import antpath\nantpath.plan('paper_table1')")
-    assert loaded["numba"]
-    assert not any(loaded[lib] for lib in ("pymunk", "control", "matplotlib", "rerun"))
+    assert loaded.pop("numba") and loaded.pop("numpy")
+    assert not any(loaded.values()), loaded
+
+
+# the console script's process: its last exit hook prints what it imported (the command
+# ends with os._exit after running the exit hooks, see antpath._startup.exit_now)
+_COMMAND = """
+import atexit, json, sys
+atexit.register(lambda: print(json.dumps(sorted(sys.modules))))
+sys.argv = ["antpath", "plan", "paper_table1"]
+from antpath._entry import main
+sys.exit(main())
+"""
+
+
+def test_the_plan_command_imports_no_heavy_library_and_runs_the_exit_hooks() -> None:
+    out = subprocess.run(
+        [sys.executable, "-c", _COMMAND], capture_output=True, text=True, check=True
+    ).stdout
+    assert "aco-gf     solved" in out  # the plan table came first, complete
+    loaded = {m.split(".")[0] for m in json.loads(out.strip().splitlines()[-1])}
+    assert {"numba", "numpy"} <= loaded
+    assert not loaded & {"scipy", "pymunk", "control", "matplotlib", "rerun", "pandas", "pyarrow"}
+
+
+@pytest.mark.parametrize("unbuffered", [False, True])
+def test_plan_into_a_closed_pipe_exits_141_without_a_traceback(unbuffered: bool) -> None:
+    # block-buffered, the table reaches the pipe only at the final flush (after main returns)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONUNBUFFERED"}
+    if unbuffered:
+        env["PYTHONUNBUFFERED"] = "1"
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "antpath", "plan", "paper_table1"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        env=env,
+    )
+    proc.stdout.close()  # the reader leaves before the table is written (cf. `| head -0`)
+    err = proc.stderr.read().decode()
+    assert proc.wait(timeout=300) == 141
+    assert "Traceback" not in err and "Exception ignored" not in err
 
 
 def test_the_hygiene_probe_can_fail() -> None:
