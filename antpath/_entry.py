@@ -16,7 +16,7 @@ def main() -> int:
     os.environ.setdefault("RUST_LOG", "off")
     from antpath.scenarios.cli import main as cli_main
 
-    _startup.state["exit_now"] = False
+    _startup.state.update(console=True, exit_now=False)
     code = cli_main()
     if _startup.state["exit_now"] and not _cleanup.state["hard_exit"]:
         _startup.exit_now(code)  # `antpath plan`: its output is written, skip the teardown

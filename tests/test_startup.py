@@ -15,19 +15,30 @@ from antpath import _numba, _startup
 
 
 @pytest.fixture
-def collector_on():
-    """The collector on and nothing paused before and after the test."""
+def collector_on(monkeypatch: pytest.MonkeyPatch):
+    """The collector on, as in the console script's process; nothing frozen or paused after."""
+    monkeypatch.setitem(_startup.state, "console", True)
+    frozen: list[bool] = []  # gc.freeze calls (the test process's own objects stay young)
+    monkeypatch.setattr(gc, "freeze", lambda: frozen.append(gc.isenabled()))
     was = gc.isenabled()
     gc.enable()
-    yield
+    yield frozen
     _startup.state["paused"] = False
     gc.enable() if was else gc.disable()
+
+
+def test_gc_paused_changes_nothing_outside_the_console_script(collector_on, monkeypatch) -> None:
+    monkeypatch.setitem(_startup.state, "console", False)
+    with _startup.gc_paused():
+        assert gc.isenabled()
+    assert collector_on == []  # nothing frozen
 
 
 def test_gc_paused_holds_the_collector_off_for_the_block(collector_on) -> None:
     with _startup.gc_paused():
         assert not gc.isenabled()
     assert gc.isenabled()
+    assert collector_on == [False]  # what start-up made is frozen before collecting again
 
 
 def test_resume_gc_switches_it_back_on_early(collector_on) -> None:
