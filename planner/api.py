@@ -144,6 +144,7 @@ def plan(
         "window_searches": out.window_searches,
         "window_expanded": out.window_expanded,
         "window_improved": out.window_improved,
+        "window_reused": out.window_reused,
         "exact_status": exact.status,
         "exact_nodes": len(exact.nodes),
         "best_paths": [(it, graph.path_xy(nodes)) for it, nodes in out.improvements],
