@@ -140,7 +140,9 @@ def shortcut(points: NDArray[np.float64], graph: Graph, space: FreeSpace) -> NDA
     while i < len(w) - 1:
         best, fails = i + 1, 0
         for j in range(i + 2, len(w)):
-            ok = _segment_cost(w[i], w[j], p.threats, p.weight) <= cum[j] - cum[i]
+            # past an infinite segment (a threat point on the path) cum is inf: sum the part
+            budget = cum[j] - cum[i] if math.isfinite(cum[i]) else float(seg[i:j].sum())
+            ok = _segment_cost(w[i], w[j], p.threats, p.weight) <= budget
             if ok and space.segment_ok(w[i], w[j]):
                 best, fails = j, 0
             else:

@@ -8,6 +8,7 @@ above the grid plan's on random small maps (hypothesis).
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -282,3 +283,27 @@ def test_room_a_corner_cannot_use_goes_to_its_neighbour() -> None:
     assert t[0] + t[1] <= seg[1]
     # without a turn radius (kappa 0) a corner takes all the room there is
     np.testing.assert_allclose(allocate(seg, np.array([t90, t90]), 0.0), [0.5, 1.5])
+
+
+def test_a_plan_starting_on_a_threat_point_smooths_without_numpy_warnings() -> None:
+    # A re-plan's head starts where the robot is; a threat dropped there (an [[events]]
+    # add_threat at the robot) makes the first segment's threat integral infinite, and
+    # inf - inf in the shortcut's cost budget printed a RuntimeWarning on the terminal.
+    import warnings
+
+    from antpath.planner.free_space import FreeSpace
+    from antpath.planner.smoothing import shortcut
+
+    blocked = np.zeros((11, 11), bool)
+    blocked[0:9, 5] = True  # a wall at x = 5 from y = 0 to 8: the path goes over it
+    problem = Problem(xmin=0.0, ymin=0.0, grid=1.0, blocked=blocked,
+                      threats=np.array([[0.0, 0.0]]), start=(0.0, 0.0), goal=(10.0, 0.0),
+                      weight=0.5, safety_radius=0.0)  # fmt: skip
+    graph = build_graph(problem, 0.0)
+    pts = np.array([[0.0, 0.0], [4.0, 0.0], [4.0, 10.0], [6.0, 10.0], [6.0, 0.0], [10.0, 0.0]])
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = shortcut(pts, graph, FreeSpace(graph, 0.3, None))
+    assert out[0].tolist() == [0.0, 0.0] and out[-1].tolist() == [10.0, 0.0]
+    space = FreeSpace(graph, 0.3, None)
+    assert all(space.segment_ok(a, b) for a, b in itertools.pairwise(out))
