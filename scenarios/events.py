@@ -199,6 +199,58 @@ def parse_events(
     return tuple(out)
 
 
+def check_start_clear(
+    events: tuple[EventConfig, ...],
+    source: str,
+    start: tuple[float, float],
+    grid: float,
+    clearance: float,
+) -> None:
+    """Refuse an event at time 0 that puts a threat or a block on the robot at its start.
+
+    At time 0 the robot stands on the start node, so such an event is the same bad input as
+    a threat or a blocked cell on the start in the static map (the post or box would appear
+    around the robot). Later events meet the robot wherever it has driven to.
+
+    Parameters
+    ----------
+    events : tuple of EventConfig
+    source : str
+        The scenario file, for messages.
+    start : tuple of float
+        The start node, metres.
+    grid : float
+        Node spacing ``G``, metres (a block blocks every cell its interior overlaps).
+    clearance : float
+        Least distance from the start node to an added threat, metres
+        (``max(map.safety_radius, map.threat_radius)``).
+    """
+    sx, sy = start
+    h = 0.5 * grid
+    for i, ev in enumerate(events):
+        if ev.time > 0.0:
+            continue
+        if ev.add_threat is not None:
+            d = math.hypot(ev.add_threat[0] - sx, ev.add_threat[1] - sy)
+            if d < clearance or d <= 1e-9 * grid:
+                raise ScenarioError(
+                    source,
+                    f"events[{i}].add_threat",
+                    f"at time 0 the robot is on the start node ({sx:g}, {sy:g}), {d:.3g} m from "
+                    f"this threat, closer than {clearance:g} m (map.safety_radius, "
+                    "map.threat_radius); move the threat or give a time > 0",
+                )
+        if ev.block is not None:
+            x0, y0, x1, y1 = ev.block
+            if sx + h > x0 and sx - h < x1 and sy + h > y0 and sy - h < y1:
+                raise ScenarioError(
+                    source,
+                    f"events[{i}].block",
+                    f"{list(ev.block)} covers the start node ({sx:g}, {sy:g}), where the robot "
+                    "is at time 0; move the block or give a time > 0",
+                )
+
+
 def _bind_event(table: dict[str, Any], prefix: str, source: str) -> EventConfig:
     """One event table bound to :class:`EventConfig`, field errors named by ``prefix``."""
     try:

@@ -25,7 +25,7 @@ from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, no
 from antpath.planner.problem import max_nodes
 from antpath.scenarios.catalog import DATA_DIR, bundled
 from antpath.scenarios.errors import ScenarioError, safe_text
-from antpath.scenarios.events import EventConfig, ReplanConfig, parse_events
+from antpath.scenarios.events import EventConfig, ReplanConfig, check_start_clear, parse_events
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.sim.config import FaultConfig, RobotConfig
 from antpath.sim.sensing import SensingConfig
@@ -450,8 +450,11 @@ def scenario_from_text(
         **tables,
     )
     if "events" in data:
-        bounds = scenario.problem().bounds
-        events = parse_events(data["events"], src, bounds, len(m.threats))
+        problem = scenario.problem()
+        events = parse_events(data["events"], src, problem.bounds, len(m.threats))
+        start = tuple(problem.node_xy(problem.node_of(problem.start)).tolist())
+        clearance = max(m.safety_radius, m.threat_radius)
+        check_start_clear(events, src, start, m.grid, clearance)  # type: ignore[arg-type]
         scenario = replace(scenario, events=events)
     return scenario
 

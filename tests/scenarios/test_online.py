@@ -66,6 +66,12 @@ def _write(tmp_path: Path, extra: str) -> Path:
         ("[[events]]\ntime = 1\nadd_threat = [3, 3]\n[[events]]\ntime = 2\nblock = 3\n",
          "events[1].block", "4 numbers"),
         ("[events]\ntime = 1\n", "events", "array of tables"),
+        # at time 0 the robot is on the start node: a post or box there is a bad start
+        ("[[events]]\ntime = 0\nadd_threat = [0, 0]\n", "events[0].add_threat", "start node"),
+        ("[[events]]\ntime = 0\nadd_threat = [0.5, 0.5]\ndetect_range = 3\n",
+         "events[0].add_threat", "closer than 1 m"),
+        ("[[events]]\ntime = 0\nblock = [-1, -1, 1.5, 1.5]\n", "events[0].block",
+         "covers the start node"),
         ("[replan]\nlatency = -0.1\n", "replan.latency", "[0, 60]"),
         ('[replan]\nwarm_start = "yes"\n', "replan.warm_start", "true or false"),
         ("[replan]\nstall_iterations = -3\n", "replan.stall_iterations", ">= 0"),
@@ -87,6 +93,16 @@ def test_bad_event_on_the_command_line_exits_2(tmp_path: Path, capsys) -> None:
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and "events[0].remove_threat" in err[0] and "Traceback" not in err[0]
     assert not (tmp_path / "out").exists() or not any((tmp_path / "out").iterdir())
+
+
+def test_events_near_the_start_are_allowed_later_or_clear_of_it(tmp_path: Path) -> None:
+    ok = [
+        "[[events]]\ntime = 0.5\nadd_threat = [0, 0]\n",  # the robot has moved on by then
+        "[[events]]\ntime = 0\nadd_threat = [1.5, 0]\n",  # 1.5 m away: outside 1 m
+        "[[events]]\ntime = 0\nblock = [1, 1, 3, 3]\n",  # the start cell is [-1, 1] x [-1, 1]
+    ]
+    for extra in ok:
+        assert len(load_scenario(_write(tmp_path, extra)).events) == 1
 
 
 def test_good_events_bind() -> None:
