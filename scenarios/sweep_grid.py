@@ -12,6 +12,7 @@ from __future__ import annotations
 import hashlib
 import itertools
 import json
+import math
 import tomllib
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -31,6 +32,9 @@ from antpath.inputs import (
 
 #: Scenario keys a grid may not sweep: the seed is swept by ``--seeds``.
 RESERVED = ("seed",)
+#: Most tasks one sweep may list (each is validated, journalled and stored as a row; a
+#: million plans of even the smallest scenario take days on one machine).
+MAX_TASKS = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -315,6 +319,16 @@ def build_tasks(
         raise ScenarioError("--seeds", "", f"must be >= 1, got {seeds}")
     if not 0 <= first_seed or first_seed + seeds > 2**63:
         raise ScenarioError("--first-seed", "", f"seeds must lie in [0, 2**63), got {first_seed}")
+    settings = math.prod(len(a.raw) for a in axes)
+    n_tasks = len(scenarios) * settings * seeds
+    if n_tasks > MAX_TASKS:
+        raise ScenarioError(
+            "--seeds" if len(scenarios) * seeds > MAX_TASKS else "--grid",
+            "",
+            f"{len(scenarios)} scenario(s) x {settings:,} setting(s) x {seeds:,} seed(s) = "
+            f"{n_tasks:,} tasks, more than the limit of {MAX_TASKS:,}; lower --seeds, sweep "
+            "fewer values or split the sweep",
+        )
     from antpath._numba import source_key
 
     code = source_key()

@@ -73,6 +73,13 @@ def test_parse_grid_rejects_malformed_options(grid, algorithms, needle) -> None:
             "posts), got 1 (with map.threat_radius=2)",
         ),
         (["--seeds", "0"], "--seeds: must be >= 1"),
+        # refused before the task list is built (10**9 seeds used to run out of time/memory)
+        (["--seeds", "1000000000"], "--seeds: 1 scenario(s) x 1 setting(s) x 1,000,000,000 seed"),
+        (
+            ["--grid", f"planner.ants={','.join(map(str, range(1, 1101)))}", "--seeds", "1000"],
+            "--grid: 1 scenario(s) x 1,100 setting(s) x 1,000 seed(s) = 1,100,000 tasks, more "
+            "than the limit of 1,000,000",
+        ),
         (["--scheduler", "udp://x"], "--scheduler: udp://x: expected in-process, local or"),
         (["--workers", "2"], "--workers: applies to --scheduler local only"),
     ],
