@@ -11,6 +11,9 @@ from antpath.planner.errors import ConfigError
 ALGORITHMS = ("aco-gf", "paper", "ant-system", "dijkstra")
 #: Guidance formulations of ``aco-gf`` (``planner.gf_guidance``).
 GUIDANCES = ("field", "progress", "inverse", "none")
+#: Largest ``planner.q``: beyond it the pheromone deposits (``q / cost``, summed over the ants
+#: and a node's edges) overflow the float32 snapshots and then float64 (numpy warnings).
+MAX_Q = 1e15
 #: Heuristics of ``aco-gf`` (``planner.gf_heuristic``).
 HEURISTICS = ("edge", "node")
 #: Dead-end handling of ``aco-gf`` (``planner.gf_dead_end``).
@@ -35,7 +38,7 @@ class PlannerConfig:
     rho : float
         Eq. 7 coefficient in (0, 1): ``tau <- rho * tau + (1 - rho) * dtau``.
     q : float
-        Deposit intensity ``Q`` of Eq. 8.
+        Deposit intensity ``Q`` of Eq. 8, in (0, 1e15].
     r_critical : float
         Critical value ``R`` (m^4): nodes whose heuristic ``1 / eps`` is below it are excluded.
     max_nodes : int
@@ -153,8 +156,8 @@ class PlannerConfig:
                 raise ConfigError(f"planner.{name}", f"must be >= 0, got {getattr(self, name)!r}")
         if not 0.0 < self.rho < 1.0:
             raise ConfigError("planner.rho", f"must be in (0, 1), got {self.rho!r}")
-        if self.q <= 0:
-            raise ConfigError("planner.q", f"must be > 0, got {self.q!r}")
+        if not 0.0 < self.q <= MAX_Q:
+            raise ConfigError("planner.q", f"must be in (0, {MAX_Q:g}], got {self.q!r}")
         for name, allowed in (
             ("gf_heuristic", HEURISTICS),
             ("gf_guidance", GUIDANCES),

@@ -114,6 +114,27 @@ def test_pheromone_snapshots_and_progress(t1_graph) -> None:
     assert plan(p, PlannerConfig(iterations=3), np.random.default_rng(0), graph=g).pheromone is None
 
 
+@pytest.mark.parametrize("algorithm", ["aco-gf", "paper", "ant-system"])
+def test_the_largest_q_keeps_pheromone_finite_without_warnings(algorithm: str) -> None:
+    # planner.q = 1e40 overflowed the float32 snapshots (1e308 also float64 sums), printing
+    # numpy RuntimeWarnings; the config now stops at MAX_Q, where nothing overflows even on a
+    # short, cheap path (weight 0: the cost is the length, 2 m steps)
+    import warnings
+
+    from antpath.planner.config import MAX_Q
+
+    with pytest.raises(ValueError, match=r"planner\.q"):
+        PlannerConfig(q=MAX_Q * 10)
+    p = Problem(xmin=0.0, ymin=0.0, grid=2.0, blocked=np.zeros((3, 3), bool),
+                threats=np.zeros((0, 2)), start=(0.0, 0.0), goal=(4.0, 4.0),
+                weight=0.0)  # fmt: skip
+    cfg = PlannerConfig(algorithm=algorithm, q=MAX_Q, iterations=20, ants=32, tau_max=1e300)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        res = plan(p, cfg, np.random.default_rng(0), snapshot_every=1)
+    assert res.pheromone is not None and np.all(np.isfinite(res.pheromone.values))
+
+
 def test_no_path_is_a_status() -> None:
     blocked = np.zeros((6, 6), bool)
     blocked[:, 3] = True

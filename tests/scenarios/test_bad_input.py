@@ -48,6 +48,7 @@ CASES: list[tuple[str, str | None, tuple[str, ...], str]] = [
     ("toml-syntax", BASE + "\n[planner\n", (), "invalid TOML"),
     ("unknown-top-key", BASE.replace('name = "t"', 'nmae = "t"'), (), "nmae"),
     ("unknown-table-key", None, ("planner.antz=3",), "planner.antz"),
+    ("q-overflows", None, ("planner.q=1e40",), "planner.q"),  # printed numpy overflow warnings
     ("unknown-table", BASE + "\n[planer]\nants = 3\n", (), "planer"),
     ("missing-map", 'name = "t"\n', (), "map"),
     ("missing-grid", BASE.replace("grid = 2.0\n", ""), (), "map.grid"),
