@@ -20,6 +20,7 @@ Other keys are ignored, as map_server does.
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -175,7 +176,9 @@ def load_ros_map(path: str | Path) -> OccupancyMap:
         where = f" at line {line + 1}" if line is not None else ""
         raise MapFormatError(f"{src}: invalid YAML{where}") from None
     m = parse_meta(meta, src)
-    image = (path.parent / m["image"]).resolve()
+    # not resolve()d: the suffix is the one the YAML names (a link's target may have none),
+    # and read_input reports a device, FIFO or link loop (resolve() raised on a loop)
+    image = Path(os.path.abspath(path.parent / m["image"]))
     if image.suffix.lower() not in (".pgm", ".png"):
         raise MapFormatError(f"{src}: image: {m['image']!r} must be a .pgm or .png file")
     try:

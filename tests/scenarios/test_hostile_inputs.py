@@ -68,6 +68,32 @@ def test_hostile_map_files_are_refused(tmp_path: Path, kind: str, needle: str) -
     assert "grid spacing" not in proc.stderr
 
 
+@pytest.mark.parametrize(
+    ("kind", "needle"),
+    [
+        # the YAML's image path was resolve()d first: a link loop raised RuntimeError
+        # (a traceback, exit 1), and a .pgm link to a device was called "not a .pgm file"
+        ("link-loop", "loop of symbolic links"),
+        ("link-to-device", "character device"),
+    ],
+)
+def test_hostile_images_named_by_a_map_yaml_are_refused(
+    tmp_path: Path, kind: str, needle: str
+) -> None:
+    image = tmp_path / "img.pgm"
+    if kind == "link-loop":
+        os.symlink(tmp_path / "img2.pgm", image)
+        os.symlink(image, tmp_path / "img2.pgm")
+    else:
+        os.symlink(char_device(tmp_path / "dev"), image)
+    (tmp_path / "m.yaml").write_text(
+        "image: img.pgm\nresolution: 1.0\norigin: [0, 0, 0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    )
+    proc = antpath(tmp_path, "plan", map_scenario(tmp_path, "m.yaml").name)
+    assert_clean(proc, 2, "map.occupancy", "img.pgm", needle)
+
+
 def test_override_with_a_device_map_on_a_bundledscenario_file(tmp_path: Path) -> None:
     dev = char_device(tmp_path / "zero")
     proc = antpath(tmp_path, "plan", "berlin_threats", "--set", f"map.occupancy={dev}")
