@@ -34,7 +34,7 @@ _EXIT_CODES = (
     (0, "success"),
     (1, "an output could not be written (disk full, permissions)"),
     (EXIT_BAD_INPUT, "bad input: one line names the file, the key and what is allowed"),
-    (EXIT_NO_PATH, "no path found (plan, run)"),
+    (EXIT_NO_PATH, "no path found (plan, run; figures: Fig. 3 not drawn)"),
     (EXIT_REGRESSION, "a regression baseline failed (baseline)"),
     (130, "interrupted (Ctrl-C, SIGINT)"),
     (143, "terminated (SIGTERM)"),
@@ -454,7 +454,7 @@ def _cmd_figures(args: argparse.Namespace) -> int:
         bar.close()
     for path in paths:
         print(f"wrote {_display(path)}")
-    return 0
+    return 0 if "fig3_tracking.png" in {p.name for p in paths} else EXIT_NO_PATH
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:

@@ -295,7 +295,7 @@ def write_figures(
     -------
     list of pathlib.Path
         ``fig1_tracks.png``, ``fig2_convergence.png`` and, with ``tracking``,
-        ``fig3_tracking.png``.
+        ``fig3_tracking.png`` (not when the scenario has no path: a line on stderr says so).
     """
     from antpath.scenarios.loader import Scenario, load_scenario, with_planner
     from antpath.scenarios.runner import build_scenario_graph, plan_scenario
@@ -352,4 +352,11 @@ def write_figures(
                 f"{sc.name}, {run.plan.algorithm} plan",
             )
             paths.append(_save(fig, out / "fig3_tracking.png"))
+        else:
+            import sys
+
+            print(
+                f"antpath: fig3_tracking.png not drawn: no path to drive ({run.plan.message})",
+                file=sys.stderr,
+            )
     return paths

@@ -50,3 +50,19 @@ def test_plot_functions_take_results(tmp_path):
     assert _is_png(tmp_path / "c.png") and _is_png(tmp_path / "t.png")
     with pytest.raises(ValueError, match="seeds"):
         write_figures(tmp_path, seeds=0)
+
+
+def test_figures_without_a_path_say_fig3_is_missing_and_exit_3(tmp_path, capsys):
+    # a wall cuts the map: Fig. 3 has no drive to show; it was left out silently (exit 0)
+    from antpath.scenarios.cli import main
+
+    (tmp_path / "wall.map").write_text("type octile\nheight 3\nwidth 5\nmap\n" + "..@..\n" * 3)
+    (tmp_path / "wall.toml").write_text(
+        'name = "wall"\n[map]\noccupancy = "wall.map"\ngrid = 1.0\nstart = [0, 1]\n'
+        "goal = [4, 1]\n[planner]\niterations = 3\nants = 2\n"
+    )
+    out = tmp_path / "figs"
+    assert main(["figures", str(tmp_path / "wall.toml"), "--seeds", "1", "--out", str(out)]) == 3
+    err = capsys.readouterr().err
+    assert "fig3_tracking.png not drawn" in err and "no path" in err and "Traceback" not in err
+    assert sorted(p.name for p in out.iterdir()) == ["fig1_tracks.png", "fig2_convergence.png"]
