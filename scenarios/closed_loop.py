@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 from antpath.controller.compensation import LatencyCompensator
@@ -30,6 +30,7 @@ from antpath.controller.metrics import TrackingMetrics, cross_track, tracking_me
 from antpath.controller.pid import PIGains, WheelPI, pi_step
 from antpath.controller.pursuit import Pose, PurePursuit, ReferencePath, wheel_setpoints
 from antpath.planner.reference import Reference
+from antpath.scenarios.event_record import post_clearance
 from antpath.scenarios.loader import Scenario
 from antpath.scenarios.supervisor import Supervisor
 from antpath.sim import RobotConfig, Simulator, WorldGeometry, world_geometry
@@ -370,6 +371,9 @@ def drive(
         cruise=ctrl.cruise_speed,
         plan=grid_plan,
     )
+    if scenario.events:  # posts appear and disappear: count each while it stands
+        clear = post_clearance(scenario.map, scenario.events, traj.t, xy)
+        metrics = replace(metrics, min_clearance_m=clear)
     return DriveResult(
         trajectory=traj,
         metrics=metrics,

@@ -107,3 +107,34 @@ def fill_outcomes(
         if math.isfinite(rec.remaining_m) and math.isfinite(best) and not stopped:
             k = min(int(np.searchsorted(t, rec.swap_s)), len(driven) - 1)
             rec.extra_distance_m = driven[k] + rec.remaining_m - best
+
+
+def post_clearance(
+    map_config: Any, events: tuple[EventConfig, ...], t: NDArray, xy: NDArray
+) -> float:
+    """Least distance (m) from the robot centre to the surface of any post while it stands.
+
+    The posts are ``map.threats`` (until an event removes one) and those events add (from
+    their ``time``); ``inf`` when there is none.
+
+    Parameters
+    ----------
+    map_config : MapConfig
+        ``threats`` and ``threat_radius``.
+    events : tuple of EventConfig
+    t, xy : numpy.ndarray
+        Sample times (s) and robot positions (m).
+    """
+    posts = [(x, y, 0.0, math.inf) for x, y in map_config.threats]
+    for ev in events:
+        if ev.remove_threat is not None:
+            x, y, on, _ = posts[ev.remove_threat]
+            posts[ev.remove_threat] = (x, y, on, ev.time)
+        elif ev.add_threat is not None:
+            posts.append((*ev.add_threat, ev.time, math.inf))
+    best = math.inf
+    for x, y, on, off in posts:
+        standing = (t >= on) & (t < off)
+        if standing.any():
+            best = min(best, float(np.hypot(xy[standing, 0] - x, xy[standing, 1] - y).min()))
+    return best - map_config.threat_radius

@@ -152,6 +152,14 @@ def test_new_threat_run_reaches_goal_without_contact(table1_event_run) -> None:
     assert rec.swap_s - rec.detected_s == pytest.approx(sc.replan.latency, abs=0.02)
 
 
+def test_run_clearance_counts_the_posts_that_events_add(table1_event_run) -> None:
+    # tracking.min_clearance_m measured only map.threats: 2.19 m here while the robot passed
+    # the dropped post at 1.32 m (events[0].min_clearance_m)
+    d = table1_event_run.to_dict()
+    (ev,) = d["events"]
+    assert d["tracking"]["min_clearance_m"] == pytest.approx(ev["min_clearance_m"], abs=1e-12)
+
+
 def test_joined_reference_has_no_jump(table1_event_run) -> None:
     run = table1_event_run
     _, pts = run.replanner.swaps[0]
