@@ -20,6 +20,7 @@ Other keys are ignored, as map_server does.
 from __future__ import annotations
 
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -187,7 +188,9 @@ def load_ros_map(path: str | Path, root: str | Path | None = None) -> OccupancyM
     image = path.parent / name
     if root is not None and name.is_absolute():
         image = rebased(root, name)
-    image = image.resolve()
+    # not resolve()d: the suffix is the one the YAML names (a link's target may have none),
+    # and read_input reports a device, FIFO or link loop (resolve() raised on a loop)
+    image = Path(os.path.abspath(image))
     if image.suffix.lower() not in (".pgm", ".png"):
         raise MapFormatError(f"{src}: image: {m['image']!r} must be a .pgm or .png file")
     try:

@@ -294,9 +294,10 @@ def write_figures(
     Returns
     -------
     list of pathlib.Path
-        ``fig1_tracks.png``, ``fig2_convergence.png`` and, with ``tracking`` (and a path to
-        drive), ``fig3_tracking.png`` (:data:`FIGURE_FILES`). They appear together, once all
-        are drawn (:func:`scenarios.io.output_set`): a failure leaves none of them.
+        ``fig1_tracks.png``, ``fig2_convergence.png`` and, with ``tracking``,
+        ``fig3_tracking.png`` (not when the scenario has no path: a line on stderr says so)
+        (:data:`FIGURE_FILES`). They appear together, once all are drawn
+        (:func:`scenarios.io.output_set`): a failure leaves none of them.
     """
     from antpath.scenarios.io import output_set
     from antpath.scenarios.loader import Scenario, load_scenario, with_planner
@@ -373,3 +374,10 @@ def _write_all(
                 f"{sc.name}, {run.plan.algorithm} plan",
             )
             _save(fig, outputs.path(fig3))
+        else:
+            import sys
+
+            print(
+                f"antpath: fig3_tracking.png not drawn: no path to drive ({run.plan.message})",
+                file=sys.stderr,
+            )
