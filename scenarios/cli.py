@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 from antpath.scenarios.errors import (
     EXIT_BAD_INPUT,
     EXIT_NO_PATH,
+    EXIT_NOT_REACHED,
     EXIT_REGRESSION,
     ScenarioError,
     from_override,
@@ -37,6 +38,7 @@ _EXIT_CODES = (
     (EXIT_BAD_INPUT, "bad input: one line names the file, the key and what is allowed"),
     (EXIT_NO_PATH, "no path found (plan, run; figures: Fig. 3 not drawn)"),
     (EXIT_REGRESSION, "a regression baseline failed (baseline)"),
+    (EXIT_NOT_REACHED, "the goal was not reached in the time allowed (run; outputs written)"),
     (130, "interrupted (Ctrl-C, SIGINT)"),
     (143, "terminated (SIGTERM)"),
     (129, "hung up (SIGHUP)"),
@@ -371,6 +373,11 @@ def _cmd_run(args: argparse.Namespace) -> int:
     if run.status == "blocked":
         print(f"blocked: {run.reason}", file=sys.stderr)
         return EXIT_NO_PATH
+    if run.status == "timeout":
+        m = run.drive.metrics
+        print(f"goal not reached in the time allowed: {m.final_error_m:.2f} m short at the end,"
+              f" {m.contacts} contact(s)", file=sys.stderr)  # fmt: skip
+        return EXIT_NOT_REACHED
     return 0
 
 

@@ -4,10 +4,12 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-#: Exit codes of the ``antpath`` command: bad input, no path found, a baseline regressed.
+#: Exit codes of the ``antpath`` command: bad input, no path found, a baseline regressed, the
+#: robot did not reach the goal in the time allowed (``run``; the outputs are written).
 EXIT_BAD_INPUT = 2
 EXIT_NO_PATH = 3
 EXIT_REGRESSION = 4
+EXIT_NOT_REACHED = 5
 
 
 def safe_text(text: str) -> str:

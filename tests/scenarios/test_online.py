@@ -213,3 +213,17 @@ def test_blocked_corridor_stops_safely_exit_3_outputs_written(tmp_path: Path, ca
     assert ev["min_clearance_m"] >= sc.map.safety_radius  # stopped outside the zone
     rec = read_recording_summary(out / "corridor_blocked.rrd")
     assert set(EVENT_ENTITIES) <= set(rec["entities"])
+
+
+def test_a_robot_that_does_not_reach_the_goal_exits_5_with_outputs(tmp_path: Path, capsys) -> None:
+    # a timed-out run (here a motor at 2 % torque) used to exit 0 like a finished one
+    p = _write(tmp_path, "[controller]\ntime_limit_factor = 1.0\n"
+                         "[faults]\ntorque_scale = 0.02\n")  # fmt: skip
+    out = tmp_path / "out"
+    rc = main(["run", str(p), "--out", str(out), "--no-record"])
+    err = capsys.readouterr().err
+    doc = json.loads((out / "t.json").read_text())
+    assert doc["tracking"]["status"] == "timeout"
+    assert rc == 5
+    assert "goal not reached in the time allowed" in err
+    assert doc["tracking"]["reached_goal"] is False
