@@ -26,6 +26,7 @@ nodes a re-route may not use), which may differ from the earlier search's.
 from __future__ import annotations
 
 import numpy as np
+from antpath.planner.hop_route import hop_route
 
 from antpath._numba import njit
 
@@ -283,7 +284,10 @@ def _reroute(
     :func:`new_memo`'s tuple and ``now`` the current iteration (1-based).
     Only nodes some ant has walked (``seen``) and not elsewhere on the path are used.  The
     segment is replaced in place when strictly cheaper and the path stays within ``cap``
-    nodes and ``max_length``.  Returns the new node count.
+    nodes and ``max_length``; when the cheapest route has too many nodes for ``cap``, the
+    cheapest one with few enough (:func:`planner.hop_route.hop_route`, same box and nodes)
+    is taken instead, and leaves no memo entry (its result depends on the path's node
+    count, which the memo does not record).  Returns the new node count.
     """
     cost, length, nbr, nx, lb = g
     lab, lcount, dist, par, pdk, seg, hk, hv, stats = ws
@@ -371,6 +375,8 @@ def _reroute(
     ns = 0
     new_len = 0.0
     improved = found and dist[dst] < old * (1.0 - 1e-12)
+    new_cost = dist[dst]
+    hop = False  # the route is hop-limited: no memo entry (it depends on the path's node count)
     if improved:
         # the new segment may hold at most this many nodes (the path stays within cap nodes,
         # and seg has room for it); a longer cheaper route is refused, not written past seg
@@ -384,10 +390,19 @@ def _reroute(
             new_len += length[par[v], pdk[v]]
             ns += 1
             v = par[v]
+        if not improved:
+            # too many nodes: the cheapest route with at most ``room`` edges instead
+            lcount[0] += 1
+            ns, new_cost, new_len = hop_route(
+                src, dst, room, (c0, c1, r0, r1), g, seen, onpath, stamp, old * (1.0 - 1e-12),
+                seg, pdk, lab, lcount[0], stats,
+            )  # fmt: skip
+            improved = ns > 0
+            hop = True
         if improved and max_length > 0.0:
             total = edge_sum(p, d, 0, m - 1, length)
             improved = total - edge_sum(p, d, i, j, length) + new_len <= max_length
-    mkey[h] = mk if improved or not found else -1  # (a refused route: no entry)
+    mkey[h] = mk if (improved and not hop) or not found else -1  # (refused/hop-limited: none)
     mit[h] = now
     mbox[h, 0] = ec0
     mbox[h, 1] = ec1
@@ -398,7 +413,7 @@ def _reroute(
         for t in range(i + 1, j):
             onpath[p[t]] = stamp
         return m
-    mcost[h] = dist[dst]  # the new segment's cost, summed in the order edge_sum sums it
+    mcost[h] = new_cost  # the new segment's cost, summed in the order edge_sum sums it
     stats[2] += 1
     shift = ns - (j - i)
     if shift > 0:
