@@ -122,47 +122,33 @@ def local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  # 
         w = 0  # p[:w + 1] is the output so far, ending at a
         r = 3  # next node to read
         while True:
-            if max_length <= 0.0 and npass > 1 and max(bm, bb) < npass - 1:
-                # old edges: no move (see above); keep mid, then (mid, b, next)
-                w += 1
-                p[w] = mid
-                d[w] = dm
-                born[w] = bm
-                a = mid
-                mid = b
-                dm = db
-                bm = bb
-                if r >= m:
-                    break
-                b = p[r]
-                db = d[r]
-                bb = born[r]
-                r += 1
-                continue
-            cur = cost[a, dm] + cost[mid, db]
-            cur_len = length[a, dm] + length[mid, db]
-            best = cur * (1.0 - 1e-12)
-            move = -2  # -2 none, -1 shortcut, k >= 0: re-route through nbr[a, k]
-            k2 = -1
-            kab = dir_to(a, b, nx, nbr)
-            if kab >= 0 and cost[a, kab] < best:
-                if max_length <= 0.0 or total_len - cur_len + length[a, kab] <= max_length:
-                    best = cost[a, kab]
-                    move = -1
-            for k in range(8):
-                c = nbr[a, k]
-                if c < 0 or c == mid or onpath[c] == stamp:
-                    continue
-                kcb = dir_to(c, b, nx, nbr)
-                if kcb < 0:
-                    continue
-                alt = cost[a, k] + cost[c, kcb]
-                if alt < best:
-                    alt_len = length[a, k] + length[c, kcb]
-                    if max_length <= 0.0 or total_len - cur_len + alt_len <= max_length:
-                        best = alt
-                        move = k
-                        k2 = kcb
+            move = -2  # -2 none (keep mid), -1 shortcut, k >= 0: re-route through nbr[a, k]
+            k2 = kab = -1
+            cur_len = 0.0
+            # without a length cap, a triple of edges older than the last pass is not looked at
+            if max_length > 0.0 or npass == 1 or max(bm, bb) >= npass - 1:
+                cur = cost[a, dm] + cost[mid, db]
+                cur_len = length[a, dm] + length[mid, db]
+                best = cur * (1.0 - 1e-12)
+                kab = dir_to(a, b, nx, nbr)
+                if kab >= 0 and cost[a, kab] < best:
+                    if max_length <= 0.0 or total_len - cur_len + length[a, kab] <= max_length:
+                        best = cost[a, kab]
+                        move = -1
+                for k in range(8):
+                    c = nbr[a, k]
+                    if c < 0 or c == mid or onpath[c] == stamp:
+                        continue
+                    kcb = dir_to(c, b, nx, nbr)
+                    if kcb < 0:
+                        continue
+                    alt = cost[a, k] + cost[c, kcb]
+                    if alt < best:
+                        alt_len = length[a, k] + length[c, kcb]
+                        if max_length <= 0.0 or total_len - cur_len + alt_len <= max_length:
+                            best = alt
+                            move = k
+                            k2 = kcb
             if move == -1:  # drop mid: (a, b, next)
                 total_len += length[a, kab] - cur_len
                 mid = b
