@@ -7,7 +7,7 @@ scenario, overrides and seed.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -45,7 +45,9 @@ def load_scenario(
     """
     from antpath.scenarios.loader import load_scenario as _load
 
-    return _load(name_or_path, overrides=tuple(overrides), seed=seed)
+    if not isinstance(overrides, str | bytes) and isinstance(overrides, Iterable):
+        overrides = tuple(overrides)  # anything else is refused by the loader, by name
+    return _load(name_or_path, overrides=overrides, seed=seed)
 
 
 def _scenario(scenario: Scenario | str | Path) -> Scenario:

@@ -355,6 +355,7 @@ def load_scenario(
     ScenarioError
         For anything invalid, naming the file and the key.
     """
+    _check_call(overrides, seed)
     path = resolve(name_or_path)
     src = safe_text(str(path))
     try:
@@ -362,6 +363,19 @@ def load_scenario(
     except InputError as exc:
         raise ScenarioError(src, "", str(exc).removeprefix(f"{path}: ")) from None
     return scenario_from_text(text, path, overrides, seed)
+
+
+def _check_call(overrides: Any, seed: Any) -> None:
+    """Refuse an ``overrides`` that is not a sequence of ``key=value`` strings (a lone string
+    would be read character by character) and a ``seed`` that is not an integer, naming the
+    argument, not the scenario file."""
+    if not isinstance(overrides, list | tuple) or not all(isinstance(o, str) for o in overrides):
+        raise ScenarioError(
+            "load_scenario", "overrides",
+            f"must be a list of 'key=value' strings, got {overrides!r}",
+        )  # fmt: skip
+    if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)):
+        raise ScenarioError("load_scenario", "seed", f"must be an integer, got {seed!r}")
 
 
 def scenario_from_text(

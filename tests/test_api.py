@@ -27,3 +27,22 @@ def test_status_without_a_drive_says_why() -> None:
     if run.plan.solved:  # pragma: no cover - the ring must close the goal
         pytest.fail("the threat ring around the goal left a path")
     assert run.status == "no_path"
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "key"),
+    [
+        ({"overrides": "cost.weight=0.5"}, "overrides"),  # a string, not a list of them
+        ({"overrides": [3]}, "overrides"),
+        ({"overrides": None}, "overrides"),
+        ({"seed": 1.5}, "seed"),
+        ({"seed": True}, "seed"),
+    ],
+)
+def test_load_scenario_names_a_bad_argument_not_the_file(kwargs: dict, key: str) -> None:
+    from antpath.scenarios import ScenarioError
+
+    with pytest.raises(ScenarioError) as info:
+        antpath.load_scenario("paper_table1", **kwargs)
+    assert info.value.source == "load_scenario" and info.value.key == key
+    assert str(info.value).startswith(f"load_scenario: {key}: must be")
