@@ -18,6 +18,8 @@ one 64-bit seed: results do not depend on how the iterations are split into chun
 from __future__ import annotations
 
 import numpy as np
+from antpath.planner.grid_steps import DC as _DC
+from antpath.planner.grid_steps import DR as _DR
 from antpath.planner.local_search import MEMO_SHIFT
 from antpath.planner.local_search import dir_to as _dir_to
 from antpath.planner.local_search import edge_sum as _edge_sum
@@ -39,8 +41,6 @@ _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
 _M2 = np.uint64(0x94D049BB133111EB)
 _U53 = 1.0 / 9007199254740992.0
-_DC = np.array([1, 1, 0, -1, -1, -1, 0, 1], dtype=np.int64)  # planner.graph.DIRECTIONS
-_DR = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 
 
 #: Smallest path cost a deposit divides by: with ``cost.weight = 1`` and no threats every

@@ -28,14 +28,14 @@ from typing import Any
 
 import numpy as np
 from antpath.planner.graph import Graph
+from antpath.planner.grid_steps import DC as _DC
+from antpath.planner.grid_steps import DR as _DR
 from antpath.planner.local_search import _heap_pop
 from numpy.typing import NDArray
 
 from antpath._numba import njit
 
 _SQRT2 = np.sqrt(2.0)
-_DC = np.array([1, 1, 0, -1, -1, -1, 0, 1], dtype=np.int64)  # planner.graph.DIRECTIONS
-_DR = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 
 #: Per-graph cache: ``graph -> {key: value}`` (weak: it goes with the graph).
 _CACHE: weakref.WeakKeyDictionary[Graph, dict[Any, Any]] = weakref.WeakKeyDictionary()

@@ -22,11 +22,11 @@ argument, so the read-back also checks it and gives up on a repeated node.
 from __future__ import annotations
 
 import numpy as np
+from antpath.planner.grid_steps import DC as _DC
+from antpath.planner.grid_steps import DR as _DR
+from antpath.planner.grid_steps import octile, open_step
 
 from antpath._numba import njit
-
-_DC = np.array([1, 1, 0, -1, -1, -1, 0, 1], dtype=np.int64)  # planner.graph.DIRECTIONS
-_DR = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 
 
 @njit(cache=True)
@@ -98,17 +98,15 @@ def hop_route(
             for k in range(8):
                 c = uc + _DC[k]
                 r = ur + _DR[k]
-                if c < c0 or c > c1 or r < r0 or r > r1:
-                    continue
-                w = nbr[u, k]
-                if w < 0 or seen[w] == 0 or (onpath[w] == stamp and w != dst):
+                w = open_step(u, k, c, r, (c0, c1, r0, r1), nbr, seen, onpath, stamp, dst)
+                if w < 0:
                     continue
                 ac = abs(c - dc0)
                 ar = abs(r - dr0)
                 if h + max(ac, ar) > hops:
                     continue  # dst is out of reach in the hops left
                 nd = du + cost[u, k]
-                if nd + lb * (max(ac, ar) + 0.41421356237309503 * min(ac, ar)) >= bound:
+                if nd + octile(ac, ar, lb) >= bound:
                     continue
                 lw = (r - r0) * bw + (c - c0)
                 if nd < cur[lw]:

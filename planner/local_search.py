@@ -26,12 +26,13 @@ nodes a re-route may not use), which may differ from the earlier search's.
 from __future__ import annotations
 
 import numpy as np
+from antpath.planner.grid_steps import DC as _DC
+from antpath.planner.grid_steps import DR as _DR
+from antpath.planner.grid_steps import octile, open_step
 from antpath.planner.hop_route import hop_route
 
 from antpath._numba import njit
 
-_DC = np.array([1, 1, 0, -1, -1, -1, 0, 1], dtype=np.int64)  # planner.graph.DIRECTIONS
-_DR = np.array([0, 1, 1, 1, 0, -1, -1, -1], dtype=np.int64)
 #: log2 of the side (cells) of the blocks of the re-route memo's first-walk record.
 MEMO_SHIFT = 3
 #: Entries of the re-route memo (a power of two).
@@ -155,20 +156,18 @@ def local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):  # 
                 dm = kab
                 bm = npass
                 changed = True
-            elif move >= 0:  # mid -> c, then (c, b, next)
-                c = nbr[a, move]
-                total_len += length[a, move] + length[c, k2] - cur_len
-                onpath[c] = stamp
-                w += 1
-                p[w] = c
-                d[w] = move
-                born[w] = npass
-                a = c
-                mid = b
-                dm = k2
-                bm = npass
-                changed = True
-            else:  # keep mid, then (mid, b, next)
+            else:
+                if move >= 0:  # mid becomes c (new edges a -> c -> b), kept below
+                    c = nbr[a, move]
+                    total_len += length[a, move] + length[c, k2] - cur_len
+                    onpath[c] = stamp
+                    mid = c
+                    dm = move
+                    bm = npass
+                    db = k2
+                    bb = npass
+                    changed = True
+                # keep mid, then (mid, b, next)
                 w += 1
                 p[w] = mid
                 d[w] = dm
@@ -247,12 +246,18 @@ def edge_sum(p, d, lo, hi, w):  # pragma: no cover - compiled
     return s
 
 
-@njit(cache=True, inline="always")
-def _octile_cr(dc, dr, lb):  # pragma: no cover - compiled
-    """``lb`` x the octile step distance of a cell offset ``(dc, dr)``."""
-    dc = abs(dc)
-    dr = abs(dr)
-    return lb * (max(dc, dr) + 0.41421356237309503 * min(dc, dr))
+@njit(cache=True)
+def _walked_since(bwalk, nbx, box, since):  # pragma: no cover - compiled
+    """True when a block of the cell ``box = (c0, c1, r0, r1)``, grown by one cell, had a cell
+    walked for the first time after iteration ``since`` (``bwalk``: see :func:`new_memo`)."""
+    nby = bwalk.shape[0] // nbx
+    bc0 = max(box[0] - 1, 0) >> MEMO_SHIFT
+    bc1 = min((box[1] + 1) >> MEMO_SHIFT, nbx - 1)
+    for br in range(max(box[2] - 1, 0) >> MEMO_SHIFT, min((box[3] + 1) >> MEMO_SHIFT, nby - 1) + 1):
+        for bc in range(bc0, bc1 + 1):
+            if bwalk[br * nbx + bc] > since:
+                return True
+    return False
 
 
 @njit(cache=True)
@@ -293,23 +298,10 @@ def _reroute(
     mkey, mcost, mit, mbox, bwalk, nbx = memo
     mk = src * nbr.shape[0] + dst
     h = ((src * 40503) ^ (dst * 2654435761)) & (mkey.shape[0] - 1)
-    if mkey[h] == mk and mcost[h] == old:
-        # no cell next to the entry's expanded nodes walked for the first time since its search
-        fresh = True
-        nby = bwalk.shape[0] // nbx
-        bc0 = max(mbox[h, 0] - 1, 0) >> MEMO_SHIFT
-        bc1 = min((mbox[h, 1] + 1) >> MEMO_SHIFT, nbx - 1)
-        for br in range(max(mbox[h, 2] - 1, 0) >> MEMO_SHIFT,
-                        min((mbox[h, 3] + 1) >> MEMO_SHIFT, nby - 1) + 1):  # fmt: skip
-            for bc in range(bc0, bc1 + 1):
-                if bwalk[br * nbx + bc] > mit[h]:
-                    fresh = False
-                    break
-            if not fresh:
-                break
-        if fresh:
-            stats[3] += 1
-            return m
+    # the same search as entry h, and no cell next to its expanded nodes newly walked since
+    if mkey[h] == mk and mcost[h] == old and not _walked_since(bwalk, nbx, mbox[h], mit[h]):
+        stats[3] += 1
+        return m
     for t in range(i + 1, j):
         onpath[p[t]] = stamp - 1  # the segment's own nodes are free to reuse
     lcount[0] += 1
@@ -324,7 +316,7 @@ def _reroute(
     par[src] = -1
     dc0 = dst % nx
     dr0 = dst // nx
-    size = _heap_push(hk, hv, 0, _octile_cr(src % nx - dc0, src // nx - dr0, lb), src)
+    size = _heap_push(hk, hv, 0, octile(src % nx - dc0, src // nx - dr0, lb), src)
     found = False
     ec0 = ec1 = src % nx  # the box of the expanded nodes
     er0 = er1 = src // nx
@@ -334,7 +326,7 @@ def _reroute(
             break  # no route through the rest can be accepted (strictly cheaper by 1e-12)
         vc = v % nx  # the only divisions of an expansion: neighbours step from (vc, vr)
         vr = v // nx
-        if key > dist[v] + _octile_cr(vc - dc0, vr - dr0, lb):
+        if key > dist[v] + octile(vc - dc0, vr - dr0, lb):
             continue  # stale entry
         if v == dst:
             found = True
@@ -348,10 +340,8 @@ def _reroute(
         for k in range(8):
             c = vc + _DC[k]
             r = vr + _DR[k]
-            if c < c0 or c > c1 or r < r0 or r > r1:
-                continue
-            w = nbr[v, k]
-            if w < 0 or seen[w] == 0 or (onpath[w] == stamp and w != dst):
+            w = open_step(v, k, c, r, (c0, c1, r0, r1), nbr, seen, onpath, stamp, dst)
+            if w < 0:
                 continue
             nd = dv + cost[v, k]
             if lab[w] != ls or nd < dist[w]:
@@ -359,7 +349,7 @@ def _reroute(
                 dist[w] = nd
                 par[w] = v
                 pdk[w] = k
-                size = _heap_push(hk, hv, size, nd + _octile_cr(c - dc0, r - dr0, lb), w)
+                size = _heap_push(hk, hv, size, nd + octile(c - dc0, r - dr0, lb), w)
     ns = 0
     new_len = 0.0
     improved = found and dist[dst] < old * (1.0 - 1e-12)
