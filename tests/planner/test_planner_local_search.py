@@ -96,6 +96,50 @@ def test_streaming_local_search_equals_the_shifting_formulation(max_length: floa
     assert shortened >= 10  # the comparison is not vacuous: the searches changed paths
 
 
+def _corridor_grid():
+    """A 5 x 3 grid with axis moves only: middle-row edges cost 10, all others 1.
+
+    Returns ``(nx, n, nbr, cost, length)`` in the layout of ``planner.graph.Graph``.
+    """
+    nx, n = 5, 15
+    nbr = np.full((n, 8), -1, np.int32)
+    cost = np.full((n, 8), np.inf)
+    length = np.ones((n, 8))
+    for v in range(n):
+        c, r = v % nx, v // nx
+        for k, (dc, dr) in ((0, (1, 0)), (2, (0, 1)), (4, (-1, 0)), (6, (0, -1))):
+            if 0 <= c + dc < nx and 0 <= r + dr < 3:
+                nbr[v, k] = v + dc + dr * nx
+                cost[v, k] = 10.0 if r == 1 and dr == 0 else 1.0
+    return nx, n, nbr, cost, length
+
+
+def test_window_reroute_refuses_a_detour_longer_than_the_node_budget() -> None:
+    # 5 x 3 grid, axis moves only; the path runs along the middle row, whose edges cost 10,
+    # and the cheaper detour over the top row needs 6 new nodes where the budget leaves 4.
+    # The re-route must be refused without writing past its scratch buffer (it once did,
+    # corrupting the heap at cost.weight = 1 on Table I); py_func runs it with bounds checks.
+    nx, n, nbr, cost, length = _corridor_grid()
+    p = np.zeros(8, np.int64)
+    d = np.zeros(8, np.int64)
+    p[:5] = [5, 6, 7, 8, 9]  # middle row, moving east (direction 0)
+    onpath = np.zeros(n, np.int64)
+    onpath[p[:5]] = 2
+    ws = (np.zeros(n, np.int64), np.zeros(1, np.int64), np.empty(n), np.empty(n, np.int64),
+          np.empty(n, np.int64), np.empty(5, np.int64), np.empty(1), np.empty(1, np.int64),
+          np.zeros(4, np.int64))  # fmt: skip
+    g = (cost, length, nbr, nx, 0.0)
+    seen = np.ones(n, np.uint8)
+    memo = local_search.new_memo(nx, 3)
+    m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 5, 0.0, ws, memo, 1)
+    assert m == 5 and list(p[:5]) == [5, 6, 7, 8, 9]
+    # with room for the detour it is taken: 7 nodes over the top row
+    ws = (*ws[:5], np.empty(8, np.int64), *ws[6:])
+    memo = local_search.new_memo(nx, 3)  # (the refused search above is in the old one)
+    m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 7, 0.0, ws, memo, 1)
+    assert m == 7 and list(p[:7]) == [5, 10, 11, 12, 13, 14, 9]
+
+
 def test_memo_skips_repeated_window_searches_and_keeps_the_result() -> None:
     # a 96 x 96 open field with a few threats: the iteration-best paths repeat their segments
     threats = np.array([[30.0, 40.0], [60.0, 55.0], [45.0, 20.0]])
@@ -109,20 +153,11 @@ def test_memo_skips_repeated_window_searches_and_keeps_the_result() -> None:
 
 
 def test_memo_entry_is_ignored_once_a_cell_of_its_box_is_newly_walked() -> None:
-    # 5 x 3 grid, axis moves only (as in test_window_reroute_...): the middle row costs 10
+    # 5 x 3 grid, axis moves only (:func:`_corridor_grid`): the middle row costs 10
     # per edge and the top row 1; with only the middle row walked there is no re-route, and
     # the memo then skips the same search; walking the top row later (a newer block stamp)
     # makes the search run again and take the detour.
-    nx, n = 5, 15
-    nbr = np.full((n, 8), -1, np.int32)
-    cost = np.full((n, 8), np.inf)
-    length = np.ones((n, 8))
-    for v in range(n):
-        c, r = v % nx, v // nx
-        for k, (dc, dr) in ((0, (1, 0)), (2, (0, 1)), (4, (-1, 0)), (6, (0, -1))):
-            if 0 <= c + dc < nx and 0 <= r + dr < 3:
-                nbr[v, k] = v + dc + dr * nx
-                cost[v, k] = 10.0 if r == 1 and dr == 0 else 1.0
+    nx, n, nbr, cost, length = _corridor_grid()
 
     def fresh_state():
         p = np.zeros(8, np.int64)
