@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 from antpath.planner.grid_steps import DC as _DC
 from antpath.planner.grid_steps import DR as _DR
-from antpath.planner.grid_steps import octile, open_step
+from antpath.planner.grid_steps import octile
 
 from antpath._numba import njit
 
@@ -98,8 +98,10 @@ def hop_route(
             for k in range(8):
                 c = uc + _DC[k]
                 r = ur + _DR[k]
-                w = open_step(u, k, c, r, (c0, c1, r0, r1), nbr, seen, onpath, stamp, dst)
-                if w < 0:
+                if c < c0 or c > c1 or r < r0 or r > r1:
+                    continue
+                w = nbr[u, k]
+                if w < 0 or seen[w] == 0 or (onpath[w] == stamp and w != dst):
                     continue
                 ac = abs(c - dc0)
                 ar = abs(r - dr0)
