@@ -36,8 +36,10 @@ from dataclasses import dataclass
 import numpy as np
 from antpath.planner import colony_kernel as ck
 from antpath.planner import local_search as ls
+from antpath.planner import weight_kernels as wk
 from antpath.planner.config import PlannerConfig
 from antpath.planner.graph import Graph
+from antpath.planner.grid_steps import edge_bits
 from antpath.planner.guidance import goal_distance, per_graph
 from antpath.planner.result import History, Pheromone, PheromoneSnapshots
 from antpath.planner.warm_start import final_pheromone, initial_state, stalled
@@ -155,10 +157,10 @@ def _weight_tables(
         _log_inverse(d_goal) if g_inv else unused, d_prog, b_node, b_edge, g_inv,
     )  # fmt: skip
     if config.algorithm == "aco-gf" and g_inv == 0.0:
-        return ck.edge_weights32(*args, g_prog, g_prog2)
+        return wk.edge_weights32(*args, g_prog, g_prog2)
 
     def table(gi: float, gp: float) -> NDArray[np.float32]:
-        out = np.exp(ck.log_edge_weights(*args[:-1], gi, gp)).astype(np.float32)
+        out = np.exp(wk.log_edge_weights(*args[:-1], gi, gp)).astype(np.float32)
         np.maximum(out, np.float32(1e-30), out=out, where=graph.nbr >= 0)
         return out
 
@@ -181,7 +183,7 @@ def _weights(
 
 def edge_mask(graph: Graph) -> NDArray[np.uint8]:
     """Bit ``k`` of entry ``v`` set when edge ``k`` of node ``v`` is usable, shape (n,)."""
-    return np.packbits(graph.nbr >= 0, axis=1, bitorder="little").reshape(-1)
+    return edge_bits(graph.nbr)
 
 
 def explorers(config: PlannerConfig) -> int:
@@ -215,9 +217,10 @@ def colony_rules(config: PlannerConfig) -> ColonyRules:
     raise ValueError(f"{config.algorithm!r} is not a colony")
 
 
-def _snapshot(graph: Graph, tau: NDArray[np.float64], fstate: NDArray[np.float64]) -> NDArray:
-    true = np.clip(tau * fstate[ck.F_SCALE], fstate[ck.F_TMIN], fstate[ck.F_TMAX])
-    per_node = np.where(graph.nbr >= 0, true, 0.0).sum(axis=1)
+def _snapshot(
+    graph: Graph, tau: NDArray[np.float64], dep: NDArray[np.uint8], fstate: NDArray[np.float64]
+) -> NDArray:
+    per_node = final_pheromone(graph, tau, dep, fstate).tau.sum(axis=1)
     return per_node.reshape(graph.problem.ny, graph.problem.nx).astype(np.float32)
 
 
@@ -271,7 +274,7 @@ def run_colony(
     tau, dep, fstate, istate = initial_state(n, rules.tau0, rules.tau_min, rules.tau_max,
                                         rules.mmas, warm)  # fmt: skip
     hist = [np.full(iters, np.inf), np.full(iters, np.inf), np.zeros(iters)]
-    ints = [np.zeros(n, np.int32), np.zeros(n, np.int32)]
+    ints = [np.zeros(n, np.uint8), np.zeros(n, np.int32)]  # tabu marks, local-search stamps
     bufs = [np.zeros(cap, np.int64) for _ in range(5)]
     path, pdir, ipath, idir, best = bufs
     cumlen = np.zeros(cap)
@@ -382,7 +385,7 @@ def run_colony(
             break
         if snapshot_every > 0 and done % snapshot_every == 0:
             snaps_it.append(done)
-            snaps.append(_snapshot(graph, tau, fstate))
+            snaps.append(_snapshot(graph, tau, dep, fstate))
         if progress is not None:
             progress(done, iters)
     elapsed = time.perf_counter() - t0
@@ -413,5 +416,5 @@ def run_colony(
         improvements=[
             (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
         ],
-        final=final_pheromone(graph, tau, fstate),
+        final=final_pheromone(graph, tau, dep, fstate),
     )

@@ -35,7 +35,7 @@ F_SCALE, F_TMIN, F_TMAX, F_BEST, F_LAST_IN, F_BASE = 0, 1, 2, 3, 4, 5
 WARM = 2
 #: Indices into the integer state vector ``istate``.
 I_BEST_N, I_BEST_IT, I_STEPS, I_ARRIVALS, I_STAMP, I_INIT = 0, 1, 2, 3, 4, 5
-I_LAST_N, I_REF_N, I_NIMP, I_IMPLEN = 6, 7, 8, 9
+I_LAST_N, I_REF_N, I_NIMP, I_IMPLEN, I_VSTAMP = 6, 7, 8, 9, 10
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)
@@ -121,8 +121,9 @@ def run_iterations(  # pragma: no cover - compiled
     emask : (n,) uint8, bit k set when edge k of the node is usable.
     hw : (n, 8) float32, static weight of each edge (heuristic^beta x guidance^gamma).
     tau : (n, 8) stored pheromone (see the module notes).  dep : (n,) uint8, 0 where every
-        edge of the node still holds the common value ``fstate[F_BASE]`` (never deposited on
-        since the last reset): the walk then reads that value instead of the node's row.
+        edge of the node holds the common value ``fstate[F_BASE]`` (never deposited on since
+        the last reset): the walk then reads that value, and the node's row of ``tau`` is
+        neither kept up to date nor read (it gets its own row at its first deposit).
     alpha : pheromone exponent.  rho : kept fraction per iteration.  q : deposit intensity.
     dep_coef : factor of the deposit in the update (``1 - rho`` for Eq. 7, 1 for the AS).
     deposit_all : every arriving ant deposits (AS) instead of the iteration-best only.
@@ -149,6 +150,9 @@ def run_iterations(  # pragma: no cover - compiled
         instead of ``hw`` (0 = none).
     memo : the window re-route memo (``local_search.new_memo``); the walk stamps its
         first-walk record.
+    visited : (n,) uint8 tabu marks, the stamp ``1 + istate[I_VSTAMP] % 255`` of the ant
+        walking (cleared whenever the stamp wraps to 1; one byte per node keeps it in cache).
+        onpath : (n,) int32 stamps of the local search (``istate[I_STAMP]``).
 
     Returns the iteration after the last one run: ``it1``, or earlier when ``imp_nodes`` has
     less than ``cap + 1`` free entries (grow it and call again from there).
@@ -183,7 +187,10 @@ def run_iterations(  # pragma: no cover - compiled
             st = _mix(np.uint64(seed) ^ _mix(np.uint64(it * ants + a + 1) * _GOLDEN))
             hwa = hw_explore if a < n_explore else hw
             istate[I_STAMP] += 1
-            stamp = istate[I_STAMP]
+            stamp = istate[I_VSTAMP] % 255 + 1  # tabu stamps 1..255: clear on each wrap
+            if stamp == 1:
+                visited[:] = 0
+            istate[I_VSTAMP] = stamp
             path[0] = start
             if seen[start] == 0:
                 seen[start] = 1
@@ -326,7 +333,7 @@ def run_iterations(  # pragma: no cover - compiled
                 else:
                     fstate[F_LAST_IN] = c_in
                     istate[I_LAST_N] = ib_n
-                    g = (cost, length, nbr, nx, lb_step)
+                    g = (cost, length, nbr, nx, lb_step, emask)
                     ib_n = _window_search(
                         ipath, idir, ib_n, g, seen, onpath, istate[I_STAMP], window, cap,
                         max_length, ws, memo, it + 1,
@@ -354,13 +361,10 @@ def run_iterations(  # pragma: no cover - compiled
                 if istate[I_INIT] == 0:  # MMAS starts every edge at tau_max
                     istate[I_INIT] = 1
                     fstate[F_BASE] = tmax / scale
-                    tau[:, :] = fstate[F_BASE]
                     dep[:] = 0
                 elif istate[I_INIT] == WARM:  # a warm start: rescale to the new bounds
                     istate[I_INIT] = 1
-                    f = tmax / fstate[F_TMAX]
-                    tau *= f
-                    fstate[F_BASE] *= f
+                    _rescale(tau, dep, fstate, tmax / fstate[F_TMAX])
         # pheromone update: tau <- clip(rho * tau + dep_coef * dtau)
         new_scale = scale * rho
         if deposit_all:
@@ -368,20 +372,19 @@ def run_iterations(  # pragma: no cover - compiled
                 e = touched[t]
                 v = e // 8
                 k = e % 8
+                _own_row(tau, dep, v, fstate[F_BASE])
                 old = min(tmax, max(tmin, tau[v, k] * scale))
                 tau[v, k] = min(tmax, max(tmin, rho * old + dep_coef * dtau[e])) / new_scale
-                dep[v] = 1
         elif ib_n > 0:
             q_dep = q / max(ib_cost, COST_FLOOR)
             for i in range(1, ib_n):
                 v = ipath[i - 1]
                 k = idir[i]
+                _own_row(tau, dep, v, fstate[F_BASE])
                 old = min(tmax, max(tmin, tau[v, k] * scale))
                 tau[v, k] = min(tmax, max(tmin, rho * old + dep_coef * q_dep)) / new_scale
-                dep[v] = 1
         if new_scale < 1e-150:
-            tau *= new_scale
-            fstate[F_BASE] *= new_scale
+            _rescale(tau, dep, fstate, new_scale)
             new_scale = 1.0
         fstate[F_SCALE] = new_scale
         fstate[F_TMIN] = tmin
@@ -393,92 +396,35 @@ def run_iterations(  # pragma: no cover - compiled
     return it1
 
 
-@njit(cache=True)
-def log_edge_weights(
-    nbr, cost, length, log_eta, log_inv_d, d_goal, b_node, b_edge, g_inv, g_prog
-):  # pragma: no cover
-    """Log of the static edge weight, shifted so that the largest valid entry is 0.
-
-    ``log w = b_node log(1/eps_j) + b_edge log(1/c_e) + g_inv log(1/d_jD) + g_prog cos theta``
-    with ``cos theta = (d_iD - d_jD) / |ij|`` (``d_goal``: straight-line distance or the
-    obstacle-aware field of :mod:`planner.guidance`; 0 where it is not finite); ``-inf`` where
-    there is no edge.
-    """
-    n = nbr.shape[0]
-    out = np.full((n, 8), -np.inf)
-    top = -np.inf
-    for v in range(n):
-        for k in range(8):
-            if nbr[v, k] < 0:
-                continue
-            w, prog = _log_terms(v, k, nbr, cost, length, log_eta, log_inv_d, d_goal, b_node,
-                                 b_edge, g_inv)  # fmt: skip
-            if g_prog != 0.0:
-                w += g_prog * prog
-            out[v, k] = w
-            if w > top:
-                top = w
-    if top > -np.inf:
-        for v in range(n):
-            for k in range(8):
-                out[v, k] -= top
-    return out
-
-
-@njit(cache=True)
-def edge_weights32(
-    nbr, cost, length, log_eta, log_inv_d, d_goal, b_node, b_edge, g_inv, g_prog, g_prog2
-):  # pragma: no cover
-    """``exp`` of :func:`log_edge_weights` as float32, for two progress exponents at once.
-
-    Returns ``(w, w2)``: the tables with ``g_prog`` and with ``g_prog2`` (the explorer ants'),
-    each normalised to a largest entry of 1, valid edges floored at 1e-30 (none underflows to
-    "excluded"), 0 where there is no edge. The first pass keeps each edge's log terms in
-    float64 scratch (the second pass reads them back instead of taking the logs again: the
-    same values, so the same tables). Used by ``aco-gf``; ``paper`` and ``ant-system`` keep
-    the numpy path they were measured with.
-    """
-    n = nbr.shape[0]
-    top = -np.inf
-    top2 = -np.inf
-    bases = np.empty((n, 8))
-    progs = np.empty((n, 8))
-    for v in range(n):
-        for k in range(8):
-            if nbr[v, k] >= 0:
-                base, prog = _log_terms(v, k, nbr, cost, length, log_eta, log_inv_d, d_goal,
-                                        b_node, b_edge, g_inv)  # fmt: skip
-                bases[v, k] = base
-                progs[v, k] = prog
-                top = max(top, base + g_prog * prog)
-                top2 = max(top2, base + g_prog2 * prog)
-    out = np.zeros((n, 8), dtype=np.float32)
-    out2 = np.zeros((n, 8), dtype=np.float32)
-    lo = np.float32(1e-30)
-    for v in range(n):
-        for k in range(8):
-            if nbr[v, k] >= 0:
-                base = bases[v, k]
-                prog = progs[v, k]
-                out[v, k] = max(np.float32(np.exp(base + g_prog * prog - top)), lo)
-                out2[v, k] = max(np.float32(np.exp(base + g_prog2 * prog - top2)), lo)
-    return out, out2
-
-
 @njit(cache=True, inline="always")
-def _log_terms(
-    v, k, nbr, cost, length, log_eta, log_inv_d, d_goal, b_node, b_edge, g_inv
-):  # pragma: no cover
-    """Log weight of edge ``(v, k)`` without the progress term, and ``cos theta`` (0 where the
-    distance is not finite): the terms of :func:`log_edge_weights`."""
-    j = nbr[v, k]
-    w = 0.0
-    if b_node != 0.0:
-        w += b_node * log_eta[j]
-    if b_edge != 0.0:
-        w -= b_edge * np.log(max(cost[v, k], 1e-300))
-    if g_inv != 0.0:
-        w += g_inv * log_inv_d[j]
-    dv = d_goal[v] - d_goal[j]
-    prog = dv / length[v, k] if np.isfinite(dv) else 0.0
-    return w, prog
+def _own_row(tau, dep, v, base):  # pragma: no cover - compiled
+    """Give node ``v`` its own pheromone row: the common value ``base`` on every edge
+    (rows of nodes with ``dep`` 0 are not kept up to date, and not read)."""
+    if dep[v] == 0:
+        tau[v, :] = base
+        dep[v] = 1
+
+
+@njit(cache=True)
+def _rescale(tau, dep, fstate, f):  # pragma: no cover - compiled
+    """Multiply the stored pheromone by ``f``: the kept rows and the common value."""
+    for v in range(tau.shape[0]):
+        if dep[v] != 0:
+            for k in range(8):
+                tau[v, k] *= f
+    fstate[F_BASE] *= f
+
+
+@njit(cache=True)
+def true_pheromone(tau, dep, nbr, base, scale, lo, hi):  # pragma: no cover - compiled
+    """The true pheromone ``clip(stored x scale, lo, hi)`` of every edge, 0 off the graph;
+    ``base`` is the stored value of the nodes with ``dep`` 0 (shape (n, 8), float64)."""
+    n = tau.shape[0]
+    out = np.zeros((n, 8))
+    for v in range(n):
+        own = dep[v] != 0
+        for k in range(8):
+            if nbr[v, k] >= 0:
+                x = tau[v, k] if own else base
+                out[v, k] = min(hi, max(lo, x * scale))
+    return out

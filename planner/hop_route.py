@@ -39,7 +39,7 @@ def hop_route(
     ----------
     src, dst : the window's end nodes.  hops : most edges of the route (>= 1).
     box : ``(c0, c1, r0, r1)`` cell box (inclusive) the route stays in.
-    g : ``(cost, length, nbr, nx, lb)`` as in ``local_search._reroute`` (``lb`` a lower
+    g : ``(cost, length, nbr, nx, lb, emask)`` as in ``local_search._reroute`` (``lb`` a lower
         bound of the cost of one straight grid step, >= 0).
     seen, onpath, stamp : only nodes with ``seen`` set and ``onpath != stamp`` (or ``dst``)
         are used; ``src`` is on the path, so it is never re-entered.
@@ -60,7 +60,7 @@ def hop_route(
     seg_len : float
         Its length in metres (0 when ``ns == 0``).
     """
-    cost, length, nbr, nx, lb = g
+    cost, length, nbr, nx, lb, emask = g
     c0, c1, r0, r1 = box
     ny = nbr.shape[0] // nx
     c0 = max(c0, 0)
@@ -95,13 +95,14 @@ def hop_route(
             ur = u // nx
             du = prev[(ur - r0) * bw + (uc - c0)]
             stats[1] += 1
+            em = emask[u]
             for k in range(8):
                 c = uc + _DC[k]
                 r = ur + _DR[k]
-                if c < c0 or c > c1 or r < r0 or r > r1:
+                if c < c0 or c > c1 or r < r0 or r > r1 or not (em >> k) & 1:
                     continue
-                w = nbr[u, k]
-                if w < 0 or seen[w] == 0 or (onpath[w] == stamp and w != dst):
+                w = r * nx + c
+                if seen[w] == 0 or (onpath[w] == stamp and w != dst):
                     continue
                 ac = abs(c - dc0)
                 ar = abs(r - dr0)

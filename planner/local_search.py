@@ -266,13 +266,15 @@ def _reroute(
 ):  # pragma: no cover
     """Cheapest re-route of ``p[i..j]`` inside its bounding box (+ ``margin`` cells).
 
-    ``g = (cost, length, nbr, nx, lb)``, ``lb`` a lower bound of the cost per grid step
-    (``(1 - weight) grid``: the search is A* towards the window's end node with the octile
-    distance, which only prunes); ``ws = (lab, lcount, dist, par, pdk, seg, hk, hv, stats)`` is
-    scratch (``hk``, ``hv``: the heap, allocated here when the box needs more than it holds;
-    ``stats[0]`` counts the searches, ``stats[1]`` the nodes they expanded, ``stats[2]`` the
-    re-routes taken, ``stats[3]`` the searches the memo skipped); ``memo`` is
-    :func:`new_memo`'s tuple and ``now`` the current iteration (1-based).
+    ``g = (cost, length, nbr, nx, lb, emask)``: ``lb`` a lower bound of the cost per grid
+    step (``(1 - weight) grid``: the search is A* towards the window's end node with the
+    octile distance, which only prunes), ``emask`` the graph's edge bits
+    (:func:`planner.grid_steps.edge_bits`; the search reads no row of ``nbr``).
+    ``ws = (lab, lcount, dist, par, pdk, seg, hk, hv, stats)`` is scratch (``hk``, ``hv``:
+    the heap, allocated here when the box needs more than it holds; ``stats[0]`` counts the
+    searches, ``stats[1]`` the nodes they expanded, ``stats[2]`` the re-routes taken,
+    ``stats[3]`` the searches the memo skipped); ``memo`` is :func:`new_memo`'s tuple and
+    ``now`` the current iteration (1-based).
     Only nodes some ant has walked (``seen``) and not elsewhere on the path are used.  The
     segment is replaced in place when strictly cheaper and the path stays within ``cap``
     nodes and ``max_length``; when the cheapest route has too many nodes for ``cap``, the
@@ -280,7 +282,7 @@ def _reroute(
     is taken instead, and leaves no memo entry (its result depends on the path's node
     count, which the memo does not record).  Returns the new node count.
     """
-    cost, length, nbr, nx, lb = g
+    cost, length, nbr, nx, lb, emask = g
     lab, lcount, dist, par, pdk, seg, hk, hv, stats = ws
     c = c0 = c1 = p[i] % nx
     r = r0 = r1 = p[i] // nx
@@ -337,15 +339,16 @@ def _reroute(
         er0 = min(er0, vr)
         er1 = max(er1, vr)
         dv = dist[v]
+        em = emask[v]
         for k in range(8):
             c = vc + _DC[k]
             r = vr + _DR[k]
             # written out, not a shared helper: as an inlined function (with the box as a
             # tuple) this filter made long plans about 20 % slower, measured
-            if c < c0 or c > c1 or r < r0 or r > r1:
+            if c < c0 or c > c1 or r < r0 or r > r1 or not (em >> k) & 1:
                 continue
-            w = nbr[v, k]
-            if w < 0 or seen[w] == 0 or (onpath[w] == stamp and w != dst):
+            w = r * nx + c  # the edge's head, from the edge mask: no row of nbr is read
+            if seen[w] == 0 or (onpath[w] == stamp and w != dst):
                 continue
             nd = dv + cost[v, k]
             if lab[w] != ls or nd < dist[w]:
@@ -425,7 +428,7 @@ def window_search(
     through nodes marked in ``seen`` and off the rest of the path; passes repeat until one
     changes nothing (at most 4), and a pass after the first re-routes only the windows that
     overlap the span of path indices changed by the pass before (the others would search the
-    same segment in the same box again).  ``g = (cost, length, nbr, nx, lb)``; ``ws`` the
+    same segment in the same box again).  ``g = (cost, length, nbr, nx, lb, emask)``; ``ws`` the
     scratch of :func:`_reroute` (``lab <= lcount[0]`` everywhere), ``memo`` and ``now`` its
     re-route memo and the current iteration.  ``onpath`` must hold
     ``stamp`` for the path's nodes and less for all others.  Returns the new node count.

@@ -37,16 +37,18 @@ def initial_state(
     Returns
     -------
     tau : numpy.ndarray, shape (n, 8)
+        The stored pheromone; rows of nodes with ``dep`` 0 are not set (a cold start sets
+        none).
     dep : numpy.ndarray of uint8, shape (n,)
         0 where a node's edges all hold the common stored value ``fstate[F_BASE]`` (every
         node of a cold start), 1 where they may not (every node of a warm start).
     fstate, istate : numpy.ndarray
         The kernel's float and integer state vectors.
     """
-    tau = np.full((n, 8), tau0)
+    tau = np.empty((n, 8))  # a node's row is written at its first deposit (see ``dep``)
     fstate = np.array([1.0, tau_min, tau_max, np.inf, -1.0, tau0])
     dep = np.zeros(n, np.uint8)
-    istate = np.zeros(10, dtype=np.int64)
+    istate = np.zeros(11, dtype=np.int64)
     if warm is not None:
         if warm.tau.shape != (n, 8):
             raise ValueError(f"warm pheromone has shape {warm.tau.shape}, the graph ({n}, 8)")
@@ -68,9 +70,10 @@ def stalled(best_cost: NDArray[np.float64], done: int, stall: int) -> bool:
 
 
 def final_pheromone(
-    graph: Graph, tau: NDArray[np.float64], fstate: NDArray[np.float64]
+    graph: Graph, tau: NDArray[np.float64], dep: NDArray[np.uint8], fstate: NDArray[np.float64]
 ) -> Pheromone:
     """The true (scaled back and clipped) pheromone of a run's state, 0 off the graph."""
     lo, hi = float(fstate[ck.F_TMIN]), float(fstate[ck.F_TMAX])
-    true = np.clip(tau * fstate[ck.F_SCALE], lo, hi)
-    return Pheromone(np.where(graph.nbr >= 0, true, 0.0), lo, hi)
+    true = ck.true_pheromone(tau, dep, graph.nbr, float(fstate[ck.F_BASE]),
+                             float(fstate[ck.F_SCALE]), lo, hi)  # fmt: skip
+    return Pheromone(true, lo, hi)

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 from antpath.planner import Problem, build_graph
 from antpath.planner.dijkstra import solve_exact
+from antpath.planner.grid_steps import edge_bits
 from antpath.planner.hop_route import hop_route
 
 
@@ -23,7 +24,7 @@ def _route(g, hops, lb=0.0, seen=None):
     mark = np.zeros(g.n, np.int64)
     stats = np.zeros(4, np.int64)
     args = (np.ascontiguousarray(g.cost), np.ascontiguousarray(g.length),
-            np.ascontiguousarray(g.nbr), p.nx, lb)  # fmt: skip
+            np.ascontiguousarray(g.nbr), p.nx, lb, edge_bits(g.nbr))  # fmt: skip
     box = (0, p.nx - 1, 0, p.ny - 1)
     ns, cost, seg_len = hop_route(g.start, g.goal, hops, box, args, seen, onpath, 3, math.inf, seg,
                          pdk, mark, 1, stats)  # fmt: skip

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from antpath.planner import PlannerConfig, Problem, build_graph, local_search
 from antpath.planner.colony import run_colony
+from antpath.planner.grid_steps import edge_bits
 
 
 def _reference_local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):
@@ -128,7 +129,7 @@ def test_window_reroute_refuses_a_detour_longer_than_the_node_budget() -> None:
     ws = (np.zeros(n, np.int64), np.zeros(1, np.int64), np.empty(n), np.empty(n, np.int64),
           np.empty(n, np.int64), np.empty(5, np.int64), np.empty(1), np.empty(1, np.int64),
           np.zeros(4, np.int64))  # fmt: skip
-    g = (cost, length, nbr, nx, 0.0)
+    g = (cost, length, nbr, nx, 0.0, edge_bits(nbr))
     seen = np.ones(n, np.uint8)
     memo = local_search.new_memo(nx, 3)
     m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 5, 0.0, ws, memo, 1)
@@ -170,7 +171,7 @@ def test_memo_entry_is_ignored_once_a_cell_of_its_box_is_newly_walked() -> None:
     ws = (np.zeros(n, np.int64), np.zeros(1, np.int64), np.empty(n), np.empty(n, np.int64),
           np.empty(n, np.int64), np.empty(8, np.int64), np.empty(1), np.empty(1, np.int64),
           np.zeros(4, np.int64))  # fmt: skip
-    g = (cost, length, nbr, nx, 0.0)
+    g = (cost, length, nbr, nx, 0.0, edge_bits(nbr))
     memo = local_search.new_memo(nx, 3)
     bwalk = memo[4]
     seen = np.zeros(n, np.uint8)
