@@ -482,6 +482,14 @@ def _cmd_baseline(args: argparse.Namespace) -> int:
     return run_baseline_command(args.names, update=args.update)
 
 
+def _write_failure(exc: OSError) -> str:
+    """The one line for a failed write: the file (:func:`scenarios.io.naming`) and why."""
+    if exc.filename is not None and exc.strerror is not None:
+        where = _display(Path(exc.filename))
+        return safe_text(f"cannot write {where}: {exc.strerror} (errno {exc.errno})")
+    return f"cannot write output: {safe_text(str(exc))}"
+
+
 COMMANDS = {
     "list": _cmd_list,
     "warmup": _cmd_warmup,
@@ -510,8 +518,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         except (OSError, ValueError):
             pass
         return 141
-    except OSError as exc:  # the disk, not the input: say what failed, no traceback
-        print(f"antpath: error: cannot write output: {safe_text(str(exc))}", file=sys.stderr)
+    except OSError as exc:  # the disk, not the input: say which file failed, no traceback
+        print(f"antpath: error: {_write_failure(exc)}", file=sys.stderr)
         return 1
     except MemoryError:
         print("antpath: error: out of memory", file=sys.stderr)

@@ -339,7 +339,8 @@ def _write_all(
 
     fig1, fig2, fig3 = (out / name for name in FIGURE_FILES)
     runs = fig1_runs(sc, weights, tick)
-    _save(plot_tracks(sc, runs), outputs.path(fig1))
+    fig = plot_tracks(sc, runs)
+    outputs.write(fig1, lambda tmp: _save(fig, tmp))
 
     graph = build_scenario_graph(sc)
     curves: dict[str, NDArray[np.float64]] = {}
@@ -358,7 +359,7 @@ def _write_all(
         curves[name], arrival[name] = np.vstack(rows), np.vstack(arr)
     title = f"{sc.name}, k = {sc.cost.weight:g}, {sc.planner.ants} ants"
     fig = plot_convergence(curves, optimum, title, arrival)
-    _save(fig, outputs.path(fig2))
+    outputs.write(fig2, lambda tmp: _save(fig, tmp))
 
     if tracking:
         from antpath.scenarios.runner import run_scenario
@@ -373,7 +374,7 @@ def _write_all(
                 run.drive.metrics.to_dict(),
                 f"{sc.name}, {run.plan.algorithm} plan",
             )
-            _save(fig, outputs.path(fig3))
+            outputs.write(fig3, lambda tmp: _save(fig, tmp))
         else:
             import sys
 

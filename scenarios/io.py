@@ -10,6 +10,8 @@
 * :func:`output_set` makes several outputs appear together: each is written under a temporary
   name beside its target, and all are renamed onto their targets only once every one is
   complete (a failure or a signal midway leaves none of them, and the older files untouched).
+* A write that fails (disk full, read-only file system, permissions) raises ``OSError`` whose
+  ``filename`` is the output as named (never its temporary file), see :func:`naming`.
 
 Reading inputs is :func:`read_input` (re-exported from :mod:`antpath.inputs`).
 """
@@ -22,7 +24,7 @@ import os
 import stat
 import sys
 import tempfile
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
@@ -40,6 +42,7 @@ __all__ = [
     "is_stdout",
     "json_ready",
     "json_text",
+    "naming",
     "output_set",
     "read_input",
     "read_text_input",
@@ -51,6 +54,24 @@ __all__ = [
 def is_stdout(target: str | Path | None) -> bool:
     """True for ``-`` (standard output)."""
     return target is not None and str(target) == "-"
+
+
+@contextmanager
+def naming(target: Path | str) -> Iterator[None]:
+    """Re-raise an ``OSError`` of the block with ``target`` (as named, ``-``: standard output)
+    as its file name.
+
+    A failed write (``ENOSPC``, ``EROFS``, ``EACCES``) carries no file name, or that of the
+    temporary file beside the target; the user gave the target. The error keeps its errno
+    and so its class (``OSError(32, ...)`` is a ``BrokenPipeError``); one without an errno
+    (a message of its own, e.g. :class:`~scenarios.recording.RecordingError`) is kept as is.
+    """
+    try:
+        yield
+    except OSError as exc:
+        if exc.errno is None or exc.strerror is None:
+            raise
+        raise OSError(exc.errno, exc.strerror, str(target)) from exc
 
 
 def _special(target: Path) -> bool:
@@ -106,12 +127,13 @@ def atomic_path(target: Path) -> Iterator[Path]:
     On any exception the temporary file is removed and the exception propagates, so no
     half-written output is ever left under the target's name.
     """
-    tmp, target = _temporary_beside(Path(target))
-    try:
-        yield tmp
-        os.replace(tmp, target)
-    finally:
-        _discard(tmp)
+    with naming(target):
+        tmp, final = _temporary_beside(Path(target))
+        try:
+            yield tmp
+            os.replace(tmp, final)
+        finally:
+            _discard(tmp)
 
 
 class OutputSet:
@@ -130,10 +152,16 @@ class OutputSet:
 
     def path(self, target: Path | str) -> Path:
         """A temporary file to write ``target``'s contents to (renamed onto it by
-        :meth:`commit`)."""
-        tmp, final = _temporary_beside(Path(target))
+        :meth:`commit`); write it with :meth:`write` for errors that name ``target``."""
+        with naming(target):
+            tmp, final = _temporary_beside(Path(target))
         self._files.append((tmp, final, Path(target)))
         return tmp
+
+    def write(self, target: Path | str, writer: Callable[[Path], object]) -> None:
+        """Call ``writer(temporary file)`` for ``target``; an ``OSError`` names ``target``."""
+        with naming(target):
+            writer(self.path(target))
 
     def text(self, target: Path | str, text: str) -> None:
         """Write ``text`` (UTF-8) to ``target``: ``-``, a device or FIFO at :meth:`commit`,
@@ -141,7 +169,7 @@ class OutputSet:
         if is_stdout(target) or _special(Path(target)):
             self._special.append((target, text))
             return
-        self.path(target).write_text(text, encoding="utf-8")
+        self.write(target, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
     def commit(self) -> list[Path]:
         """Rename every temporary file onto its target, then write the in-place outputs.
@@ -158,7 +186,8 @@ class OutputSet:
         with _cleanup.signals_held():
             while self._files:
                 tmp, final, named = self._files[0]
-                os.replace(tmp, final)
+                with naming(named):
+                    os.replace(tmp, final)
                 _cleanup.unregister(tmp)
                 self.written.append(named)
                 self._files.pop(0)
@@ -196,7 +225,7 @@ def _write_special(target: Path, data: bytes) -> None:
         fd = os.open(target, os.O_WRONLY | os.O_NONBLOCK)
     except OSError as exc:
         if exc.errno == 6:  # ENXIO: a FIFO without a reader
-            raise OSError(exc.errno, f"{target}: no process is reading this FIFO") from None
+            raise OSError(exc.errno, "no process is reading this FIFO", str(target)) from None
         raise
     try:
         os.set_blocking(fd, True)
@@ -210,12 +239,14 @@ def _write_special(target: Path, data: bytes) -> None:
 def write_text(target: Path | str, text: str) -> Path:
     """Write ``text`` (UTF-8) to ``-``, a device or FIFO, or atomically to a file; returns it."""
     if is_stdout(target):
-        sys.stdout.write(text)
-        sys.stdout.flush()
+        with naming(target):
+            sys.stdout.write(text)
+            sys.stdout.flush()
         return Path("-")
     target = Path(target)
     if _special(target):
-        _write_special(target, text.encode("utf-8"))
+        with naming(target):
+            _write_special(target, text.encode("utf-8"))
         return target
     with atomic_path(target) as tmp:
         tmp.write_text(text, encoding="utf-8")

@@ -91,13 +91,20 @@ def write_run_outputs(run: Any, targets: RunOutputs) -> list[Path]:
         if targets.recording is not None:
             from antpath.scenarios.recording import write_recording
 
-            write_recording(outputs.path(targets.recording), run.scenario, run.graph, run.plan,
-                            run.drive, smoothed=run.smoothed, replanner=run.replanner,
-                            shown_as=targets.recording)  # fmt: skip
-        write_waypoints_csv(outputs.path(csvs["waypoints_csv"]), run.plan.waypoints, run.plan.nodes)
-        write_trajectory_csv(outputs.path(csvs["trajectory_csv"]), run.drive.trajectory)
+            outputs.write(targets.recording, lambda tmp: write_recording(
+                tmp, run.scenario, run.graph, run.plan, run.drive, smoothed=run.smoothed,
+                replanner=run.replanner, shown_as=targets.recording))  # fmt: skip
+        outputs.write(
+            csvs["waypoints_csv"],
+            lambda tmp: write_waypoints_csv(tmp, run.plan.waypoints, run.plan.nodes),
+        )
+        outputs.write(
+            csvs["trajectory_csv"], lambda tmp: write_trajectory_csv(tmp, run.drive.trajectory)
+        )
         if smoothed:
-            write_reference_csv(outputs.path(csvs["reference_csv"]), run.smoothed.reference)
+            outputs.write(
+                csvs["reference_csv"], lambda tmp: write_reference_csv(tmp, run.smoothed.reference)
+            )
         for target, text in texts.items():
             outputs.text(target, text)
     return outputs.written

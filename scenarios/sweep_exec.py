@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import Any
 
 from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.io import naming
 from antpath.scenarios.sweep_grid import ScenarioSource, Task
 from antpath.scenarios.sweep_task import describe, empty_result, run_batch, run_task
 
@@ -68,7 +69,7 @@ class Journal:
         if not rows:
             return
         text = "".join(json.dumps({"key": k, **r}, allow_nan=False) + "\n" for k, r in rows)
-        with self.path.open("a+b") as fh:
+        with naming(self.path), self.path.open("a+b") as fh:
             if fh.tell() > 0:  # end a line an interruption cut short, so this one stays whole
                 fh.seek(-1, os.SEEK_END)
                 if fh.read(1) != b"\n":

@@ -15,6 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from antpath.scenarios.io import atomic_path
 from antpath.scenarios.sweep_summary import FIGURES
 from matplotlib.figure import Figure
 
@@ -130,7 +131,8 @@ def write_sweep_figures(
     for key in swept:
         fig = plot_key(rows, key, [k for k in swept if k != key], title)
         path = Path(out) / figure_name(key)
-        fig.savefig(path, dpi=DPI)
+        with atomic_path(path) as tmp:  # a failure names the file and leaves no half PNG
+            fig.savefig(tmp, dpi=DPI, format="png")
         paths.append(path)
     return paths
 

@@ -6,8 +6,10 @@ older ones untouched; ``antpath figures`` refuses unusable outputs before any wo
 
 from __future__ import annotations
 
+import errno
 import json
 import os
+import stat
 from pathlib import Path
 
 import pytest
@@ -47,7 +49,79 @@ def test_a_failure_while_writing_leaves_no_half_set(
     assert sorted(p.name for p in out.iterdir()) == ["t.json"]
     assert (out / "t.json").read_text() == "an older run"
     assert no_temp_files(out)
-    assert "wrote" not in capsys.readouterr().out
+    captured = capsys.readouterr()
+    assert "wrote" not in captured.out
+    if code == 1:  # the one line names the file that could not be written
+        name = {
+            "write_trajectory_csv": "t_trajectory.csv",
+            "write_reference_csv": "t_reference.csv",
+        }
+        err = captured.err.strip().splitlines()
+        assert err[-1] == (
+            f"antpath: error: cannot write {out / name[writer]}: No space left on device (errno 28)"
+        ), err
+
+
+# ---- a failed write names its file (not a temporary one) ------------------------------
+
+
+def _full_device(path: Path) -> Path:
+    if os.geteuid() != 0:
+        pytest.skip("making a device node needs root")
+    os.mknod(path, 0o666 | stat.S_IFCHR, os.makedev(1, 7))  # a "full" device of our own
+    return path
+
+
+def test_plan_json_to_a_full_device_names_it(tmp_path: Path, capsys) -> None:
+    full = _full_device(tmp_path / "full")
+    assert main(["plan", str(scenario_file(tmp_path)), "--json", str(full)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1] == f"antpath: error: cannot write {full}: No space left on device (errno 28)"
+    assert "Traceback" not in "".join(err)
+
+
+@pytest.mark.parametrize(
+    ("where", "exc"),
+    [
+        ("os.replace", OSError(errno.EROFS, "Read-only file system")),
+        ("tempfile.mkstemp", PermissionError(errno.EACCES, "Permission denied", "/x/.t.tmp")),
+    ],
+    ids=["read-only-rename", "permission-denied-temp-file"],
+)
+def test_a_failed_write_names_the_target(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, where: str, exc: OSError
+) -> None:
+    from antpath.scenarios import io
+
+    module, name = where.split(".")
+    monkeypatch.setattr(getattr(io, module), name, _fail(exc))
+    target = tmp_path / "sub" / "out.json"
+    with pytest.raises(OSError) as caught:
+        io.write_json(target, {"a": 1})
+    assert (caught.value.filename, caught.value.errno) == (str(target), exc.errno)
+    assert type(caught.value) is type(exc)
+    assert no_temp_files(tmp_path)
+
+
+def test_an_output_set_names_the_output_that_failed(tmp_path: Path) -> None:
+    from antpath.scenarios.io import output_set
+
+    def fill(tmp: Path) -> None:
+        raise OSError(errno.ENOSPC, "No space left on device")  # as a write() raises it
+
+    with pytest.raises(OSError) as caught, output_set() as outputs:
+        outputs.text(tmp_path / "a.txt", "fits")
+        outputs.write(tmp_path / "b.csv", fill)
+    assert caught.value.filename == str(tmp_path / "b.csv")
+    assert os.listdir(tmp_path) == []
+
+
+def test_a_broken_pipe_stays_a_broken_pipe(monkeypatch: pytest.MonkeyPatch) -> None:
+    from antpath.scenarios import io
+
+    monkeypatch.setattr(io.sys.stdout, "write", _fail(BrokenPipeError(errno.EPIPE, "Broken pipe")))
+    with pytest.raises(BrokenPipeError):
+        io.write_text("-", "text")
 
 
 def test_run_writes_the_whole_set_and_json_to_stdout(tmp_path: Path, capsys) -> None:
