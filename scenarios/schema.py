@@ -61,10 +61,19 @@ def _describe(tp: Any) -> str:
     return str(tp)
 
 
+def _shown(value: Any) -> str:
+    """``value`` as a message shows it: booleans as TOML writes them (``true``), else repr."""
+    return str(value).lower() if isinstance(value, bool) else repr(value)
+
+
 def convert(value: Any, tp: Any, key: str, source: str) -> Any:
-    """Convert a TOML value to the annotated type ``tp`` or raise :class:`ScenarioError`."""
+    """Convert a TOML value to the annotated type ``tp`` or raise :class:`ScenarioError`.
+
+    A boolean is never a number (``true`` is refused where a float or an integer is read);
+    an element of a list is named with its index, e.g. ``map.start[0]``.
+    """
     origin = typing.get_origin(tp)
-    bad = ScenarioError(source, key, f"must be {_describe(tp)}, got {value!r}")
+    bad = ScenarioError(source, key, f"must be {_describe(tp)}, got {_shown(value)}")
     if origin in (typing.Union, types.UnionType):
         args = [a for a in typing.get_args(tp) if a is not type(None)]
         for a in args:
@@ -108,7 +117,10 @@ def convert(value: Any, tp: Any, key: str, source: str) -> Any:
             raise ScenarioError(
                 source, key, f"must be {_describe(tp)}, got {len(value)} values: {value!r}"
             )
-        return tuple(convert(v, a, key, source) for v, a in zip(value, args, strict=True))
+        return tuple(
+            convert(v, a, f"{key}[{i}]", source)
+            for i, (v, a) in enumerate(zip(value, args, strict=True))
+        )
     raise TypeError(f"unsupported annotation {tp!r} for {key}")
 
 

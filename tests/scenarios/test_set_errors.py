@@ -28,6 +28,15 @@ from antpath import load_scenario as api_load
         ("foo.bar=1", "--set: foo: unknown key"),
         ("events=3", "--set: events: must be an array of tables"),
         ("map.grid=0.7", "--set: map.grid: G = 0.7 m does not divide map.bounds"),
+        # a boolean is no coordinate; the element at fault is named with its index
+        ("map.start=[true, 0]", "--set: map.start[0]: must be a number, got true"),
+        ("map.bounds=[0, 0, 20, false]", "--set: map.bounds[3]: must be a number, got false"),
+        ("map.threats=[[9, 9], [true, 5]]", "--set: map.threats[1][0]: must be a number, got true"),
+        (
+            "events=[{time = 1, add_threat = [4, true]}]",
+            "--set: events[0].add_threat[1]: must be a number, got true",
+        ),
+        ("planner.ants=true", "--set: planner.ants: must be an integer, got true"),
         # checked after loading: the budget, before any work
         ("planner.iterations=2000000000", "--set: planner.iterations: would need about"),
         ("planner.ants=1000000000", "--set: planner.ants: 1,000,000,000 ants x 5 iterations"),
@@ -47,6 +56,21 @@ def test_a_bad_value_in_the_file_still_names_the_file(tmp_path: Path, capsys) ->
     assert main(["plan", str(path), "--set", "planner.ants=8"]) == 2
     err = capsys.readouterr().err.strip()
     assert err == f"antpath: error: {path}: cost.weight: must be in [0, 1], got 3.0"
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "line"),
+    [
+        ("start = [0, 0]", "start = [0, true]", "map.start[1]: must be a number, got true"),
+        ("goal = [20, 20]", "goal = [false, 20]", "map.goal[0]: must be a number, got false"),
+    ],
+)
+def test_a_boolean_coordinate_in_the_file_names_its_index(
+    tmp_path: Path, capsys, old: str, new: str, line: str
+) -> None:
+    path = scenario_file(tmp_path, BASE.replace(old, new))
+    assert main(["plan", str(path)]) == 2
+    assert capsys.readouterr().err.strip() == f"antpath: error: {path}: {line}"
 
 
 def test_the_api_and_the_loader_name_set_too() -> None:
