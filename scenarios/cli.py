@@ -144,7 +144,9 @@ def _parser() -> argparse.ArgumentParser:
     )
     _add_set(p, "override one scenario key")
     _add_out(p, "figures")
-    p.add_argument("--seeds", type=int, default=10, help="seeds per curve (default 10)")
+    p.add_argument(
+        "--seeds", type=int, default=10, help="seeds per curve (default 10, at most 1000)"
+    )
 
     p = sub.add_parser(
         "sweep",
@@ -406,11 +408,14 @@ def _cmd_plot(args: argparse.Namespace) -> int:
 
 
 def _cmd_figures(args: argparse.Namespace) -> int:
-    from antpath.scenarios.figures import FIGURE_FILES, write_figures
+    from antpath.scenarios.figures import FIGURE_FILES, MAX_SEEDS, write_figures
     from antpath.scenarios.loader import load_scenario
 
-    if args.seeds < 1:
-        raise ScenarioError("--seeds", "", f"must be >= 1, got {args.seeds}")
+    if not 1 <= args.seeds <= MAX_SEEDS:
+        raise ScenarioError(
+            "--seeds", "", f"must be an integer from 1 to {MAX_SEEDS:,} (seeds per Fig. 2 "
+            f"curve; each plans the scenario once), got {args.seeds:,}",
+        )  # fmt: skip
     scenario = load_scenario(args.scenario, args.overrides)
     _check_folder(args.out, "--out")  # then every file, before any work (as `antpath run`)
     check_outputs([("--out", args.out / n, False) for n in FIGURE_FILES], _inputs(scenario))

@@ -42,6 +42,10 @@ CONVERGENCE = {
 #: Planner overrides of the Fig. 2 variants (``name/variant``): the same colony with the track
 #: node limit L_m lifted, to show whether ants that cannot arrive within L_m arrive at all.
 VARIANTS: dict[str, dict[str, Any]] = {"no-limit": {"max_nodes": 0}}
+#: Most seeds per Fig. 2 curve (``antpath figures --seeds``): each seed plans the scenario once
+#: per curve, so 1,000 seeds are 5,000 plans (minutes on Table I, hours on a large map), and
+#: the median and inter-quartile band drawn no longer move visibly long before that.
+MAX_SEEDS = 1000
 #: Matplotlib resolution of the PNGs, dots per inch.
 DPI = 150
 #: The files :func:`write_figures` writes into its folder (Fig. 3 only with ``tracking``).
@@ -275,7 +279,8 @@ def write_figures(
     out_dir : pathlib.Path or str
         Folder of the PNGs (created when missing).
     seeds : int
-        Colony runs per algorithm in Fig. 2 (seeds ``scenario.seed + i``).
+        Colony runs per algorithm in Fig. 2 (seeds ``scenario.seed + i``), 1 to
+        :data:`MAX_SEEDS`.
     progress : callable, optional
         ``progress(done, total)`` over the planner runs and the drive.
     scenario : Scenario, str or pathlib.Path
@@ -302,8 +307,8 @@ def write_figures(
     from antpath.scenarios.io import output_set
     from antpath.scenarios.loader import Scenario, load_scenario, with_planner
 
-    if seeds < 1:
-        raise ValueError(f"seeds must be >= 1, got {seeds!r}")
+    if not 1 <= seeds <= MAX_SEEDS:
+        raise ValueError(f"seeds must be from 1 to {MAX_SEEDS:,}, got {seeds!r}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)

@@ -66,3 +66,31 @@ def test_figures_without_a_path_say_fig3_is_missing_and_exit_3(tmp_path, capsys)
     err = capsys.readouterr().err
     assert "fig3_tracking.png not drawn" in err and "no path" in err and "Traceback" not in err
     assert sorted(p.name for p in out.iterdir()) == ["fig1_tracks.png", "fig2_convergence.png"]
+
+
+@pytest.mark.parametrize("seeds", ["0", "1001", "100000000000"])
+def test_figures_seeds_are_bounded(tmp_path, capsys, monkeypatch, seeds):
+    import antpath.scenarios.runner as runner
+    from antpath.scenarios.cli import main
+    from antpath.scenarios.figures import MAX_SEEDS
+
+    def plan(*args, **kwargs):
+        raise AssertionError("planned before --seeds was checked")
+
+    monkeypatch.setattr(runner, "plan_scenario", plan)
+    out = tmp_path / "figs"
+    assert main(["figures", "--seeds", seeds, "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"antpath: error: --seeds: must be an integer from 1 to {MAX_SEEDS:,}")
+    assert len(err.splitlines()) == 1 and not out.exists()
+    with pytest.raises(ValueError, match="seeds must be from 1 to"):
+        write_figures(tmp_path, seeds=MAX_SEEDS + 1)
+
+
+def test_figures_help_states_the_seed_bound(capsys):
+    from antpath.scenarios.cli import main
+    from antpath.scenarios.figures import MAX_SEEDS
+
+    with pytest.raises(SystemExit):
+        main(["figures", "--help"])
+    assert f"at most {MAX_SEEDS})" in " ".join(capsys.readouterr().out.split())
