@@ -508,9 +508,32 @@ COMMANDS = {
 }
 
 
+#: Commands whose positional argument is a list, and its attribute: its items may come before,
+#: between and after the options (``antpath sweep a --seeds 2 b``), as one argument may.
+_LISTS = {"sweep": "scenarios", "baseline": "names"}
+
+
+def _parse(argv: Sequence[str] | None) -> argparse.Namespace:
+    """The parsed command line; a list argument's items may stand among the options.
+
+    argparse takes a list positional in one run, so the items after an option are left over
+    (``unrecognized arguments``); they are appended to the list here. Anything else left
+    over (an unknown option) is refused as argparse refuses it: usage, one line, exit 2.
+    """
+    ap = _parser()
+    args, extra = ap.parse_known_args(argv)
+    listed = _LISTS.get(args.command)
+    if listed is not None and extra and not any(e.startswith("-") for e in extra):
+        getattr(args, listed).extend(extra)
+        extra = []
+    if extra:
+        ap.error(f"unrecognized arguments: {' '.join(extra)}")
+    return args
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``antpath`` command; returns the exit code."""
-    args = _parser().parse_args(argv)
+    args = _parse(argv)
     try:
         return COMMANDS[args.command](args)
     except ScenarioError as exc:  # checks after loading (budget, start, goal) may be --set's

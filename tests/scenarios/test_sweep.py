@@ -273,3 +273,39 @@ def test_absolute_map_paths_travel_with_the_task(tmp_path: Path, absolute: str) 
     there = run_task(sweep.sources["wh"], sweep.tasks[0])
     assert there["status"] == "solved", there["error"]
     assert there["cost"] == here["cost"] and there["ant_steps"] == here["ant_steps"]
+
+
+@pytest.mark.parametrize(
+    "order",
+    [
+        ["paper_table1", "--seeds", "1", "arena_threats"],  # split around an option
+        ["--seeds", "1", "--grid", "planner.ants=4,8", "paper_table1", "arena_threats"],
+    ],
+    ids=["between-options", "after-options"],
+)
+def test_sweep_scenarios_may_stand_among_the_options(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], order: list[str]
+) -> None:
+    args = ["sweep", *order, "--set", "planner.iterations=2", "--scheduler", "in-process"]
+    args += ["--no-figures", "--out", str(tmp_path)]
+    assert main(args) == 0, capsys.readouterr().err
+    rows = pq.read_table(tmp_path / RESULTS).to_pylist()
+    assert {r["scenario"] for r in rows} == {"paper_table1", "arena_threats"}
+
+
+def test_an_unknown_option_among_sweep_scenarios_is_still_refused(capsys) -> None:
+    with pytest.raises(SystemExit) as exc:
+        main(["sweep", "paper_table1", "--bogus", "arena_threats"])
+    assert exc.value.code == 2
+    assert "unrecognized arguments: --bogus arena_threats" in capsys.readouterr().err
+
+
+def test_baseline_names_may_stand_among_the_options(monkeypatch: pytest.MonkeyPatch) -> None:
+    import antpath.scenarios.baseline as baseline
+
+    seen = []
+    monkeypatch.setattr(
+        baseline, "run_baseline_command", lambda names, update: seen.append((names, update)) or 0
+    )
+    assert main(["baseline", "paper_table1", "--update", "fault_push"]) == 0
+    assert seen == [(["paper_table1", "fault_push"], True)]
