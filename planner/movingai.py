@@ -14,8 +14,14 @@ from antpath.planner.errors import MapFormatError
 
 from antpath.inputs import MAX_MAP_BYTES, InputError, read_text_input
 
-#: Most header lines before the ``map`` line (the format has three).
-MAX_HEADER_LINES = 16
+#: The header, line by line, in this order (Sturtevant 2012): each line's key and what is
+#: expected of it, as the error message says it.
+HEADER = (
+    ("type", "'type octile'"),
+    ("height", "'height H' (H rows, a whole number >= 1)"),
+    ("width", "'width W' (W columns, a whole number >= 1)"),
+    ("map", "'map'"),
+)
 #: Characters that count as passable; every other character is blocked.
 FREE_CHARS = frozenset(".GS")
 
@@ -44,29 +50,8 @@ def parse_map(text: str, source: str = "<map>", max_cells: int | None = None) ->
     MapFormatError
         If the header or the grid is malformed; the message names the line.
     """
-    header: dict[str, str] = {}
-    pos, i = 0, 0
-    while True:  # the header only: the grid is not split before its size is checked
-        end = text.find("\n", pos)
-        if end < 0 or i >= MAX_HEADER_LINES:
-            raise MapFormatError(f"{source}: no 'map' line after the header")
-        line = text[pos:end]
-        pos, i = end + 1, i + 1
-        if line.strip().lower() == "map":
-            break
-        parts = line.split()
-        if len(parts) != 2:
-            raise MapFormatError(f"{source}: line {i}: expected 'key value' header line")
-        header[parts[0].lower()] = parts[1]
-    try:
-        height = int(header["height"])
-        width = int(header["width"])
-    except KeyError as exc:
-        raise MapFormatError(f"{source}: header lacks '{exc.args[0]}'") from None
-    except ValueError:
-        raise MapFormatError(f"{source}: height and width must be integers") from None
-    if height < 1 or width < 1:
-        raise MapFormatError(f"{source}: height and width must be >= 1")
+    height, width, pos = _header(text, source)
+    i = len(HEADER)
     if max_cells is not None and height * width > max_cells:
         raise MapFormatError(
             f"{source}: the header declares {height:,} x {width:,} = {height * width:,} cells, "
@@ -91,6 +76,35 @@ def parse_map(text: str, source: str = "<map>", max_cells: int | None = None) ->
             )
         blocked[height - 1 - k] = [ch not in FREE_CHARS for ch in row]
     return blocked
+
+
+def _header(text: str, source: str) -> tuple[int, int, int]:
+    """Check the four header lines; ``(height, width, offset of the first grid line)``.
+
+    Keys and ``octile`` are read in any case and the words may be spaced freely (a Windows
+    line end's carriage return too); the order and the words themselves are fixed. The grid
+    is not split here: its size is checked from the header first.
+    """
+    pos, sizes = (1 if text.startswith("\ufeff") else 0), {}
+    for n, (key, expected) in enumerate(HEADER, start=1):
+        end = text.find("\n", pos)
+        line = text[pos:] if end < 0 else text[pos:end]
+        pos = len(text) if end < 0 else end + 1
+        words = [w.lower() for w in line.split()]
+        if key in ("height", "width"):
+            value = words[1] if len(words) == 2 else ""
+            ok = words[:1] == [key] and value.isascii() and value.isdigit() and int(value) >= 1
+            sizes[key] = int(value) if ok else 0
+        else:
+            ok = words == (["type", "octile"] if key == "type" else ["map"])
+        if not ok:
+            found = repr(line[:60]) if line.strip() else "an empty line"
+            found = "the end of the file" if end < 0 and not line.strip() else found
+            raise MapFormatError(
+                f"{source}: line {n}: expected {expected}, found {found} (a Moving AI header is "
+                "'type octile', 'height H', 'width W' and 'map', in that order)"
+            )
+    return sizes["height"], sizes["width"], pos
 
 
 def load_map(path: str | Path, max_cells: int | None = None) -> np.ndarray:

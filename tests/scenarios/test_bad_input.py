@@ -140,6 +140,20 @@ def test_malformed_map_file(tmp_path: Path, rows: str, what: str) -> None:
     assert "map.occupancy" in str(info.value) and what in str(info.value)
 
 
+def test_a_map_header_without_its_type_line_is_one_line_exit_2(tmp_path: Path, capsys) -> None:
+    (tmp_path / "m.map").write_text(MAP_TEXT.removeprefix("type octile\n"))
+    text = BASE.replace("bounds = [0, 0, 20, 20]\n", 'occupancy = "m.map"\n')
+    text = text.replace("threats = [[9, 9], [15, 5]]", "threats = []")
+    (tmp_path / "s.toml").write_text(text.replace("goal = [20, 20]", "goal = [8, 6]"))
+    assert main(["plan", str(tmp_path / "s.toml")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(
+        f"antpath: error: {tmp_path / 's.toml'}: map.occupancy: {tmp_path / 'm.map'}: line 1: "
+        "expected 'type octile', found 'height 4'"
+    ), err
+    assert len(err.splitlines()) == 1
+
+
 def _map_scenario(tmp_path: Path, goal: str, map_name: str = "m.map") -> Path:
     text = BASE.replace("bounds = [0, 0, 20, 20]\n", f'occupancy = "{map_name}"\n')
     text = text.replace("threats = [[9, 9], [15, 5]]", "threats = []").replace(
