@@ -28,7 +28,8 @@ class EventConfig:
     Parameters
     ----------
     time : float
-        Simulated time of the change, s (>= 0).
+        Simulated time of the change, s (>= 0); after the drive's time limit it never fires
+        (``antpath run`` warns).
     add_threat : tuple of float or None
         ``[x, y]`` of a new threat point (and post), metres, inside the map.
     remove_threat : int or None

@@ -62,6 +62,9 @@ class GridReport:
         Width of the strip beyond the last node (bounds) or the last node square (a map) at
         the right and at the top, metres; 0 when ``G`` divides the span.
     start, goal : Snap
+    far_threats : tuple of (int, (float, float), float)
+        ``(index into map.threats, position, distance outside the node bounds)`` of each
+        threat farther outside than the bounds' diagonal, metres (see :func:`far_threats`).
     """
 
     grid: float
@@ -72,6 +75,7 @@ class GridReport:
     uncovered: tuple[float, float]
     start: Snap
     goal: Snap
+    far_threats: tuple[tuple[int, tuple[float, float], float], ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready figures (``grid`` block of the run JSON)."""
@@ -98,7 +102,8 @@ class GridReport:
         return lines
 
     def warnings(self) -> list[str]:
-        """One line per silent-looking change: a snapped point, an uncovered strip."""
+        """One line per silent-looking change: a snapped point, an uncovered strip, a threat
+        far outside the map."""
         out = []
         for name, s in (("start", self.start), ("goal", self.goal)):
             if s.moved_m > TOLERANCE:
@@ -115,7 +120,46 @@ class GridReport:
                 f"y = {b[3]:.6g} m, leaving {ux:.3g} m at the right and {uy:.3g} m at the top "
                 "unplanned; pick a grid that divides the span to plan all of it"
             )
+        b = self.bounds
+        for i, xy, d in self.far_threats:
+            out.append(
+                f"map.threats[{i}] {_xy(xy)} lies {d:.3g} m outside the map [{b[0]:.6g}, "
+                f"{b[2]:.6g}] x [{b[1]:.6g}, {b[3]:.6g}] m, more than its diagonal: its "
+                "exposure (1/d^4) is almost alike on every path; check its coordinates"
+            )
         return out
+
+
+def far_threats(
+    threats: tuple[tuple[float, float], ...], bounds: tuple[float, float, float, float]
+) -> tuple[tuple[int, tuple[float, float], float], ...]:
+    """Threats farther outside ``bounds`` than the bounds' diagonal (likely a typo).
+
+    A threat outside the map still prices every path (exposure falls as ``1 / d^4``, from
+    outside too), so one near the map is legitimate. One farther out than the map's diagonal
+    is farther from every node than any two nodes are apart: it weighs almost alike (and
+    little) on every path, which is more likely a typo than an intent, and is reported.
+
+    Parameters
+    ----------
+    threats : tuple of (float, float)
+        ``map.threats``, metres.
+    bounds : tuple of float
+        ``(xmin, ymin, xmax, ymax)`` of the nodes, metres.
+
+    Returns
+    -------
+    tuple of (int, (float, float), float)
+        Index, position and distance outside ``bounds`` (metres) of each such threat.
+    """
+    x0, y0, x1, y1 = bounds
+    diagonal = math.hypot(x1 - x0, y1 - y0)
+    out = []
+    for i, (x, y) in enumerate(threats):
+        d = math.hypot(max(x0 - x, 0.0, x - x1), max(y0 - y, 0.0, y - y1))
+        if d > diagonal:
+            out.append((i, (float(x), float(y)), d))
+    return tuple(out)
 
 
 def _snap(problem: Problem, point: tuple[float, float]) -> Snap:
@@ -145,4 +189,5 @@ def grid_report(scenario: Scenario, problem: Problem | None = None) -> GridRepor
         uncovered=(ux, uy),
         start=_snap(p, p.start),
         goal=_snap(p, p.goal),
+        far_threats=far_threats(scenario.map.threats, b),
     )

@@ -53,7 +53,8 @@ class MapConfig:
     bounds : tuple of float or None
         ``(xmin, ymin, xmax, ymax)`` in metres; omit when ``occupancy`` is given.
     threats : tuple of (float, float)
-        Threat points in metres.
+        Threat points in metres; outside the bounds too (exposure reaches in from outside),
+        but one farther out than the map's diagonal is warned of.
     threat_radius : float
         Physical radius of a threat post in the simulation, metres.
     safety_radius : float

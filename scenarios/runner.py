@@ -26,6 +26,7 @@ from antpath.planner import (
 from antpath.planner.reference import wrap
 from antpath.scenarios.budget import MAX_SNAPSHOTS, check_budget
 from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.events import EventConfig
 from antpath.scenarios.loader import Scenario
 from numpy.typing import NDArray
 
@@ -330,8 +331,19 @@ def run_scenario(
         if sup is not None:
             traj = drive.trajectory
             sup.finish(traj.t, np.column_stack([traj.x, traj.y]), informed_lengths(scenario, graph))
+            sup.warnings += never_fired(scenario.events, drive.time_limit_s)
     return RunResult(scenario=scenario, graph=graph, plan=result, drive=drive, smoothed=smoothed,
                      replanner=sup)  # fmt: skip
+
+
+def never_fired(events: tuple[EventConfig, ...], limit_s: float) -> list[str]:
+    """A warning line for each event timed after the drive's time limit ``limit_s`` (s)."""
+    return [
+        f"events[{i}].time = {ev.time:g} s is after the run's time limit of {limit_s:.1f} s "
+        "(controller.time_limit_factor): the event never fired"
+        for i, ev in enumerate(events)
+        if ev.time > limit_s
+    ]
 
 
 def drive_plan(
