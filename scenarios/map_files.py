@@ -1,0 +1,120 @@
+"""A scenario's map file: read onto the node lattice, shipped to where the scenario runs.
+
+``map.occupancy`` is read relative to the scenario file (or from the files shipped with a
+task, :func:`materialise`) and sampled onto the ``map.grid`` lattice; bounds without a map
+must be whole multiples of the grid (:func:`check_divides`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from pathlib import Path
+
+from antpath.planner import ConfigError, MapFormatError
+from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
+from antpath.planner.problem import max_nodes
+from antpath.scenarios.errors import ScenarioError, safe_text
+from antpath.scenarios.map_table import MapConfig
+
+from antpath.inputs import rebased
+
+
+def check_divides(bounds: tuple[float, float, float, float], grid: float, src: str) -> None:
+    """Refuse bounds whose spans are not whole multiples of ``grid``: both bounds are nodes."""
+    spans = (bounds[2] - bounds[0], bounds[3] - bounds[1])
+    steps = [s / grid for s in spans]
+    if not all(math.isfinite(k) for k in steps):
+        raise ScenarioError(src, "map.grid", "bounds / grid is not finite")
+    if all(
+        abs(s - round(k) * grid) <= 1e-9 * max(1.0, s) for s, k in zip(spans, steps, strict=True)
+    ):
+        return
+    fit = [
+        bounds[0] + math.floor(steps[0] + 1e-9) * grid,
+        bounds[1] + math.floor(steps[1] + 1e-9) * grid,
+    ]
+    raise ScenarioError(
+        src,
+        "map.grid",
+        f"G = {grid:g} m does not divide map.bounds (spans {spans[0]:g} m and {spans[1]:g} m are "
+        f"{steps[0]:.4g} and {steps[1]:.4g} steps), so the upper bounds would not be nodes; use "
+        f"map.bounds = [{bounds[0]:g}, {bounds[1]:g}, {fit[0]:.6g}, {fit[1]:.6g}] or a grid "
+        "that divides both spans",
+    )
+
+
+#: Folder below a task's temporary folder that stands for ``/``: absolute paths a scenario or
+#: a map YAML names are written (and read) below it (:func:`antpath.inputs.rebased`).
+SHIPPED_ROOT = "root"
+
+
+def materialise(folder: Path, files: Mapping[str, bytes]) -> Path:
+    """Write files given by paths relative to a scenario's folder (or absolute) below ``folder``.
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        An empty temporary folder.
+    files : mapping of str to bytes
+        File contents by path relative to the scenario's folder (``../maps/x.map`` too), or
+        by absolute path: those go below ``folder / SHIPPED_ROOT``, which stands for ``/``.
+
+    Returns
+    -------
+    pathlib.Path
+        The folder that stands for the scenario's own: every relative path resolves below
+        ``folder`` (and never into ``folder / SHIPPED_ROOT``).
+    """
+    relative = [rel for rel in files if not Path(rel).is_absolute()]
+    ups = max((Path(rel).parts.count("..") for rel in relative), default=0)
+    base = folder.joinpath(*(["s"] * (ups + 1)))
+    for rel, content in files.items():
+        if Path(rel).is_absolute():
+            target = rebased(folder / SHIPPED_ROOT, rel).resolve()
+        else:
+            target = (base / rel).resolve()
+        if folder.resolve() not in target.parents:
+            raise ScenarioError(rel, "map.occupancy", "a shipped file must stay below its folder")
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_bytes(content)
+    return base
+
+
+def read_occupancy(
+    m: MapConfig, path: Path, folder: Path, root: Path | None = None
+) -> tuple[OccupancyMap, NodeGrid]:
+    """Read ``map.occupancy`` (any format, relative to ``folder``) onto the ``map.grid`` lattice.
+
+    With ``root`` (shipped files, :func:`materialise`), absolute paths are read below it.
+    """
+    src = safe_text(str(path))
+    assert m.occupancy is not None
+    map_path = folder / m.occupancy
+    if root is not None and Path(m.occupancy).is_absolute():
+        map_path = rebased(root, m.occupancy)
+    try:
+        occ = load_occupancy(map_path, max_cells=max_nodes(), root=root)
+    except (MapFormatError, ValueError) as exc:
+        raise ScenarioError(src, "map.occupancy", safe_text(str(exc))) from None
+    if occ.kind == "ros":
+        for key in ("origin", "resolution"):
+            if getattr(m, key) is not None:
+                raise ScenarioError(
+                    src, f"map.{key}", f"the map YAML {map_path.name} gives the {key}; omit it"
+                )
+    if occ.kind == "image" and m.resolution is None:
+        raise ScenarioError(
+            src, "map.resolution", "required with an image map: metres per pixel, e.g. 0.05"
+        )
+    try:
+        lattice = node_grid(
+            occ,
+            m.grid,
+            resolution=m.resolution,
+            origin=m.origin,
+            unknown_blocked=m.unknown == "blocked",
+        )
+    except ConfigError as exc:
+        raise ScenarioError(src, exc.field, exc.message) from None
+    return occ, lattice
