@@ -1,0 +1,95 @@
+"""The many-run commands: ``antpath figures``, ``sweep`` and ``baseline``.
+
+Each returns its exit code (see :mod:`scenarios.cli`) and refuses bad options with
+:class:`~scenarios.errors.ScenarioError` before any work.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from antpath.scenarios.cli_common import check_folder, display, inputs_of
+from antpath.scenarios.errors import EXIT_NO_PATH, ScenarioError
+from antpath.scenarios.io import check_outputs
+from antpath.scenarios.progress import Progress
+
+
+def cmd_figures(args: argparse.Namespace) -> int:
+    from antpath.scenarios.figures import FIGURE_FILES, MAX_SEEDS, write_figures
+    from antpath.scenarios.loader import load_scenario
+
+    if not 1 <= args.seeds <= MAX_SEEDS:
+        raise ScenarioError(
+            "--seeds", "", f"must be an integer from 1 to {MAX_SEEDS:,} (seeds per Fig. 2 "
+            f"curve; each plans the scenario once), got {args.seeds:,}",
+        )  # fmt: skip
+    scenario = load_scenario(args.scenario, args.overrides)
+    check_folder(args.out, "--out")  # then every file, before any work (as `antpath run`)
+    check_outputs([("--out", args.out / n, False) for n in FIGURE_FILES], inputs_of(scenario))
+    bar = Progress("figures")
+    try:
+        paths = write_figures(args.out, seeds=args.seeds, progress=bar, scenario=scenario)
+    finally:
+        bar.close()
+    for path in paths:
+        print(f"wrote {display(path)}")
+    return 0 if "fig3_tracking.png" in {p.name for p in paths} else EXIT_NO_PATH
+
+
+def cmd_sweep(args: argparse.Namespace) -> int:
+    from antpath.scenarios.sweep import JOURNAL, plan_sweep, run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise ScenarioError("--workers", "", f"must be >= 1, got {args.workers}")
+    if args.workers is not None and args.scheduler != "local":
+        raise ScenarioError("--workers", "", "applies to --scheduler local only")
+    sweep = plan_sweep(
+        args.scenarios,
+        args.grid,
+        args.seeds,
+        algorithms=args.algorithms,
+        simulate=args.run,
+        first_seed=args.first_seed,
+        scheduler=args.scheduler,
+        fixed=args.overrides,
+    )
+    check_folder(args.out, "--out")
+    n = len(sweep.tasks)
+    print(f"{n} tasks: {n // args.seeds} settings x {args.seeds} seeds, on {args.scheduler}")
+    bar = Progress("sweep")
+    try:
+        res = run_sweep(
+            sweep,
+            args.out,
+            scheduler=args.scheduler,
+            workers=args.workers,
+            progress=bar,
+            figures=not args.no_figures,
+        )
+    except KeyboardInterrupt:
+        bar.close()
+        print(
+            f"antpath: sweep interrupted; finished tasks are kept in "
+            f"{display(args.out / JOURNAL)}: run the same command again to resume",
+            file=sys.stderr,
+        )
+        raise
+    finally:
+        bar.close()
+    print()
+    print(res.summary)
+    rate = f", {res.ran / res.wall_s:.1f} tasks/s" if res.ran and res.wall_s > 0 else ""
+    print(
+        f"{n} tasks: {res.ran} run now in {res.wall_s:.1f} s{rate}, {res.reused} from the "
+        f"journal, {res.failed} failed" + (" (see the error column)" if res.failed else "")
+    )
+    for path in res.written:
+        print(f"wrote {display(path)}")
+    return 0
+
+
+def cmd_baseline(args: argparse.Namespace) -> int:
+    from antpath.scenarios.baseline import run_baseline_command
+
+    return run_baseline_command(args.names, update=args.update)

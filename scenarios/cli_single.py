@@ -1,0 +1,151 @@
+"""The one-scenario commands: ``antpath plan``, ``run``, ``tune`` and ``plot``.
+
+Each returns its exit code (see :mod:`scenarios.cli`) and raises
+:class:`~scenarios.errors.ScenarioError` for bad input, before any output exists.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from antpath.scenarios.cli_common import (
+    check_folder,
+    display,
+    inputs_of,
+    load_kernels,
+    print_grid,
+    rerun_command,
+    say_to,
+    scenario_of,
+)
+from antpath.scenarios.errors import EXIT_NO_PATH, EXIT_NOT_REACHED, ScenarioError, safe_text
+from antpath.scenarios.io import check_outputs, write_json
+from antpath.scenarios.progress import Progress
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from antpath import _startup
+
+    _startup.state["exit_now"] = True  # no thread, no recording: nothing to wait for at exit
+    with _startup.gc_paused():  # start-up: numpy, numba, the scenario, the kernels
+        from antpath.scenarios.report import plan_rows, smoothing_line
+        from antpath.scenarios.runner import (
+            RunResult,
+            build_scenario_graph,
+            plan_scenario,
+            smooth_plan,
+        )
+
+        scenario = scenario_of(args)
+        if args.json is not None:
+            check_outputs([("--json", args.json, True)], inputs_of(scenario))
+        graph = build_scenario_graph(scenario)  # budget and start/goal checks, before output
+        load_kernels(scenario)
+    bar = Progress("planning")
+    graph, result = plan_scenario(scenario, graph=graph, progress=bar)
+    bar.close()
+    smoothed = smooth_plan(scenario, graph, result)
+    say = say_to(args)
+    print(f"scenario {safe_text(scenario.name)} (seed {scenario.seed})", file=say)
+    print_grid(scenario, graph.problem, say)
+    print(plan_rows([result]), file=say)
+    if smoothed is not None:
+        print(smoothing_line(result, smoothed), file=say)
+    if not result.solved:
+        print(f"no path: {result.message}", file=sys.stderr)
+    if args.json is not None:
+        write_json(args.json, RunResult(scenario, graph, result, smoothed=smoothed).to_dict())
+        print(f"wrote {display(args.json)}", file=say)
+    return 0 if result.solved else EXIT_NO_PATH
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from antpath.scenarios.report import plan_rows, smoothing_line, tracking_rows
+    from antpath.scenarios.run_outputs import RunOutputs, write_run_outputs
+    from antpath.scenarios.runner import build_scenario_graph, run_scenario
+
+    scenario = scenario_of(args)
+    record = not args.no_record
+    from antpath.scenarios.budget import check_budget
+
+    check_budget(scenario, snapshots=record, simulate=True)
+    check_folder(args.out, "--out")
+    targets = RunOutputs.in_folder(args.out, scenario.name, record, args.json)
+    check_outputs(targets.checked(), inputs_of(scenario))
+    graph = build_scenario_graph(scenario)  # start/goal checks before any output exists
+    load_kernels(scenario)
+    plan_bar, drive_bar = Progress("planning"), Progress("driving")
+    try:
+        run = run_scenario(
+            scenario,
+            graph=graph,
+            snapshots=record,
+            plan_progress=plan_bar,
+            drive_progress=drive_bar,
+        )
+    finally:
+        plan_bar.close()
+        drive_bar.close()
+    say = say_to(args)
+    print(f"scenario {safe_text(scenario.name)} (seed {scenario.seed})", file=say)
+    print_grid(scenario, run.graph.problem, say)
+    print(plan_rows([run.plan]), file=say)
+    if not run.plan.solved:
+        print(f"no path: {run.plan.message}; nothing written", file=sys.stderr)
+        return EXIT_NO_PATH
+    if run.smoothed is not None:
+        print(smoothing_line(run.plan, run.smoothed), file=say)
+    c, sens = scenario.controller, scenario.sensing
+    print(f"\ndriving: corners {c.corners}, sensing {sens.profile}"
+          + ("" if sens.ideal else f" (compensated: {str(sens.compensate).lower()})"),
+          file=say)  # fmt: skip
+    print(tracking_rows(run.drive.metrics.to_dict()), file=say)
+    if run.replanner is not None:
+        from antpath.scenarios.report import event_rows
+
+        print(file=say)
+        print(event_rows([r.to_dict() for r in run.replanner.records]), file=say)
+        for warning in run.replanner.warnings:
+            print(f"warning: {warning}", file=sys.stderr)
+    written = write_run_outputs(run, targets)  # all of them, or none
+    print(file=say)
+    for path in written:
+        print(f"wrote {display(path)}", file=say)
+    if targets.recording is not None:
+        print(f"open the recording with: {rerun_command()} {display(targets.recording)}",
+              file=say)  # fmt: skip
+    if run.status == "blocked":
+        print(f"blocked: {run.reason}", file=sys.stderr)
+        return EXIT_NO_PATH
+    if run.status == "timeout":
+        m = run.drive.metrics
+        print(f"goal not reached in the time allowed: {m.final_error_m:.2f} m short at the end,"
+              f" {m.contacts} contact(s)", file=sys.stderr)  # fmt: skip
+        return EXIT_NOT_REACHED
+    return 0
+
+
+def cmd_tune(args: argparse.Namespace) -> int:
+    from antpath.scenarios.loader import load_scenario
+    from antpath.scenarios.tuning import format_tune, tune_report
+
+    scenario = load_scenario(args.scenario, args.overrides)
+    print(format_tune(tune_report(scenario)))
+    return 0
+
+
+def cmd_plot(args: argparse.Namespace) -> int:
+    from antpath.scenarios.plot import write_plot
+
+    scenario = scenario_of(args)
+    out = args.out if args.out is not None else Path("figures") / f"{scenario.name}.png"
+    if out.suffix.lower() != ".png":
+        raise ScenarioError("--out", "", f"{out}: give a .png file name")
+    check_outputs([("--out", out, False)], inputs_of(scenario))
+    path, plan = write_plot(scenario, out, args.run)
+    print(f"scenario {safe_text(scenario.name)} (seed {scenario.seed})")
+    print_grid(scenario, None, sys.stdout)
+    print(f"wrote {display(path)}")
+    return 0 if plan.solved else EXIT_NO_PATH
