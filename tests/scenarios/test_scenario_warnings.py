@@ -8,7 +8,6 @@ run's time limit never fires: the run says so.
 from __future__ import annotations
 
 import math
-import textwrap
 from pathlib import Path
 
 import pytest
@@ -17,22 +16,7 @@ from antpath.scenarios.cli import main
 from antpath.scenarios.lattice import far_threats, grid_report
 from antpath.scenarios.loader import load_scenario
 from antpath.scenarios.runner import never_fired
-
-BASE = textwrap.dedent(
-    """
-    name = "t"
-    seed = 3
-    [map]
-    bounds = [0, 0, 20, 20]
-    grid = 2.0
-    threats = [[9, 9], [15, 5]]
-    start = [0, 0]
-    goal = [20, 20]
-    [planner]
-    ants = 4
-    iterations = 5
-    """
-)
+from test_bad_input import BASE
 
 
 def test_far_threats_worked_by_hand() -> None:
