@@ -42,6 +42,10 @@ CONVERGENCE = {
 #: Planner overrides of the Fig. 2 variants (``name/variant``): the same colony with the track
 #: node limit L_m lifted, to show whether ants that cannot arrive within L_m arrive at all.
 VARIANTS: dict[str, dict[str, Any]] = {"no-limit": {"max_nodes": 0}}
+#: Most seeds per Fig. 2 curve (``antpath figures --seeds``): each seed plans the scenario once
+#: per curve, so 1,000 seeds are 5,000 plans (minutes on Table I, hours on a large map), and
+#: the median and inter-quartile band drawn no longer move visibly long before that.
+MAX_SEEDS = 1000
 #: Matplotlib resolution of the PNGs, dots per inch.
 DPI = 150
 #: The files :func:`write_figures` writes into its folder (Fig. 3 only with ``tracking``).
@@ -275,7 +279,8 @@ def write_figures(
     out_dir : pathlib.Path or str
         Folder of the PNGs (created when missing).
     seeds : int
-        Colony runs per algorithm in Fig. 2 (seeds ``scenario.seed + i``).
+        Colony runs per algorithm in Fig. 2 (seeds ``scenario.seed + i``), 1 to
+        :data:`MAX_SEEDS`.
     progress : callable, optional
         ``progress(done, total)`` over the planner runs and the drive.
     scenario : Scenario, str or pathlib.Path
@@ -302,8 +307,8 @@ def write_figures(
     from antpath.scenarios.io import output_set
     from antpath.scenarios.loader import Scenario, load_scenario, with_planner
 
-    if seeds < 1:
-        raise ValueError(f"seeds must be >= 1, got {seeds!r}")
+    if not 1 <= seeds <= MAX_SEEDS:
+        raise ValueError(f"seeds must be from 1 to {MAX_SEEDS:,}, got {seeds!r}")
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
@@ -339,7 +344,8 @@ def _write_all(
 
     fig1, fig2, fig3 = (out / name for name in FIGURE_FILES)
     runs = fig1_runs(sc, weights, tick)
-    _save(plot_tracks(sc, runs), outputs.path(fig1))
+    fig = plot_tracks(sc, runs)
+    outputs.write(fig1, lambda tmp: _save(fig, tmp))
 
     graph = build_scenario_graph(sc)
     curves: dict[str, NDArray[np.float64]] = {}
@@ -358,7 +364,7 @@ def _write_all(
         curves[name], arrival[name] = np.vstack(rows), np.vstack(arr)
     title = f"{sc.name}, k = {sc.cost.weight:g}, {sc.planner.ants} ants"
     fig = plot_convergence(curves, optimum, title, arrival)
-    _save(fig, outputs.path(fig2))
+    outputs.write(fig2, lambda tmp: _save(fig, tmp))
 
     if tracking:
         from antpath.scenarios.runner import run_scenario
@@ -373,7 +379,7 @@ def _write_all(
                 run.drive.metrics.to_dict(),
                 f"{sc.name}, {run.plan.algorithm} plan",
             )
-            _save(fig, outputs.path(fig3))
+            outputs.write(fig3, lambda tmp: _save(fig, tmp))
         else:
             import sys
 
