@@ -20,6 +20,7 @@ from __future__ import annotations
 import numpy as np
 from antpath.planner.grid_steps import DC as _DC
 from antpath.planner.grid_steps import DR as _DR
+from antpath.planner.hints import prefetch as _prefetch
 from antpath.planner.local_search import MEMO_SHIFT
 from antpath.planner.local_search import dir_to as _dir_to
 from antpath.planner.local_search import edge_sum as _edge_sum
@@ -289,6 +290,14 @@ def run_iterations(  # pragma: no cover - compiled
                     cumlen[m] = cumlen[m - 1] + length[v, chosen]
                 m += 1
                 visited[j] = stamp
+                # the weight rows of the next step's candidates, fetched while this step
+                # ends and the next one starts (a hint: values and plans do not change)
+                _prefetch(hwa, j - nx - 1, 0)
+                _prefetch(hwa, j - nx + 1, 0)
+                _prefetch(hwa, j - 1, 0)
+                _prefetch(hwa, j + 1, 0)
+                _prefetch(hwa, j + nx - 1, 0)
+                _prefetch(hwa, j + nx + 1, 0)
                 v = j
                 vc += _DC[chosen]
                 vr += _DR[chosen]
