@@ -106,6 +106,12 @@ def speed(runs: int, pmp_runs: int) -> None:
     )
 
     print("\n## Ant-steps per second, 512 x 512 open map (aco-gf, 32 ants, no node limit)\n")
+    lat = {mb: memory_latency_ns(mb) for mb in (1, 16)}
+    print(
+        f"This machine's dependent-load latency (pointer chase, median of 3): {lat[1]:.0f} ns "
+        f"through 1 MB, {lat[16]:.0f} ns through 16 MB (the size of aco-gf's pheromone table "
+        "here).\n"
+    )
     p = Problem.from_bounds(
         (0, 0, 511, 511), 1.0, threats=np.zeros((0, 2)), start=(0, 0), goal=(511, 511)
     )
@@ -134,6 +140,34 @@ def speed(runs: int, pmp_runs: int) -> None:
             f"| {algo} | 40 | {best.ant_steps:,} | {best.time_s:.3f} | {best.kernel_s:.3f} | "
             f"{rate:.1f} | {krate:.1f} | {first.time_s:.3f} | {frate:.1f} |"
         )
+
+
+def memory_latency_ns(mbytes: float, loads: int = 1_000_000) -> float:
+    """Median time of one dependent load (a pointer chase) through ``mbytes`` MB, in ns.
+
+    The ants' walk on a 512 x 512 map waits for such loads (each step's choice decides which
+    rows it reads next), so this machine's figure is printed beside the walk's rate.
+    """
+    from antpath._numba import njit
+
+    @njit(cache=False)
+    def chase(nxt: np.ndarray, steps: int) -> int:  # pragma: no cover - compiled
+        v = 0
+        for _ in range(steps):
+            v = nxt[v, 0]
+        return v
+
+    n = max(2, int(mbytes * 2**20) // 64)  # one 64-byte row per node: one cache line each
+    order = np.random.default_rng(0).permutation(n)
+    nxt = np.zeros((n, 8), np.int64)
+    nxt[order, 0] = np.roll(order, 1)  # one cycle through every row, in random order
+    chase(nxt, 10)
+    times = []
+    for _ in range(3):
+        t0 = time.perf_counter()
+        chase(nxt, loads)
+        times.append((time.perf_counter() - t0) / loads * 1e9)
+    return float(np.median(times))
 
 
 def main() -> None:
