@@ -18,11 +18,7 @@ one 64-bit seed: results do not depend on how the iterations are split into chun
 from __future__ import annotations
 
 import numpy as np
-from antpath.planner.grid_steps import DC as _DC
-from antpath.planner.grid_steps import DR as _DR
-from antpath.planner.hints import prefetch as _prefetch
-from antpath.planner.local_search import MEMO_SHIFT
-from antpath.planner.local_search import dir_to as _dir_to
+from antpath.planner.ant_walk import walk_ants as _walk_ants
 from antpath.planner.local_search import edge_sum as _edge_sum
 from antpath.planner.local_search import local_search as _local_search
 from antpath.planner.local_search import window_search as _window_search
@@ -38,22 +34,10 @@ WARM = 2
 I_BEST_N, I_BEST_IT, I_STEPS, I_ARRIVALS, I_STAMP, I_INIT = 0, 1, 2, 3, 4, 5
 I_LAST_N, I_REF_N, I_NIMP, I_IMPLEN, I_VSTAMP = 6, 7, 8, 9, 10
 
-_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
-_M1 = np.uint64(0xBF58476D1CE4E5B9)
-_M2 = np.uint64(0x94D049BB133111EB)
-_U53 = 1.0 / 9007199254740992.0
-
 
 #: Smallest path cost a deposit divides by: with ``cost.weight = 1`` and no threats every
 #: path costs 0, and ``Q / L`` would divide by zero (the deposit is then just very large).
 COST_FLOOR = 1e-12
-
-
-@njit(cache=True, inline="always")
-def _mix(z):  # pragma: no cover - compiled
-    z = (z ^ (z >> np.uint64(30))) * _M1
-    z = (z ^ (z >> np.uint64(27))) * _M2
-    return z ^ (z >> np.uint64(31))
 
 
 @njit(cache=True)
@@ -160,17 +144,6 @@ def run_iterations(  # pragma: no cover - compiled
     """
     n = nbr.shape[0]
     cap = max_nodes if max_nodes > 0 else n
-    step_cap = 4 * cap + 16
-    gc = goal % nx
-    gr = goal // nx
-    cum = np.empty(8)
-    # neighbour offsets: with the usable-edge bit mask ``emask`` (one byte per node) the walk
-    # reads no row of nbr
-    off = np.empty(8, dtype=np.int64)
-    for k in range(8):
-        off[k] = _DC[k] + _DR[k] * nx
-    bwalk = memo[4]
-    nbx = memo[5]
     for it in range(it0, it1):
         if imp_nodes.shape[0] - istate[I_IMPLEN] < cap + 1:
             return it  # the improvement log is full: the caller grows it and resumes here
@@ -180,153 +153,13 @@ def run_iterations(  # pragma: no cover - compiled
         tcom = min(tmax, max(tmin, fstate[F_BASE] * scale))  # a never-deposited edge's
         if alpha != 1.0:
             tcom = tcom**alpha
-        ib_cost = np.inf
-        ib_n = 0
-        arrived = 0
-        nt = 0
-        for a in range(ants):
-            st = _mix(np.uint64(seed) ^ _mix(np.uint64(it * ants + a + 1) * _GOLDEN))
-            hwa = hw_explore if a < n_explore else hw
-            istate[I_STAMP] += 1
-            stamp = istate[I_VSTAMP] % 255 + 1  # tabu stamps 1..255: clear on each wrap
-            if stamp == 1:
-                visited[:] = 0
-            istate[I_VSTAMP] = stamp
-            path[0] = start
-            if seen[start] == 0:
-                seen[start] = 1
-                bwalk[(start // nx >> MEMO_SHIFT) * nbx + (start % nx >> MEMO_SHIFT)] = it + 1
-            cumlen[0] = 0.0
-            visited[start] = stamp
-            m = 1
-            v = start
-            vc = start % nx
-            vr = start // nx
-            steps = 0
-            ok = False
-            while steps < step_cap:
-                if v == goal:
-                    ok = True
-                    break
-                steps += 1
-                chosen = -1
-                if m < cap:
-                    em = emask[v]
-                    if goal_greedy and abs(vc - gc) <= 1 and abs(vr - gr) <= 1:
-                        k = _dir_to(v, goal, nx, nbr)
-                        if k >= 0:
-                            chosen = k
-                            if max_length > 0.0 and cumlen[m - 1] + length[v, k] > max_length:
-                                chosen = -1
-                    if chosen < 0:
-                        total = 0.0
-                        ncand = 0
-                        dv = dep[v] != 0
-                        for k in range(8):
-                            w = 0.0
-                            j = v + off[k]
-                            if (em >> k) & 1 and visited[j] != stamp:
-                                feasible = True
-                                if lookahead and max_nodes > 0:
-                                    dc = abs(vc + _DC[k] - gc)
-                                    dr = abs(vr + _DR[k] - gr)
-                                    if m + 1 + max(dc, dr) > max_nodes:
-                                        feasible = False
-                                if max_length > 0.0:
-                                    rest = 0.0
-                                    if lookahead:
-                                        dc = abs(vc + _DC[k] - gc)
-                                        dr = abs(vr + _DR[k] - gr)
-                                        rest = np.sqrt(dc * dc + dr * dr) * grid
-                                    if cumlen[m - 1] + length[v, k] + rest > max_length:
-                                        feasible = False
-                                if feasible:
-                                    ncand += 1
-                                    t = tcom
-                                    if dv:
-                                        t = tau[v, k] * scale
-                                        t = min(tmax, max(tmin, t))
-                                        if alpha != 1.0:
-                                            t = t**alpha
-                                    w = t * hwa[v, k]
-                            total += w
-                            cum[k] = total
-                        if ncand > 0:
-                            st += _GOLDEN
-                            u = float(_mix(st) >> np.uint64(11)) * _U53
-                            if total > 0.0:
-                                x = u * total
-                                for k in range(8):
-                                    if cum[k] > x:
-                                        chosen = k
-                                        break
-                                if chosen < 0:  # rounding at the top end
-                                    for k in range(7, -1, -1):
-                                        if k == 0 or cum[k] > cum[k - 1]:
-                                            chosen = k
-                                            break
-                            else:  # every weight underflowed: uniform among candidates
-                                pick = min(int(u * ncand), ncand - 1)
-                                for k in range(8):
-                                    j = v + off[k]
-                                    if (em >> k) & 1 and visited[j] != stamp:
-                                        if pick == 0:
-                                            chosen = k
-                                            break
-                                        pick -= 1
-                if chosen < 0:
-                    if backtrack and m > 1:
-                        m -= 1
-                        k = pdir[m]
-                        vc -= _DC[k]
-                        vr -= _DR[k]
-                        v = path[m - 1]
-                        continue
-                    break
-                j = v + off[chosen]
-                path[m] = j
-                pdir[m] = chosen
-                if max_length > 0.0:
-                    cumlen[m] = cumlen[m - 1] + length[v, chosen]
-                m += 1
-                visited[j] = stamp
-                # the weight rows of the next step's candidates, fetched while this step
-                # ends and the next one starts (a hint: values and plans do not change)
-                _prefetch(hwa, j - nx - 1, 0)
-                _prefetch(hwa, j - nx + 1, 0)
-                _prefetch(hwa, j - 1, 0)
-                _prefetch(hwa, j + 1, 0)
-                _prefetch(hwa, j + nx - 1, 0)
-                _prefetch(hwa, j + nx + 1, 0)
-                v = j
-                vc += _DC[chosen]
-                vr += _DR[chosen]
-                if seen[j] == 0:
-                    seen[j] = 1
-                    bwalk[(vr >> MEMO_SHIFT) * nbx + (vc >> MEMO_SHIFT)] = it + 1
-            istate[I_STEPS] += steps
-            if not ok:
-                continue
-            arrived += 1
-            c = 0.0
-            for i in range(1, m):
-                c += cost[path[i - 1], pdir[i]]
-            if deposit_all:
-                q_dep = q / max(c, COST_FLOOR)
-                for i in range(1, m):
-                    e = path[i - 1] * 8 + pdir[i]
-                    if dstamp[e] != it + 1:
-                        dstamp[e] = it + 1
-                        dtau[e] = 0.0
-                        touched[nt] = e
-                        nt += 1
-                    dtau[e] += q_dep
-            if c < ib_cost:
-                ib_cost = c
-                ib_n = m
-                for i in range(m):
-                    ipath[i] = path[i]
-                    idir[i] = pdir[i]
+        ib_cost, ib_n, arrived, nt = _walk_ants(
+            it, ants, seed, start, goal, nx, grid, nbr, emask, cost, length, hw, hw_explore,
+            n_explore, tau, dep, tcom, scale, tmin, tmax, alpha, goal_greedy, backtrack,
+            lookahead, max_nodes, max_length, cap, istate, I_STAMP, I_VSTAMP, I_STEPS, seen,
+            memo, visited, path, pdir, cumlen, ipath, idir, deposit_all, q, COST_FLOOR, dtau,
+            dstamp, touched,
+        )  # fmt: skip
         if ib_n > 0 and local_search:
             istate[I_STAMP] += 1
             ib_n = _local_search(

@@ -1,0 +1,227 @@
+"""The ants' walks of one colony iteration (Eq. 6), compiled.
+
+Each ant starts at the start node with its own counter-based random stream (splitmix64 from
+the run's seed, the iteration and the ant), steps to a neighbour chosen with probability
+proportional to ``pheromone^alpha x weight`` among the usable, non-tabu ones, and stops at
+the goal, in a dead end (or backs out of it with ``backtrack``) or at the step cap.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from antpath.planner.grid_steps import DC as _DC
+from antpath.planner.grid_steps import DR as _DR
+from antpath.planner.hints import prefetch as _prefetch
+from antpath.planner.local_search import MEMO_SHIFT
+from antpath.planner.local_search import dir_to as _dir_to
+
+from antpath._numba import njit
+
+_GOLDEN = np.uint64(0x9E3779B97F4A7C15)
+_M1 = np.uint64(0xBF58476D1CE4E5B9)
+_M2 = np.uint64(0x94D049BB133111EB)
+_U53 = 1.0 / 9007199254740992.0
+
+
+@njit(cache=True, inline="always")
+def _mix(z):  # pragma: no cover - compiled
+    z = (z ^ (z >> np.uint64(30))) * _M1
+    z = (z ^ (z >> np.uint64(27))) * _M2
+    return z ^ (z >> np.uint64(31))
+
+
+@njit(cache=True)
+def walk_ants(  # pragma: no cover - compiled
+    it, ants, seed, start, goal, nx, grid, nbr, emask, cost, length, hw, hw_explore, n_explore,
+    tau, dep, tcom, scale, tmin, tmax, alpha, goal_greedy, backtrack, lookahead, max_nodes,
+    max_length, cap, istate, i_stamp, i_vstamp, i_steps, seen, memo, visited, path, pdir,
+    cumlen, ipath, idir, deposit_all, q, cost_floor, dtau, dstamp, touched,
+):  # fmt: skip
+    """Walk the ``ants`` ants of iteration ``it``; returns ``(ib_cost, ib_n, arrived, nt)``.
+
+    The arguments are those of ``colony_kernel.run_iterations`` (``tcom``: the pheromone of
+    a never-deposited edge, raised to ``alpha``; ``scale``, ``tmin``, ``tmax``: the stored
+    pheromone's scale and bounds; ``i_*``: indices into ``istate``).  The iteration-best
+    path (the cheapest; the first of equal ones) is left in ``ipath``/``idir`` with
+    ``ib_n`` nodes and cost ``ib_cost``; ``arrived`` ants reached the goal; with
+    ``deposit_all`` their deposits are summed into ``dtau`` over the ``nt`` edges listed in
+    ``touched``.
+    """
+    step_cap = 4 * cap + 16
+    gc = goal % nx
+    gr = goal // nx
+    cum = np.empty(8)
+    # neighbour offsets: with the usable-edge bit mask ``emask`` (one byte per node) the walk
+    # reads no row of nbr
+    off = np.empty(8, dtype=np.int64)
+    for k in range(8):
+        off[k] = _DC[k] + _DR[k] * nx
+    bwalk = memo[4]
+    nbx = memo[5]
+    simple = not (lookahead and max_nodes > 0) and max_length <= 0.0 and alpha == 1.0
+    ib_cost = np.inf
+    ib_n = 0
+    arrived = 0
+    nt = 0
+    for a in range(ants):
+        st = _mix(np.uint64(seed) ^ _mix(np.uint64(it * ants + a + 1) * _GOLDEN))
+        hwa = hw_explore if a < n_explore else hw
+        istate[i_stamp] += 1
+        stamp = istate[i_vstamp] % 255 + 1  # tabu stamps 1..255: clear on each wrap
+        if stamp == 1:
+            visited[:] = 0
+        istate[i_vstamp] = stamp
+        path[0] = start
+        if seen[start] == 0:
+            seen[start] = 1
+            bwalk[(start // nx >> MEMO_SHIFT) * nbx + (start % nx >> MEMO_SHIFT)] = it + 1
+        cumlen[0] = 0.0
+        visited[start] = stamp
+        m = 1
+        v = start
+        vc = start % nx
+        vr = start // nx
+        steps = 0
+        ok = False
+        while steps < step_cap:
+            if v == goal:
+                ok = True
+                break
+            steps += 1
+            chosen = -1
+            if m < cap:
+                em = emask[v]
+                if goal_greedy and abs(vc - gc) <= 1 and abs(vr - gr) <= 1:
+                    k = _dir_to(v, goal, nx, nbr)
+                    if k >= 0:
+                        chosen = k
+                        if max_length > 0.0 and cumlen[m - 1] + length[v, k] > max_length:
+                            chosen = -1
+                if chosen < 0:
+                    total = 0.0
+                    ncand = 0
+                    dv = dep[v] != 0
+                    # Eq. 6's numerators; ``simple`` runs (no caps to look ahead to, alpha
+                    # 1) take the same products in two short loops (measured faster)
+                    if simple and dv:
+                        for k in range(8):
+                            w = 0.0
+                            if (em >> k) & 1 and visited[v + off[k]] != stamp:
+                                ncand += 1
+                                w = min(tmax, max(tmin, tau[v, k] * scale)) * hwa[v, k]
+                            total += w
+                            cum[k] = total
+                    elif simple:
+                        for k in range(8):
+                            w = 0.0
+                            if (em >> k) & 1 and visited[v + off[k]] != stamp:
+                                ncand += 1
+                                w = tcom * hwa[v, k]
+                            total += w
+                            cum[k] = total
+                    for k in range(0 if simple else 8):
+                        w = 0.0
+                        j = v + off[k]
+                        if (em >> k) & 1 and visited[j] != stamp:
+                            feasible = True
+                            if lookahead and max_nodes > 0:
+                                dc = abs(vc + _DC[k] - gc)
+                                dr = abs(vr + _DR[k] - gr)
+                                if m + 1 + max(dc, dr) > max_nodes:
+                                    feasible = False
+                            if max_length > 0.0:
+                                rest = 0.0
+                                if lookahead:
+                                    dc = abs(vc + _DC[k] - gc)
+                                    dr = abs(vr + _DR[k] - gr)
+                                    rest = np.sqrt(dc * dc + dr * dr) * grid
+                                if cumlen[m - 1] + length[v, k] + rest > max_length:
+                                    feasible = False
+                            if feasible:
+                                ncand += 1
+                                t = tcom
+                                if dv:
+                                    t = tau[v, k] * scale
+                                    t = min(tmax, max(tmin, t))
+                                    if alpha != 1.0:
+                                        t = t**alpha
+                                w = t * hwa[v, k]
+                        total += w
+                        cum[k] = total
+                    if ncand > 0:
+                        st += _GOLDEN
+                        u = float(_mix(st) >> np.uint64(11)) * _U53
+                        if total > 0.0:
+                            x = u * total
+                            for k in range(8):
+                                if cum[k] > x:
+                                    chosen = k
+                                    break
+                            if chosen < 0:  # rounding at the top end
+                                for k in range(7, -1, -1):
+                                    if k == 0 or cum[k] > cum[k - 1]:
+                                        chosen = k
+                                        break
+                        else:  # every weight underflowed: uniform among candidates
+                            pick = min(int(u * ncand), ncand - 1)
+                            for k in range(8):
+                                j = v + off[k]
+                                if (em >> k) & 1 and visited[j] != stamp:
+                                    if pick == 0:
+                                        chosen = k
+                                        break
+                                    pick -= 1
+            if chosen < 0:
+                if backtrack and m > 1:
+                    m -= 1
+                    k = pdir[m]
+                    vc -= _DC[k]
+                    vr -= _DR[k]
+                    v = path[m - 1]
+                    continue
+                break
+            j = v + off[chosen]
+            path[m] = j
+            pdir[m] = chosen
+            if max_length > 0.0:
+                cumlen[m] = cumlen[m - 1] + length[v, chosen]
+            m += 1
+            visited[j] = stamp
+            # the weight rows of the next step's candidates, fetched while this step
+            # ends and the next one starts (a hint: values and plans do not change)
+            _prefetch(hwa, j - nx - 1, 0)
+            _prefetch(hwa, j - nx + 1, 0)
+            _prefetch(hwa, j - 1, 0)
+            _prefetch(hwa, j + 1, 0)
+            _prefetch(hwa, j + nx - 1, 0)
+            _prefetch(hwa, j + nx + 1, 0)
+            v = j
+            vc += _DC[chosen]
+            vr += _DR[chosen]
+            if seen[j] == 0:
+                seen[j] = 1
+                bwalk[(vr >> MEMO_SHIFT) * nbx + (vc >> MEMO_SHIFT)] = it + 1
+        istate[i_steps] += steps
+        if not ok:
+            continue
+        arrived += 1
+        c = 0.0
+        for i in range(1, m):
+            c += cost[path[i - 1], pdir[i]]
+        if deposit_all:
+            q_dep = q / max(c, cost_floor)
+            for i in range(1, m):
+                e = path[i - 1] * 8 + pdir[i]
+                if dstamp[e] != it + 1:
+                    dstamp[e] = it + 1
+                    dtau[e] = 0.0
+                    touched[nt] = e
+                    nt += 1
+                dtau[e] += q_dep
+        if c < ib_cost:
+            ib_cost = c
+            ib_n = m
+            for i in range(m):
+                ipath[i] = path[i]
+                idir[i] = pdir[i]
+    return ib_cost, ib_n, arrived, nt
