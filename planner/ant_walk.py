@@ -58,7 +58,8 @@ def walk_ants(  # pragma: no cover - compiled
         off[k] = _DC[k] + _DR[k] * nx
     bwalk = memo[4]
     nbx = memo[5]
-    simple = not (lookahead and max_nodes > 0) and max_length <= 0.0 and alpha == 1.0
+    simple = max_length <= 0.0 and alpha == 1.0
+    hop_cap = lookahead and max_nodes > 0
     ib_cost = np.inf
     ib_n = 0
     arrived = 0
@@ -101,9 +102,14 @@ def walk_ants(  # pragma: no cover - compiled
                     total = 0.0
                     ncand = 0
                     dv = dep[v] != 0
-                    # Eq. 6's numerators; ``simple`` runs (no caps to look ahead to, alpha
-                    # 1) take the same products in two short loops (measured faster)
-                    if simple and dv:
+                    # Eq. 6's numerators. With alpha 1, no length cap, and the node cap (if
+                    # any) out of reach of every candidate (each is at most one cell nearer
+                    # the goal's Chebyshev distance) the same products are taken in two
+                    # short loops (measured faster)
+                    fast = simple and (
+                        not hop_cap or m + 2 + max(abs(vc - gc), abs(vr - gr)) <= max_nodes
+                    )
+                    if fast and dv:
                         for k in range(8):
                             w = 0.0
                             if (em >> k) & 1 and visited[v + off[k]] != stamp:
@@ -111,7 +117,7 @@ def walk_ants(  # pragma: no cover - compiled
                                 w = min(tmax, max(tmin, tau[v, k] * scale)) * hwa[v, k]
                             total += w
                             cum[k] = total
-                    elif simple:
+                    elif fast:
                         for k in range(8):
                             w = 0.0
                             if (em >> k) & 1 and visited[v + off[k]] != stamp:
@@ -119,7 +125,7 @@ def walk_ants(  # pragma: no cover - compiled
                                 w = tcom * hwa[v, k]
                             total += w
                             cum[k] = total
-                    for k in range(0 if simple else 8):
+                    for k in range(0 if fast else 8):
                         w = 0.0
                         j = v + off[k]
                         if (em >> k) & 1 and visited[j] != stamp:
