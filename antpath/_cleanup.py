@@ -7,6 +7,12 @@ line and the conventional exit code (SIGINT 130, SIGTERM 143, SIGHUP 129), after
 every temporary output file registered here. The handler exits with ``os._exit``: no
 exception is unwound through numba, LLVM or rerun, which is what used to turn a Ctrl-C into a
 ``SystemError`` or a segmentation fault.
+
+A short critical section (:func:`signals_held`: create and register a file, the renames of an
+output set, rerun creating its file by name) is never cut: a signal that arrives inside one
+ends the process when the last open section ends. Blocking the signals in the thread is not
+enough: the process has other threads (rerun's, numba's), the kernel gives the signal to one
+of them, and Python runs the handler in the main thread all the same.
 """
 
 from __future__ import annotations
@@ -14,6 +20,7 @@ from __future__ import annotations
 import os
 import signal
 import sys
+import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -28,6 +35,11 @@ _TEMPS: set[str] = set()
 #: Set when a writer thread could not be stopped (rerun stuck on a full disk): the command
 #: then ends with ``os._exit`` so that no exit hook waits on that thread.
 state = {"hard_exit": False}
+#: How many :func:`signals_held` sections are open (any thread), and the signal that came
+#: during them.
+_held = [0]
+_pending: list[int] = []
+_held_lock = threading.Lock()
 
 
 def register(path: str | os.PathLike[str]) -> None:
@@ -57,19 +69,37 @@ def registered() -> frozenset[str]:
 
 @contextmanager
 def signals_held() -> Iterator[None]:
-    """Defer the handled signals for a short critical section (e.g. create + register)."""
+    """Defer the handled signals for a short critical section (e.g. create + register).
+
+    Works from any thread and nested: a signal that arrives meanwhile is acted on (files
+    removed, process ended) when the last open section ends; a second one acts at once.
+    """
     sigs = {getattr(signal, name) for name in SIGNALS if hasattr(signal, name)}
-    if not hasattr(signal, "pthread_sigmask"):  # pragma: no cover - not POSIX
-        yield
-        return
-    old = signal.pthread_sigmask(signal.SIG_BLOCK, sigs)
+    with _held_lock:
+        _held[0] += 1
+    masked = hasattr(signal, "pthread_sigmask")  # not on Windows
+    old = signal.pthread_sigmask(signal.SIG_BLOCK, sigs) if masked else None
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        if old is not None:
+            signal.pthread_sigmask(signal.SIG_SETMASK, old)
+        with _held_lock:
+            _held[0] -= 1
+            pending = _pending[:1] if _held[0] == 0 else []
+        if pending:
+            _end(pending[0])
 
 
 def _on_signal(signum: int, frame: object) -> None:
+    if _held[0] and not _pending:  # in a critical section: acted on at its end
+        _pending.append(signum)
+        return
+    _end(signum)
+
+
+def _end(signum: int) -> None:
+    """Remove the temporary files, say why on stderr and exit with 128 + ``signum``."""
     name = signal.Signals(signum).name
     code, word = SIGNALS.get(name, (128 + signum, "stopped"))
     remove_all()

@@ -190,8 +190,9 @@ def write_recording(
 
         def work() -> None:
             rec = rr.RecordingStream(app_id, recording_id=str(uuid.uuid4()), send_properties=False)
-            try:
-                rec.save(tmp, default_blueprint=default_blueprint(drive is not None))
+            try:  # rerun creates the file by name: a signal's clean-up must not come first
+                with _cleanup.signals_held():
+                    rec.save(tmp, default_blueprint=default_blueprint(drive is not None))
             except RuntimeError as exc:  # e.g. "No space left on device" from the start
                 sink_error.append(exc)
                 rec.disconnect()

@@ -152,32 +152,118 @@ def test_signals_end_cleanly_at_any_moment(tmp_path: Path, sig, code: int, delay
     assert not (tmp_path / "out").exists() or no_temp_files(tmp_path / "out")
 
 
+# The child signals itself at one exact point of writing the outputs (a signal sent from
+# outside lands wherever the run happens to be, even after the files are complete): what the
+# handler must leave is then known. Each point is a patch run before antpath's entry point.
+_CHILD = """
+import os, signal, sys, threading, time
+import rerun as rr
+from antpath import _cleanup
+from antpath._entry import main
+
+sig, point = int(sys.argv[1]), sys.argv[2]
+
+
+def signal_then(real, wait=lambda: time.sleep(0.5)):
+    def patched(*args, **kwargs):
+        if not fired:
+            fired.append(1)
+            os.kill(os.getpid(), sig)
+            wait()  # the handler runs here, before the call goes on
+        return real(*args, **kwargs)
+    return patched
+
+
+fired = []
+if point == "recording":  # rerun's thread is logging; the main thread waits on it
+    rr.RecordingStream.send_columns = signal_then(rr.RecordingStream.send_columns)
+elif point == "csv":  # the main thread is writing a CSV
+    from antpath.scenarios import exports
+    exports.write_trajectory_csv = signal_then(exports.write_trajectory_csv)
+elif point == "commit":  # the first file of the set is renamed onto its name, not the others
+    real_replace = os.replace
+    def replace(src, dst):
+        real_replace(src, dst)
+        if os.path.basename(dst) == "t.rrd":
+            os.kill(os.getpid(), sig)
+            time.sleep(0.5)
+    os.replace = replace
+elif point == "rerun-save":  # rerun creates the file by name once the handler removed it
+    removed, real_remove = threading.Event(), _cleanup.remove_all
+    def remove_all():
+        real_remove()
+        removed.set()
+        time.sleep(0.5)  # the main thread held up before it exits (a loaded machine)
+    _cleanup.remove_all = remove_all
+    rr.RecordingStream.save = signal_then(rr.RecordingStream.save, lambda: removed.wait(1.0))
+sys.argv = ["antpath", "run", "s.toml", "--out", "out"]
+sys.exit(main())
+"""
+
+#: The files of one run (:class:`scenarios.run_outputs.RunOutputs`).
+RUN_SET = {"t.rrd", "t.json", "t_waypoints.csv", "t_trajectory.csv", "t_reference.csv"}
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize(("sig", "code"), [(signal.SIGTERM, 143), (signal.SIGHUP, 129)])
-def test_a_signal_while_writing_removes_the_temporary_file(tmp_path: Path, sig, code) -> None:
-    path = scenario_file(tmp_path)
-    out = tmp_path / "out"
-    child = subprocess.Popen(
-        [sys.executable, "-m", "antpath", "run", path.name, "--out", "out"],
+@pytest.mark.parametrize(
+    ("sig", "code", "point"),
+    [
+        (signal.SIGTERM, 143, "recording"),
+        (signal.SIGHUP, 129, "recording"),
+        (signal.SIGINT, 130, "csv"),
+        (signal.SIGTERM, 143, "rerun-save"),
+        (signal.SIGTERM, 143, "commit"),
+    ],
+)
+def test_a_signal_while_writing_leaves_no_temporary_file_and_no_partial_set(
+    tmp_path: Path, sig, code: int, point: str
+) -> None:
+    scenario_file(tmp_path)
+    proc = subprocess.run(
+        [sys.executable, "-c", _CHILD, str(int(sig)), point],
         cwd=tmp_path,
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.PIPE,
+        capture_output=True,
         text=True,
+        timeout=TIMEOUT,
         preexec_fn=_limits(),
         env=_env(),
+        check=False,
     )
-    deadline = time.monotonic() + TIMEOUT
-    while child.poll() is None and time.monotonic() < deadline:
-        if out.exists() and not no_temp_files(out):  # the recording is being written
-            child.send_signal(sig)
-            break
-        time.sleep(0.002)
-    _, err = child.communicate(timeout=TIMEOUT)
-    if child.returncode == 0:
-        pytest.skip("the write finished before the signal landed")
-    assert child.returncode == code, err
-    assert "Traceback" not in err
-    assert no_temp_files(out) and not (out / "t.rrd").exists()
+    assert proc.returncode == code, proc.stderr[-2000:]
+    assert "Traceback" not in proc.stderr
+    out = tmp_path / "out"
+    left = {p.name for p in out.iterdir()} if out.exists() else set()
+    assert no_temp_files(out) if out.exists() else True, left
+    # the renames of a set are not interrupted: all of it once the first is in place, else none
+    assert left == (RUN_SET if point == "commit" else set()), left
+
+
+@pytest.mark.parametrize("signals", [1, 2])
+def test_a_signal_in_a_held_section_waits_for_its_end(tmp_path: Path, signals: int) -> None:
+    # a signal delivered to another thread (the main one blocks it) used to run the handler
+    # in the middle of the section all the same: a set of renames cut in two. A second
+    # signal ends the process at once (a section that never ends cannot make it immortal).
+    child = f"""
+import os, signal, sys, threading, time
+from antpath import _cleanup
+_cleanup.install_signal_handlers()
+threading.Thread(target=time.sleep, args=(5,), daemon=True).start()  # signals can land here
+_cleanup.register("temp")
+open("temp", "w").close()
+with _cleanup.signals_held():
+    for _ in range({signals}):
+        os.kill(os.getpid(), signal.SIGTERM)
+        time.sleep(0.3)
+    open("section-ended", "w").close()
+print("after the section")
+"""
+    proc = subprocess.run(
+        [sys.executable, "-c", child], cwd=tmp_path, capture_output=True, text=True,
+        timeout=TIMEOUT, env=_env(), check=False,
+    )  # fmt: skip
+    assert proc.returncode == 143, proc.stderr
+    assert (tmp_path / "section-ended").exists() == (signals == 1)
+    assert not (tmp_path / "temp").exists() and "after the section" not in proc.stdout
 
 
 def test_json_ready_turns_numpy_scalars_into_python_numbers() -> None:
