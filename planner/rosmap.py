@@ -2,8 +2,9 @@
 
 Reference: wiki.ros.org/map_server ("Map format"). Keys: ``image`` (path, relative to the
 YAML), ``resolution`` (m/pixel), ``origin`` ``[x, y, yaw]`` (the lower-left corner of the
-lower-left pixel, metres; yaw must be 0 here), ``negate`` (0/1), ``occupied_thresh`` and
-``free_thresh`` (in [0, 1]), optional ``mode``. Pixel grey ``x`` gives
+lower-left pixel, metres; yaw must be 0 here), ``negate`` (0 or 1; ``true``/``false`` too, as
+nav2's map_server reads it: an int, else a bool), ``occupied_thresh`` and ``free_thresh``
+(in [0, 1]), optional ``mode``. Pixel grey ``x`` gives
 ``p = (255 - x) / 255`` (``p = x / 255`` with ``negate``), and by ``mode``:
 
 * ``trinary`` (default): ``p > occupied_thresh`` occupied, ``p < free_thresh`` free, else
@@ -38,10 +39,10 @@ MODES = ("trinary", "scale", "raw")
 REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
 
 
-def _number(meta: dict[str, Any], key: str, src: str) -> float:
-    v = meta[key]
+def _number(v: Any, key: str, src: str, what: str = "a finite number") -> float:
+    """``v`` as a float; a bool, a non-number or a non-finite number is refused."""
     if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-        raise MapFormatError(f"{src}: {key}: must be a finite number, got {v!r}")
+        raise MapFormatError(f"{src}: {key}: must be {what}, got {v!r}")
     return float(v)
 
 
@@ -61,25 +62,28 @@ def parse_meta(meta: Any, src: str) -> dict[str, Any]:
     image = meta["image"]
     if not isinstance(image, str) or not image.strip():
         raise MapFormatError(f"{src}: image: must be a file name, got {image!r}")
-    resolution = _number(meta, "resolution", src)
+    resolution = _number(meta["resolution"], "resolution", src)
     if resolution <= 0:
         raise MapFormatError(f"{src}: resolution: must be > 0 metres per pixel, got {resolution}")
     origin = meta["origin"]
     if not isinstance(origin, list) or len(origin) not in (2, 3):
         raise MapFormatError(f"{src}: origin: must be [x, y, yaw] in metres, got {origin!r}")
-    for v in origin:
-        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-            raise MapFormatError(f"{src}: origin: must be finite numbers, got {origin!r}")
-    if len(origin) == 3 and origin[2] != 0:
+    unit = ("metres", "metres", "radians")
+    x, y, *yaw = (
+        _number(v, f"origin[{i}]", src, f"a finite number of {unit[i]}")
+        for i, v in enumerate(origin)
+    )
+    if yaw and yaw[0] != 0:
         raise MapFormatError(
-            f"{src}: origin: yaw {origin[2]!r} rad is not supported (the grid is axis-aligned); "
-            "rotate the image and set yaw to 0"
+            f"{src}: origin[2]: yaw {origin[2]!r} rad is not supported (the grid is "
+            "axis-aligned); rotate the image and set yaw to 0"
         )
     negate = meta["negate"]
-    if negate not in (0, 1) or isinstance(negate, float):
-        raise MapFormatError(f"{src}: negate: must be 0 or 1, got {negate!r}")
-    occ = _number(meta, "occupied_thresh", src)
-    free = _number(meta, "free_thresh", src)
+    # nav2's map_server reads an int, else a bool; 0 and 1 only here (2 is likelier a typo)
+    if type(negate) not in (int, bool) or negate not in (0, 1):
+        raise MapFormatError(f"{src}: negate: must be 0 or 1 (or false/true), got {negate!r}")
+    occ = _number(meta["occupied_thresh"], "occupied_thresh", src)
+    free = _number(meta["free_thresh"], "free_thresh", src)
     for key, v in (("occupied_thresh", occ), ("free_thresh", free)):
         if not 0.0 <= v <= 1.0:
             raise MapFormatError(f"{src}: {key}: must be in [0, 1], got {v!r}")
@@ -93,7 +97,7 @@ def parse_meta(meta: Any, src: str) -> dict[str, Any]:
     return {
         "image": image,
         "resolution": resolution,
-        "origin": (float(origin[0]), float(origin[1])),
+        "origin": (x, y),
         "negate": bool(negate),
         "occupied_thresh": occ,
         "free_thresh": free,

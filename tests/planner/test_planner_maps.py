@@ -168,11 +168,16 @@ BAD_YAML = [
     ("resolution-string", "resolution: 0.5", 'resolution: "fine"', "resolution: must be a finite"),
     ("resolution-zero", "resolution: 0.5", "resolution: 0", "resolution: must be > 0"),
     ("origin-short", "origin: [1.0, 2.0, 0.0]", "origin: [1.0]", "origin: must be [x, y, yaw]"),
-    ("origin-yaw", "origin: [1.0, 2.0, 0.0]", "origin: [1.0, 2.0, 0.5]", "origin: yaw"),
+    ("origin-yaw", "origin: [1.0, 2.0, 0.0]", "origin: [1.0, 2.0, 0.5]", "origin[2]: yaw"),
+    ("origin-y-text", "origin: [1.0, 2.0, 0.0]", "origin: [1.0, a, 0.0]", "origin[1]: must be a"),
+    ("origin-x-bool", "origin: [1.0, 2.0, 0.0]", "origin: [true, 2.0]", "origin[0]: must be"),
+    ("origin-yaw-nan", "origin: [1.0, 2.0, 0.0]", "origin: [1, 2, .nan]", "origin[2]: must be"),
     ("occupied-above-one", "occupied_thresh: 0.65", "occupied_thresh: 1.5", "occupied_thresh"),
     ("free-negative", "free_thresh: 0.196", "free_thresh: -0.1", "free_thresh: must be in"),
     ("free-above-occupied", "free_thresh: 0.196", "free_thresh: 0.9", "free_thresh: must be <="),
-    ("negate-two", "negate: 0", "negate: 2", "negate: must be 0 or 1"),
+    ("negate-two", "negate: 0", "negate: 2", "negate: must be 0 or 1 (or false/true), got 2"),
+    ("negate-float", "negate: 0", "negate: 1.0", "negate: must be 0 or 1"),
+    ("negate-text", "negate: 0", 'negate: "1"', "negate: must be 0 or 1"),
     ("mode-unknown", "free_thresh: 0.196", "free_thresh: 0.196\nmode: fancy", "mode: must be"),
     ("image-missing", "image: m.pgm", "image: none.pgm", "none.pgm: image not found"),
     ("image-suffix", "image: m.pgm", "image: m.jpg", "must be a .pgm or .png"),
@@ -195,6 +200,19 @@ def test_bad_yaml_is_one_line_naming_file_and_key(tmp_path: Path, old, new, matc
         load_occupancy(tmp_path / "m.yaml")
     msg = str(exc.value)
     assert "\n" not in msg and match in msg and "m.yaml" in msg
+
+
+@pytest.mark.parametrize(("word", "negate"), [("true", 1), ("false", 0), ("yes", 1)])
+def test_negate_true_and_false_read_as_nav2_reads_them(tmp_path: Path, word, negate) -> None:
+    # nav2's map_server reads negate as an int, else as a bool (yaml-cpp: true/false, yes/no)
+    _p5(tmp_path / "m.pgm", PIXELS)
+    for name, value in (("w.yaml", word), ("n.yaml", negate)):
+        text = YAML.format(image="m.pgm").replace("negate: 0\n", f"negate: {value}\n")
+        (tmp_path / name).write_text(text)
+    got, want = load_occupancy(tmp_path / "w.yaml"), load_occupancy(tmp_path / "n.yaml")
+    assert got.blocked.tolist() == want.blocked.tolist()
+    assert got.unknown.tolist() == want.unknown.tolist()
+    assert (got.blocked.tolist() == BLOCKED) == (negate == 0)
 
 
 def test_unsupported_suffix_and_bad_images(tmp_path: Path) -> None:

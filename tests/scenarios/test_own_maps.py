@@ -44,11 +44,11 @@ def _scenario(tmp_path: Path, map_keys: str, start="[0.25, 0.25]", goal="[1.75, 
     return path
 
 
-def _yaml(tmp_path: Path, extra: str = "") -> None:
+def _yaml(tmp_path: Path) -> None:
     _pgm(tmp_path / "m.pgm")
     (tmp_path / "m.yaml").write_text(
         "image: m.pgm\nresolution: 0.25\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
-        "occupied_thresh: 0.65\nfree_thresh: 0.196\n" + extra
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
     )
 
 
@@ -98,13 +98,23 @@ def test_bad_map_keys_name_the_key(tmp_path: Path, keys: str, key: str, match: s
     assert exc.value.key == key and match in exc.value.message
 
 
-def test_cli_bad_yaml_exits_2_with_one_line(tmp_path: Path, capsys) -> None:
-    _yaml(tmp_path, extra="mode: fancy\n")
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ("negate: 0\n", "negate: 0\nmode: fancy\n", "m.yaml: mode: must be one of"),
+        ("[0.0, 0.0, 0.0]", "[0.0, north, 0.0]", "m.yaml: origin[1]: must be a finite number"),
+        ("negate: 0", "negate: 2", "m.yaml: negate: must be 0 or 1 (or false/true), got 2"),
+    ],
+    ids=["mode", "origin-element", "negate"],
+)
+def test_cli_bad_yaml_exits_2_with_one_line(tmp_path: Path, capsys, old, new, message) -> None:
+    _yaml(tmp_path)
+    (tmp_path / "m.yaml").write_text((tmp_path / "m.yaml").read_text().replace(old, new))
     out = tmp_path / "out"
     code = main(["run", str(_scenario(tmp_path, 'occupancy = "m.yaml"')), "--out", str(out)])
     err = capsys.readouterr().err.strip()
     assert code == 2 and len(err.splitlines()) == 1
-    assert "own.toml: map.occupancy:" in err and "m.yaml: mode: must be one of" in err
+    assert "own.toml: map.occupancy:" in err and message in err
     assert not out.exists() or not any(out.iterdir())
 
 
