@@ -1,6 +1,7 @@
-"""The layers of a recording: static map, colony history (``iteration``), drive (``sim_time``).
+"""The layers of a recording: static map and colony history (``iteration``).
 
-Helpers of :mod:`scenarios.recording`; each function sends one group of fixed entities to an
+Helpers of :mod:`scenarios.recording` (the drive on ``sim_time`` is
+:mod:`scenarios.recording_drive`); each function sends one group of fixed entities to an
 open :class:`rerun.RecordingStream` with ``send_columns`` (static data with ``log``).
 Images are placed in metres by a ``Transform3D`` on their entity: pixel ``(c, r)`` covers
 node ``(c, r)``, row 0 at the bottom; the static y-flip on ``world`` turns the map upright.
@@ -36,8 +37,6 @@ ORDER = {
 BLOCKED_RGBA = (200, 200, 210, 255)
 #: Decades of the threat field shown below its largest value on a usable node.
 FIELD_DECADES = 6.0
-#: Most points of the robot trail and most trail updates in a recording.
-TRAIL_POINTS, TRAIL_UPDATES = 2000, 400
 
 
 def _place(grid: float, xmin: float, ymin: float, factor: int = 1) -> rr.Transform3D:
@@ -305,100 +304,3 @@ def log_colony(rec: rr.RecordingStream, graph: Any, plan: Any, max_pheromone_byt
             indexes=[rr.TimeColumn("iteration", sequence=its)],
             columns=rr.LineStrips2D.columns(strips=strips).partition([1] * len(strips)),
         )
-
-
-def _field(traj: Any, name: str) -> NDArray[np.float64] | None:
-    """A trajectory attribute as a float array, or None when the trajectory lacks it."""
-    v = getattr(traj, name, None)
-    return None if v is None else np.asarray(v, dtype=np.float64)
-
-
-def _pairs(traj: Any, left: str, right: str) -> NDArray[np.float64] | None:
-    """Two trajectory attributes side by side, shape ``(N, 2)``, or None if one is missing."""
-    lv, rv = _field(traj, left), _field(traj, right)
-    return None if lv is None or rv is None else np.c_[lv, rv]
-
-
-def _footprint(
-    x: NDArray[Any], y: NDArray[Any], th: NDArray[Any], length: float, width: float
-) -> NDArray[np.float64]:
-    """Closed rectangle outlines, shape ``(N, 5, 2)``: one strip per pose."""
-    corners = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1], [1, 1]]) * [0.5 * length, 0.5 * width]
-    c, s = np.cos(th)[:, None], np.sin(th)[:, None]
-    px = x[:, None] + c * corners[:, 0] - s * corners[:, 1]
-    py = y[:, None] + s * corners[:, 0] + c * corners[:, 1]
-    return np.stack([px, py], axis=-1)
-
-
-def log_drive(rec: rr.RecordingStream, scenario: Any, drive: Any) -> None:
-    """Timeline ``sim_time``: robot pose, trail, lookahead and the tracking plots."""
-    tr = drive.trajectory
-    t, x, y, th = (_field(tr, k) for k in ("t", "x", "y", "heading"))
-    if t is None or x is None or y is None or th is None:
-        raise ValueError("drive.trajectory needs t, x, y and heading arrays")
-    n = len(t)
-    col = rr.TimeColumn("sim_time", duration=t)
-    robot = scenario.robot
-    length = float(getattr(robot, "length", 0.0) or 0.5)
-    width = float(getattr(robot, "width", 0.0) or getattr(robot, "track_width", 0.0) or 0.4)
-    rec.log(
-        "world/robot",
-        rr.Arrows2D.from_fields(radii=0.05, colors=[0, 230, 255], draw_order=ORDER["robot"]),
-        rr.LineStrips2D.from_fields(radii=0.04, colors=[0, 230, 255], draw_order=ORDER["robot"]),
-        static=True,
-    )
-    heading = np.c_[np.cos(th), np.sin(th)] * length
-    rec.send_columns(
-        "world/robot",
-        indexes=[col],
-        columns=[
-            *rr.Arrows2D.columns(origins=np.c_[x, y], vectors=heading),
-            *rr.LineStrips2D.columns(strips=_footprint(x, y, th, length, width)).partition([1] * n),
-        ],
-    )
-    keep = np.unique(np.linspace(0, n - 1, min(n, TRAIL_POINTS)).astype(np.int64))
-    upd = np.unique(np.linspace(0, len(keep) - 1, min(len(keep), TRAIL_UPDATES)).astype(np.int64))
-    pts = np.c_[x[keep], y[keep]]
-    rec.log(
-        "world/robot/trail",
-        rr.LineStrips2D.from_fields(radii=0.06, colors=[0, 200, 255], draw_order=ORDER["trail"]),
-        static=True,
-    )
-    rec.send_columns(
-        "world/robot/trail",
-        indexes=[rr.TimeColumn("sim_time", duration=t[keep[upd]])],
-        columns=rr.LineStrips2D.columns(strips=[pts[: u + 1] for u in upd]).partition(
-            [1] * len(upd)
-        ),
-    )
-    look = _pairs(tr, "lookahead_x", "lookahead_y")
-    if look is not None:
-        rec.log(
-            "world/robot/lookahead",
-            rr.Points2D.from_fields(
-                radii=0.15, colors=[255, 60, 200], draw_order=ORDER["lookahead"]
-            ),
-            static=True,
-        )
-        rec.send_columns(
-            "world/robot/lookahead", indexes=[col], columns=rr.Points2D.columns(positions=look)
-        )
-    cte = _field(tr, "cross_track")
-    if cte is not None:
-        _scalars(rec, "plots/cross_track_error", col, cte, ["cross-track error (m)"])
-    dev = _field(tr, "plan_deviation")
-    if dev is not None:
-        _scalars(rec, "plots/plan_deviation", col, dev, ["distance from the grid plan (m)"])
-    v = _field(tr, "v")
-    if v is not None:
-        _scalars(rec, "plots/speed", col, v, ["v (m/s)"])
-    ws = _pairs(tr, "wheel_left", "wheel_right")
-    if ws is not None:
-        names = ["left (rad/s)", "right (rad/s)"]
-        sp = _pairs(tr, "setpoint_left", "setpoint_right")
-        if sp is not None:
-            ws, names = np.c_[ws, sp], [*names, "left set-point", "right set-point"]
-        _scalars(rec, "plots/wheel_speed", col, ws, names)
-    tq = _pairs(tr, "torque_left", "torque_right")
-    if tq is not None:
-        _scalars(rec, "plots/motor_torque", col, tq, ["left (N m)", "right (N m)"])
