@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 #: Exit codes of the ``antpath`` command: bad input, no path found, a baseline regressed, the
 #: robot did not reach the goal in the time allowed (``run``; the outputs are written).
@@ -21,6 +22,35 @@ def safe_text(text: str) -> str:
     if text.isprintable():
         return text
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
+
+
+#: Characters of a value shown in a message before it is clipped (see :func:`shown`).
+SHOWN_HEAD = 20
+
+
+def _digits(value: int) -> int:
+    """Decimal digits of ``abs(value)``, without converting it to text (which Python refuses
+    beyond ``sys.get_int_max_str_digits()`` digits)."""
+    v = abs(value)
+    n = max(1, int((v.bit_length() - 1) * 0.30102999566398120) + 1)
+    return n + 1 if v >= 10**n else n
+
+
+def shown(value: Any) -> str:
+    """``value`` as a message shows it: booleans as TOML writes them (``true``), else ``repr``;
+    a long value is clipped to its first :data:`SHOWN_HEAD` characters and its length,
+    e.g. ``99999999999999999999... (5,000 digits)``.
+    """
+    if isinstance(value, bool):
+        return str(value).lower()
+    if isinstance(value, int) and _digits(value) > 2 * SHOWN_HEAD:
+        n = _digits(value)
+        head = abs(value) // 10 ** (n - SHOWN_HEAD)
+        return f"{'-' if value < 0 else ''}{head}... ({n:,} digits)"
+    text = repr(value)
+    if len(text) > 2 * SHOWN_HEAD:
+        return f"{text[:SHOWN_HEAD]}... ({len(text):,} characters)"
+    return text
 
 
 class ScenarioError(ValueError):

@@ -26,12 +26,18 @@ from antpath.controller.config import ControllerConfig
 from antpath.planner import ConfigError, PlannerConfig, Problem
 from antpath.planner.occupancy import OccupancyMap
 from antpath.scenarios.catalog import DATA_DIR, bundled
-from antpath.scenarios.errors import ScenarioError, from_override, safe_text
+from antpath.scenarios.errors import ScenarioError, from_override, safe_text, shown
 from antpath.scenarios.events import EventConfig, ReplanConfig, check_start_clear, parse_events
 from antpath.scenarios.map_files import SHIPPED_ROOT, check_divides, materialise, read_occupancy
 from antpath.scenarios.map_table import CostConfig, MapConfig
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
-from antpath.scenarios.toml_text import MAX_DEPTH, check_name, nesting_depth, parse_override
+from antpath.scenarios.toml_text import (
+    MAX_DEPTH,
+    check_name,
+    nesting_depth,
+    parse_override,
+    read_toml,
+)
 from antpath.sim.config import FaultConfig, RobotConfig
 from antpath.sim.sensing import SensingConfig
 from numpy.typing import NDArray
@@ -189,10 +195,10 @@ def _check_call(overrides: Any, seed: Any) -> None:
     if not isinstance(overrides, list | tuple) or not all(isinstance(o, str) for o in overrides):
         raise ScenarioError(
             "load_scenario", "overrides",
-            f"must be a list of 'key=value' strings, got {overrides!r}",
+            f"must be a list of 'key=value' strings, got {shown(overrides)}",
         )  # fmt: skip
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)):
-        raise ScenarioError("load_scenario", "seed", f"must be an integer, got {seed!r}")
+        raise ScenarioError("load_scenario", "seed", f"must be an integer, got {shown(seed)}")
 
 
 def scenario_from_text(
@@ -226,7 +232,7 @@ def scenario_from_text(
     """
     src = safe_text(str(path))
     try:
-        data = tomllib.loads(text.removeprefix("\ufeff"))
+        data = read_toml(text.removeprefix("\ufeff"), src)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(src, "", f"invalid TOML: {exc}") from None
     except RecursionError:
@@ -243,7 +249,9 @@ def scenario_from_text(
         node[parts[-1]] = value
     if seed is not None:
         if isinstance(seed, int | np.integer) and not 0 <= seed < 2**63:
-            raise ScenarioError("--seed", "", f"must be an integer in [0, 2**63), got {seed!r}")
+            raise ScenarioError(
+                "--seed", "", f"must be an integer in [0, 2**63), got {shown(seed)}"
+            )
         data["seed"] = seed
     try:
         return _validated(data, path, files)
@@ -268,7 +276,7 @@ def _validated(data: dict[str, Any], path: Path, files: Mapping[str, bytes] | No
     name = check_name(convert(data.get("name", path.stem), str, "name", src), src)
     seed_v = convert(data.get("seed", 0), int, "seed", src)
     if not 0 <= seed_v < 2**63:
-        raise ScenarioError(src, "seed", f"must be an integer in [0, 2**63), got {seed_v}")
+        raise ScenarioError(src, "seed", f"must be an integer in [0, 2**63), got {shown(seed_v)}")
     tables = {k: bind(cls, data.get(k, {}), f"{k}.", src) for k, cls in TABLES.items()}
     m: MapConfig = tables["map"]
     occ, lattice, map_path = None, None, None

@@ -15,7 +15,7 @@ import types
 import typing
 from typing import Any, TypeVar
 
-from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.errors import ScenarioError, shown
 
 T = TypeVar("T")
 
@@ -61,11 +61,6 @@ def _describe(tp: Any) -> str:
     return str(tp)
 
 
-def _shown(value: Any) -> str:
-    """``value`` as a message shows it: booleans as TOML writes them (``true``), else repr."""
-    return str(value).lower() if isinstance(value, bool) else repr(value)
-
-
 def convert(value: Any, tp: Any, key: str, source: str) -> Any:
     """Convert a TOML value to the annotated type ``tp`` or raise :class:`ScenarioError`.
 
@@ -73,7 +68,7 @@ def convert(value: Any, tp: Any, key: str, source: str) -> Any:
     an element of a list is named with its index, e.g. ``map.start[0]``.
     """
     origin = typing.get_origin(tp)
-    bad = ScenarioError(source, key, f"must be {_describe(tp)}, got {_shown(value)}")
+    bad = ScenarioError(source, key, f"must be {_describe(tp)}, got {shown(value)}")
     if origin in (typing.Union, types.UnionType):
         args = [a for a in typing.get_args(tp) if a is not type(None)]
         for a in args:
@@ -94,14 +89,14 @@ def convert(value: Any, tp: Any, key: str, source: str) -> Any:
             raise bad
         if not -(2**63) <= value < 2**63:
             raise ScenarioError(
-                source, key, f"must be an integer in [-2**63, 2**63) (64 bits), got {value}"
+                source, key, f"must be an integer in [-2**63, 2**63) (64 bits), got {shown(value)}"
             )
         return value
     if tp is float:
         if isinstance(value, bool) or not isinstance(value, int | float):
             raise bad
         if not math.isfinite(value):
-            raise ScenarioError(source, key, f"must be a finite number, got {value!r}")
+            raise ScenarioError(source, key, f"must be a finite number, got {shown(value)}")
         return float(value)
     if tp is str:
         if isinstance(value, str):
@@ -115,7 +110,7 @@ def convert(value: Any, tp: Any, key: str, source: str) -> Any:
             return tuple(convert(v, args[0], f"{key}[{i}]", source) for i, v in enumerate(value))
         if len(value) != len(args):
             raise ScenarioError(
-                source, key, f"must be {_describe(tp)}, got {len(value)} values: {value!r}"
+                source, key, f"must be {_describe(tp)}, got {len(value)} values: {shown(value)}"
             )
         return tuple(
             convert(v, a, f"{key}[{i}]", source)

@@ -21,6 +21,7 @@ from typing import Any
 
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario, load_scenario, resolve, scenario_from_text
+from antpath.scenarios.toml_text import read_toml
 
 from antpath.inputs import (
     MAX_MAP_BYTES,
@@ -141,10 +142,10 @@ def split_values(text: str) -> list[str]:
     return out
 
 
-def _value(raw: str) -> Any:
+def _value(raw: str, option: str, key: str) -> Any:
     """A value as ``--set`` reads it: TOML, else the text itself."""
     try:
-        return tomllib.loads(f"v = {raw}")["v"]
+        return read_toml(f"v = {raw}", option, key)["v"]
     except tomllib.TOMLDecodeError:
         return raw
 
@@ -176,7 +177,7 @@ def parse_grid(items: Sequence[str], algorithms: str | None = None) -> tuple[Gri
         raw = split_values(text)
         if any(not r for r in raw):
             raise ScenarioError(option, key, f"has an empty value in {text!r}")
-        values = tuple(_value(r) for r in raw)
+        values = tuple(_value(r, option, key) for r in raw)
         canon = [json.dumps(v, sort_keys=True) for v in values]
         if len(set(canon)) != len(canon):
             raise ScenarioError(option, key, f"repeats a value in {text!r}")

@@ -6,10 +6,82 @@ TOML values are read as they are; the checks here are those no table's dataclass
 
 from __future__ import annotations
 
+import re
+import sys
 import tomllib
 from typing import Any
 
-from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.errors import SHOWN_HEAD, ScenarioError
+
+#: Stands in for an integer too long to read, to find where it is (:func:`read_toml`).
+_STAND_IN = 7_340_991_256_077_413_905_318_562_264_093_117_802_615
+
+
+def _where(value: Any, path: str, count: int) -> tuple[str, int] | None:
+    """Path (dotted, with list indices) and number of the first stand-in in parsed ``value``:
+    an integer ``_STAND_IN + i``, ``0 <= i < count``."""
+    if type(value) is int and 0 <= abs(value) - _STAND_IN < count:
+        return path, abs(value) - _STAND_IN
+    items: Any = value.items() if isinstance(value, dict) else ()
+    if isinstance(value, list):
+        items = ((f"[{i}]", v) for i, v in enumerate(value))
+    for k, v in items:
+        found = _where(v, f"{path}{k}" if k.startswith("[") or not path else f"{path}.{k}", count)
+        if found is not None:
+            return found
+    return None
+
+
+def read_toml(text: str, source: str, key: str = "") -> dict[str, Any]:
+    """``tomllib.loads(text)``, refusing an integer too long to read by its key.
+
+    Python converts at most ``sys.get_int_max_str_digits()`` (4,300) decimal digits; tomllib
+    then raises a bare ``ValueError``. The integer is found (the text parsed again with
+    stand-ins for the long digit runs) and refused, naming ``source`` and the key.
+
+    Parameters
+    ----------
+    text : str
+        TOML text.
+    source : str
+        The file (or option) the text came from, for messages.
+    key : str
+        For a ``--set`` value parsed as ``v = VALUE``: the key, which names ``v`` in messages.
+
+    Raises
+    ------
+    tomllib.TOMLDecodeError
+        As ``tomllib.loads``.
+    ScenarioError
+        For an integer of more digits than Python reads.
+    """
+    try:
+        return tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        raise
+    except ValueError:  # int() refused an integer of more than 4,300 digits
+        pass
+    most = sys.get_int_max_str_digits() or 4300
+    runs = list(re.finditer(rf"[0-9](?:_?[0-9]){{{most},}}", text))
+    parts, end = [], 0
+    for i, m in enumerate(runs):
+        parts += [text[end : m.start()], str(_STAND_IN + i)]
+        end = m.end()
+    try:
+        found = _where(tomllib.loads("".join(parts) + text[end:]), "", len(runs))
+    except (ValueError, RecursionError):
+        found = None
+    path, i = found or ("", 0)
+    where = key + path.removeprefix("v") if key else path
+    digits = runs[i].group().replace("_", "") if runs else ""
+    sign = "-" if runs and text[runs[i].start() - 1 : runs[i].start()] == "-" else ""
+    line = "" if found or not runs else f" (line {text.count(chr(10), 0, runs[0].start()) + 1})"
+    raise ScenarioError(
+        source,
+        where or key,
+        f"must be an integer in [-2**63, 2**63) (64 bits) or a finite number, got "
+        f"{sign}{digits[:SHOWN_HEAD]}... ({len(digits):,} digits){line}",
+    )
 
 
 def parse_override(text: str) -> tuple[list[str], Any]:
@@ -22,7 +94,7 @@ def parse_override(text: str) -> tuple[list[str], Any]:
     if not key or any(not s for s in parts):
         raise ScenarioError("--set", key, "expected a dotted key such as planner.ants")
     try:
-        value = tomllib.loads(f"v = {raw}")["v"]
+        value = read_toml(f"v = {raw}", "--set", key)["v"]
     except tomllib.TOMLDecodeError:
         value = raw.strip()
     except RecursionError:
