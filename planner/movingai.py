@@ -22,8 +22,12 @@ HEADER = (
     ("width", "'width W' (W columns, a whole number >= 1)"),
     ("map", "'map'"),
 )
-#: Characters that count as passable; every other character is blocked.
+#: The terrain characters of the format (Sturtevant 2012): ``.`` and ``G`` ground, ``S``
+#: swamp, ``@`` and ``O`` out of bounds, ``T`` trees, ``W`` water. Any other is refused.
+TERRAIN_CHARS = ".GS@OTW"
+#: Characters that count as passable; the other terrain characters are blocked.
 FREE_CHARS = frozenset(".GS")
+_TERRAIN = frozenset(TERRAIN_CHARS)
 
 
 def parse_map(text: str, source: str = "<map>", max_cells: int | None = None) -> np.ndarray:
@@ -73,6 +77,12 @@ def parse_map(text: str, source: str = "<map>", max_cells: int | None = None) ->
         if len(row) != width:
             raise MapFormatError(
                 f"{source}: line {i + 1 + k}: expected {width} characters, found {len(row)}"
+            )
+        if not _TERRAIN.issuperset(row):
+            col, ch = next((c, ch) for c, ch in enumerate(row, start=1) if ch not in _TERRAIN)
+            raise MapFormatError(
+                f"{source}: line {i + 1 + k}, column {col}: {ch!r} is not a terrain character; "
+                f"allowed: {' '.join(TERRAIN_CHARS)} (. G S passable, @ O T W blocked)"
             )
         blocked[height - 1 - k] = [ch not in FREE_CHARS for ch in row]
     return blocked

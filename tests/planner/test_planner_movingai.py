@@ -59,3 +59,25 @@ def test_every_bundled_and_shared_map_still_loads() -> None:
     assert len(maps) >= 6
     for path in maps:
         assert load_map(path).size > 0, path
+
+
+@pytest.mark.parametrize(
+    ("row", "column", "char"),
+    [(".Z.", 2, "'Z'"), (". .", 2, "' '"), ("..\t", 3, "'\\t'"), ("g..", 1, "'g'")],
+    ids=["unknown-letter", "space", "tab", "lower-case-ground"],
+)
+def test_a_character_outside_the_terrain_set_names_line_and_column(
+    row: str, column: int, char: str
+) -> None:
+    text = GOOD.replace("...\n", row + "\n")
+    with pytest.raises(MapFormatError) as exc:
+        parse_map(text, "m.map")
+    assert str(exc.value) == (
+        f"m.map: line 6, column {column}: {char} is not a terrain character; "
+        "allowed: . G S @ O T W (. G S passable, @ O T W blocked)"
+    )
+
+
+def test_every_terrain_character_is_read() -> None:
+    blocked = parse_map("type octile\nheight 1\nwidth 7\nmap\n.GS@OTW\n", "m.map")
+    assert blocked.tolist() == [[False, False, False, True, True, True, True]]

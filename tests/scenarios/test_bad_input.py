@@ -233,3 +233,16 @@ def test_unusable_output_paths_are_refused_before_work(
     err = captured.err.strip().splitlines()
     assert len(err) == 1 and what in err[0]
     assert a_file.read_text() == "keep me"
+
+
+@pytest.mark.parametrize(("row", "column"), [(".Z...", 2), (".. ..", 3)])
+def test_a_map_row_with_a_character_outside_the_terrain_set_is_refused(
+    tmp_path: Path, capsys, row: str, column: int
+) -> None:
+    path = _map_scenario(tmp_path, "[8, 6]")
+    (tmp_path / "m.map").write_text(MAP_TEXT.replace(".@@..\n", row + "\n"))
+    assert main(["plan", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith(f"antpath: error: {path}: map.occupancy: {tmp_path / 'm.map'}: line 6")
+    assert f"column {column}:" in err and "allowed: . G S @ O T W" in err
+    assert len(err.splitlines()) == 1
