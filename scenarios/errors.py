@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import json
+import re
 from collections.abc import Sequence
 from typing import Any
 
@@ -24,6 +26,8 @@ def safe_text(text: str) -> str:
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in text)
 
 
+#: Sources of errors about the Python API's arguments, not a scenario file.
+API_SOURCES = ("load_scenario", "overrides", "seed")
 #: Characters of a value shown in a message before it is clipped (see :func:`shown`).
 SHOWN_HEAD = 20
 
@@ -47,10 +51,26 @@ def shown(value: Any) -> str:
         n = _digits(value)
         head = abs(value) // 10 ** (n - SHOWN_HEAD)
         return f"{'-' if value < 0 else ''}{head}... ({n:,} digits)"
-    text = repr(value)
+    return _clipped(repr(value))
+
+
+def _clipped(text: str) -> str:
     if len(text) > 2 * SHOWN_HEAD:
         return f"{text[:SHOWN_HEAD]}... ({len(text):,} characters)"
     return text
+
+
+def written(value: Any) -> str:
+    """``value`` as TOML writes it (``[0, 0]``, ``true``, ``"x"``), clipped as by :func:`shown`."""
+    try:
+        text = json.dumps(value, allow_nan=True)
+    except (TypeError, ValueError):
+        return shown(value)
+    return (
+        text
+        if len(text) <= 2 * SHOWN_HEAD
+        else f"{text[:SHOWN_HEAD]}... ({len(text):,} characters)"
+    )
 
 
 class ScenarioError(ValueError):
@@ -64,12 +84,16 @@ class ScenarioError(ValueError):
         Dotted key, e.g. ``planner.ants``; empty when the whole file is at fault.
     message : str
         What is wrong and what is allowed.
+    value : str, optional
+        The key's value as the scenario gives it (TOML text), for a message that names the
+        override it conflicts with (:func:`from_override`).
     """
 
-    def __init__(self, source: str, key: str, message: str) -> None:
+    def __init__(self, source: str, key: str, message: str, value: str | None = None) -> None:
         self.source = source
         self.key = key
         self.message = message
+        self.value = value
         where = f"{source}: {key}" if key else source
         super().__init__(safe_text(f"{where}: {message}"))
 
@@ -85,12 +109,22 @@ def _covers(set_key: str, error_key: str) -> bool:
     )
 
 
-def from_override(exc: ScenarioError, overrides: Sequence[str]) -> ScenarioError:
-    """``exc`` named against ``--set`` when the key at fault is one an override gave.
+def _mentions(message: str, key: str) -> bool:
+    """True when ``message`` names ``key`` (a check across keys: ``must be >= map.grid``)."""
+    return re.search(rf"(?<![\w.]){re.escape(key)}(?![\w])", message) is not None
+
+
+def from_override(
+    exc: ScenarioError, overrides: Sequence[str], label: str = "--set"
+) -> ScenarioError:
+    """``exc`` named against ``--set`` when a key at fault is one an override gave.
 
     A scenario's values are checked after the ``--set key=value`` overrides are applied, so
     an error naming the scenario file may really be about a value typed on the command
-    line; it is then reported as ``--set: <key>: <what is allowed>``.
+    line. When the key at fault is an override's, it is reported as
+    ``--set: <key>: <what is allowed>``; when the check is across keys and the message names
+    an overridden key, both inputs are named: ``--set: map.threat_radius: conflicts with
+    base.toml: map.safety_radius = 1: must be >= map.threat_radius = 5 m ...``.
 
     Parameters
     ----------
@@ -98,16 +132,23 @@ def from_override(exc: ScenarioError, overrides: Sequence[str]) -> ScenarioError
         An error naming a scenario file (errors naming an option are returned as they are).
     overrides : sequence of str
         The ``key=value`` strings applied.
+    label : str
+        What the overrides are called: ``--set``, or ``overrides`` (the Python API's argument).
 
     Returns
     -------
     ScenarioError
-        ``exc`` itself, or a new error with source ``--set``.
+        ``exc`` itself, or a new error with source ``label``.
     """
-    if not exc.key or exc.source.startswith("--"):
+    if not exc.key or exc.source.startswith("--") or exc.source in API_SOURCES:
         return exc
-    for item in overrides:
-        key = item.split("=", 1)[0].strip()
-        if key and _covers(key, exc.key):
-            return ScenarioError("--set", exc.key, exc.message)
-    return exc
+    keys = [k for k in (item.split("=", 1)[0].strip() for item in overrides) if k]
+    if any(_covers(key, exc.key) for key in keys):
+        return ScenarioError(label, exc.key, exc.message)
+    named = [key for key in dict.fromkeys(keys) if _mentions(exc.message, key)]
+    if not named:
+        return exc
+    given = f" = {exc.value}" if exc.value is not None else ""
+    return ScenarioError(
+        label, ", ".join(named), f"conflicts with {exc.source}: {exc.key}{given}: {exc.message}"
+    )

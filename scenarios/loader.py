@@ -13,7 +13,10 @@ the lattice :mod:`scenarios.map_files`; this module puts them together.
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import os
+import re
 import tempfile
 import tomllib
 from collections.abc import Mapping
@@ -26,7 +29,7 @@ from antpath.controller.config import ControllerConfig
 from antpath.planner import ConfigError, PlannerConfig, Problem
 from antpath.planner.occupancy import OccupancyMap
 from antpath.scenarios.catalog import DATA_DIR, bundled
-from antpath.scenarios.errors import ScenarioError, from_override, safe_text, shown
+from antpath.scenarios.errors import ScenarioError, from_override, safe_text, shown, written
 from antpath.scenarios.events import EventConfig, ReplanConfig, check_start_clear, parse_events
 from antpath.scenarios.map_files import SHIPPED_ROOT, check_divides, materialise, read_occupancy
 from antpath.scenarios.map_table import CostConfig, MapConfig
@@ -125,7 +128,35 @@ class Scenario:
             assert m.bounds is not None  # guaranteed by MapConfig
             return Problem.from_bounds(m.bounds, m.grid, **kwargs)
         except ConfigError as exc:
-            raise ScenarioError(str(self.source), exc.field, exc.message) from None
+            value = _value_at(self, exc.field)
+            raise ScenarioError(str(self.source), exc.field, exc.message, value) from None
+
+
+def _value_at(root: Any, key: str) -> str | None:
+    """The value of the dotted ``key`` (``map.start``, ``map.threats[1]``) in a scenario or
+    its parsed TOML, as TOML writes it; None when there is none."""
+    node = root
+    for part in re.findall(r"[^.\[\]]+|\[\d+\]", key):
+        try:
+            if part.startswith("["):
+                node = node[int(part[1:-1])]
+            else:
+                node = node[part] if isinstance(node, dict) else getattr(node, part)
+        except (KeyError, IndexError, TypeError, AttributeError):
+            return None
+    return None if isinstance(node, dict) else written(node)
+
+
+def _file_value(data: dict[str, Any], key: str) -> str | None:
+    """The value of ``key`` in a scenario file's parsed TOML, or its default (marked so)."""
+    value = _value_at(data, key)
+    table, _, name = key.partition(".")
+    if value is not None or table not in TABLES:
+        return value
+    fields = {f.name: f for f in dataclasses.fields(TABLES[table])}
+    if name in fields and fields[name].default is not dataclasses.MISSING:
+        return f"{written(fields[name].default)} (the default)"
+    return None
 
 
 def resolve(name_or_path: str | Path) -> Path:
@@ -239,6 +270,7 @@ def scenario_from_text(
         raise ScenarioError(src, "", f"invalid TOML: nested more than {MAX_DEPTH} deep") from None
     if nesting_depth(data) > MAX_DEPTH:
         raise ScenarioError(src, "", f"tables or arrays nested more than {MAX_DEPTH} deep")
+    in_file = copy.deepcopy(data) if overrides else data
     for item in overrides:
         parts, value = parse_override(item)
         node = data
@@ -256,6 +288,8 @@ def scenario_from_text(
     try:
         return _validated(data, path, files)
     except ScenarioError as exc:  # a value typed after --set is named against --set
+        if exc.value is None and exc.key:
+            exc.value = _file_value(in_file, exc.key)
         named = from_override(exc, overrides)
         if named is exc:
             raise

@@ -50,11 +50,15 @@ class GridAxis:
         Each value as typed (TOML, as for ``--set``).
     values : tuple
         Each value as the loader reads it (number, bool, string, list).
+    option : str
+        The option that gave it (``--grid``, or ``--algorithms`` for ``planner.algorithm``),
+        named by errors about its values.
     """
 
     key: str
     raw: tuple[str, ...]
     values: tuple[Any, ...]
+    option: str = "--grid"
 
 
 @dataclass(frozen=True)
@@ -181,7 +185,7 @@ def parse_grid(items: Sequence[str], algorithms: str | None = None) -> tuple[Gri
         canon = [json.dumps(v, sort_keys=True) for v in values]
         if len(set(canon)) != len(canon):
             raise ScenarioError(option, key, f"repeats a value in {text!r}")
-        axes.append(GridAxis(key, tuple(raw), values))
+        axes.append(GridAxis(key, tuple(raw), values, option))
     return tuple(axes)
 
 
@@ -198,8 +202,8 @@ def _validate(
     try:
         return load_scenario(path, [*fixed, *overrides])
     except ScenarioError as exc:
-        hit = next((a.key for a in axes if _names(exc.key, a.key)), None)
-        if hit is None:
+        axis = next((a for a in axes if _names(exc.key, a.key)), None)
+        if axis is None:
             if any(_names(exc.key, f.split("=", 1)[0].strip()) for f in fixed):
                 raise ScenarioError("--set", exc.key, exc.message) from None
             if not overrides:
@@ -208,9 +212,9 @@ def _validate(
             raise ScenarioError(
                 "--grid", exc.key, f"{exc.message} (with {', '.join(overrides)})"
             ) from None
-        others = [o for o in overrides if not o.startswith(f"{hit}=")]
+        others = [o for o in overrides if not o.startswith(f"{axis.key}=")]
         where = f" (with {', '.join(others)})" if others else ""
-        raise ScenarioError("--grid", exc.key, f"{exc.message}{where}") from None
+        raise ScenarioError(axis.option, exc.key, f"{exc.message}{where}") from None
 
 
 def _names(error_key: str, key: str) -> bool:

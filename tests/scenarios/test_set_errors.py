@@ -88,3 +88,52 @@ def test_run_names_set_in_a_child_process(tmp_path: Path) -> None:
     proc = antpath(tmp_path, "run", path.name, "--out", "out", "--set", "planner.ants=abc")
     assert_clean(proc, 2, "antpath: error: --set: planner.ants: must be an integer, got 'abc'")
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    ("item", "line"),
+    [
+        (
+            "map.threat_radius=5",
+            "--set: map.threat_radius: conflicts with {path}: map.safety_radius = 1.0: "
+            "must be >= map.threat_radius = 5 m",
+        ),
+        (
+            "map.bounds=[0, 0, 21, 20]",
+            "--set: map.bounds: conflicts with {path}: map.grid = 2.0: G = 2 m does not divide "
+            "map.bounds",
+        ),
+        (  # checked when the graph is built, after loading
+            "map.safety_radius=13",
+            "--set: map.safety_radius: conflicts with {path}: map.start: the start node (0, 0)",
+        ),
+    ],
+    ids=["threat-radius", "bounds", "safety-radius"],
+)
+def test_a_set_value_that_conflicts_with_the_file_names_both(
+    tmp_path: Path, capsys, item: str, line: str
+) -> None:
+    path = scenario_file(tmp_path)
+    assert main(["plan", str(path), "--set", item]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert err.startswith("antpath: error: " + line.format(path=path)), err
+
+
+def test_a_conflict_with_a_default_says_it_is_the_default(tmp_path: Path) -> None:
+    path = scenario_file(tmp_path, BASE.replace("safety_radius = 1.0\n", ""))
+    with pytest.raises(ScenarioError) as e:
+        load_scenario(path, ["map.threat_radius=1.5"])
+    assert str(e.value).startswith(
+        f"--set: map.threat_radius: conflicts with {path}: map.safety_radius = 1.0 (the "
+        "default): must be >= map.threat_radius = 1.5 m"
+    ), e.value
+
+
+def test_a_bad_algorithms_value_names_the_option(tmp_path: Path, capsys) -> None:
+    path = scenario_file(tmp_path)
+    args = ["sweep", str(path), "--algorithms", "aco-gf,foo", "--seeds", "1"]
+    assert main([*args, "--scheduler", "in-process", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("antpath: error: --algorithms: planner.algorithm: must be one of aco")
+    assert not (tmp_path / "o").exists()

@@ -61,7 +61,7 @@ def test_parse_grid_rejects_malformed_options(grid, algorithms, needle) -> None:
         (["--grid", "planner.gamm=1,2"], "--grid: planner.gamm: unknown key (did you mean 'gam"),
         (["--grid", "plannr.gamma=1,2"], "--grid: plannr: unknown key"),
         (["--grid", "planner.gamma=1,-1"], "--grid: planner.gamma: must be >= 0, got -1"),
-        (["--algorithms", "aco-gf,aco"], "--grid: planner.algorithm: must be one of"),
+        (["--algorithms", "aco-gf,aco"], "--algorithms: planner.algorithm: must be one of"),
         (
             ["--grid", "map.safety_radius=0.1,1", "--grid", "map.threat_radius=0.3,0.5"],
             "(with map.threat_radius=0.3)",
@@ -69,8 +69,7 @@ def test_parse_grid_rejects_malformed_options(grid, algorithms, needle) -> None:
         (["--set", "planner.antz=3"], "--set: planner.antz: unknown key"),
         (
             ["--grid", "map.threat_radius=0.3,2"],
-            "--grid: map.safety_radius: must be >= map.threat_radius = 2 m (paths would cross the "
-            "posts), got 1 (with map.threat_radius=2)",
+            "--grid: map.threat_radius: conflicts with ",
         ),
         (["--seeds", "0"], "--seeds: must be >= 1"),
         # refused before the task list is built (10**9 seeds used to run out of time/memory)
