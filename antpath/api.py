@@ -47,13 +47,44 @@ def load_scenario(
 
     if not isinstance(overrides, str | bytes) and isinstance(overrides, Iterable):
         overrides = tuple(overrides)  # anything else is refused by the loader, by name
-    return _load(name_or_path, overrides=overrides, seed=seed)
+    return _load(name_or_path, overrides=overrides, seed=seed)  # errors name the arguments
 
 
 def _scenario(scenario: Scenario | str | Path) -> Scenario:
-    from antpath.scenarios.loader import Scenario
+    """``scenario``, loaded if it names a file, with the fields a caller may have replaced
+    (``dataclasses.replace``) checked as the loader checks them.
 
-    return scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    Raises
+    ------
+    antpath.errors.ConfigError
+        Naming the argument: not a scenario, or a ``seed`` or ``name`` the loader refuses.
+    """
+    import numbers
+    import os
+
+    from antpath.errors import ConfigError
+    from antpath.scenarios.errors import ScenarioError, shown
+    from antpath.scenarios.loader import Scenario
+    from antpath.scenarios.toml_text import check_name
+
+    if isinstance(scenario, str | os.PathLike):
+        return load_scenario(scenario)
+    if not isinstance(scenario, Scenario):
+        raise ConfigError(
+            "scenario",
+            f"must be a Scenario (antpath.load_scenario), a scenario file or a bundled "
+            f"scenario's name, got {shown(scenario)}",
+        )
+    seed = scenario.seed
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral) or not 0 <= seed < 2**63:
+        raise ConfigError("scenario.seed", f"must be an integer in [0, 2**63), got {shown(seed)}")
+    if not isinstance(scenario.name, str):
+        raise ConfigError("scenario.name", f"must be a string, got {shown(scenario.name)}")
+    try:
+        check_name(scenario.name, "scenario")
+    except ScenarioError as exc:
+        raise ConfigError("scenario.name", exc.message) from None
+    return scenario
 
 
 def plan(scenario: Scenario | str | Path) -> PlanResult:
@@ -97,6 +128,10 @@ def run(scenario: Scenario | str | Path, *, simulate: bool = True) -> RunResult:
         with ``metrics``: tracking errors in metres, to the reference the robot followed) and
         ``to_dict()`` (the JSON the CLI writes).
     """
+    from antpath.errors import ConfigError
+    from antpath.scenarios.errors import shown
     from antpath.scenarios.runner import run_scenario
 
+    if not isinstance(simulate, bool):
+        raise ConfigError("simulate", f"must be True or False, got {shown(simulate)}")
     return run_scenario(_scenario(scenario), simulate=simulate, snapshots=False)

@@ -24,7 +24,7 @@ def cmd_figures(args: argparse.Namespace) -> int:
             "--seeds", "", f"must be an integer from 1 to {MAX_SEEDS:,} (seeds per Fig. 2 "
             f"curve; each plans the scenario once), got {args.seeds:,}",
         )  # fmt: skip
-    scenario = load_scenario(args.scenario, args.overrides)
+    scenario = load_scenario(args.scenario, args.overrides, cli=True)
     check_folder(args.out, "--out")  # then every file, before any work (as `antpath run`)
     check_outputs([("--out", args.out / n, False) for n in FIGURE_FILES], inputs_of(scenario))
     bar = Progress("figures")

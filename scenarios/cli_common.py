@@ -53,7 +53,7 @@ def scenario_of(args: argparse.Namespace) -> Scenario:
     """The scenario a command names, with its ``--set`` overrides and ``--seed``."""
     from antpath.scenarios.loader import load_scenario
 
-    return load_scenario(args.scenario, args.overrides, seed=getattr(args, "seed", None))
+    return load_scenario(args.scenario, args.overrides, seed=getattr(args, "seed", None), cli=True)
 
 
 def display(path: Path) -> str:

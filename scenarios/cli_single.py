@@ -131,7 +131,7 @@ def cmd_tune(args: argparse.Namespace) -> int:
     from antpath.scenarios.loader import load_scenario
     from antpath.scenarios.tuning import format_tune, tune_report
 
-    scenario = load_scenario(args.scenario, args.overrides)
+    scenario = load_scenario(args.scenario, args.overrides, cli=True)
     print(format_tune(tune_report(scenario)))
     return 0
 

@@ -188,6 +188,8 @@ def load_scenario(
     name_or_path: str | Path,
     overrides: list[str] | tuple[str, ...] = (),
     seed: int | None = None,
+    *,
+    cli: bool = False,
 ) -> Scenario:
     """Read, override and validate a scenario.
 
@@ -199,6 +201,9 @@ def load_scenario(
         ``key=value`` strings (``--set``), applied before validation.
     seed : int, optional
         Replaces the scenario's ``seed``.
+    cli : bool
+        Messages name the command's options ``--set`` and ``--seed``; by default they name
+        this function's arguments ``overrides`` and ``seed``.
 
     Returns
     -------
@@ -216,7 +221,7 @@ def load_scenario(
         text = read_text_input(path, MAX_SCENARIO_BYTES, "scenario file")
     except InputError as exc:
         raise ScenarioError(src, "", str(exc).removeprefix(f"{path}: ")) from None
-    return scenario_from_text(text, path, overrides, seed)
+    return scenario_from_text(text, path, overrides, seed, cli=cli)
 
 
 def _check_call(overrides: Any, seed: Any) -> None:
@@ -238,6 +243,8 @@ def scenario_from_text(
     overrides: list[str] | tuple[str, ...] = (),
     seed: int | None = None,
     files: Mapping[str, bytes] | None = None,
+    *,
+    cli: bool = False,
 ) -> Scenario:
     """Validate a scenario given as TOML text (what :func:`load_scenario` does after reading).
 
@@ -256,6 +263,8 @@ def scenario_from_text(
         Contents of the files the scenario references (``map.occupancy`` and, for a map
         YAML, its image) by path relative to the scenario's folder, so a scenario can be
         validated where its files are not (a remote worker). No file is then read.
+    cli : bool
+        Name ``--set`` and ``--seed`` in messages, not ``overrides`` and ``seed``.
 
     Returns
     -------
@@ -270,19 +279,22 @@ def scenario_from_text(
         raise ScenarioError(src, "", f"invalid TOML: nested more than {MAX_DEPTH} deep") from None
     if nesting_depth(data) > MAX_DEPTH:
         raise ScenarioError(src, "", f"tables or arrays nested more than {MAX_DEPTH} deep")
+    set_label, (seed_src, seed_key) = (
+        ("--set", ("--seed", "")) if cli else ("overrides", ("load_scenario", "seed"))
+    )
     in_file = copy.deepcopy(data) if overrides else data
     for item in overrides:
-        parts, value = parse_override(item)
+        parts, value = parse_override(item, set_label)
         node = data
         for part in parts[:-1]:
             node = node.setdefault(part, {})
             if not isinstance(node, dict):
-                raise ScenarioError("--set", ".".join(parts), f"'{part}' is not a table")
+                raise ScenarioError(set_label, ".".join(parts), f"'{part}' is not a table")
         node[parts[-1]] = value
     if seed is not None:
         if isinstance(seed, int | np.integer) and not 0 <= seed < 2**63:
             raise ScenarioError(
-                "--seed", "", f"must be an integer in [0, 2**63), got {shown(seed)}"
+                seed_src, seed_key, f"must be an integer in [0, 2**63), got {shown(seed)}"
             )
         data["seed"] = seed
     try:
@@ -290,7 +302,7 @@ def scenario_from_text(
     except ScenarioError as exc:  # a value typed after --set is named against --set
         if exc.value is None and exc.key:
             exc.value = _file_value(in_file, exc.key)
-        named = from_override(exc, overrides)
+        named = from_override(exc, overrides, set_label)
         if named is exc:
             raise
         raise named from None

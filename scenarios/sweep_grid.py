@@ -89,7 +89,7 @@ class ScenarioSource:
     def load(self, overrides: Sequence[str], seed: int) -> Scenario:
         """The validated scenario of one task (no file is read)."""
         return scenario_from_text(
-            self.text, Path(self.path), tuple(overrides), seed, files=dict(self.maps)
+            self.text, Path(self.path), tuple(overrides), seed, files=dict(self.maps), cli=True
         )
 
 
@@ -200,7 +200,7 @@ def _validate(
     """Load one combination; an error about a swept key is reported against ``--grid``."""
     overrides = [f"{a.key}={a.raw[i]}" for a, i in zip(axes, combo, strict=True)]
     try:
-        return load_scenario(path, [*fixed, *overrides])
+        return load_scenario(path, [*fixed, *overrides], cli=True)
     except ScenarioError as exc:
         axis = next((a for a in axes if _names(exc.key, a.key)), None)
         if axis is None:

@@ -84,25 +84,26 @@ def read_toml(text: str, source: str, key: str = "") -> dict[str, Any]:
     )
 
 
-def parse_override(text: str) -> tuple[list[str], Any]:
-    """Split ``--set key=value``; the value is read as TOML, else taken as a string."""
+def parse_override(text: str, label: str = "--set") -> tuple[list[str], Any]:
+    """Split ``--set key=value``; the value is read as TOML, else taken as a string.
+
+    ``label`` names the overrides in messages (``--set``, or the API's ``overrides``).
+    """
     if "=" not in text:
-        raise ScenarioError("--set", text, "expected key=value, e.g. planner.ants=64")
+        raise ScenarioError(label, text, "expected key=value, e.g. planner.ants=64")
     key, raw = text.split("=", 1)
     key = key.strip()
     parts = key.split(".")
     if not key or any(not s for s in parts):
-        raise ScenarioError("--set", key, "expected a dotted key such as planner.ants")
+        raise ScenarioError(label, key, "expected a dotted key such as planner.ants")
     try:
-        value = read_toml(f"v = {raw}", "--set", key)["v"]
+        value = read_toml(f"v = {raw}", label, key)["v"]
     except tomllib.TOMLDecodeError:
         value = raw.strip()
     except RecursionError:
-        raise ScenarioError(
-            "--set", key, f"the value is nested more than {MAX_DEPTH} deep"
-        ) from None
+        raise ScenarioError(label, key, f"the value is nested more than {MAX_DEPTH} deep") from None
     if nesting_depth(value) > MAX_DEPTH:
-        raise ScenarioError("--set", key, f"the value is nested more than {MAX_DEPTH} deep")
+        raise ScenarioError(label, key, f"the value is nested more than {MAX_DEPTH} deep")
     return parts, value
 
 

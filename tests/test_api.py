@@ -46,3 +46,45 @@ def test_load_scenario_names_a_bad_argument_not_the_file(kwargs: dict, key: str)
         antpath.load_scenario("paper_table1", **kwargs)
     assert info.value.source == "load_scenario" and info.value.key == key
     assert str(info.value).startswith(f"load_scenario: {key}: must be")
+
+
+@pytest.mark.parametrize(
+    ("changes", "field", "message"),
+    [
+        ({"seed": -5}, "scenario.seed", "must be an integer in [0, 2**63), got -5"),
+        ({"seed": 2**63}, "scenario.seed", "must be an integer in [0, 2**63), got 9223372036"),
+        ({"seed": 1.5}, "scenario.seed", "must be an integer in [0, 2**63), got 1.5"),
+        ({"name": "../x"}, "scenario.name", "'/' not allowed, got '../x'"),
+        ({"name": ".."}, "scenario.name", "a leading or trailing dot or space not allowed"),
+        ({"name": "a\\b"}, "scenario.name", "'\\\\' not allowed"),
+        ({"name": ""}, "scenario.name", "must be 1 to 100 characters"),
+    ],
+)
+def test_plan_and_run_check_a_replaced_seed_and_name(
+    changes: dict, field: str, message: str
+) -> None:
+    import dataclasses
+
+    from antpath.errors import ConfigError
+
+    scenario = dataclasses.replace(antpath.load_scenario("paper_table1", overrides=TINY), **changes)
+    for call in (antpath.plan, antpath.run):
+        with pytest.raises(ConfigError) as info:
+            call(scenario)
+        assert info.value.field == field and message in info.value.message, info.value
+
+
+@pytest.mark.parametrize("simulate", ["no", 1, None])
+def test_run_refuses_a_simulate_that_is_not_a_bool(simulate: object) -> None:
+    from antpath.errors import ConfigError
+
+    scenario = antpath.load_scenario("paper_table1", overrides=TINY)
+    with pytest.raises(ConfigError, match=r"^simulate: must be True or False, got "):
+        antpath.run(scenario, simulate=simulate)  # type: ignore[arg-type]
+
+
+def test_plan_refuses_what_is_no_scenario() -> None:
+    from antpath.errors import ConfigError
+
+    with pytest.raises(ConfigError, match=r"^scenario: must be a Scenario .*, got 42$"):
+        antpath.plan(42)  # type: ignore[arg-type]

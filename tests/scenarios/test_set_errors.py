@@ -73,12 +73,20 @@ def test_a_boolean_coordinate_in_the_file_names_its_index(
     assert capsys.readouterr().err.strip() == f"antpath: error: {path}: {line}"
 
 
-def test_the_api_and_the_loader_name_set_too() -> None:
-    with pytest.raises(ScenarioError, match=r"^--set: cost\.weight: must be in \[0, 1\]") as e:
+def test_the_api_and_the_loader_name_their_arguments_not_the_options() -> None:
+    with pytest.raises(ScenarioError, match=r"^overrides: cost\.weight: must be in \[0, 1\]") as e:
         api_load("paper_table1", overrides=["cost.weight=2"])
-    assert (e.value.source, e.value.key) == ("--set", "cost.weight")
-    with pytest.raises(ScenarioError, match=r"^--set: events\[0\]\.time: must be >= 0 s"):
+    assert (e.value.source, e.value.key) == ("overrides", "cost.weight")
+    with pytest.raises(ScenarioError, match=r"^overrides: events\[0\]\.time: must be >= 0 s"):
         load_scenario("paper_table1_new_threat", ["events=[{time = -1, remove_threat = 0}]"])
+    with pytest.raises(ScenarioError, match=r"^overrides: planner\.ants: expected key=value"):
+        api_load("paper_table1", overrides=["planner.ants"])
+    with pytest.raises(
+        ScenarioError, match=r"^load_scenario: seed: must be an integer in \[0, 2\*\*63\)"
+    ):
+        api_load("paper_table1", seed=-1)
+    with pytest.raises(ScenarioError, match=r"^--set: events\[0\]\.time: must be >= 0 s"):
+        load_scenario("paper_table1_new_threat", ["events=[{time = -1}]"], cli=True)
 
 
 def test_run_names_set_in_a_child_process(tmp_path: Path) -> None:
@@ -125,7 +133,7 @@ def test_a_conflict_with_a_default_says_it_is_the_default(tmp_path: Path) -> Non
     with pytest.raises(ScenarioError) as e:
         load_scenario(path, ["map.threat_radius=1.5"])
     assert str(e.value).startswith(
-        f"--set: map.threat_radius: conflicts with {path}: map.safety_radius = 1.0 (the "
+        f"overrides: map.threat_radius: conflicts with {path}: map.safety_radius = 1.0 (the "
         "default): must be >= map.threat_radius = 1.5 m"
     ), e.value
 
