@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
@@ -71,6 +72,10 @@ COMMANDS = {
 _LISTS = {"sweep": "scenarios", "baseline": "names"}
 
 
+#: A left-over argument that looks like an override (``planner.ants=4``).
+_SETTING = re.compile(r"^[A-Za-z_][\w.\[\]-]*=")
+
+
 def _parse(argv: Sequence[str] | None) -> argparse.Namespace:
     """The parsed command line; a list argument's items may stand among the options.
 
@@ -80,6 +85,10 @@ def _parse(argv: Sequence[str] | None) -> argparse.Namespace:
     """
     ap = build_parser()
     args, extra = ap.parse_known_args(argv)
+    settings = [e for e in extra if _SETTING.match(e) and not os.path.lexists(e)]
+    if settings and hasattr(args, "overrides"):  # `--set a=1 b=2`: --set takes one KEY=VALUE
+        again = " ".join(f"--set {e}" for e in settings)
+        ap.error(f"unrecognized arguments: {' '.join(extra)} (one KEY=VALUE per --set: {again})")
     listed = _LISTS.get(args.command)
     if listed is not None and extra and not any(e.startswith("-") for e in extra):
         getattr(args, listed).extend(extra)

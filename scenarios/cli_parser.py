@@ -32,7 +32,7 @@ def _add_set(p: argparse.ArgumentParser, what: str = "override one scenario key"
         action="append",
         default=[],
         metavar="KEY=VALUE",
-        help=f"{what}, e.g. --set planner.ants=64 (repeatable)",
+        help=f"{what}, e.g. --set planner.ants=64; repeat --set for each key",
     )
 
 

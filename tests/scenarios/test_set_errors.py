@@ -145,3 +145,24 @@ def test_a_bad_algorithms_value_names_the_option(tmp_path: Path, capsys) -> None
     err = capsys.readouterr().err.strip()
     assert err.startswith("antpath: error: --algorithms: planner.algorithm: must be one of aco")
     assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("command", ["plan", "sweep"])
+def test_two_values_after_one_set_say_to_repeat_set(tmp_path: Path, capsys, command: str) -> None:
+    path = scenario_file(tmp_path)
+    with pytest.raises(SystemExit) as e:
+        main([command, str(path), "--set", "planner.ants=4", "planner.iterations=2"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert e.value.code == 2 and err[-1] == (
+        "antpath: error: unrecognized arguments: planner.iterations=2 "
+        "(one KEY=VALUE per --set: --set planner.iterations=2)"
+    )
+
+
+def test_the_readme_and_the_help_say_set_is_repeated(capsys) -> None:
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    assert "[--set key=value ...]" not in readme and "[--set ...]" not in readme
+    assert readme.count("[--set KEY=VALUE]...") >= 6
+    with pytest.raises(SystemExit):
+        main(["plan", "--help"])
+    assert "repeat --set for each key" in " ".join(capsys.readouterr().out.split())
