@@ -13,6 +13,7 @@ from antpath.scenarios.cli_common import check_folder, display, inputs_of
 from antpath.scenarios.errors import EXIT_NO_PATH, ScenarioError
 from antpath.scenarios.io import check_outputs
 from antpath.scenarios.progress import Progress
+from antpath.scenarios.report import counted
 
 
 def cmd_figures(args: argparse.Namespace) -> int:
@@ -56,7 +57,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     )
     check_folder(args.out, "--out")
     n = len(sweep.tasks)
-    print(f"{n} tasks: {n // args.seeds} settings x {args.seeds} seeds, on {args.scheduler}")
+    print(
+        f"{counted(n, 'task')}: {counted(n // args.seeds, 'setting')} x "
+        f"{counted(args.seeds, 'seed')}, on {args.scheduler}"
+    )
     bar = Progress("sweep")
     try:
         res = run_sweep(
@@ -81,8 +85,9 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     print(res.summary)
     rate = f", {res.ran / res.wall_s:.1f} tasks/s" if res.ran and res.wall_s > 0 else ""
     print(
-        f"{n} tasks: {res.ran} run now in {res.wall_s:.1f} s{rate}, {res.reused} from the "
-        f"journal, {res.failed} failed" + (" (see the error column)" if res.failed else "")
+        f"{counted(n, 'task')}: {res.ran:,} run now in {res.wall_s:.1f} s{rate}, "
+        f"{res.reused:,} from the journal, {res.failed:,} failed"
+        + (" (see the error column)" if res.failed else "")
     )
     for path in res.written:
         print(f"wrote {display(path)}")

@@ -24,6 +24,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from antpath.scenarios.report import counted
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
 
@@ -153,7 +154,8 @@ def plot_convergence(
             q25, q50, q75 = np.nanpercentile(masked[:, show], [25, 50, 75], axis=0)
         col = colors.get(name)
         ls = "--" if "/" in name else "-"
-        ax.plot(it[show], q50, color=col, ls=ls, lw=1.8, label=f"{label}, median of {len(c)} seeds")
+        median = f"{label}, median of {counted(len(c), 'seed')}"
+        ax.plot(it[show], q50, color=col, ls=ls, lw=1.8, label=median)
         ax.fill_between(
             it[show], q25, q75, color=col, alpha=0.25, lw=0, label=f"{label}, inter-quartile range"
         )

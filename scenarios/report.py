@@ -10,6 +10,11 @@ if TYPE_CHECKING:  # pragma: no cover
     from antpath.planner import PlanResult
 
 
+def counted(n: int, noun: str) -> str:
+    """``n`` and ``noun``, in the plural unless ``n`` is 1: ``1 task``, ``2 tasks``, ``0 tasks``."""
+    return f"{n:,} {noun}" if n == 1 else f"{n:,} {noun}s"
+
+
 def table(rows: Sequence[Sequence[Any]], header: Sequence[str]) -> str:
     """Left-aligned text table with a rule under the header."""
     cells = [[str(h) for h in header]] + [[str(c) for c in r] for r in rows]

@@ -16,6 +16,7 @@ import typing
 from typing import Any, TypeVar
 
 from antpath.scenarios.errors import ScenarioError, shown
+from antpath.scenarios.report import counted
 
 T = TypeVar("T")
 
@@ -110,7 +111,9 @@ def convert(value: Any, tp: Any, key: str, source: str) -> Any:
             return tuple(convert(v, args[0], f"{key}[{i}]", source) for i, v in enumerate(value))
         if len(value) != len(args):
             raise ScenarioError(
-                source, key, f"must be {_describe(tp)}, got {len(value)} values: {shown(value)}"
+                source,
+                key,
+                f"must be {_describe(tp)}, got {counted(len(value), 'value')}: {shown(value)}",
             )
         return tuple(
             convert(v, a, f"{key}[{i}]", source)

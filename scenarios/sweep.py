@@ -16,6 +16,7 @@ from pathlib import Path
 
 import pyarrow as pa
 from antpath.scenarios.io import atomic_path
+from antpath.scenarios.report import counted
 from antpath.scenarios.sweep_exec import IN_PROCESS, Journal, check_scheduler, execute
 from antpath.scenarios.sweep_grid import GridAxis, ScenarioSource, Task, build_tasks, parse_grid
 from antpath.scenarios.sweep_summary import csv_text, markdown, summarize
@@ -176,5 +177,5 @@ def write_outputs(
         from antpath.scenarios.sweep_figures import write_sweep_figures
 
         seeds = len(set(table.column("seed").to_pylist()))
-        written += write_sweep_figures(rows, keys, out, f"{seeds} seeds; ")
+        written += write_sweep_figures(rows, keys, out, f"{counted(seeds, 'seed')}; ")
     return text, written

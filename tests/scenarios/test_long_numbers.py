@@ -89,3 +89,8 @@ def test_a_long_value_within_the_limit_is_clipped_in_the_message(tmp_path: Path,
 )
 def test_shown_clips_only_long_values(value: object, text: str) -> None:
     assert shown(value) == text
+
+
+def test_a_list_of_the_wrong_length_counts_its_values(tmp_path: Path, capsys) -> None:
+    assert main(["plan", str(scenario_file(tmp_path)), "--set", "map.start=[1]"]) == 2
+    assert "must be a list of 2 numbers, got 1 value: [1]" in _one_line(capsys)

@@ -308,3 +308,14 @@ def test_baseline_names_may_stand_among_the_options(monkeypatch: pytest.MonkeyPa
     )
     assert main(["baseline", "paper_table1", "--update", "fault_push"]) == 0
     assert seen == [(["paper_table1", "fault_push"], True)]
+
+
+def test_a_one_task_sweep_says_task_setting_and_seed_in_the_singular(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    args = ["sweep", "paper_table1", "--seeds", "1", "--set", "planner.iterations=2"]
+    args += ["--scheduler", "in-process", "--no-figures", "--out", str(tmp_path)]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "1 task: 1 setting x 1 seed, on in-process" in out
+    assert "\n1 task: 1 run now in " in out and "0 from the journal, 0 failed" in out
