@@ -171,6 +171,11 @@ def estimate(
     )
 
 
+def _count(v: float) -> str:
+    """A count for a message: ``12,345``, or ``4.3e+07`` from a hundred million on."""
+    return f"{v:,.0f}" if v < 1e8 else f"{v:.2g}"
+
+
 def _gib(v: float) -> str:
     return f"{v / 1024**3:.1f} GiB" if v < 1e6 * 1024**3 else f"{v / 1024**3:.2g} GiB"
 
@@ -250,6 +255,14 @@ def _check(
     if est.threats > MAX_THREATS:
         raise ScenarioError(
             src, "map.threats", f"{est.threats:,} threats; at most {MAX_THREATS:,} are accepted"
+        )
+    if not est.nodes <= MAX_MEMORY_BYTES:  # each node takes bytes: far over any limit
+        fit = MAX_MEMORY_BYTES / BYTES_PER_NODE
+        raise ScenarioError(
+            src,
+            grid_key,
+            f"the grid is too fine: about {_count(est.nx)} x {_count(est.ny)} nodes, while "
+            f"{_gib(MAX_MEMORY_BYTES)} of memory hold about {_count(fit)}; {grid_advice}",
         )
     if est.total_bytes > MAX_MEMORY_BYTES:
         part = max(est.memory, key=lambda k: est.memory[k])

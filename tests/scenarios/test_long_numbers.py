@@ -94,3 +94,16 @@ def test_shown_clips_only_long_values(value: object, text: str) -> None:
 def test_a_list_of_the_wrong_length_counts_its_values(tmp_path: Path, capsys) -> None:
     assert main(["plan", str(scenario_file(tmp_path)), "--set", "map.start=[1]"]) == 2
     assert "must be a list of 2 numbers, got 1 value: [1]" in _one_line(capsys)
+
+
+@pytest.mark.parametrize(
+    ("grid", "nodes"), [("1e-300", "about 2e+301 x 2e+301 nodes"), ("1e-4", "200,001 x 200,001")]
+)
+def test_a_grid_far_too_fine_is_refused_with_sane_numbers(
+    tmp_path: Path, capsys, grid: str, nodes: str
+) -> None:
+    assert main(["plan", str(scenario_file(tmp_path)), "--set", f"map.grid={grid}"]) == 2
+    err = _one_line(capsys)
+    assert err.startswith("antpath: error: --set: map.grid: the grid is too fine: "), err
+    assert nodes in err and "of memory hold about" in err
+    assert "inf" not in err and not any(len(w) > 20 for w in err.split())
