@@ -13,7 +13,10 @@ the lattice :mod:`scenarios.map_files`; this module puts them together.
 
 from __future__ import annotations
 
+import copy
+import dataclasses
 import os
+import re
 import tempfile
 import tomllib
 from collections.abc import Mapping
@@ -26,12 +29,18 @@ from antpath.controller.config import ControllerConfig
 from antpath.planner import ConfigError, PlannerConfig, Problem
 from antpath.planner.occupancy import OccupancyMap
 from antpath.scenarios.catalog import DATA_DIR, bundled
-from antpath.scenarios.errors import ScenarioError, from_override, safe_text
+from antpath.scenarios.errors import ScenarioError, from_override, safe_text, shown, written
 from antpath.scenarios.events import EventConfig, ReplanConfig, check_start_clear, parse_events
 from antpath.scenarios.map_files import SHIPPED_ROOT, check_divides, materialise, read_occupancy
 from antpath.scenarios.map_table import CostConfig, MapConfig
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
-from antpath.scenarios.toml_text import MAX_DEPTH, check_name, nesting_depth, parse_override
+from antpath.scenarios.toml_text import (
+    MAX_DEPTH,
+    check_name,
+    nesting_depth,
+    parse_override,
+    read_toml,
+)
 from antpath.sim.config import FaultConfig, RobotConfig
 from antpath.sim.sensing import SensingConfig
 from numpy.typing import NDArray
@@ -119,7 +128,35 @@ class Scenario:
             assert m.bounds is not None  # guaranteed by MapConfig
             return Problem.from_bounds(m.bounds, m.grid, **kwargs)
         except ConfigError as exc:
-            raise ScenarioError(str(self.source), exc.field, exc.message) from None
+            value = _value_at(self, exc.field)
+            raise ScenarioError(str(self.source), exc.field, exc.message, value) from None
+
+
+def _value_at(root: Any, key: str) -> str | None:
+    """The value of the dotted ``key`` (``map.start``, ``map.threats[1]``) in a scenario or
+    its parsed TOML, as TOML writes it; None when there is none."""
+    node = root
+    for part in re.findall(r"[^.\[\]]+|\[\d+\]", key):
+        try:
+            if part.startswith("["):
+                node = node[int(part[1:-1])]
+            else:
+                node = node[part] if isinstance(node, dict) else getattr(node, part)
+        except (KeyError, IndexError, TypeError, AttributeError):
+            return None
+    return None if isinstance(node, dict) else written(node)
+
+
+def _file_value(data: dict[str, Any], key: str) -> str | None:
+    """The value of ``key`` in a scenario file's parsed TOML, or its default (marked so)."""
+    value = _value_at(data, key)
+    table, _, name = key.partition(".")
+    if value is not None or table not in TABLES:
+        return value
+    fields = {f.name: f for f in dataclasses.fields(TABLES[table])}
+    if name in fields and fields[name].default is not dataclasses.MISSING:
+        return f"{written(fields[name].default)} (the default)"
+    return None
 
 
 def resolve(name_or_path: str | Path) -> Path:
@@ -151,6 +188,8 @@ def load_scenario(
     name_or_path: str | Path,
     overrides: list[str] | tuple[str, ...] = (),
     seed: int | None = None,
+    *,
+    cli: bool = False,
 ) -> Scenario:
     """Read, override and validate a scenario.
 
@@ -162,6 +201,9 @@ def load_scenario(
         ``key=value`` strings (``--set``), applied before validation.
     seed : int, optional
         Replaces the scenario's ``seed``.
+    cli : bool
+        Messages name the command's options ``--set`` and ``--seed``; by default they name
+        this function's arguments ``overrides`` and ``seed``.
 
     Returns
     -------
@@ -179,7 +221,7 @@ def load_scenario(
         text = read_text_input(path, MAX_SCENARIO_BYTES, "scenario file")
     except InputError as exc:
         raise ScenarioError(src, "", str(exc).removeprefix(f"{path}: ")) from None
-    return scenario_from_text(text, path, overrides, seed)
+    return scenario_from_text(text, path, overrides, seed, cli=cli)
 
 
 def _check_call(overrides: Any, seed: Any) -> None:
@@ -189,10 +231,10 @@ def _check_call(overrides: Any, seed: Any) -> None:
     if not isinstance(overrides, list | tuple) or not all(isinstance(o, str) for o in overrides):
         raise ScenarioError(
             "load_scenario", "overrides",
-            f"must be a list of 'key=value' strings, got {overrides!r}",
+            f"must be a list of 'key=value' strings, got {shown(overrides)}",
         )  # fmt: skip
     if seed is not None and (isinstance(seed, bool) or not isinstance(seed, int | np.integer)):
-        raise ScenarioError("load_scenario", "seed", f"must be an integer, got {seed!r}")
+        raise ScenarioError("load_scenario", "seed", f"must be an integer, got {shown(seed)}")
 
 
 def scenario_from_text(
@@ -201,6 +243,8 @@ def scenario_from_text(
     overrides: list[str] | tuple[str, ...] = (),
     seed: int | None = None,
     files: Mapping[str, bytes] | None = None,
+    *,
+    cli: bool = False,
 ) -> Scenario:
     """Validate a scenario given as TOML text (what :func:`load_scenario` does after reading).
 
@@ -219,6 +263,8 @@ def scenario_from_text(
         Contents of the files the scenario references (``map.occupancy`` and, for a map
         YAML, its image) by path relative to the scenario's folder, so a scenario can be
         validated where its files are not (a remote worker). No file is then read.
+    cli : bool
+        Name ``--set`` and ``--seed`` in messages, not ``overrides`` and ``seed``.
 
     Returns
     -------
@@ -226,29 +272,37 @@ def scenario_from_text(
     """
     src = safe_text(str(path))
     try:
-        data = tomllib.loads(text.removeprefix("\ufeff"))
+        data = read_toml(text.removeprefix("\ufeff"), src)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(src, "", f"invalid TOML: {exc}") from None
     except RecursionError:
         raise ScenarioError(src, "", f"invalid TOML: nested more than {MAX_DEPTH} deep") from None
     if nesting_depth(data) > MAX_DEPTH:
         raise ScenarioError(src, "", f"tables or arrays nested more than {MAX_DEPTH} deep")
+    set_label, (seed_src, seed_key) = (
+        ("--set", ("--seed", "")) if cli else ("overrides", ("load_scenario", "seed"))
+    )
+    in_file = copy.deepcopy(data) if overrides else data
     for item in overrides:
-        parts, value = parse_override(item)
+        parts, value = parse_override(item, set_label)
         node = data
         for part in parts[:-1]:
             node = node.setdefault(part, {})
             if not isinstance(node, dict):
-                raise ScenarioError("--set", ".".join(parts), f"'{part}' is not a table")
+                raise ScenarioError(set_label, ".".join(parts), f"'{part}' is not a table")
         node[parts[-1]] = value
     if seed is not None:
         if isinstance(seed, int | np.integer) and not 0 <= seed < 2**63:
-            raise ScenarioError("--seed", "", f"must be an integer in [0, 2**63), got {seed!r}")
+            raise ScenarioError(
+                seed_src, seed_key, f"must be an integer in [0, 2**63), got {shown(seed)}"
+            )
         data["seed"] = seed
     try:
         return _validated(data, path, files)
     except ScenarioError as exc:  # a value typed after --set is named against --set
-        named = from_override(exc, overrides)
+        if exc.value is None and exc.key:
+            exc.value = _file_value(in_file, exc.key)
+        named = from_override(exc, overrides, set_label)
         if named is exc:
             raise
         raise named from None
@@ -268,7 +322,7 @@ def _validated(data: dict[str, Any], path: Path, files: Mapping[str, bytes] | No
     name = check_name(convert(data.get("name", path.stem), str, "name", src), src)
     seed_v = convert(data.get("seed", 0), int, "seed", src)
     if not 0 <= seed_v < 2**63:
-        raise ScenarioError(src, "seed", f"must be an integer in [0, 2**63), got {seed_v}")
+        raise ScenarioError(src, "seed", f"must be an integer in [0, 2**63), got {shown(seed_v)}")
     tables = {k: bind(cls, data.get(k, {}), f"{k}.", src) for k, cls in TABLES.items()}
     m: MapConfig = tables["map"]
     occ, lattice, map_path = None, None, None

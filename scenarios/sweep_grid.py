@@ -21,6 +21,7 @@ from typing import Any
 
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario, load_scenario, resolve, scenario_from_text
+from antpath.scenarios.toml_text import read_toml
 
 from antpath.inputs import (
     MAX_MAP_BYTES,
@@ -49,11 +50,15 @@ class GridAxis:
         Each value as typed (TOML, as for ``--set``).
     values : tuple
         Each value as the loader reads it (number, bool, string, list).
+    option : str
+        The option that gave it (``--grid``, or ``--algorithms`` for ``planner.algorithm``),
+        named by errors about its values.
     """
 
     key: str
     raw: tuple[str, ...]
     values: tuple[Any, ...]
+    option: str = "--grid"
 
 
 @dataclass(frozen=True)
@@ -84,7 +89,7 @@ class ScenarioSource:
     def load(self, overrides: Sequence[str], seed: int) -> Scenario:
         """The validated scenario of one task (no file is read)."""
         return scenario_from_text(
-            self.text, Path(self.path), tuple(overrides), seed, files=dict(self.maps)
+            self.text, Path(self.path), tuple(overrides), seed, files=dict(self.maps), cli=True
         )
 
 
@@ -141,10 +146,10 @@ def split_values(text: str) -> list[str]:
     return out
 
 
-def _value(raw: str) -> Any:
+def _value(raw: str, option: str, key: str) -> Any:
     """A value as ``--set`` reads it: TOML, else the text itself."""
     try:
-        return tomllib.loads(f"v = {raw}")["v"]
+        return read_toml(f"v = {raw}", option, key)["v"]
     except tomllib.TOMLDecodeError:
         return raw
 
@@ -176,11 +181,11 @@ def parse_grid(items: Sequence[str], algorithms: str | None = None) -> tuple[Gri
         raw = split_values(text)
         if any(not r for r in raw):
             raise ScenarioError(option, key, f"has an empty value in {text!r}")
-        values = tuple(_value(r) for r in raw)
+        values = tuple(_value(r, option, key) for r in raw)
         canon = [json.dumps(v, sort_keys=True) for v in values]
         if len(set(canon)) != len(canon):
             raise ScenarioError(option, key, f"repeats a value in {text!r}")
-        axes.append(GridAxis(key, tuple(raw), values))
+        axes.append(GridAxis(key, tuple(raw), values, option))
     return tuple(axes)
 
 
@@ -195,10 +200,10 @@ def _validate(
     """Load one combination; an error about a swept key is reported against ``--grid``."""
     overrides = [f"{a.key}={a.raw[i]}" for a, i in zip(axes, combo, strict=True)]
     try:
-        return load_scenario(path, [*fixed, *overrides])
+        return load_scenario(path, [*fixed, *overrides], cli=True)
     except ScenarioError as exc:
-        hit = next((a.key for a in axes if _names(exc.key, a.key)), None)
-        if hit is None:
+        axis = next((a for a in axes if _names(exc.key, a.key)), None)
+        if axis is None:
             if any(_names(exc.key, f.split("=", 1)[0].strip()) for f in fixed):
                 raise ScenarioError("--set", exc.key, exc.message) from None
             if not overrides:
@@ -207,9 +212,9 @@ def _validate(
             raise ScenarioError(
                 "--grid", exc.key, f"{exc.message} (with {', '.join(overrides)})"
             ) from None
-        others = [o for o in overrides if not o.startswith(f"{hit}=")]
+        others = [o for o in overrides if not o.startswith(f"{axis.key}=")]
         where = f" (with {', '.join(others)})" if others else ""
-        raise ScenarioError("--grid", exc.key, f"{exc.message}{where}") from None
+        raise ScenarioError(axis.option, exc.key, f"{exc.message}{where}") from None
 
 
 def _names(error_key: str, key: str) -> bool:

@@ -73,12 +73,20 @@ def test_a_boolean_coordinate_in_the_file_names_its_index(
     assert capsys.readouterr().err.strip() == f"antpath: error: {path}: {line}"
 
 
-def test_the_api_and_the_loader_name_set_too() -> None:
-    with pytest.raises(ScenarioError, match=r"^--set: cost\.weight: must be in \[0, 1\]") as e:
+def test_the_api_and_the_loader_name_their_arguments_not_the_options() -> None:
+    with pytest.raises(ScenarioError, match=r"^overrides: cost\.weight: must be in \[0, 1\]") as e:
         api_load("paper_table1", overrides=["cost.weight=2"])
-    assert (e.value.source, e.value.key) == ("--set", "cost.weight")
-    with pytest.raises(ScenarioError, match=r"^--set: events\[0\]\.time: must be >= 0 s"):
+    assert (e.value.source, e.value.key) == ("overrides", "cost.weight")
+    with pytest.raises(ScenarioError, match=r"^overrides: events\[0\]\.time: must be >= 0 s"):
         load_scenario("paper_table1_new_threat", ["events=[{time = -1, remove_threat = 0}]"])
+    with pytest.raises(ScenarioError, match=r"^overrides: planner\.ants: expected key=value"):
+        api_load("paper_table1", overrides=["planner.ants"])
+    with pytest.raises(
+        ScenarioError, match=r"^load_scenario: seed: must be an integer in \[0, 2\*\*63\)"
+    ):
+        api_load("paper_table1", seed=-1)
+    with pytest.raises(ScenarioError, match=r"^--set: events\[0\]\.time: must be >= 0 s"):
+        load_scenario("paper_table1_new_threat", ["events=[{time = -1}]"], cli=True)
 
 
 def test_run_names_set_in_a_child_process(tmp_path: Path) -> None:
@@ -88,3 +96,73 @@ def test_run_names_set_in_a_child_process(tmp_path: Path) -> None:
     proc = antpath(tmp_path, "run", path.name, "--out", "out", "--set", "planner.ants=abc")
     assert_clean(proc, 2, "antpath: error: --set: planner.ants: must be an integer, got 'abc'")
     assert not (tmp_path / "out").exists()
+
+
+@pytest.mark.parametrize(
+    ("item", "line"),
+    [
+        (
+            "map.threat_radius=5",
+            "--set: map.threat_radius: conflicts with {path}: map.safety_radius = 1.0: "
+            "must be >= map.threat_radius = 5 m",
+        ),
+        (
+            "map.bounds=[0, 0, 21, 20]",
+            "--set: map.bounds: conflicts with {path}: map.grid = 2.0: G = 2 m does not divide "
+            "map.bounds",
+        ),
+        (  # checked when the graph is built, after loading
+            "map.safety_radius=13",
+            "--set: map.safety_radius: conflicts with {path}: map.start: the start node (0, 0)",
+        ),
+    ],
+    ids=["threat-radius", "bounds", "safety-radius"],
+)
+def test_a_set_value_that_conflicts_with_the_file_names_both(
+    tmp_path: Path, capsys, item: str, line: str
+) -> None:
+    path = scenario_file(tmp_path)
+    assert main(["plan", str(path), "--set", item]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "Traceback" not in err
+    assert err.startswith("antpath: error: " + line.format(path=path)), err
+
+
+def test_a_conflict_with_a_default_says_it_is_the_default(tmp_path: Path) -> None:
+    path = scenario_file(tmp_path, BASE.replace("safety_radius = 1.0\n", ""))
+    with pytest.raises(ScenarioError) as e:
+        load_scenario(path, ["map.threat_radius=1.5"])
+    assert str(e.value).startswith(
+        f"overrides: map.threat_radius: conflicts with {path}: map.safety_radius = 1.0 (the "
+        "default): must be >= map.threat_radius = 1.5 m"
+    ), e.value
+
+
+def test_a_bad_algorithms_value_names_the_option(tmp_path: Path, capsys) -> None:
+    path = scenario_file(tmp_path)
+    args = ["sweep", str(path), "--algorithms", "aco-gf,foo", "--seeds", "1"]
+    assert main([*args, "--scheduler", "in-process", "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("antpath: error: --algorithms: planner.algorithm: must be one of aco")
+    assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize("command", ["plan", "sweep"])
+def test_two_values_after_one_set_say_to_repeat_set(tmp_path: Path, capsys, command: str) -> None:
+    path = scenario_file(tmp_path)
+    with pytest.raises(SystemExit) as e:
+        main([command, str(path), "--set", "planner.ants=4", "planner.iterations=2"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert e.value.code == 2 and err[-1] == (
+        "antpath: error: unrecognized arguments: planner.iterations=2 "
+        "(one KEY=VALUE per --set: --set planner.iterations=2)"
+    )
+
+
+def test_the_readme_and_the_help_say_set_is_repeated(capsys) -> None:
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    assert "[--set key=value ...]" not in readme and "[--set ...]" not in readme
+    assert readme.count("[--set KEY=VALUE]...") >= 6
+    with pytest.raises(SystemExit):
+        main(["plan", "--help"])
+    assert "repeat --set for each key" in " ".join(capsys.readouterr().out.split())

@@ -61,7 +61,7 @@ def test_parse_grid_rejects_malformed_options(grid, algorithms, needle) -> None:
         (["--grid", "planner.gamm=1,2"], "--grid: planner.gamm: unknown key (did you mean 'gam"),
         (["--grid", "plannr.gamma=1,2"], "--grid: plannr: unknown key"),
         (["--grid", "planner.gamma=1,-1"], "--grid: planner.gamma: must be >= 0, got -1"),
-        (["--algorithms", "aco-gf,aco"], "--grid: planner.algorithm: must be one of"),
+        (["--algorithms", "aco-gf,aco"], "--algorithms: planner.algorithm: must be one of"),
         (
             ["--grid", "map.safety_radius=0.1,1", "--grid", "map.threat_radius=0.3,0.5"],
             "(with map.threat_radius=0.3)",
@@ -69,8 +69,7 @@ def test_parse_grid_rejects_malformed_options(grid, algorithms, needle) -> None:
         (["--set", "planner.antz=3"], "--set: planner.antz: unknown key"),
         (
             ["--grid", "map.threat_radius=0.3,2"],
-            "--grid: map.safety_radius: must be >= map.threat_radius = 2 m (paths would cross the "
-            "posts), got 1 (with map.threat_radius=2)",
+            "--grid: map.threat_radius: conflicts with ",
         ),
         (["--seeds", "0"], "--seeds: must be >= 1"),
         # refused before the task list is built (10**9 seeds used to run out of time/memory)
@@ -309,3 +308,14 @@ def test_baseline_names_may_stand_among_the_options(monkeypatch: pytest.MonkeyPa
     )
     assert main(["baseline", "paper_table1", "--update", "fault_push"]) == 0
     assert seen == [(["paper_table1", "fault_push"], True)]
+
+
+def test_a_one_task_sweep_says_task_setting_and_seed_in_the_singular(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    args = ["sweep", "paper_table1", "--seeds", "1", "--set", "planner.iterations=2"]
+    args += ["--scheduler", "in-process", "--no-figures", "--out", str(tmp_path)]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    assert "1 task: 1 setting x 1 seed, on in-process" in out
+    assert "\n1 task: 1 run now in " in out and "0 from the journal, 0 failed" in out
