@@ -32,6 +32,9 @@ SIGNALS: dict[str, tuple[int, str]] = {
 }
 
 _TEMPS: set[str] = set()
+#: Folders this process created (outermost first): removed again, when still empty, at the end
+#: of the command and on a signal (:func:`make_folder`, :func:`remove_empty_folders`).
+_FOLDERS: list[str] = []
 #: Set when a writer thread could not be stopped (rerun stuck on a full disk): the command
 #: then ends with ``os._exit`` so that no exit hook waits on that thread.
 state = {"hard_exit": False}
@@ -53,18 +56,45 @@ def unregister(path: str | os.PathLike[str]) -> None:
 
 
 def remove_all() -> None:
-    """Remove every registered temporary file that still exists."""
+    """Remove every registered temporary file that still exists, then the empty folders."""
     for name in list(_TEMPS):
         try:
             os.unlink(name)
         except OSError:
             pass
         _TEMPS.discard(name)
+    remove_empty_folders()
 
 
-def registered() -> frozenset[str]:
-    """The temporary files currently registered."""
-    return frozenset(_TEMPS)
+def make_folder(path: str | os.PathLike[str]) -> None:
+    """Create folder ``path`` and its missing parents, remembering each one created here.
+
+    A folder that existed before is never remembered, so :func:`remove_empty_folders` cannot
+    remove it. Raises ``OSError`` as :meth:`pathlib.Path.mkdir` does (a file in the way).
+    """
+    missing, p = [], os.path.abspath(path)
+    while not os.path.isdir(p) and os.path.dirname(p) != p:
+        missing.append(p)
+        p = os.path.dirname(p)
+    for p in reversed(missing):
+        with signals_held():  # a signal between the two calls would leak the folder
+            try:
+                os.mkdir(p)
+            except FileExistsError:
+                if os.path.isdir(p):
+                    continue  # made meanwhile by someone else: not ours to remove
+                raise
+            _FOLDERS.append(p)
+
+
+def remove_empty_folders() -> None:
+    """Remove the folders :func:`make_folder` created that are still empty (innermost first);
+    a folder with anything in it is kept."""
+    while _FOLDERS:
+        try:
+            os.rmdir(_FOLDERS.pop())
+        except OSError:
+            pass
 
 
 @contextmanager
@@ -107,8 +137,9 @@ def _end(signum: int) -> None:
         sys.stdout.flush()
     except Exception:  # a closed or broken stdout must not hide the exit
         pass
+    what = "; no partial output left"
     try:
-        os.write(2, f"\nantpath: {word} ({name}); no partial output left\n".encode())
+        os.write(2, f"\nantpath: {word} ({name}){what}\n".encode())
     except OSError:
         pass
     os._exit(code)

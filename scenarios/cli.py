@@ -21,6 +21,8 @@ from antpath.scenarios.cli_parser import EPILOG, build_parser
 from antpath.scenarios.cli_single import cmd_plan, cmd_plot, cmd_run, cmd_tune
 from antpath.scenarios.errors import EXIT_BAD_INPUT, ScenarioError, from_override, safe_text
 
+from antpath import _cleanup  # standard library only
+
 __all__ = ["COMMANDS", "EPILOG", "main"]
 
 #: The parser and the kernel loader under their old names (tests and tools call them).
@@ -92,6 +94,14 @@ def _parse(argv: Sequence[str] | None) -> argparse.Namespace:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``antpath`` command; returns the exit code."""
     args = _parse(argv)
+    try:
+        return _run(args)
+    finally:  # a folder the command created and left empty (a failure, no path) goes again
+        _cleanup.remove_empty_folders()
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Run the command; an error becomes one line on stderr and its exit code."""
     try:
         return COMMANDS[args.command](args)
     except ScenarioError as exc:  # checks after loading (budget, start, goal) may be --set's

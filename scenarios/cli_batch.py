@@ -56,7 +56,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     )
     check_folder(args.out, "--out")
     n = len(sweep.tasks)
-    print(f"{n} tasks: {n // args.seeds} settings x {args.seeds} seeds, on {args.scheduler}")
     bar = Progress("sweep")
     try:
         res = run_sweep(
@@ -66,6 +65,10 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             workers=args.workers,
             progress=bar,
             figures=not args.no_figures,
+            started=lambda: print(  # once the scheduler is reached: a refusal is one line
+                f"{n} tasks: {n // args.seeds} settings x {args.seeds} seeds, on {args.scheduler}",
+                flush=True,
+            ),
         )
     except KeyboardInterrupt:
         bar.close()

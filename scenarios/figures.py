@@ -307,10 +307,12 @@ def write_figures(
     from antpath.scenarios.io import output_set
     from antpath.scenarios.loader import Scenario, load_scenario, with_planner
 
+    from antpath import _cleanup
+
     if not 1 <= seeds <= MAX_SEEDS:
         raise ValueError(f"seeds must be from 1 to {MAX_SEEDS:,}, got {seeds!r}")
     out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
+    _cleanup.make_folder(out)  # removed again if the command ends with nothing in it
     sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
     if iterations is not None:
         sc = with_planner(sc, iterations=int(iterations))

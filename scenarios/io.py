@@ -91,7 +91,7 @@ def _temporary_beside(target: Path) -> tuple[Path, Path]:
     :mod:`antpath._cleanup`, so a signal removes it.
     """
     target = Path(os.path.realpath(target)) if os.path.islink(target) else Path(target)
-    target.parent.mkdir(parents=True, exist_ok=True)
+    _cleanup.make_folder(target.parent)  # removed again if the command leaves it empty
     with _cleanup.signals_held():  # a signal between the two calls would leak the file
         fd, tmp_name = tempfile.mkstemp(
             prefix=f".{target.name[:40]}.", suffix=".tmp", dir=target.parent

@@ -22,6 +22,8 @@ from antpath.scenarios.sweep_summary import csv_text, markdown, summarize
 from antpath.scenarios.sweep_table import build_table, write_parquet
 from antpath.scenarios.sweep_task import ERROR
 
+from antpath import _cleanup
+
 ProgressFn = Callable[[float, float], None]
 #: File names in the output folder.
 RESULTS, JOURNAL, SUMMARY_MD, SUMMARY_CSV = (
@@ -103,6 +105,7 @@ def run_sweep(
     workers: int | None = None,
     progress: ProgressFn | None = None,
     figures: bool = True,
+    started: Callable[[], None] | None = None,
 ) -> SweepOutcome:
     """Run the sweep's unfinished tasks and write the table, the summary and the figures.
 
@@ -120,13 +123,15 @@ def run_sweep(
         ``progress(done_tasks, total_tasks)``.
     figures : bool
         Write the PNG figures.
+    started : callable, optional
+        Called once the scheduler is ready (:func:`~antpath.scenarios.sweep_exec.execute`).
 
     Returns
     -------
     SweepOutcome
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    _cleanup.make_folder(out)  # removed again if the sweep ends with nothing in it
     results, reused, wall = execute(
         sweep.sources,
         sweep.tasks,
@@ -134,6 +139,7 @@ def run_sweep(
         scheduler=scheduler,
         workers=workers,
         progress=progress,
+        started=started,
     )
     table = build_table(sweep.axes, sweep.tasks, results, sweep.simulate)
     text, written = write_outputs(table, sweep.keys, out, figures=figures)

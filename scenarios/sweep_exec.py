@@ -206,6 +206,7 @@ def execute(
     scheduler: str = IN_PROCESS,
     workers: int | None = None,
     progress: ProgressFn | None = None,
+    started: Callable[[], None] | None = None,
 ) -> tuple[dict[str, dict[str, Any]], int, float]:
     """Run the tasks not yet in the journal; return every task's result and how many were reused.
 
@@ -223,6 +224,9 @@ def execute(
         Worker processes of the ``local`` cluster (default: one per core).
     progress : callable, optional
         ``progress(done_tasks, total_tasks)``.
+    started : callable, optional
+        Called once the scheduler is ready, before the first task (and the first progress):
+        a scheduler that cannot be reached fails before it is called.
 
     Returns
     -------
@@ -244,10 +248,16 @@ def execute(
         if progress is not None:
             progress(len(results), total)
 
-    tick()
+    def begin() -> None:
+        if started is not None:
+            started()
+        tick()
+
     if not todo:
+        begin()
         return results, reused, 0.0
     if scheduler == IN_PROCESS:
+        begin()
         t0 = time.perf_counter()
         for t in todo:
             r = run_task(sources[t.scenario], t)
@@ -256,6 +266,7 @@ def execute(
             tick()
         return results, reused, time.perf_counter() - t0
     with dask_client(scheduler, workers) as client:
+        begin()
         distributed = _dask()
         n_workers = max(1, len(client.scheduler_info(n_workers=-1)["workers"]))
         t0 = time.perf_counter()

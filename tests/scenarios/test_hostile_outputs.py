@@ -236,6 +236,7 @@ def test_a_signal_while_writing_leaves_no_temporary_file_and_no_partial_set(
     assert no_temp_files(out) if out.exists() else True, left
     # the renames of a set are not interrupted: all of it once the first is in place, else none
     assert left == (RUN_SET if point == "commit" else set()), left
+    assert out.exists() == (point == "commit")  # the folder the run made goes when left empty
 
 
 @pytest.mark.parametrize("signals", [1, 2])

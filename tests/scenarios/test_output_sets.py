@@ -208,4 +208,4 @@ def test_figures_appear_together(tmp_path: Path, monkeypatch: pytest.MonkeyPatch
     out = tmp_path / "figs"
     monkeypatch.setattr(figures, "plot_tracking", _fail(OSError(28, "No space left on device")))
     assert main(["figures", str(path), "--seeds", "1", "--out", str(out)]) == 1
-    assert list(out.iterdir()) == []  # Fig. 1 and 2 were drawn, but none appears alone
+    assert not out.exists()  # Fig. 1 and 2 were drawn, but none appears alone (nor the folder)

@@ -1,0 +1,107 @@
+"""A folder a command created is removed again when the command ends with nothing in it.
+
+A failure, a refusal or a signal leaves no empty output folder behind; a folder that existed
+before, or one with anything in it, is never removed (:func:`antpath._cleanup.make_folder`).
+"""
+
+from __future__ import annotations
+
+import signal
+import socket
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from antpath.scenarios.cli import main
+from hostile import TIMEOUT, _env, _limits, scenario_file
+
+from antpath import _cleanup
+
+
+def _fail(*args, **kwargs):
+    raise OSError(28, "No space left on device")
+
+
+def test_make_folder_removes_only_the_empty_folders_it_made(tmp_path: Path) -> None:
+    (tmp_path / "old").mkdir()
+    _cleanup.make_folder(tmp_path / "old" / "a" / "b")
+    _cleanup.make_folder(tmp_path / "kept" / "c")
+    (tmp_path / "kept" / "c" / "file").write_text("content")
+    _cleanup.remove_empty_folders()
+    assert not (tmp_path / "old" / "a").exists()  # made here and left empty: gone
+    assert (tmp_path / "old").is_dir()  # it existed before
+    assert (tmp_path / "kept" / "c" / "file").exists()  # a folder with content stays
+    _cleanup.remove_empty_folders()  # forgotten once removed: nothing happens twice
+    assert (tmp_path / "old").is_dir()
+
+
+@pytest.mark.parametrize("existed", [False, True], ids=["new-folder", "existing-folder"])
+def test_a_failed_run_leaves_no_folder_it_made(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, existed: bool
+) -> None:
+    import antpath.scenarios.exports as exports
+
+    path = scenario_file(tmp_path)
+    out = tmp_path / "new" / "out"
+    if existed:
+        out.mkdir(parents=True)
+    monkeypatch.setattr(exports, "write_trajectory_csv", _fail)
+    assert main(["run", str(path), "--out", str(out)]) == 1
+    assert out.is_dir() == existed and (tmp_path / "new").is_dir() == existed
+    if existed:
+        assert list(out.iterdir()) == []
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_an_unreachable_scheduler_makes_no_folder_and_says_one_line(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    pytest.importorskip("distributed")
+    out = tmp_path / "swy"
+    address = f"tcp://127.0.0.1:{_free_port()}"
+    args = ["sweep", "paper_table1", "--grid", "cost.weight=0.5", "--scheduler", address]
+    assert main([*args, "--out", str(out), "--set", "planner.iterations=2"]) == 2
+    captured = capsys.readouterr()
+    assert not out.exists()
+    assert captured.out == "", captured.out  # no "N tasks: ..." line before the error
+    assert len(captured.err.strip().splitlines()) == 1, captured.err
+
+
+# The child signals itself at one exact point: midway through drawing the figures.
+_FIGURES_CHILD = """
+import os, signal, sys, time
+from antpath._entry import main
+from antpath.scenarios import figures
+
+real = figures._write_all
+def patched(*args, **kwargs):
+    os.kill(os.getpid(), signal.SIGINT)
+    time.sleep(0.5)  # the handler runs here
+    return real(*args, **kwargs)
+figures._write_all = patched
+sys.argv = ["antpath", "figures", "s.toml", "--seeds", "1", "--out", "fg/inner"]
+sys.exit(main())
+"""
+
+
+def test_a_signal_midway_through_figures_leaves_no_folder(tmp_path: Path) -> None:
+    scenario_file(tmp_path)
+    proc = subprocess.run(
+        [sys.executable, "-c", _FIGURES_CHILD],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+        preexec_fn=_limits(),
+        env=_env(),
+        check=False,
+    )
+    assert proc.returncode == 128 + signal.SIGINT, proc.stderr[-2000:]
+    assert "no partial output left" in proc.stderr
+    assert not (tmp_path / "fg").exists()
