@@ -10,6 +10,8 @@
 * :func:`output_set` makes several outputs appear together: each is written under a temporary
   name beside its target, and all are renamed onto their targets only once every one is
   complete (a failure or a signal midway leaves none of them, and the older files untouched).
+  An output to standard output, a device or a FIFO cannot be taken back: it is written once
+  every file is complete and before any is renamed, so its failure leaves none of the files.
 * A write that fails (disk full, read-only file system, permissions) raises ``OSError`` whose
   ``filename`` is the output as named (never its temporary file), see :func:`naming`.
 
@@ -140,8 +142,10 @@ class OutputSet:
     """Outputs that appear together, or not at all (see :func:`output_set`).
 
     Regular files are written to temporary files beside their targets (:meth:`path`,
-    :meth:`text`); standard output, character devices and FIFOs cannot be replaced atomically,
-    so their texts are kept and written in place after the files are renamed.
+    :meth:`text`); standard output, character devices and FIFOs cannot be replaced atomically
+    (nor what reached them taken back), so their texts are kept and written in place once
+    every file is complete, before the files are renamed: a device that fails (a full disk
+    behind it, a FIFO without a reader) leaves none of the files.
     """
 
     def __init__(self) -> None:
@@ -164,17 +168,19 @@ class OutputSet:
             writer(self.path(target))
 
     def text(self, target: Path | str, text: str) -> None:
-        """Write ``text`` (UTF-8) to ``target``: ``-``, a device or FIFO at :meth:`commit`,
-        else to a temporary file now."""
+        """Write ``text`` (UTF-8) to ``target``: ``-``, a device or FIFO at :meth:`commit`
+        (before the renames), else to a temporary file now."""
         if is_stdout(target) or _special(Path(target)):
             self._special.append((target, text))
             return
         self.write(target, lambda tmp: tmp.write_text(text, encoding="utf-8"))
 
     def commit(self) -> list[Path]:
-        """Rename every temporary file onto its target, then write the in-place outputs.
+        """Write the in-place outputs, then rename every temporary file onto its target.
 
-        The renames run with the handled signals held, so a Ctrl-C cannot stop them midway.
+        Should an in-place output fail, no file is renamed (the error propagates; the
+        temporary files are removed by :meth:`discard`). The renames run with the handled
+        signals held, so a Ctrl-C cannot stop them midway.
         Should a rename itself fail (it stays within one folder, so only a broken file system
         makes it fail), the files not yet renamed are removed and the error propagates.
 
@@ -183,6 +189,8 @@ class OutputSet:
         list of pathlib.Path
             The targets as named, files first, in the order they were added.
         """
+        special = [write_text(target, text) for target, text in self._special]
+        self._special = []
         with _cleanup.signals_held():
             while self._files:
                 tmp, final, named = self._files[0]
@@ -191,9 +199,7 @@ class OutputSet:
                 _cleanup.unregister(tmp)
                 self.written.append(named)
                 self._files.pop(0)
-        while self._special:
-            target, text = self._special.pop(0)
-            self.written.append(write_text(target, text))
+        self.written += special
         return list(self.written)
 
     def discard(self) -> None:

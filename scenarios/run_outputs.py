@@ -4,7 +4,9 @@ Every file is written under a temporary name in its folder and all are renamed o
 names only once every one is complete (:func:`scenarios.io.output_set`): a failed write, a
 full disk or a Ctrl-C midway leaves none of the new files (and any older ones untouched),
 never a recording without its JSON or a JSON naming CSVs that are not there. ``--json -``
-(standard output), a device or a FIFO is written after the files.
+(standard output), a device or a FIFO cannot be taken back: it is written once every file is
+complete and before any is renamed onto its name, so a device that fails (``/dev/full``, a
+FIFO whose reader left) leaves none of the files either.
 """
 
 from __future__ import annotations

@@ -80,6 +80,19 @@ def test_plan_json_to_a_full_device_names_it(tmp_path: Path, capsys) -> None:
     assert "Traceback" not in "".join(err)
 
 
+def test_run_json_to_a_full_device_leaves_none_of_the_files(tmp_path: Path, capsys) -> None:
+    full = _full_device(tmp_path / "full")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "t.json").write_text("an older run")  # the older set is kept as it was
+    path = scenario_file(tmp_path)
+    assert main(["run", str(path), "--json", str(full), "--out", str(out)]) == 1
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1] == f"antpath: error: cannot write {full}: No space left on device (errno 28)"
+    assert sorted(p.name for p in out.iterdir()) == ["t.json"]
+    assert (out / "t.json").read_text() == "an older run"
+
+
 @pytest.mark.parametrize(
     ("where", "exc"),
     [
