@@ -35,6 +35,8 @@ _TEMPS: set[str] = set()
 #: Folders this process created (outermost first): removed again, when still empty, at the end
 #: of the command and on a signal (:func:`make_folder`, :func:`remove_empty_folders`).
 _FOLDERS: list[str] = []
+#: Files kept on purpose on a signal (the sweep's journal), with what they are for.
+_KEPT: list[tuple[str, str]] = []
 #: Set when a writer thread could not be stopped (rerun stuck on a full disk): the command
 #: then ends with ``os._exit`` so that no exit hook waits on that thread.
 state = {"hard_exit": False}
@@ -97,6 +99,17 @@ def remove_empty_folders() -> None:
             pass
 
 
+def keep(path: str | os.PathLike[str], why: str) -> None:
+    """Name a file a signal leaves on purpose (``why``: what it is for) in the signal's line."""
+    if (os.fspath(path), why) not in _KEPT:
+        _KEPT.append((os.fspath(path), why))
+
+
+def registered() -> frozenset[str]:
+    """The temporary files currently registered."""
+    return frozenset(_TEMPS)
+
+
 @contextmanager
 def signals_held() -> Iterator[None]:
     """Defer the handled signals for a short critical section (e.g. create + register).
@@ -138,6 +151,8 @@ def _end(signum: int) -> None:
     except Exception:  # a closed or broken stdout must not hide the exit
         pass
     what = "; no partial output left"
+    kept = [(p, why) for p, why in _KEPT if os.path.exists(p)]
+    what += "".join(f"; {p} is kept ({why})" for p, why in kept)
     try:
         os.write(2, f"\nantpath: {word} ({name}){what}\n".encode())
     except OSError:

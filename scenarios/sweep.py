@@ -3,9 +3,11 @@
 :func:`plan_sweep` validates everything (scenarios, grid keys and values) and lists the tasks;
 :func:`run_sweep` runs them (:mod:`~antpath.scenarios.sweep_exec`), then writes into the output
 folder ``results.parquet`` (one row per task), ``summary.md`` and ``summary.csv`` (median and
-spread per setting, the best setting) and one figure per swept key. Finished tasks are
-journaled in ``results.journal.jsonl`` as they arrive, so the same command run again resumes
-an interrupted sweep (and re-runs nothing once it is complete).
+spread per setting, the best setting) and one figure per swept key, as one set
+(:func:`~antpath.scenarios.io.output_set`: a failure or a signal while they are written leaves
+none of them). Finished tasks are journaled in ``results.journal.jsonl`` as they arrive, so
+the same command run again resumes an interrupted sweep (and re-runs nothing once it is
+complete): the journal is resume state, kept on a signal (whose line says so).
 """
 
 from __future__ import annotations
@@ -15,11 +17,12 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pyarrow as pa
-from antpath.scenarios.io import atomic_path
+import pyarrow.parquet as pq
+from antpath.scenarios.io import output_set
 from antpath.scenarios.sweep_exec import IN_PROCESS, Journal, check_scheduler, execute
 from antpath.scenarios.sweep_grid import GridAxis, ScenarioSource, Task, build_tasks, parse_grid
 from antpath.scenarios.sweep_summary import csv_text, markdown, summarize
-from antpath.scenarios.sweep_table import build_table, write_parquet
+from antpath.scenarios.sweep_table import build_table
 from antpath.scenarios.sweep_task import ERROR
 
 from antpath import _cleanup
@@ -132,6 +135,7 @@ def run_sweep(
     """
     out = Path(out)
     _cleanup.make_folder(out)  # removed again if the sweep ends with nothing in it
+    _cleanup.keep(out / JOURNAL, "the finished tasks: the same command again resumes the sweep")
     results, reused, wall = execute(
         sweep.sources,
         sweep.tasks,
@@ -150,7 +154,7 @@ def run_sweep(
 def write_outputs(
     table: pa.Table, keys: Sequence[str], out: Path, *, figures: bool = True
 ) -> tuple[str, list[Path]]:
-    """Write the table, the summaries and the figures of a finished sweep.
+    """Write the table, the summaries and the figures of a finished sweep, as one set.
 
     Parameters
     ----------
@@ -173,14 +177,13 @@ def write_outputs(
     rows = table.to_pylist()
     summaries = summarize(rows, keys)
     text = markdown(summaries, keys)
-    written = [write_parquet(table, out / RESULTS)]
-    for name, content in ((SUMMARY_MD, text), (SUMMARY_CSV, csv_text(summaries, keys))):
-        with atomic_path(out / name) as tmp:
-            tmp.write_text(content, encoding="utf-8")
-        written.append(out / name)
-    if figures:
-        from antpath.scenarios.sweep_figures import write_sweep_figures
+    with output_set() as outputs:
+        outputs.write(out / RESULTS, lambda tmp: pq.write_table(table, tmp))
+        outputs.text(out / SUMMARY_MD, text)
+        outputs.text(out / SUMMARY_CSV, csv_text(summaries, keys))
+        if figures:
+            from antpath.scenarios.sweep_figures import write_sweep_figures
 
-        seeds = len(set(table.column("seed").to_pylist()))
-        written += write_sweep_figures(rows, keys, out, f"{seeds} seeds; ")
-    return text, written
+            seeds = len(set(table.column("seed").to_pylist()))
+            write_sweep_figures(rows, keys, out, f"{seeds} seeds; ", outputs=outputs)
+    return text, outputs.written

@@ -15,7 +15,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from antpath.scenarios.io import atomic_path
+from antpath.scenarios.io import OutputSet, atomic_path
 from antpath.scenarios.sweep_summary import FIGURES
 from matplotlib.figure import Figure
 
@@ -121,9 +121,17 @@ def figure_name(key: str) -> str:
 
 
 def write_sweep_figures(
-    rows: Sequence[dict[str, Any]], keys: Sequence[str], out: Path, title: str = ""
+    rows: Sequence[dict[str, Any]],
+    keys: Sequence[str],
+    out: Path,
+    title: str = "",
+    outputs: OutputSet | None = None,
 ) -> list[Path]:
-    """One PNG per swept key with more than one value (``scenario`` when only that varies)."""
+    """One PNG per swept key with more than one value (``scenario`` when only that varies).
+
+    With ``outputs`` the figures join that set (they appear with its other files), else each
+    is written atomically on its own.
+    """
     swept = [k for k in keys if len({repr(r[k]) for r in rows}) > 1]
     if not swept and len({r["scenario"] for r in rows}) > 1:
         swept = ["scenario"]
@@ -131,8 +139,11 @@ def write_sweep_figures(
     for key in swept:
         fig = plot_key(rows, key, [k for k in swept if k != key], title)
         path = Path(out) / figure_name(key)
-        with atomic_path(path) as tmp:  # a failure names the file and leaves no half PNG
-            fig.savefig(tmp, dpi=DPI, format="png")
+        if outputs is not None:
+            outputs.write(path, lambda tmp, fig=fig: fig.savefig(tmp, dpi=DPI, format="png"))
+        else:
+            with atomic_path(path) as tmp:  # a failure names the file and leaves no half PNG
+                fig.savefig(tmp, dpi=DPI, format="png")
         paths.append(path)
     return paths
 

@@ -105,3 +105,44 @@ def test_a_signal_midway_through_figures_leaves_no_folder(tmp_path: Path) -> Non
     assert proc.returncode == 128 + signal.SIGINT, proc.stderr[-2000:]
     assert "no partial output left" in proc.stderr
     assert not (tmp_path / "fg").exists()
+
+
+# A sweep's outputs are one set: a signal while the figures are drawn (the table and the
+# summaries already in temporary files) leaves none of them, only the journal (resume state),
+# and the line says that it is kept.
+_SWEEP_CHILD = """
+import os, signal, sys, time
+from antpath._entry import main
+from antpath.scenarios import sweep_figures
+
+real = sweep_figures.plot_key
+def patched(*args, **kwargs):
+    os.kill(os.getpid(), signal.SIGINT)
+    time.sleep(0.5)  # the handler runs here
+    return real(*args, **kwargs)
+sweep_figures.plot_key = patched
+sys.argv = ["antpath", "sweep", "paper_table1", "--grid", "cost.weight=0.5,0.99",
+            "--set", "planner.iterations=2", "--set", "planner.ants=4",
+            "--scheduler", "in-process", "--out", "sw3"]
+sys.exit(main())
+"""
+
+
+def test_a_signal_while_a_sweep_writes_its_outputs_keeps_only_the_journal(
+    tmp_path: Path,
+) -> None:
+    proc = subprocess.run(
+        [sys.executable, "-c", _SWEEP_CHILD],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+        preexec_fn=_limits(),
+        env=_env(),
+        check=False,
+    )
+    assert proc.returncode == 128 + signal.SIGINT, proc.stderr[-2000:]
+    assert {p.name for p in (tmp_path / "sw3").iterdir()} == {"results.journal.jsonl"}
+    line = proc.stderr.strip().splitlines()[-1]
+    assert line.startswith("antpath: interrupted (SIGINT); no partial output left; "), line
+    assert "sw3/results.journal.jsonl is kept" in line and "resumes" in line, line
