@@ -17,6 +17,7 @@ of them, and Python runs the handler in the main thread all the same.
 
 from __future__ import annotations
 
+import atexit
 import os
 import signal
 import sys
@@ -39,7 +40,10 @@ _FOLDERS: list[str] = []
 _KEPT: list[tuple[str, str]] = []
 #: Set when a writer thread could not be stopped (rerun stuck on a full disk): the command
 #: then ends with ``os._exit`` so that no exit hook waits on that thread.
-state = {"hard_exit": False}
+#: ``complete`` is set once the command's output set is committed (a signal's line then says
+#: the outputs are complete); ``finished`` holds the command's exit code once it has returned
+#: (a signal then ends the process with that code, see :func:`finished`).
+state: dict[str, object] = {"hard_exit": False, "complete": False, "finished": None}
 #: How many :func:`signals_held` sections are open (any thread), and the signal that came
 #: during them.
 _held = [0]
@@ -150,9 +154,14 @@ def _end(signum: int) -> None:
         sys.stdout.flush()
     except Exception:  # a closed or broken stdout must not hide the exit
         pass
-    what = "; no partial output left"
-    kept = [(p, why) for p, why in _KEPT if os.path.exists(p)]
-    what += "".join(f"; {p} is kept ({why})" for p, why in kept)
+    if state["finished"] is not None:  # the command had ended: it ends as it would have
+        os._exit(int(state["finished"]))  # type: ignore[call-overload]
+    if state["complete"]:
+        what = " after writing every output; they are complete"
+    else:
+        what = "; no partial output left"
+        kept = [(p, why) for p, why in _KEPT if os.path.exists(p)]
+        what += "".join(f"; {p} is kept ({why})" for p, why in kept)
     try:
         os.write(2, f"\nantpath: {word} ({name}){what}\n".encode())
     except OSError:
@@ -160,12 +169,34 @@ def _end(signum: int) -> None:
     os._exit(code)
 
 
+def finished(code: int) -> None:
+    """The command has returned ``code``: a signal from now on ends the process with it.
+
+    Only the interpreter's teardown is left (its outputs are written, its lines printed). Python
+    gives the default action back to the signals before it tears the modules down (rerun's
+    recording streams, numba): :func:`_ignore_when_finished` ignores them then, so a late
+    Ctrl-C cannot turn a finished command into a silent exit 130.
+    """
+    state["finished"] = code
+
+
+def _ignore_when_finished() -> None:
+    """At exit (the last exit hook), ignore the handled signals once the command finished."""
+    if state["finished"] is None:
+        return
+    for name in SIGNALS:
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_IGN)
+
+
 def install_signal_handlers() -> None:
     """Handle SIGINT, SIGTERM and SIGHUP as above; ignore SIGXFSZ.
 
     With SIGXFSZ ignored, a write beyond ``ulimit -f`` fails with ``EFBIG`` (reported as an
-    error) instead of killing the process with a core dump.
+    error) instead of killing the process with a core dump. Installed first, the exit hook
+    :func:`_ignore_when_finished` runs last.
     """
+    atexit.register(_ignore_when_finished)
     for name in SIGNALS:
         if hasattr(signal, name):
             signal.signal(getattr(signal, name), _on_signal)

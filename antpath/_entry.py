@@ -18,6 +18,7 @@ def main() -> int:
 
     _startup.state.update(console=True, exit_now=False)
     code = cli_main()
+    _cleanup.finished(code)  # a signal from now on ends the process with this code
     if _startup.state["exit_now"] and not _cleanup.state["hard_exit"]:
         _startup.exit_now(code)  # `antpath plan`: its output is written, skip the teardown
     if _cleanup.state["hard_exit"]:  # a rerun writer thread is stuck: no exit hook may wait

@@ -94,6 +94,7 @@ def _parse(argv: Sequence[str] | None) -> argparse.Namespace:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``antpath`` command; returns the exit code."""
     args = _parse(argv)
+    _cleanup.state["complete"] = False  # set when this command's outputs are committed
     try:
         return _run(args)
     finally:  # a folder the command created and left empty (a failure, no path) goes again

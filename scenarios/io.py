@@ -200,6 +200,7 @@ class OutputSet:
                 self.written.append(named)
                 self._files.pop(0)
         self.written += special
+        _cleanup.state["complete"] = True  # a signal now: the outputs are complete, it says
         return list(self.written)
 
     def discard(self) -> None:

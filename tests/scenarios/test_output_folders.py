@@ -18,6 +18,9 @@ from hostile import TIMEOUT, _env, _limits, scenario_file
 
 from antpath import _cleanup
 
+#: The files of one run of hostile.py's scenario (:class:`scenarios.run_outputs.RunOutputs`).
+RUN_SET = {"t.rrd", "t.json", "t_waypoints.csv", "t_trajectory.csv", "t_reference.csv"}
+
 
 def _fail(*args, **kwargs):
     raise OSError(28, "No space left on device")
@@ -146,3 +149,60 @@ def test_a_signal_while_a_sweep_writes_its_outputs_keeps_only_the_journal(
     line = proc.stderr.strip().splitlines()[-1]
     assert line.startswith("antpath: interrupted (SIGINT); no partial output left; "), line
     assert "sw3/results.journal.jsonl is kept" in line and "resumes" in line, line
+
+
+# A signal once every output is written: after the set is committed (the command has not
+# returned yet) one line says the outputs are complete; after the command returned (Python
+# tearing down its modules, with the default actions given back) it ends as it would have.
+_LATE_CHILD = """
+import os, signal, sys, time
+from antpath._entry import main
+from antpath.scenarios import io
+
+when = sys.argv[1]
+
+
+class SignalAtTeardown:
+    def __del__(self):  # run while the modules are torn down, after every exit hook
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.5)
+
+
+if when == "after-commit":
+    real = io.OutputSet.commit
+    def commit(self):
+        out = real(self)
+        os.kill(os.getpid(), signal.SIGINT)
+        time.sleep(0.5)  # the handler runs here
+        return out
+    io.OutputSet.commit = commit
+else:
+    io.marker = SignalAtTeardown()
+sys.argv = ["antpath", "run", "s.toml", "--out", "out"]
+sys.exit(main())
+"""
+
+
+@pytest.mark.parametrize("when", ["after-commit", "teardown"])
+def test_a_signal_after_every_output_is_written_says_so_or_finishes(
+    tmp_path: Path, when: str
+) -> None:
+    scenario_file(tmp_path)
+    proc = subprocess.run(
+        [sys.executable, "-c", _LATE_CHILD, when],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+        preexec_fn=_limits(),
+        env=_env(),
+        check=False,
+    )
+    assert {p.name for p in (tmp_path / "out").iterdir()} == RUN_SET
+    if when == "after-commit":
+        assert proc.returncode == 128 + signal.SIGINT, proc.stderr[-2000:]
+        line = proc.stderr.strip().splitlines()[-1]
+        assert line == "antpath: interrupted (SIGINT) after writing every output; they are complete"
+    else:
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        assert "interrupted" not in proc.stderr
