@@ -49,6 +49,20 @@ def antpath(cwd: Path, *args: str, fsize: int | None = None) -> subprocess.Compl
     )
 
 
+def child(cwd: Path, source: str, *args: str) -> subprocess.CompletedProcess:
+    """Run Python ``source`` (it calls antpath's entry point) in a bounded child process."""
+    return subprocess.run(
+        [sys.executable, "-c", source, *args],
+        cwd=cwd,
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+        preexec_fn=_limits(),
+        env=_env(),
+        check=False,
+    )
+
+
 def assert_clean(proc: subprocess.CompletedProcess, code: int, *needles: str) -> None:
     err = proc.stderr.strip().splitlines()
     assert proc.returncode == code, proc.stderr[-2000:]

@@ -23,6 +23,7 @@ from hostile import (
     antpath,
     assert_clean,
     char_device,
+    child,
     map_scenario,
     no_temp_files,
     scenario_file,
@@ -219,16 +220,7 @@ def test_a_signal_while_writing_leaves_no_temporary_file_and_no_partial_set(
     tmp_path: Path, sig, code: int, point: str
 ) -> None:
     scenario_file(tmp_path)
-    proc = subprocess.run(
-        [sys.executable, "-c", _CHILD, str(int(sig)), point],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=TIMEOUT,
-        preexec_fn=_limits(),
-        env=_env(),
-        check=False,
-    )
+    proc = child(tmp_path, _CHILD, str(int(sig)), point)
     assert proc.returncode == code, proc.stderr[-2000:]
     assert "Traceback" not in proc.stderr
     out = tmp_path / "out"

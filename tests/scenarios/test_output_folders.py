@@ -8,13 +8,11 @@ from __future__ import annotations
 
 import signal
 import socket
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
 from antpath.scenarios.cli import main
-from hostile import TIMEOUT, _env, _limits, scenario_file
+from hostile import child, scenario_file
 
 from antpath import _cleanup
 
@@ -76,35 +74,28 @@ def test_an_unreachable_scheduler_makes_no_folder_and_says_one_line(
     assert len(captured.err.strip().splitlines()) == 1, captured.err
 
 
-# The child signals itself at one exact point: midway through drawing the figures.
-_FIGURES_CHILD = """
-import os, signal, sys, time
+# The child signals itself at one exact point: when antpath calls MODULE.FUNCTION.
+_SIGNAL_AT = """
+import importlib, os, signal, sys, time
 from antpath._entry import main
-from antpath.scenarios import figures
 
-real = figures._write_all
+module, name = importlib.import_module(sys.argv[1]), sys.argv[2]
+real = getattr(module, name)
 def patched(*args, **kwargs):
     os.kill(os.getpid(), signal.SIGINT)
     time.sleep(0.5)  # the handler runs here
     return real(*args, **kwargs)
-figures._write_all = patched
-sys.argv = ["antpath", "figures", "s.toml", "--seeds", "1", "--out", "fg/inner"]
+setattr(module, name, patched)
+sys.argv = ["antpath", *sys.argv[3:]]
 sys.exit(main())
 """
 
 
 def test_a_signal_midway_through_figures_leaves_no_folder(tmp_path: Path) -> None:
     scenario_file(tmp_path)
-    proc = subprocess.run(
-        [sys.executable, "-c", _FIGURES_CHILD],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=TIMEOUT,
-        preexec_fn=_limits(),
-        env=_env(),
-        check=False,
-    )
+    # midway through drawing the figures
+    args = ["figures", "s.toml", "--seeds", "1", "--out", "fg/inner"]
+    proc = child(tmp_path, _SIGNAL_AT, "antpath.scenarios.figures", "_write_all", *args)
     assert proc.returncode == 128 + signal.SIGINT, proc.stderr[-2000:]
     assert "no partial output left" in proc.stderr
     assert not (tmp_path / "fg").exists()
@@ -113,37 +104,13 @@ def test_a_signal_midway_through_figures_leaves_no_folder(tmp_path: Path) -> Non
 # A sweep's outputs are one set: a signal while the figures are drawn (the table and the
 # summaries already in temporary files) leaves none of them, only the journal (resume state),
 # and the line says that it is kept.
-_SWEEP_CHILD = """
-import os, signal, sys, time
-from antpath._entry import main
-from antpath.scenarios import sweep_figures
-
-real = sweep_figures.plot_key
-def patched(*args, **kwargs):
-    os.kill(os.getpid(), signal.SIGINT)
-    time.sleep(0.5)  # the handler runs here
-    return real(*args, **kwargs)
-sweep_figures.plot_key = patched
-sys.argv = ["antpath", "sweep", "paper_table1", "--grid", "cost.weight=0.5,0.99",
-            "--set", "planner.iterations=2", "--set", "planner.ants=4",
-            "--scheduler", "in-process", "--out", "sw3"]
-sys.exit(main())
-"""
-
-
 def test_a_signal_while_a_sweep_writes_its_outputs_keeps_only_the_journal(
     tmp_path: Path,
 ) -> None:
-    proc = subprocess.run(
-        [sys.executable, "-c", _SWEEP_CHILD],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=TIMEOUT,
-        preexec_fn=_limits(),
-        env=_env(),
-        check=False,
-    )
+    args = ["sweep", "paper_table1", "--grid", "cost.weight=0.5,0.99", "--set"]
+    args += ["planner.iterations=2", "--set", "planner.ants=4", "--scheduler", "in-process"]
+    where = ("antpath.scenarios.sweep_figures", "plot_key")
+    proc = child(tmp_path, _SIGNAL_AT, *where, *args, "--out", "sw3")
     assert proc.returncode == 128 + signal.SIGINT, proc.stderr[-2000:]
     assert {p.name for p in (tmp_path / "sw3").iterdir()} == {"results.journal.jsonl"}
     line = proc.stderr.strip().splitlines()[-1]
@@ -188,16 +155,7 @@ def test_a_signal_after_every_output_is_written_says_so_or_finishes(
     tmp_path: Path, when: str
 ) -> None:
     scenario_file(tmp_path)
-    proc = subprocess.run(
-        [sys.executable, "-c", _LATE_CHILD, when],
-        cwd=tmp_path,
-        capture_output=True,
-        text=True,
-        timeout=TIMEOUT,
-        preexec_fn=_limits(),
-        env=_env(),
-        check=False,
-    )
+    proc = child(tmp_path, _LATE_CHILD, when)
     assert {p.name for p in (tmp_path / "out").iterdir()} == RUN_SET
     if when == "after-commit":
         assert proc.returncode == 128 + signal.SIGINT, proc.stderr[-2000:]
