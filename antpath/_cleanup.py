@@ -17,6 +17,7 @@ of them, and Python runs the handler in the main thread all the same.
 
 from __future__ import annotations
 
+import atexit
 import os
 import signal
 import sys
@@ -32,9 +33,17 @@ SIGNALS: dict[str, tuple[int, str]] = {
 }
 
 _TEMPS: set[str] = set()
+#: Folders this process created (outermost first): removed again, when still empty, at the end
+#: of the command and on a signal (:func:`make_folder`, :func:`remove_empty_folders`).
+_FOLDERS: list[str] = []
+#: Files kept on purpose on a signal (the sweep's journal), with what they are for.
+_KEPT: list[tuple[str, str]] = []
 #: Set when a writer thread could not be stopped (rerun stuck on a full disk): the command
 #: then ends with ``os._exit`` so that no exit hook waits on that thread.
-state = {"hard_exit": False}
+#: ``complete`` is set once the command's output set is committed (a signal's line then says
+#: the outputs are complete); ``finished`` holds the command's exit code once it has returned
+#: (a signal then ends the process with that code, see :func:`finished`).
+state: dict[str, object] = {"hard_exit": False, "complete": False, "finished": None}
 #: How many :func:`signals_held` sections are open (any thread), and the signal that came
 #: during them.
 _held = [0]
@@ -53,13 +62,51 @@ def unregister(path: str | os.PathLike[str]) -> None:
 
 
 def remove_all() -> None:
-    """Remove every registered temporary file that still exists."""
+    """Remove every registered temporary file that still exists, then the empty folders."""
     for name in list(_TEMPS):
         try:
             os.unlink(name)
         except OSError:
             pass
         _TEMPS.discard(name)
+    remove_empty_folders()
+
+
+def make_folder(path: str | os.PathLike[str]) -> None:
+    """Create folder ``path`` and its missing parents, remembering each one created here.
+
+    A folder that existed before is never remembered, so :func:`remove_empty_folders` cannot
+    remove it. Raises ``OSError`` as :meth:`pathlib.Path.mkdir` does (a file in the way).
+    """
+    missing, p = [], os.path.abspath(path)
+    while not os.path.isdir(p) and os.path.dirname(p) != p:
+        missing.append(p)
+        p = os.path.dirname(p)
+    for p in reversed(missing):
+        with signals_held():  # a signal between the two calls would leak the folder
+            try:
+                os.mkdir(p)
+            except FileExistsError:
+                if os.path.isdir(p):
+                    continue  # made meanwhile by someone else: not ours to remove
+                raise
+            _FOLDERS.append(p)
+
+
+def remove_empty_folders() -> None:
+    """Remove the folders :func:`make_folder` created that are still empty (innermost first);
+    a folder with anything in it is kept."""
+    while _FOLDERS:
+        try:
+            os.rmdir(_FOLDERS.pop())
+        except OSError:
+            pass
+
+
+def keep(path: str | os.PathLike[str], why: str) -> None:
+    """Name a file a signal leaves on purpose (``why``: what it is for) in the signal's line."""
+    if (os.fspath(path), why) not in _KEPT:
+        _KEPT.append((os.fspath(path), why))
 
 
 def registered() -> frozenset[str]:
@@ -107,19 +154,49 @@ def _end(signum: int) -> None:
         sys.stdout.flush()
     except Exception:  # a closed or broken stdout must not hide the exit
         pass
+    if state["finished"] is not None:  # the command had ended: it ends as it would have
+        os._exit(int(state["finished"]))  # type: ignore[call-overload]
+    if state["complete"]:
+        what = " after writing every output; they are complete"
+    else:
+        what = "; no partial output left"
+        kept = [(p, why) for p, why in _KEPT if os.path.exists(p)]
+        what += "".join(f"; {p} is kept ({why})" for p, why in kept)
     try:
-        os.write(2, f"\nantpath: {word} ({name}); no partial output left\n".encode())
+        os.write(2, f"\nantpath: {word} ({name}){what}\n".encode())
     except OSError:
         pass
     os._exit(code)
+
+
+def finished(code: int) -> None:
+    """The command has returned ``code``: a signal from now on ends the process with it.
+
+    Only the interpreter's teardown is left (its outputs are written, its lines printed). Python
+    gives the default action back to the signals before it tears the modules down (rerun's
+    recording streams, numba): :func:`_ignore_when_finished` ignores them then, so a late
+    Ctrl-C cannot turn a finished command into a silent exit 130.
+    """
+    state["finished"] = code
+
+
+def _ignore_when_finished() -> None:
+    """At exit (the last exit hook), ignore the handled signals once the command finished."""
+    if state["finished"] is None:
+        return
+    for name in SIGNALS:
+        if hasattr(signal, name):
+            signal.signal(getattr(signal, name), signal.SIG_IGN)
 
 
 def install_signal_handlers() -> None:
     """Handle SIGINT, SIGTERM and SIGHUP as above; ignore SIGXFSZ.
 
     With SIGXFSZ ignored, a write beyond ``ulimit -f`` fails with ``EFBIG`` (reported as an
-    error) instead of killing the process with a core dump.
+    error) instead of killing the process with a core dump. Installed first, the exit hook
+    :func:`_ignore_when_finished` runs last.
     """
+    atexit.register(_ignore_when_finished)
     for name in SIGNALS:
         if hasattr(signal, name):
             signal.signal(getattr(signal, name), _on_signal)

@@ -57,10 +57,6 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     )
     check_folder(args.out, "--out")
     n = len(sweep.tasks)
-    print(
-        f"{counted(n, 'task')}: {counted(n // args.seeds, 'setting')} x "
-        f"{counted(args.seeds, 'seed')}, on {args.scheduler}"
-    )
     bar = Progress("sweep")
     try:
         res = run_sweep(
@@ -70,6 +66,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             workers=args.workers,
             progress=bar,
             figures=not args.no_figures,
+            started=lambda: print(  # once the scheduler is reached: a refusal is one line
+                f"{counted(n, 'task')}: {counted(n // args.seeds, 'setting')} x "
+                f"{counted(args.seeds, 'seed')}, on {args.scheduler}",
+                flush=True,
+            ),
         )
     except KeyboardInterrupt:
         bar.close()

@@ -3,9 +3,11 @@
 :func:`plan_sweep` validates everything (scenarios, grid keys and values) and lists the tasks;
 :func:`run_sweep` runs them (:mod:`~antpath.scenarios.sweep_exec`), then writes into the output
 folder ``results.parquet`` (one row per task), ``summary.md`` and ``summary.csv`` (median and
-spread per setting, the best setting) and one figure per swept key. Finished tasks are
-journaled in ``results.journal.jsonl`` as they arrive, so the same command run again resumes
-an interrupted sweep (and re-runs nothing once it is complete).
+spread per setting, the best setting) and one figure per swept key, as one set
+(:func:`~antpath.scenarios.io.output_set`: a failure or a signal while they are written leaves
+none of them). Finished tasks are journaled in ``results.journal.jsonl`` as they arrive, so
+the same command run again resumes an interrupted sweep (and re-runs nothing once it is
+complete): the journal is resume state, kept on a signal (whose line says so).
 """
 
 from __future__ import annotations
@@ -15,13 +17,16 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import pyarrow as pa
-from antpath.scenarios.io import atomic_path
+import pyarrow.parquet as pq
+from antpath.scenarios.io import output_set
 from antpath.scenarios.report import counted
 from antpath.scenarios.sweep_exec import IN_PROCESS, Journal, check_scheduler, execute
 from antpath.scenarios.sweep_grid import GridAxis, ScenarioSource, Task, build_tasks, parse_grid
 from antpath.scenarios.sweep_summary import csv_text, markdown, summarize
-from antpath.scenarios.sweep_table import build_table, write_parquet
+from antpath.scenarios.sweep_table import build_table
 from antpath.scenarios.sweep_task import ERROR
+
+from antpath import _cleanup
 
 ProgressFn = Callable[[float, float], None]
 #: File names in the output folder.
@@ -104,6 +109,7 @@ def run_sweep(
     workers: int | None = None,
     progress: ProgressFn | None = None,
     figures: bool = True,
+    started: Callable[[], None] | None = None,
 ) -> SweepOutcome:
     """Run the sweep's unfinished tasks and write the table, the summary and the figures.
 
@@ -121,13 +127,16 @@ def run_sweep(
         ``progress(done_tasks, total_tasks)``.
     figures : bool
         Write the PNG figures.
+    started : callable, optional
+        Called once the scheduler is ready (:func:`~antpath.scenarios.sweep_exec.execute`).
 
     Returns
     -------
     SweepOutcome
     """
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    _cleanup.make_folder(out)  # removed again if the sweep ends with nothing in it
+    _cleanup.keep(out / JOURNAL, "the finished tasks: the same command again resumes the sweep")
     results, reused, wall = execute(
         sweep.sources,
         sweep.tasks,
@@ -135,6 +144,7 @@ def run_sweep(
         scheduler=scheduler,
         workers=workers,
         progress=progress,
+        started=started,
     )
     table = build_table(sweep.axes, sweep.tasks, results, sweep.simulate)
     text, written = write_outputs(table, sweep.keys, out, figures=figures)
@@ -145,7 +155,7 @@ def run_sweep(
 def write_outputs(
     table: pa.Table, keys: Sequence[str], out: Path, *, figures: bool = True
 ) -> tuple[str, list[Path]]:
-    """Write the table, the summaries and the figures of a finished sweep.
+    """Write the table, the summaries and the figures of a finished sweep, as one set.
 
     Parameters
     ----------
@@ -168,14 +178,13 @@ def write_outputs(
     rows = table.to_pylist()
     summaries = summarize(rows, keys)
     text = markdown(summaries, keys)
-    written = [write_parquet(table, out / RESULTS)]
-    for name, content in ((SUMMARY_MD, text), (SUMMARY_CSV, csv_text(summaries, keys))):
-        with atomic_path(out / name) as tmp:
-            tmp.write_text(content, encoding="utf-8")
-        written.append(out / name)
-    if figures:
-        from antpath.scenarios.sweep_figures import write_sweep_figures
+    with output_set() as outputs:
+        outputs.write(out / RESULTS, lambda tmp: pq.write_table(table, tmp))
+        outputs.text(out / SUMMARY_MD, text)
+        outputs.text(out / SUMMARY_CSV, csv_text(summaries, keys))
+        if figures:
+            from antpath.scenarios.sweep_figures import write_sweep_figures
 
-        seeds = len(set(table.column("seed").to_pylist()))
-        written += write_sweep_figures(rows, keys, out, f"{counted(seeds, 'seed')}; ")
-    return text, written
+            seeds = len(set(table.column("seed").to_pylist()))
+            write_sweep_figures(rows, keys, out, f"{counted(seeds, 'seed')}; ", outputs=outputs)
+    return text, outputs.written
