@@ -125,35 +125,36 @@ def walk_ants(  # pragma: no cover - compiled
                                 w = tcom * hwa[v, k]
                             total += w
                             cum[k] = total
-                    for k in range(0 if fast else 8):
-                        w = 0.0
-                        j = v + off[k]
-                        if (em >> k) & 1 and visited[j] != stamp:
-                            feasible = True
-                            if lookahead and max_nodes > 0:
-                                dc = abs(vc + _DC[k] - gc)
-                                dr = abs(vr + _DR[k] - gr)
-                                if m + 1 + max(dc, dr) > max_nodes:
-                                    feasible = False
-                            if max_length > 0.0:
-                                rest = 0.0
-                                if lookahead:
+                    else:
+                        for k in range(8):
+                            w = 0.0
+                            j = v + off[k]
+                            if (em >> k) & 1 and visited[j] != stamp:
+                                feasible = True
+                                if hop_cap:
                                     dc = abs(vc + _DC[k] - gc)
                                     dr = abs(vr + _DR[k] - gr)
-                                    rest = np.sqrt(dc * dc + dr * dr) * grid
-                                if cumlen[m - 1] + length[v, k] + rest > max_length:
-                                    feasible = False
-                            if feasible:
-                                ncand += 1
-                                t = tcom
-                                if dv:
-                                    t = tau[v, k] * scale
-                                    t = min(tmax, max(tmin, t))
-                                    if alpha != 1.0:
-                                        t = t**alpha
-                                w = t * hwa[v, k]
-                        total += w
-                        cum[k] = total
+                                    if m + 1 + max(dc, dr) > max_nodes:
+                                        feasible = False
+                                if max_length > 0.0:
+                                    rest = 0.0
+                                    if lookahead:
+                                        dc = abs(vc + _DC[k] - gc)
+                                        dr = abs(vr + _DR[k] - gr)
+                                        rest = np.sqrt(dc * dc + dr * dr) * grid
+                                    if cumlen[m - 1] + length[v, k] + rest > max_length:
+                                        feasible = False
+                                if feasible:
+                                    ncand += 1
+                                    t = tcom
+                                    if dv:
+                                        t = tau[v, k] * scale
+                                        t = min(tmax, max(tmin, t))
+                                        if alpha != 1.0:
+                                            t = t**alpha
+                                    w = t * hwa[v, k]
+                            total += w
+                            cum[k] = total
                     if ncand > 0:
                         st += _GOLDEN
                         u = float(_mix(st) >> np.uint64(11)) * _U53
