@@ -46,6 +46,10 @@ def _add_out(p: argparse.ArgumentParser, default: str) -> None:
     )
 
 
+def _add_json(p: argparse.ArgumentParser, text: str) -> None:
+    p.add_argument("--json", type=Path, default=None, metavar="PATH", help=text)
+
+
 def _add_scenario_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("scenario", help="scenario file or bundled name (see 'antpath list')")
     p.add_argument("--seed", type=int, default=None, help="override the scenario's seed")
@@ -72,24 +76,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plan", help="plan a scenario and print the plan figures")
     _add_scenario_args(p)
-    p.add_argument(
-        "--json",
-        type=Path,
-        default=None,
-        metavar="PATH",
-        help="write the plan as JSON ('-' = stdout)",
-    )
+    _add_json(p, "write the plan as JSON ('-' = stdout)")
 
     p = sub.add_parser("run", help="plan, simulate headless, write recording and JSON")
     _add_scenario_args(p)
     _add_out(p, "recordings")
-    p.add_argument(
-        "--json",
-        type=Path,
-        default=None,
-        metavar="PATH",
-        help="also write the JSON summary here ('-': stdout)",
-    )
+    _add_json(p, "also write the JSON summary here ('-': stdout)")
     p.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
 
     p = sub.add_parser("tune", help="print the wheel-PI design and its measured step response")
