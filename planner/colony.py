@@ -74,7 +74,8 @@ class ColonyRules:
 class ColonyOutcome:
     """Raw outcome of a colony: best node sequence (empty if none arrived) and its record.
 
-    ``time_s`` is the whole colony (weights, buffers, kernel); ``kernel_s`` the compiled loop.
+    ``time_s`` is the whole call (weights, buffers, kernel, this outcome; ``final``'s table is
+    built when first read); ``kernel_s`` the compiled loop.
     ``improvements`` lists ``(iteration, nodes)`` each time the best path improved (the last
     one is ``nodes``). ``walked_fraction`` is the share of usable nodes any ant of the run
     stepped on: the subgraph the window re-routing may search; ``window_searches`` counts the
@@ -388,7 +389,6 @@ def run_colony(
             snaps.append(_snapshot(graph, tau, dep, fstate))
         if progress is not None:
             progress(done, iters)
-    elapsed = time.perf_counter() - t0
     nodes = best[: istate[ck.I_BEST_N]].copy()
     pher = None
     if snapshot_every > 0:
@@ -398,6 +398,12 @@ def run_colony(
             else np.zeros((0, graph.problem.ny, graph.problem.nx), np.float32)
         )
         pher = PheromoneSnapshots(np.asarray(snaps_it, dtype=np.int64), values)
+    improvements = [
+        (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
+    ]
+    walked = float(seen.sum()) / max(int(graph.usable.sum()), 1)
+    final = final_pheromone(graph, tau, dep, fstate)  # its table is built when first read
+    elapsed = time.perf_counter() - t0  # the whole call
     return ColonyOutcome(
         nodes=nodes,
         edge_cost=float(fstate[ck.F_BEST]),
@@ -407,14 +413,12 @@ def run_colony(
         time_s=elapsed,
         kernel_s=kernel_s,
         ant_steps=int(istate[ck.I_STEPS]),
-        walked_fraction=float(seen.sum()) / max(int(graph.usable.sum()), 1),
+        walked_fraction=walked,
         window_searches=int(stats[0]),
         window_expanded=int(stats[1]),
         window_improved=int(stats[2]),
         window_reused=int(stats[3]),
         pheromone=pher,
-        improvements=[
-            (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
-        ],
-        final=final_pheromone(graph, tau, dep, fstate),
+        improvements=improvements,
+        final=final,
     )

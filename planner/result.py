@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from functools import cached_property
 from typing import Any
 
 import numpy as np
@@ -52,18 +54,31 @@ class PheromoneSnapshots:
 class Pheromone:
     """The pheromone of every directed edge at the end of a colony run (for a warm start).
 
+    Parameters
+    ----------
+    source : numpy.ndarray, shape (n, 8), or a function of no arguments returning one
+        The table of ``tau``, or what builds it: a colony run hands over its kernel state and
+        the table (16 MB on a 512 x 512 map) is built at the first read of ``tau``, so a
+        plan whose pheromone nobody reads does not pay for it.
+    tau_min, tau_max : float
+        The bounds in force at the end of the run (``0`` and ``inf`` without bounds).
+
     Attributes
     ----------
     tau : numpy.ndarray, shape (n, 8)
         True pheromone per edge ``(node, direction)``, clipped to the bounds; 0 where the graph
         has no edge.
-    tau_min, tau_max : float
-        The bounds in force at the end of the run (``0`` and ``inf`` without bounds).
     """
 
-    tau: NDArray[np.float64]
+    source: NDArray[np.float64] | Callable[[], NDArray[np.float64]] = field(repr=False)
     tau_min: float
     tau_max: float
+
+    @cached_property
+    def tau(self) -> NDArray[np.float64]:
+        """The table (built once, at the first read, when ``source`` is a function)."""
+        src = self.source
+        return src() if callable(src) else src
 
 
 @dataclass(frozen=True, eq=False)

@@ -6,6 +6,8 @@ A re-plan continues from the pheromone of the last run on the same lattice (mapp
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 from antpath.planner import colony_kernel as ck
 from antpath.planner.graph import Graph
@@ -74,6 +76,14 @@ def final_pheromone(
 ) -> Pheromone:
     """The true (scaled back and clipped) pheromone of a run's state, 0 off the graph."""
     lo, hi = float(fstate[ck.F_TMIN]), float(fstate[ck.F_TMAX])
-    true = ck.true_pheromone(tau, dep, graph.nbr, float(fstate[ck.F_BASE]),
-                             float(fstate[ck.F_SCALE]), lo, hi)  # fmt: skip
-    return Pheromone(true, lo, hi)
+    base, scale = float(fstate[ck.F_BASE]), float(fstate[ck.F_SCALE])
+    # built at the first read of ``tau`` (the run's state is no longer written); a partial of
+    # a module function, so that a result still pickles
+    return Pheromone(partial(_true_table, tau, dep, graph.nbr, base, scale, lo, hi), lo, hi)
+
+
+def _true_table(
+    tau: NDArray[np.float64], dep: NDArray[np.uint8], nbr: NDArray[np.int64], base: float,
+    scale: float, lo: float, hi: float,
+) -> NDArray[np.float64]:  # fmt: skip
+    return ck.true_pheromone(tau, dep, nbr, base, scale, lo, hi)

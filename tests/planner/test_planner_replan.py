@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pickle
 from dataclasses import replace
 
 import numpy as np
@@ -134,6 +135,24 @@ def test_map_pheromone_drops_unusable_edges_and_clips() -> None:
     assert np.all(m.tau[g2.nbr >= 0] == ph.tau_max)  # clipped to the bounds
     with pytest.raises(ValueError, match="cannot map"):
         map_pheromone(Pheromone(np.zeros((3, 8)), 0.0, 1.0), g2)
+
+
+def test_final_pheromone_is_built_at_first_read_from_that_run_only() -> None:
+    # the table is built lazily from the run's own state: a later run on the same graph
+    # (which the lazy table must not see) leaves it as it was, and it is built once
+    g = build_graph(table1(), 4.0)
+    first = plan(g.problem, PlannerConfig(iterations=20), np.random.default_rng(2), graph=g)
+    second = plan(g.problem, PlannerConfig(iterations=20), np.random.default_rng(9), graph=g)
+    blob = pickle.dumps(second)  # a result pickles with its table not built yet
+    ph1, ph2 = first.final_pheromone, second.final_pheromone
+    assert ph1 is not None and ph2 is not None and callable(ph1.source)
+    assert "tau" not in vars(ph1)  # not built yet
+    t1 = ph1.tau
+    assert t1 is ph1.tau  # built once
+    assert not np.array_equal(t1, ph2.tau)  # each run's own state
+    eager = Pheromone(t1.copy(), ph1.tau_min, ph1.tau_max)
+    assert eager.tau is eager.source
+    assert np.array_equal(pickle.loads(blob).final_pheromone.tau, ph2.tau)
 
 
 def test_warm_start_keeps_the_remaining_plan_when_nothing_changed() -> None:
