@@ -117,29 +117,38 @@ def speed(runs: int, pmp_runs: int) -> None:
     )
     g = build_graph(p, 0.0)
     print(
-        "Warm: the best of 3 plans on one graph (its per-graph tables cached, as for re-plans "
-        "with other seeds or budgets); first: a new graph object each time (guidance field, "
-        "weight tables and edge mask built inside the call), best of 3.\n"
+        "Warm: 5 plans (seeds 0-4) on one graph, its per-graph tables cached (as for re-plans "
+        "with other seeds or budgets): the median and the best rate of the five, each the "
+        "plan's ant-steps over its whole call; first: a new graph object each time (guidance "
+        "field, weight tables and edge mask built inside the call), the best of 3.\n"
     )
     print(
-        "| algorithm | iterations | ant-steps | colony s | kernel s | M steps/s colony | "
-        "M steps/s kernel | first plan: colony s | M steps/s |"
+        "| algorithm | iterations | ant-steps (median) | colony s (median) | kernel s (median) "
+        "| M steps/s colony, median | best | M steps/s kernel, median | first plan: M steps/s |"
     )
     print("|---|---|---|---|---|---|---|---|---|")
     for algo in COLONIES:
         cfg = PlannerConfig(algorithm=algo, ants=32, iterations=40, max_nodes=0, r_critical=0.0)
         run_colony(g, cfg, np.random.default_rng(0))  # warm
-        best = min((run_colony(g, cfg, np.random.default_rng(s)) for s in range(3)),
-                   key=lambda o: o.time_s)  # fmt: skip
-        first = min((run_colony(dataclasses.replace(g), cfg, np.random.default_rng(s))
-                     for s in range(3)), key=lambda o: o.time_s)  # fmt: skip
-        rate = best.ant_steps / best.time_s / 1e6
-        krate = best.ant_steps / best.kernel_s / 1e6
-        frate = first.ant_steps / first.time_s / 1e6
+        warm = [run_colony(g, cfg, rng) for rng in _rngs(5)]
+        rates = [o.ant_steps / o.time_s / 1e6 for o in warm]
+        first = [run_colony(dataclasses.replace(g), cfg, rng) for rng in _rngs(3)]
+        frate = max(o.ant_steps / o.time_s / 1e6 for o in first)
         print(
-            f"| {algo} | 40 | {best.ant_steps:,} | {best.time_s:.3f} | {best.kernel_s:.3f} | "
-            f"{rate:.1f} | {krate:.1f} | {first.time_s:.3f} | {frate:.1f} |"
+            f"| {algo} | 40 | {_med([o.ant_steps for o in warm]):,.0f} | "
+            f"{_med([o.time_s for o in warm]):.3f} | {_med([o.kernel_s for o in warm]):.3f} | "
+            f"{_med(rates):.1f} | {max(rates):.1f} | "
+            f"{_med([o.ant_steps / o.kernel_s / 1e6 for o in warm]):.1f} | {frate:.1f} |"
         )
+
+
+def _rngs(k: int) -> list[np.random.Generator]:
+    """Generators of seeds ``0 .. k - 1``."""
+    return [np.random.default_rng(s) for s in range(k)]
+
+
+def _med(xs: list[float] | list[int]) -> float:
+    return float(np.median(xs))
 
 
 def memory_latency_ns(mbytes: float, loads: int = 1_000_000) -> float:
