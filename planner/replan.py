@@ -12,8 +12,9 @@ that cheap and exact:
   the diagonals that would cut their corners;
 * :func:`remove_threats` rebuilds (a removed threat can make any far node usable again; the
   rebuild is exact and removal is not on the time-critical path);
-* :func:`with_start` re-roots the graph at the usable node nearest a pose whose straight link
-  from the pose is clear (the robot's position when the new plan is ready);
+* :func:`snap_start` finds the usable node nearest a pose whose straight link from the pose
+  is clear (the robot's position when the new plan is ready), :func:`escape_node` the one a
+  robot inside a safety zone can leave it for, :func:`with_start` re-roots the graph there;
 * :func:`map_pheromone` carries a run's pheromone onto the updated graph for a warm start.
 """
 
@@ -176,6 +177,17 @@ def remove_threats(graph: Graph, indices: ArrayLike) -> Graph:
     return replace(g, start=graph.start, goal=graph.goal)
 
 
+def _crosses_blocked(graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+    """True when the segment ``a -> b`` (m) crosses a blocked cell (sampled at a quarter cell)."""
+    p = graph.problem
+    n = max(2, math.ceil(4.0 * float(np.hypot(*(b - a))) / p.grid) + 1)
+    s = np.linspace(0.0, 1.0, n)[:, None]
+    q = a + s * (b - a)
+    c = np.clip(np.rint((q[:, 0] - p.xmin) / p.grid).astype(np.int64), 0, p.nx - 1)
+    r = np.clip(np.rint((q[:, 1] - p.ymin) / p.grid).astype(np.int64), 0, p.ny - 1)
+    return bool(p.blocked[r, c].any())
+
+
 def link_clear(graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
     """True when the segment ``a -> b`` (m) crosses no blocked cell (sampled at a quarter
     cell) and keeps ``safety_radius`` from every threat."""
@@ -184,12 +196,45 @@ def link_clear(graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64]) -> 
         d = point_segment_distance(p.threats, a, b)
         if float(np.min(d)) < p.safety_radius:
             return False
-    n = max(2, math.ceil(4.0 * float(np.hypot(*(b - a))) / p.grid) + 1)
-    s = np.linspace(0.0, 1.0, n)[:, None]
-    q = a + s * (b - a)
-    c = np.clip(np.rint((q[:, 0] - p.xmin) / p.grid).astype(np.int64), 0, p.nx - 1)
-    r = np.clip(np.rint((q[:, 1] - p.ymin) / p.grid).astype(np.int64), 0, p.ny - 1)
-    return not bool(p.blocked[r, c].any())
+    return not _crosses_blocked(graph, a, b)
+
+
+def link_leaves(graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+    """True when the segment ``a -> b`` (m) is a way out for a robot at ``a``: it crosses no
+    blocked cell, keeps ``safety_radius`` from every threat ``a`` is outside of, and leads
+    away from every threat ``a`` is inside of (its distance to it never decreases along the
+    segment: ``(b - a) . (a - threat) >= 0``)."""
+    p = graph.problem
+    if len(p.threats) and p.safety_radius > 0.0:
+        inside = np.hypot(*(p.threats - a).T) < p.safety_radius
+        d = point_segment_distance(p.threats[~inside], a, b)
+        if len(d) and float(np.min(d)) < p.safety_radius:
+            return False
+        if np.any((p.threats[inside] - a) @ (b - a) > 0.0):
+            return False
+    return not _crosses_blocked(graph, a, b)
+
+
+def _near_nodes(
+    graph: Graph, pose: tuple[float, float, float], radius_cells: int
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], NDArray[np.float64]]:
+    """Usable nodes within ``radius_cells`` cells of the pose's nearest node: their numbers,
+    positions (m), distances (m) and scores ``distance + grid (1 - cos bearing)``."""
+    p = graph.problem
+    x, y, h = pose
+    c0 = round((x - p.xmin) / p.grid)
+    r0 = round((y - p.ymin) / p.grid)
+    cs = np.arange(max(c0 - radius_cells, 0), min(c0 + radius_cells, p.nx - 1) + 1)
+    rs = np.arange(max(r0 - radius_cells, 0), min(r0 + radius_cells, p.ny - 1) + 1)
+    cand = (cs[None, :] + rs[:, None] * p.nx).reshape(-1).astype(np.int64)
+    cand = cand[graph.usable[cand]]
+    xy = p.node_xy(cand).reshape(-1, 2)
+    d = np.hypot(xy[:, 0] - x, xy[:, 1] - y)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        cosb = np.where(
+            d > 1e-9, ((xy[:, 0] - x) * math.cos(h) + (xy[:, 1] - y) * math.sin(h)) / d, 1.0
+        )
+    return cand, xy, d, d + p.grid * (1.0 - cosb)
 
 
 def snap_start(
@@ -217,30 +262,44 @@ def snap_start(
     clear : bool
         Whether the link from the pose to the node is clear.
     """
-    p = graph.problem
-    x, y, h = pose
-    c0 = round((x - p.xmin) / p.grid)
-    r0 = round((y - p.ymin) / p.grid)
-    cs = np.arange(max(c0 - radius_cells, 0), min(c0 + radius_cells, p.nx - 1) + 1)
-    rs = np.arange(max(r0 - radius_cells, 0), min(r0 + radius_cells, p.ny - 1) + 1)
-    if len(cs) == 0 or len(rs) == 0:
-        return -1, False
-    cand = (cs[None, :] + rs[:, None] * p.nx).reshape(-1)
-    cand = cand[graph.usable[cand]]
+    cand, xy, d, score = _near_nodes(graph, pose, radius_cells)
     if len(cand) == 0:
         return -1, False
-    xy = p.node_xy(cand)
-    d = np.hypot(xy[:, 0] - x, xy[:, 1] - y)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        cosb = np.where(
-            d > 1e-9, ((xy[:, 0] - x) * math.cos(h) + (xy[:, 1] - y) * math.sin(h)) / d, 1.0
-        )
-    score = d + p.grid * (1.0 - cosb)
-    here = np.array([x, y])
+    here = np.array([pose[0], pose[1]])
     for i in np.argsort(score, kind="stable"):
         if link_clear(graph, here, xy[i]):
             return int(cand[i]), True
     return int(cand[int(np.argmin(d))]), False
+
+
+def escape_node(graph: Graph, pose: tuple[float, float, float], radius_cells: int = 3) -> int:
+    """The usable node a robot at ``pose`` inside an exclusion zone can leave it for.
+
+    Among usable nodes within ``radius_cells`` cells reached by a straight way out
+    (:func:`link_leaves`: no blocked cell, no other safety zone entered, leading away from
+    every threat the robot is inside of), the one minimising
+    ``distance + grid * (1 - cos bearing)`` as in :func:`snap_start`.
+
+    Parameters
+    ----------
+    graph : Graph
+        The updated graph.
+    pose : tuple of float
+        ``(x, y, heading)`` of the robot in metres and radians.
+    radius_cells : int
+        Search radius in cells around the pose's nearest node.
+
+    Returns
+    -------
+    int
+        The node, or -1 when there is no way out within the radius.
+    """
+    cand, xy, _, score = _near_nodes(graph, pose, radius_cells)
+    here = np.array([pose[0], pose[1]])
+    for i in np.argsort(score, kind="stable"):
+        if link_leaves(graph, here, xy[i]):
+            return int(cand[i])
+    return -1
 
 
 def with_start(graph: Graph, node: int) -> Graph:

@@ -109,6 +109,8 @@ def cmd_run(args: argparse.Namespace) -> int:
         print(event_rows([r.to_dict() for r in run.replanner.records]), file=say)
         for warning in run.replanner.warnings:
             print(f"warning: {warning}", file=sys.stderr)
+        for note in run.replanner.notes:
+            print(f"note: {note}", file=sys.stderr)
     written = write_run_outputs(run, targets)  # all of them, or none
     print(file=say)
     for path in written:

@@ -31,6 +31,7 @@ class EventRecord:
     swap_s: float = math.nan
     remaining_m: float = math.nan  # length of the joined reference ahead of the robot at swap
     smooth_s: float = math.nan  # part of compute_s spent turning the plan into a reference
+    escape: str = ""  # the note on an escape from a safety zone (scenarios.online), if any
     plan: PlanResult | None = field(default=None, repr=False)
     cold_plan: PlanResult | None = field(default=None, repr=False)
     plan_graph: Graph | None = field(default=None, repr=False)  # the re-plan's graph
@@ -54,6 +55,7 @@ class EventRecord:
             "cold_gap": num(self.cold_gap),
             "extra_distance_m": num(self.extra_distance_m),
             "min_clearance_m": num(self.min_clearance_m),
+            "escape": self.escape or None,
         }
 
 

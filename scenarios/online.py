@@ -13,8 +13,15 @@ Each control tick :meth:`Replanner.tick`
    robot to the predicted pose, then the link to the node and the new plan (no jump in
    position; the heading follows the old reference up to the join);
 5. when no path remains, swaps in the current reference cut short of the exclusion zone of
-   the change (the safety radius of a threat, the robot's half diagonal around a block); the
-   controller brakes onto its end and the run ends ``blocked``.
+   the change (:func:`scenarios.safe_stop.stop_reference`); the controller brakes onto its
+   end and the run ends ``blocked``;
+6. when the change leaves no clear link from the robot to any node (a post dropped within
+   the safety radius of the robot), escapes: the robot brakes at once
+   (:func:`scenarios.safe_stop.brake_reference`, a stop needs no plan), and the plan made
+   meanwhile starts from the stop point with a turn in place and a straight leading away from
+   the post to the nearest usable node (:func:`planner.replan.escape_node`), re-planned from
+   there; a note says so (``events[i].escape``, stderr). Without any way out the run ends
+   ``blocked`` where the robot stops.
 
 Events detected while a re-plan is in flight wait for it and are planned together next.
 """
@@ -35,20 +42,20 @@ from antpath.planner.replan import (
     add_threats,
     block_cells,
     cells_under,
+    escape_node,
     map_pheromone,
     remove_threats,
     snap_start,
     with_start,
 )
 from antpath.planner.warmup import warm_up_replan
-from antpath.scenarios.event_record import EventRecord, box_distance, fill_outcomes
+from antpath.scenarios.event_record import EventRecord, fill_outcomes
 from antpath.scenarios.events import EventConfig, detection_distance
 from antpath.scenarios.loader import Scenario
+from antpath.scenarios.safe_stop import brake_reference, stop_reference
 from antpath.scenarios.supervisor import Swap
 from numpy.typing import NDArray
 
-#: Spacing (m) of the samples along a reference when looking for the exclusion zone.
-STOP_STEP = 0.05
 #: Length of the straight stub a re-planned reference starts with, in turn radii
 #: (``controller.min_turn_radius``): room to round the turn onto the new plan.
 STUB_TURN_RADII = 1.5
@@ -65,6 +72,7 @@ class _InFlight:
     nodes_xy: NDArray[np.float64] | None  # the new polyline from the join point
     reason: str = ""  # why there is no path
     new_ref: Reference | None = None  # None: no path (safe stop)
+    braking: bool = False  # the robot was sent to a stop at the join point at detection
 
 
 def apply_event(graph: Graph, scenario: Scenario, ev: EventConfig) -> Graph:
@@ -93,13 +101,6 @@ def tail(ref: Reference, s: float) -> tuple[Reference, float]:
     part = Reference(ref.x[i:], ref.y[i:], ref.heading[i:], ref.curvature[i:],
                      ref.s[i:] - ref.s[i], stops)  # fmt: skip
     return part, float(ref.s[i])
-
-
-def samples(ref: Reference, s0: float, step: float) -> tuple[NDArray[np.float64], NDArray]:
-    """Arc lengths from ``s0`` to the end every ``step`` m and the positions there."""
-    s = np.arange(s0, ref.length + step, step)
-    s = np.minimum(s, ref.length)
-    return s, np.column_stack([np.interp(s, ref.s, ref.x), np.interp(s, ref.s, ref.y)])
 
 
 class Replanner:
@@ -145,6 +146,7 @@ class Replanner:
         self.first_reference: NDArray[np.float64] | None = None
         self.swaps: list[tuple[float, NDArray[np.float64]]] = []  # (time, new full reference)
         self.warnings: list[str] = []
+        self.notes: list[str] = []  # escapes taken (one line each)
         warm_up_replan()  # so that the first re-plan's compute time is not kernel loading
 
     # -- the closed loop's hooks -------------------------------------------------------------
@@ -185,11 +187,14 @@ class Replanner:
                 self.detected.add(i)
                 self.records[i].detected_s = t
                 self.queue.append(self.records[i])
+        brake = None
         if self.flight is None and self.queue and not self.stopped:
-            self._start(t, v, s_ref, ref)
+            brake = self._start(t, v, s_ref, ref)
+            if brake is not None:
+                ref = brake.full
         if self.flight is not None and t >= self.flight.ready_s - 1e-12:
             return self._swap(t, s_ref, ref)
-        return None
+        return brake
 
     # -- internals ---------------------------------------------------------------------------
 
@@ -212,8 +217,9 @@ class Replanner:
         x, y = p.xmin + c * p.grid, p.ymin + r * p.grid
         return np.column_stack([x - h, y - h, x + h, y + h])
 
-    def _start(self, t: float, v: float, s_ref: float, ref: Reference) -> None:
-        """Plan for the queued events now; the result takes over after the latency."""
+    def _start(self, t: float, v: float, s_ref: float, ref: Reference) -> Swap | None:
+        """Plan for the queued events now; the result takes over after the latency. Returns
+        the swap to a stop when the robot escapes (module docstring, 6.)."""
         records, self.queue = self.queue, []
         latency = self.scenario.replan.latency
         t0 = time.perf_counter()
@@ -224,18 +230,34 @@ class Replanner:
         join_xy = np.array([x, y])
         head = self._head(join_xy, heading)
         node, clear = snap_start(self.world, (head[-1, 0], head[-1, 1], heading))
+        brake = None
+        if not clear:  # inside a safety zone, or boxed in: stop now, then a way out
+            stop = brake_reference(self.scenario, ref, s_ref, v)
+            brake = Swap(stop, *tail(stop, s_ref))
+            self.swaps.append((t, stop.points))
+            s_join = stop.length
+            x, y, heading, _ = stop.pose_at(s_join)
+            join_xy = np.array([x, y])
+            head = join_xy[None, :]
+            node = escape_node(self.world, (x, y, heading))
         last = records[-1]
         if self.pheromone is not None:
             p = self.world.problem
             last.pheromone_before = (
                 self.pheromone.tau.sum(axis=1).reshape(p.ny, p.nx).astype(np.float32)
             )
-        f = _InFlight(t + latency, records, s_join, join_xy, None)
+        f = _InFlight(t + latency, records, s_join, join_xy, None, braking=brake is not None)
         self.flight = f
         if node < 0:
             last.compute_s = time.perf_counter() - t0
             f.reason = f"no usable node near the robot at ({x:.2f}, {y:.2f}) m"
-            return
+            if brake is not None:
+                f.reason = (
+                    f"no way out for the robot stopping at ({x:.2f}, {y:.2f}) m: no usable node "
+                    "nearby is reached along a straight leading away from the safety zone "
+                    "without crossing a blocked cell or another safety zone"
+                )
+            return brake
         graph = with_start(self.world, node)
         cfg, stall = self.scenario.planner, self.scenario.replan.stall_iterations
         rng_warm, rng_cold = self.rng_pair()
@@ -252,7 +274,7 @@ class Replanner:
             last.compute_s = t_update + res.time_s
             last.plan, last.iterations = res, res.best_iteration
             f.reason = f"no path remains to the goal: {res.message}"
-            return
+            return brake
         nodes_xy = graph.problem.node_xy([node]).reshape(-1, 2) if res is None else res.waypoints
         new_ref = self.make_reference(graph, head, nodes_xy, heading)
         polyline = np.vstack([head, nodes_xy])
@@ -272,11 +294,16 @@ class Replanner:
                 f"took {1000 * last.compute_s:.1f} ms, more than replan.latency = "
                 f"{1000 * latency:.0f} ms charged in the simulation"
             )
-        if not clear:
-            self.warnings.append(
-                f"event {last.index}: the link from the robot to the new plan's first node "
-                "crosses a safety zone or a blocked cell"
+        if brake is not None:
+            nx_, ny_ = graph.problem.node_xy(node)
+            last.escape = (
+                f"escape: braked at once to a stop at ({x:.2f}, {y:.2f}) m, then a turn in place "
+                f"and a straight leading away from the change to node ({nx_:g}, {ny_:g}), "
+                "re-planned from there"
             )
+            self.notes.append(f"event {last.index} ({last.event.kind} at t = "
+                              f"{last.event.time:g} s): {last.escape}")  # fmt: skip
+        return brake
 
     def _head(self, join_xy: NDArray[np.float64], heading: float) -> NDArray[np.float64]:
         """The join point, then a straight stub along the robot's heading there: the new plan
@@ -305,7 +332,14 @@ class Replanner:
         for rec in f.records:
             rec.swap_s = t
         if f.new_ref is None:
-            full = self._stop_reference(s_ref, ref, f)
+            last = f.records[-1]
+            what = (f"event {last.index} ({last.event.kind} at t = {last.event.time:g} s): "
+                    f"{f.reason}")  # fmt: skip
+            if f.braking:  # already braking onto the stop point
+                full, self.reason = ref, f"{what}; braked at once: stopped there"
+            else:
+                full, self.reason = stop_reference(self.scenario, f.records, self.block_boxes,
+                                                   what, s_ref, ref)  # fmt: skip
             self.stopped = True
         else:
             full = ref.splice(f.s_join, f.new_ref) if f.s_join > 0.0 else f.new_ref
@@ -316,42 +350,6 @@ class Replanner:
         f.records[-1].remaining_m = full.length - s_ref
         self.swaps.append((t, full.points))
         return Swap(full, part, offset)
-
-    def _stop_reference(self, s_ref: float, ref: Reference, f: _InFlight) -> Reference:
-        """The current reference cut short of the exclusion zone of the events in flight."""
-        sc = self.scenario
-        robot = sc.robot
-        # around a block: the safety radius, and at least the robot's half diagonal
-        margin = max(sc.map.safety_radius, 0.5 * math.hypot(robot.length, robot.width))
-        s, xy = samples(ref, s_ref, STOP_STEP)
-        inside = np.zeros(len(s), bool)
-        for rec in f.records:
-            ev = rec.event
-            if ev.add_threat is not None:
-                d = np.hypot(*(xy - np.asarray(ev.add_threat)).T)
-                inside |= d < sc.map.safety_radius + STOP_STEP
-            elif ev.block is not None:
-                inside |= box_distance(xy, self.block_boxes(ev.block)) < margin + STOP_STEP
-        hit = np.flatnonzero(inside)
-        ctrl = sc.controller
-        brake = ctrl.cruise_speed**2 / (2.0 * ctrl.decel)
-        last = f.records[-1]
-        what = f"event {last.index} ({last.event.kind} at t = {last.event.time:g} s): {f.reason}"
-        if len(hit):
-            s_stop = float(s[hit[0]]) - STOP_STEP
-            self.reason = (
-                f"{what}; stopped {s_stop - s_ref:.2f} m further along the path (from where the "
-                f"re-plan ended), outside the exclusion zone"
-            )
-            if s_stop < s_ref + brake:
-                self.reason = (
-                    f"{what}; the exclusion zone is {s_stop - s_ref:.2f} m ahead, less than the "
-                    f"braking distance {brake:.2f} m: stopping as soon as possible"
-                )
-        else:
-            s_stop = s_ref + brake
-            self.reason = f"{what}; stopping"
-        return ref.head(min(max(s_stop, s_ref + 1e-3), ref.length))
 
     # -- after the run -----------------------------------------------------------------------
 

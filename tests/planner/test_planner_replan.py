@@ -11,6 +11,8 @@ from antpath.planner.replan import (
     add_threats,
     block_cells,
     cells_under,
+    escape_node,
+    link_leaves,
     map_pheromone,
     remove_threats,
     snap_start,
@@ -107,6 +109,32 @@ def test_snap_start_skips_links_through_a_safety_zone() -> None:
     xy = g.problem.node_xy(node)
     assert g.usable[node]
     assert xy[0] <= 6.0  # not through the new threat's zone on the right
+
+
+def test_escape_node_leads_away_from_the_zone_the_robot_is_in() -> None:
+    # a post dropped 0.62 m ahead of a robot at (7.06, 7.06) heading +45 deg: no clear link
+    g = add_threats(build_graph(table1(), 4.0), [(7.5, 7.5)])
+    pose = (7.06, 7.06, np.pi / 4)
+    assert not snap_start(g, pose)[1]
+    # leading away ((b - a) . (post - a) <= 0) and usable: (8, 6) and (6, 8) score
+    # 1.417 + 2 (1 + 0.06) = 3.54 (a tie, the lower row first), (6, 6) 1.499 + 4 = 5.50,
+    # (8, 4) 3.20 + 2.94 = 6.14; (8, 8) is 0.71 m from the post, (10, 6) leads towards it
+    node = escape_node(g, pose)
+    np.testing.assert_allclose(g.problem.node_xy(node), [8.0, 6.0])
+    a = np.array(pose[:2])
+    for b, ok in (((8.0, 6.0), True), ((6.0, 6.0), True), ((10.0, 6.0), False)):
+        assert link_leaves(g, a, np.array(b)) is ok
+    q = a + np.linspace(0.0, 1.0, 50)[:, None] * (g.problem.node_xy(node) - a)
+    assert np.all(np.diff(np.hypot(*(q - (7.5, 7.5)).T)) > 0.0)  # away all along
+
+
+def test_escape_node_none_when_every_way_out_is_blocked() -> None:
+    g = add_threats(build_graph(table1(), 4.0), [(6.6, 0.6)])
+    pose = (6.0, 0.0, 0.0)
+    assert escape_node(g, pose) >= 0  # backwards along y = 0
+    boxed = block_cells(g, (0.5, 0.0, 4.8, 10.0))  # every cell behind the robot
+    assert escape_node(boxed, pose) == -1
+    assert not link_leaves(boxed, np.array(pose[:2]), np.array([4.0, 0.0]))
 
 
 def test_with_start_reroots() -> None:

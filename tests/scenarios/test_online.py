@@ -31,7 +31,7 @@ BASE = textwrap.dedent(
     """
 )
 EVENT_KEYS = ["time_s", "kind", "detected_s", "compute_s", "iterations", "cost", "optimal_cost",
-              "gap", "cold_gap", "extra_distance_m", "min_clearance_m"]  # fmt: skip
+              "gap", "cold_gap", "extra_distance_m", "min_clearance_m", "escape"]  # fmt: skip
 
 
 def _write(tmp_path: Path, extra: str) -> Path:
@@ -141,6 +141,7 @@ def test_new_threat_run_reaches_goal_without_contact(table1_event_run) -> None:
     assert d["tracking"]["contacts"] == 0
     (ev,) = d["events"]
     assert list(ev) == EVENT_KEYS
+    assert ev["escape"] is None and not run.replanner.notes  # the link to the plan was clear
     sc = run.scenario
     # the robot kept the safety radius of the new threat (clearance to the post surface)
     assert ev["min_clearance_m"] >= sc.map.safety_radius - sc.map.threat_radius - 0.05

@@ -1,0 +1,85 @@
+"""A post dropped next to the moving robot: brake at once, leave the safety zone, re-plan.
+
+The robot of ``paper_table1_new_threat`` is at (6.70, 6.70) m, driving the diagonal at
+1 m/s, when the post of the event appears; here it appears at (7.5, 7.5), 1.13 m ahead:
+inside the critical radius ``R`` (eps = 1/d**4 > 1/4 below d = 1.41 m) and, 0.2 s later, inside
+the safety radius (1 m). There used to be no clear link from the robot to any node; the re-plan
+started from the nearest node behind the robot, pure pursuit saw its lookahead point straight
+behind (curvature 0) and drove on into the post: 1 contact, pinned there, exit 5.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+from antpath.scenarios.cli import main
+from antpath.scenarios.loader import DATA_DIR, load_scenario
+
+NEAR = (7.5, 7.5)
+
+
+def _near_scenario(tmp_path: Path) -> Path:
+    text = (DATA_DIR / "paper_table1_new_threat.toml").read_text(encoding="utf-8")
+    assert "add_threat = [20.4, 19.7]" in text
+    p = tmp_path / "near.toml"
+    p.write_text(text.replace("add_threat = [20.4, 19.7]", f"add_threat = {list(NEAR)}"))
+    return p
+
+
+def test_a_post_dropped_next_to_the_robot_is_escaped(tmp_path: Path, capsys) -> None:
+    path = _near_scenario(tmp_path)
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record"])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    notes = [line for line in err.splitlines() if line.startswith("note: ")]
+    assert len(notes) == 1 and "escape: braked at once" in notes[0], err
+    assert "Traceback" not in err and "link from the robot" not in err
+    doc = json.loads((out / "paper_table1_new_threat.json").read_text())
+    tr = doc["tracking"]
+    assert tr["status"] == "reached" and tr["reached_goal"] and tr["contacts"] == 0
+    (ev,) = doc["events"]
+    assert ev["escape"] == notes[0].split(": ", 2)[2]
+    assert "to node (8, 6)" in ev["escape"]  # see test_planner_replan: the way out
+    sc = load_scenario(path)
+    # the robot's front (half its length ahead of the centre) never reached the post
+    assert ev["min_clearance_m"] > 0.5 * sc.robot.length
+    t, x, y = np.loadtxt(out / "paper_table1_new_threat_trajectory.csv", delimiter=",",
+                         skiprows=1, usecols=(0, 1, 2), unpack=True)  # fmt: skip
+    k = int(np.searchsorted(t, sc.events[0].time))
+    d = np.hypot(x - NEAR[0], y - NEAR[1])
+    assert d[k] < math.sqrt(2.0)  # detected inside the critical radius
+    assert d[-1] > 20.0  # ended at the goal, far from the post
+    # braked onto a stop, then left the safety zone (the distance to the post growing) and
+    # kept out of it (within the tracking tolerance of test_online)
+    i = int(np.argmin(d))
+    assert abs(d[i] - sc.map.threat_radius - ev["min_clearance_m"]) < 1e-9
+    j = i + int(np.argmax(d[i:] >= sc.map.safety_radius))
+    assert j > i and np.all(np.diff(d[i : j + 1]) >= -1e-9)
+    assert np.min(d[j:]) >= sc.map.safety_radius - 0.05
+
+
+def test_no_way_out_ends_blocked_exit_3_one_line(tmp_path: Path, capsys) -> None:
+    # driving +x along y = 0; at t = 6 s a post appears ahead-left (0.6, 0.6) m from where
+    # the robot can stop, and every cell behind it is blocked: each node away from the post is
+    # blocked, each other one lies towards it
+    path = tmp_path / "boxed.toml"
+    path.write_text(
+        'name = "boxed"\n[map]\nbounds = [0, 0, 20, 10]\ngrid = 2.0\nthreats = [[15, 8]]\n'
+        "start = [0, 0]\ngoal = [20, 0]\n"
+        "[[events]]\ntime = 6.0\nadd_threat = [6.6, 0.6]\n"
+        "[[events]]\ntime = 6.0\nblock = [0.5, 0.0, 4.8, 10.0]\n"
+    )
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record"])
+    err = capsys.readouterr().err
+    assert code == 3 and "Traceback" not in err
+    blocked = [line for line in err.splitlines() if line.startswith("blocked: ")]
+    assert len(blocked) == 1 and "no way out for the robot stopping at" in blocked[0], err
+    doc = json.loads((out / "boxed.json").read_text())
+    assert doc["tracking"]["status"] == "blocked" and doc["tracking"]["contacts"] == 0
+    assert doc["tracking"]["reason"] == blocked[0].removeprefix("blocked: ")
+    assert all(ev["escape"] is None for ev in doc["events"])
