@@ -87,13 +87,25 @@ class ScenarioError(ValueError):
     value : str, optional
         The key's value as the scenario gives it (TOML text), for a message that names the
         override it conflicts with (:func:`from_override`).
+    against : sequence of (str, str), optional
+        The other keys the value was checked against and their values as the scenario gives
+        them (``("planner.r_critical", "4.0")`` for a start too close to a threat), so that a
+        ``--set`` of ``key`` is said to conflict with the file's values (:func:`from_override`).
     """
 
-    def __init__(self, source: str, key: str, message: str, value: str | None = None) -> None:
+    def __init__(
+        self,
+        source: str,
+        key: str,
+        message: str,
+        value: str | None = None,
+        against: Sequence[tuple[str, str]] = (),
+    ) -> None:
         self.source = source
         self.key = key
         self.message = message
         self.value = value
+        self.against = tuple(against)
         where = f"{source}: {key}" if key else source
         super().__init__(safe_text(f"{where}: {message}"))
 
@@ -124,7 +136,10 @@ def from_override(
     line. When the key at fault is an override's, it is reported as
     ``--set: <key>: <what is allowed>``; when the check is across keys and the message names
     an overridden key, both inputs are named: ``--set: map.threat_radius: conflicts with
-    base.toml: map.safety_radius = 1: must be >= map.threat_radius = 5 m ...``.
+    base.toml: map.safety_radius = 1: must be >= map.threat_radius = 5 m ...``; likewise when
+    the key at fault is an override's and the keys it was checked against (``exc.against``)
+    are the file's: ``--set: map.start: conflicts with base.toml: map.threats[3] = [13, 30],
+    planner.r_critical = 4.0: the start node (12, 30) has heuristic eta ...``.
 
     Parameters
     ----------
@@ -144,8 +159,16 @@ def from_override(
         return exc
     keys = [k for k in (item.split("=", 1)[0].strip() for item in overrides) if k]
     if any(_covers(key, exc.key) for key in keys):
-        return ScenarioError(label, exc.key, exc.message)
-    named = [key for key in dict.fromkeys(keys) if _mentions(exc.message, key)]
+        given = [(k, v) for k, v in exc.against if not any(_covers(o, k) for o in keys)]
+        if not given:
+            return ScenarioError(label, exc.key, exc.message)
+        text = ", ".join(f"{k} = {v}" for k, v in given)
+        return ScenarioError(label, exc.key, f"conflicts with {exc.source}: {text}: {exc.message}")
+    named = [
+        key
+        for key in dict.fromkeys(keys)
+        if _mentions(exc.message, key) or any(_covers(key, k) for k, _ in exc.against)
+    ]
     if not named:
         return exc
     given = f" = {exc.value}" if exc.value is not None else ""

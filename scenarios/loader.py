@@ -159,6 +159,19 @@ def _file_value(data: dict[str, Any], key: str) -> str | None:
     return None
 
 
+def file_value(scenario: Scenario, key: str) -> str | None:
+    """The value of the dotted ``key`` as the scenario's file writes it (its default, marked
+    so, when the file has none), for an error found after loading; the scenario's own value
+    when the file cannot be read again or lacks the key."""
+    try:
+        text = Path(scenario.source).read_text(encoding="utf-8")
+        data = tomllib.loads(text.removeprefix("\ufeff"))
+    except (OSError, ValueError):
+        data = {}
+    value = _file_value(data, key) if data else None
+    return value if value is not None else _value_at(scenario, key)
+
+
 def resolve(name_or_path: str | Path) -> Path:
     """Find a scenario file by path, or by the name of a bundled scenario.
 

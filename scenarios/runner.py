@@ -14,20 +14,18 @@ from typing import Any
 
 import numpy as np
 from antpath.planner import (
-    ConfigError,
     Graph,
     PlanResult,
     Reference,
     Smoothed,
     SmoothingConfig,
-    build_graph,
     smooth,
 )
 from antpath.planner.reference import wrap
 from antpath.scenarios.budget import MAX_SNAPSHOTS, check_budget
-from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.events import EventConfig
 from antpath.scenarios.loader import Scenario
+from antpath.scenarios.scenario_graph import build_scenario_graph
 from numpy.typing import NDArray
 
 from antpath import planner
@@ -61,42 +59,6 @@ def replan_rngs(seed: int) -> Callable[[], tuple[np.random.Generator, np.random.
 def snapshot_interval(iterations: int, most: int = MAX_SNAPSHOTS) -> int:
     """Every how many iterations to keep a pheromone snapshot so at most ``most`` are kept."""
     return max(1, -(-iterations // most))
-
-
-def _check_threats_off_ends(scenario: Scenario, problem: planner.Problem) -> None:
-    """Refuse a threat exactly on the start or goal node (every edge from it is unusable).
-
-    With ``safety_radius > 0`` the graph already refuses such a node; with 0 the node stays
-    usable but no path can leave it, which would read as "no path" instead of naming the
-    threat.
-    """
-    if not len(problem.threats):
-        return
-    for name, point in (("start", problem.start), ("goal", problem.goal)):
-        x, y = problem.node_xy(problem.node_of(point))
-        d = np.hypot(problem.threats[:, 0] - x, problem.threats[:, 1] - y)
-        i = int(np.argmin(d))
-        if d[i] <= 1e-9 * problem.grid:
-            raise ScenarioError(
-                str(scenario.source),
-                f"map.threats[{i}]",
-                f"threat {i + 1} at ({problem.threats[i, 0]:g}, {problem.threats[i, 1]:g}) lies "
-                f"on the {name} node ({x:g}, {y:g}); move the threat or map.{name}",
-            )
-
-
-def build_scenario_graph(scenario: Scenario) -> Graph:
-    """The planning graph of a scenario, with graph errors named by file and key.
-
-    The budget (:func:`~antpath.scenarios.budget.check_budget`) is checked first.
-    """
-    check_budget(scenario)
-    problem = scenario.problem()
-    _check_threats_off_ends(scenario, problem)
-    try:
-        return build_graph(problem, scenario.planner.r_critical)
-    except ConfigError as exc:
-        raise ScenarioError(str(scenario.source), exc.field, exc.message) from None
 
 
 def load_kernels(scenario: Scenario) -> float:

@@ -111,12 +111,41 @@ def test_run_names_set_in_a_child_process(tmp_path: Path) -> None:
             "--set: map.bounds: conflicts with {path}: map.grid = 2.0: G = 2 m does not divide "
             "map.bounds",
         ),
-        (  # checked when the graph is built, after loading
+        (  # checked when the graph is built, after loading: the file's start quoted
             "map.safety_radius=13",
-            "--set: map.safety_radius: conflicts with {path}: map.start: the start node (0, 0)",
+            "--set: map.safety_radius: conflicts with {path}: map.start = [0, 0]: the start node "
+            "(0, 0) is 12.7 m from threat 1 at (9, 9), inside map.safety_radius = 13 m",
+        ),
+        (  # the start from --set, within R of the file's threat (eta = 1 / eps < R)
+            "map.start=[10, 10]",
+            "--set: map.start: conflicts with {path}: map.threats[0] = [9, 9], "
+            "planner.r_critical = 4.0 (the default): the start node (10, 10) has heuristic eta "
+            "= 3.99 < planner.r_critical = 4 (nearest is threat 1 at (9, 9), 1.41 m away)",
+        ),
+        (  # the file's start, on a threat from --set
+            "map.threats=[[0, 0]]",
+            "--set: map.threats[0]: conflicts with {path}: map.start = [0, 0]: threat 1 at (0, 0) "
+            "lies on the start node (0, 0)",
+        ),
+        (  # the file's start, within the R given by --set
+            "planner.r_critical=1e9",
+            "--set: planner.r_critical: conflicts with {path}: map.start = [0, 0]: the start node "
+            "(0, 0) has heuristic eta",
+        ),
+        (  # the start from --set on the file's goal node
+            "map.start=[20, 20]",
+            "--set: map.start: conflicts with {path}: map.goal = [20, 20]: start and goal snap",
         ),
     ],
-    ids=["threat-radius", "bounds", "safety-radius"],
+    ids=[
+        "threat-radius",
+        "bounds",
+        "safety-radius",
+        "start-in-R",
+        "threat-on-start",
+        "R-at-start",
+        "start-on-goal",
+    ],
 )
 def test_a_set_value_that_conflicts_with_the_file_names_both(
     tmp_path: Path, capsys, item: str, line: str
@@ -126,6 +155,26 @@ def test_a_set_value_that_conflicts_with_the_file_names_both(
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "Traceback" not in err
     assert err.startswith("antpath: error: " + line.format(path=path)), err
+
+
+def test_an_unusable_start_names_its_source(tmp_path: Path, capsys) -> None:
+    # the start in the file: the file is named, whatever else --set changes
+    path = scenario_file(tmp_path, BASE.replace("start = [0, 0]", "start = [10, 10]"))
+    for extra in ([], ["--set", "map.goal=[18, 18]"]):
+        assert main(["plan", str(path), *extra]) == 2
+        err = capsys.readouterr().err.strip()
+        assert err == (
+            f"antpath: error: {path}: map.start: the start node (10, 10) has heuristic eta = "
+            "3.99 < planner.r_critical = 4 (nearest is threat 1 at (9, 9), 1.41 m away)"
+        )
+    # both inputs from --set: --set alone is named
+    path = scenario_file(tmp_path)
+    items = ["--set", "map.start=[10, 10]", "--set", "map.threats=[[9.2, 9.2]]",
+             "--set", "planner.r_critical=4"]  # fmt: skip
+    assert main(["plan", str(path), *items]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("antpath: error: --set: map.start: the start node (10, 10)"), err
+    assert str(path) not in err
 
 
 def test_a_conflict_with_a_default_says_it_is_the_default(tmp_path: Path) -> None:
