@@ -311,7 +311,7 @@ def drive(
             s.energy,
             s_off + cmd_s,
         )
-        if pp.done:
+        if pp.done and not (supervisor is not None and supervisor.holding):
             if goal_k < 0:
                 goal_k = k
             stopped = abs(s.v) < STOPPED_SPEED and abs(s.omega) < STOPPED_SPEED

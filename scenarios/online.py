@@ -52,7 +52,7 @@ from antpath.planner.warmup import warm_up_replan
 from antpath.scenarios.event_record import EventRecord, fill_outcomes
 from antpath.scenarios.events import EventConfig, detection_distance
 from antpath.scenarios.loader import Scenario
-from antpath.scenarios.safe_stop import brake_reference, stop_reference
+from antpath.scenarios.safe_stop import Pinned, brake_reference, stop_reference, unpin
 from antpath.scenarios.supervisor import Swap
 from numpy.typing import NDArray
 
@@ -73,6 +73,7 @@ class _InFlight:
     reason: str = ""  # why there is no path
     new_ref: Reference | None = None  # None: no path (safe stop)
     braking: bool = False  # the robot was sent to a stop at the join point at detection
+    graph: Graph | None = None  # the graph the new plan was made on
 
 
 def apply_event(graph: Graph, scenario: Scenario, ev: EventConfig) -> Graph:
@@ -147,6 +148,7 @@ class Replanner:
         self.swaps: list[tuple[float, NDArray[np.float64]]] = []  # (time, new full reference)
         self.warnings: list[str] = []
         self.notes: list[str] = []  # escapes taken (one line each)
+        self.pinned: Pinned | None = None  # an escape driven, watched until the robot is off
         warm_up_replan()  # so that the first re-plan's compute time is not kernel loading
 
     # -- the closed loop's hooks -------------------------------------------------------------
@@ -155,6 +157,11 @@ class Replanner:
     def stopped_short(self) -> bool:
         """True once the robot was sent to a safe stop (no path)."""
         return self.stopped
+
+    @property
+    def holding(self) -> bool:
+        """True while the robot brakes onto the stop an escape in flight starts from."""
+        return self.flight is not None and self.flight.braking
 
     def grid_plan(self) -> NDArray[np.float64]:
         """The grid plans followed, joined at each re-plan's join point (m)."""
@@ -187,6 +194,17 @@ class Replanner:
                 self.detected.add(i)
                 self.records[i].detected_s = t
                 self.queue.append(self.records[i])
+        if self.pinned is not None and self.flight is None:
+            dt = 1.0 / self.scenario.controller.control_rate
+            swap, done = unpin(self.pinned, self.world, pose, v, dt, s_ref, ref,
+                               self.make_reference)  # fmt: skip
+            self.pinned = None if done else self.pinned
+            if swap is not None:
+                self.swaps.append((t, swap.full.points))
+                self.notes.append(f"t = {t:.2f} s: the robot came to rest at ({pose[0]:.2f}, "
+                                  f"{pose[1]:.2f}) m, off the escape's start (it could not stop "
+                                  "there): escaping from where it stands")  # fmt: skip
+                return swap
         brake = None
         if self.flight is None and self.queue and not self.stopped:
             brake = self._start(t, v, s_ref, ref)
@@ -221,6 +239,7 @@ class Replanner:
         """Plan for the queued events now; the result takes over after the latency. Returns
         the swap to a stop when the robot escapes (module docstring, 6.)."""
         records, self.queue = self.queue, []
+        self.pinned = None  # the new plan supersedes an escape being driven
         latency = self.scenario.replan.latency
         t0 = time.perf_counter()
         for rec in records:
@@ -232,7 +251,7 @@ class Replanner:
         node, clear = snap_start(self.world, (head[-1, 0], head[-1, 1], heading))
         brake = None
         if not clear:  # inside a safety zone, or boxed in: stop now, then a way out
-            stop = brake_reference(self.scenario, ref, s_ref, v)
+            stop = brake_reference(self.scenario, ref, s_ref, v, self.world.problem.threats)
             brake = Swap(stop, *tail(stop, s_ref))
             self.swaps.append((t, stop.points))
             s_join = stop.length
@@ -280,7 +299,7 @@ class Replanner:
         polyline = np.vstack([head, nodes_xy])
         last.smooth_s = time.perf_counter() - t1
         last.compute_s = t_update + (0.0 if res is None else res.time_s) + last.smooth_s
-        f.nodes_xy, f.new_ref = polyline, new_ref
+        f.nodes_xy, f.new_ref, f.graph = polyline, new_ref, graph
         if res is not None:
             cold = plan(graph.problem, cfg, rng_cold, graph=graph, stall=stall)
             last.plan, last.iterations, last.plan_graph = res, res.best_iteration, graph
@@ -346,6 +365,8 @@ class Replanner:
             d = point_segment_distance(f.join_xy, self.grid[:-1], self.grid[1:])
             i = int(np.argmin(d)) if len(d) else 0
             self.grid = np.vstack([self.grid[: i + 1], f.nodes_xy])
+            if f.braking and f.graph is not None:
+                self.pinned = Pinned(f.s_join, f.join_xy, f.graph, f.nodes_xy[1:])
         part, offset = tail(full, s_ref)
         f.records[-1].remaining_m = full.length - s_ref
         self.swaps.append((t, full.points))

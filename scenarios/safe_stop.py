@@ -6,24 +6,35 @@
 * :func:`brake_reference`: a change puts the robot inside a safety zone (a post dropped next
   to it): a stop needs no plan, so the reference is cut at once where the robot can stop,
   ``v**2 / (2 decel)`` ahead, and the way out (:func:`planner.replan.escape_node`) is planned
-  from there while the robot brakes.
+  from there while the robot brakes;
+* :func:`unpin`: should the robot stop short of that stop point (against the post: it was too
+  close to stop in time), the escape starts again where the robot stands.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 
 import numpy as np
-from antpath.planner import Reference
+from antpath.planner import Graph, Reference
+from antpath.planner.replan import link_leaves
 from antpath.scenarios.event_record import EventRecord, box_distance
 from antpath.scenarios.loader import Scenario
+from antpath.scenarios.supervisor import Swap
 from numpy.typing import NDArray
 
 #: Spacing (m) of the samples along a reference when looking for the exclusion zone.
 STOP_STEP = 0.05
 #: Shortest reference kept ahead of the robot by a cut (m).
 MIN_AHEAD = 1e-3
+#: A robot slower than STALL_SPEED (m/s) for STALL_TIME (s), more than STALL_DISTANCE (m) short
+#: of an escape's start, stopped against something (:func:`unpin`); once LEFT_DISTANCE (m) from
+#: the start it is on its way.
+STALL_SPEED, STALL_TIME, STALL_DISTANCE, LEFT_DISTANCE = 0.01, 0.25, 0.01, 0.5
+#: Gap (m) kept between the robot's footprint (turning in place) and a post at a stop point.
+CONTACT_MARGIN = 0.02
 
 
 def samples(ref: Reference, s0: float, step: float) -> tuple[NDArray[np.float64], NDArray]:
@@ -33,12 +44,27 @@ def samples(ref: Reference, s0: float, step: float) -> tuple[NDArray[np.float64]
     return s, np.column_stack([np.interp(s, ref.s, ref.x), np.interp(s, ref.s, ref.y)])
 
 
-def brake_reference(scenario: Scenario, ref: Reference, s_ref: float, v: float) -> Reference:
+def brake_reference(
+    scenario: Scenario, ref: Reference, s_ref: float, v: float, posts: NDArray[np.float64]
+) -> Reference:
     """``ref`` cut where the robot, at arc length ``s_ref`` (m) and speed ``v`` (m/s), stops
     braking at ``controller.decel``: ``v**2 / (2 decel)`` ahead (at least :data:`MIN_AHEAD`,
-    at most the end of ``ref``)."""
+    at most the end of ``ref``), and not beyond where it could no longer turn in place clear
+    of one of ``posts`` (K, 2), m (centre within ``threat_radius`` + half its diagonal +
+    :data:`CONTACT_MARGIN`): closer, the controller brakes harder than ``decel``, and a stop
+    point the robot cannot reach would leave it pushing against the post."""
     ahead = max(v, 0.0) ** 2 / (2.0 * scenario.controller.decel)
-    return ref.head(min(s_ref + max(ahead, MIN_AHEAD), ref.length))
+    s_stop = min(s_ref + max(ahead, MIN_AHEAD), ref.length)
+    if len(posts):
+        s, xy = samples(ref, s_ref, 0.1 * STOP_STEP)
+        robot = scenario.robot
+        reach = scenario.map.threat_radius + 0.5 * math.hypot(robot.length, robot.width)
+        reach += CONTACT_MARGIN
+        d = np.min(np.hypot(*(xy[:, None, :] - posts[None, :, :]).transpose(2, 0, 1)), axis=1)
+        hit = np.flatnonzero((d < reach) & (s <= s_stop))
+        if len(hit):
+            s_stop = min(max(float(s[hit[0]]) - 0.1 * STOP_STEP, s_ref + MIN_AHEAD), ref.length)
+    return ref.head(s_stop)
 
 
 def stop_reference(
@@ -97,3 +123,57 @@ def stop_reference(
         s_stop = s_ref + brake
         reason = f"{what}; stopping"
     return ref.head(min(max(s_stop, s_ref + MIN_AHEAD), ref.length)), reason
+
+
+@dataclass
+class Pinned:
+    """An escape being driven (:mod:`scenarios.online`): where it starts and how it goes on,
+    to start it again where the robot is should the robot stop short of its start."""
+
+    s_join: float  # arc length of the escape's start (the stop point) on the full reference
+    join_xy: NDArray[np.float64]
+    graph: Graph  # the graph the plan from the escape node was made on
+    nodes_xy: NDArray[np.float64]  # the escape node, then the plan from it, m
+    stalled_s: float = 0.0  # how long the robot has stood short of the start, s
+
+
+def unpin(
+    pinned: Pinned,
+    world: Graph,
+    pose: tuple[float, float, float],
+    v: float,
+    dt: float,
+    s_ref: float,
+    ref: Reference,
+    make_reference: Callable[[Graph, NDArray, NDArray, float], Reference],
+) -> tuple[Swap | None, bool]:
+    """The escape started again where the robot stands, when it stopped short of the
+    escape's start (braking harder than it can, into a post): after :data:`STALL_TIME` s below
+    :data:`STALL_SPEED` more than :data:`STALL_DISTANCE` from the start, a reference from the
+    robot's pose (a turn in place, the straight to the escape node, the plan) is swapped in.
+
+    Returns
+    -------
+    swap : Swap or None
+    done : bool
+        True when ``pinned`` needs no more watching (the robot got on, or it was unpinned).
+    """
+    here = np.array(pose[:2])
+    away = float(np.hypot(*(here - pinned.join_xy)))
+    if away <= STALL_DISTANCE or abs(v) >= STALL_SPEED:
+        pinned.stalled_s = 0.0
+        return None, away > LEFT_DISTANCE
+    pinned.stalled_s += dt
+    if pinned.stalled_s < STALL_TIME:
+        return None, False
+    if not link_leaves(world, here, pinned.nodes_xy[0]):
+        return None, True
+    new = make_reference(pinned.graph, here[None, :], pinned.nodes_xy, pose[2])
+    x0, y0, _, _ = ref.pose_at(s_ref)
+    gap = float(np.hypot(here[0] - x0, here[1] - y0))
+    if gap > 1e-6:  # off the reference (past its stop point, or beside it): a bridge to here
+        new_full = Reference.from_polyline([[x0, y0], here]).splice(gap, new, heading_tol=math.pi)
+    else:
+        gap, new_full = 0.0, new
+    full = ref.splice(s_ref, new_full, heading_tol=math.pi) if s_ref > 0.0 else new_full
+    return Swap(full, new, s_ref + gap), True

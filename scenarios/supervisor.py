@@ -39,5 +39,10 @@ class Supervisor(Protocol):
     def stopped_short(self) -> bool:
         """True when the last reference ends at a safe stop, not at the goal."""
 
+    @property
+    def holding(self) -> bool:
+        """True while the reference ends at a stop from which a plan in flight goes on (an
+        escape): reaching its end is not the end of the run."""
+
     def grid_plan(self) -> NDArray[np.float64]:
         """The grid plans actually followed, joined (for ``plan_deviation_max_m``)."""

@@ -21,11 +21,11 @@ from antpath.scenarios.loader import DATA_DIR, load_scenario
 NEAR = (7.5, 7.5)
 
 
-def _near_scenario(tmp_path: Path) -> Path:
+def _near_scenario(tmp_path: Path, post: tuple[float, float] = NEAR) -> Path:
     text = (DATA_DIR / "paper_table1_new_threat.toml").read_text(encoding="utf-8")
     assert "add_threat = [20.4, 19.7]" in text
     p = tmp_path / "near.toml"
-    p.write_text(text.replace("add_threat = [20.4, 19.7]", f"add_threat = {list(NEAR)}"))
+    p.write_text(text.replace("add_threat = [20.4, 19.7]", f"add_threat = {list(post)}"))
     return p
 
 
@@ -60,6 +60,31 @@ def test_a_post_dropped_next_to_the_robot_is_escaped(tmp_path: Path, capsys) -> 
     j = i + int(np.argmax(d[i:] >= sc.map.safety_radius))
     assert j > i and np.all(np.diff(d[i : j + 1]) >= -1e-9)
     assert np.min(d[j:]) >= sc.map.safety_radius - 0.05
+
+
+def test_a_robot_too_close_to_stop_is_not_left_pinned(tmp_path: Path, capsys) -> None:
+    # the post at (7.1, 7.3) is 0.72 m from the robot's centre (0.42 m from its surface) at
+    # 1 m/s: braking at 1 m/s**2 needs 0.5 m, so the robot touches it; it used to stay
+    # pressed against the post short of a stop point it could not reach (exit 5)
+    post = (7.1, 7.3)
+    path = _near_scenario(tmp_path, post)
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record"])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    notes = [line for line in err.splitlines() if line.startswith("note: ")]
+    assert len(notes) == 2 and "escaping from where it stands" in notes[1], err
+    doc = json.loads((out / "paper_table1_new_threat.json").read_text())
+    assert doc["tracking"]["status"] == "reached" and doc["tracking"]["contacts"] >= 1
+    t, x, y = np.loadtxt(out / "paper_table1_new_threat_trajectory.csv", delimiter=",",
+                         skiprows=1, usecols=(0, 1, 2), unpack=True)  # fmt: skip
+    d = np.hypot(x - post[0], y - post[1])
+    sc = load_scenario(path)
+    # out of the safety radius within 6 s of the drop, never back in it, ended at the goal
+    i = int(np.argmin(d))
+    j = i + int(np.argmax(d[i:] >= sc.map.safety_radius))
+    assert j > i and t[j] < sc.events[0].time + 6.0, t[j]
+    assert np.min(d[j:]) >= sc.map.safety_radius - 0.05 and d[-1] > 20.0
 
 
 def test_no_way_out_ends_blocked_exit_3_one_line(tmp_path: Path, capsys) -> None:
