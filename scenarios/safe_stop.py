@@ -5,8 +5,9 @@
   robot's half diagonal) and the controller brakes onto its end.
 * :func:`brake_reference`: a change puts the robot inside a safety zone (a post dropped next
   to it): a stop needs no plan, so the reference is cut at once where the robot can stop,
-  ``v**2 / (2 decel)`` ahead, and the way out (:func:`planner.replan.escape_node`) is planned
-  from there while the robot brakes;
+  ``v**2 / (2 decel)`` ahead (nearer when a post would leave no room to turn in place there),
+  and the way out (:func:`planner.replan.escape_node`) is planned from there while the robot
+  brakes;
 * :func:`unpin`: should the robot stop short of that stop point (against the post: it was too
   close to stop in time), the escape starts again where the robot stands.
 """
