@@ -132,7 +132,7 @@ def run(queries: list[Query], cfg: PlannerConfig, seeds: int, bar: Progress) -> 
             g = dataclasses.replace(q.graph)  # new object: nothing cached from earlier plans
             r = plan(g.problem, cfg, np.random.default_rng(s), graph=g)
             gap = r.gap if r.solved else np.inf
-            rows.append({"q": q, "seed": s, "gap": gap, "time": r.time_s})
+            rows.append({"q": q, "seed": s, "gap": gap, "time": r.time_s, "arr": r.arrival_rate})
         bar(qi + 1, len(queries))
     bar.close()
     return rows
@@ -140,14 +140,15 @@ def run(queries: list[Query], cfg: PlannerConfig, seeds: int, bar: Progress) -> 
 
 def summary(rows: list[dict]) -> str:
     if not rows:
-        return "- | - | - | - | -"
+        return "- | - | - | - | - | -"
     gaps = 100 * np.array([r["gap"] for r in rows])
     t = 1e3 * np.median([r["time"] for r in rows])
     te = 1e3 * np.median([r["q"].exact_s for r in rows])
     n_q = len({id(r["q"]) for r in rows})
+    arr = 100 * np.mean([r["arr"] for r in rows])
     return (
         f"{n_q} x {len(rows) // max(n_q, 1)} | {np.median(gaps):.2f} % | "
-        f"{np.percentile(gaps, 90):.2f} % | {gaps.max():.2f} % | {t:.0f} / {te:.1f}"
+        f"{np.percentile(gaps, 90):.2f} % | {gaps.max():.2f} % | {t:.0f} / {te:.1f} | {arr:.0f} %"
     )
 
 
@@ -184,10 +185,11 @@ def main() -> None:
     print(
         f"\nmaps from {args.maps}; budget {configs[0][1].ants} ants x "
         f"{configs[0][1].iterations} iterations; {args.seeds} seeds per query; "
-        "cells: queries x seeds | median | 90th pct | worst gap | ms colony / exact\n"
+        "cells: queries x seeds | median | 90th pct | worst gap | ms colony / exact | "
+        "mean arrival (share of ants that reach the goal)\n"
     )
-    print("| map | condition | split | planner | runs | median | 90th pct | worst | ms |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| map | condition | split | planner | runs | median | 90th pct | worst | ms | arrival |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for path in maps:
         for cond in args.conditions.split(","):
             queries = long_queries(path, cond, args.quick)
