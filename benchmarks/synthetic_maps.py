@@ -1,7 +1,7 @@
 """Seeded maze and room maps in the Moving AI format, for held-out tests of the planner.
 
-Run ``python benchmarks/synthetic_maps.py OUT_DIR [--seed N]``: writes the standard set
-(:data:`STANDARD`) into ``OUT_DIR`` as ``.map`` files.
+Run ``python benchmarks/synthetic_maps.py OUT_DIR [--seed N] [--large]``: writes the standard
+set (:data:`STANDARD`; ``--large``: :data:`LARGE`) into ``OUT_DIR`` as ``.map`` files.
 
 Two structures like the public Moving AI sets (N. Sturtevant, "Benchmarks for Grid-Based
 Pathfinding", IEEE TCIAIG 4(2), 2012) that the ``aco-gf`` defaults were never tuned on:
@@ -12,6 +12,9 @@ Pathfinding", IEEE TCIAIG 4(2), 2012) that the ``aco-gf`` defaults were never tu
 * **rooms** (:func:`rooms`): a grid of square rooms with a pitch of ``s`` cells (``s - 1``
   free cells and one wall cell), each wall between two neighbouring rooms pierced by one or
   two door gaps at random places. Named ``room<size>-<s>-<seed>.map``.
+* **braided mazes**: the same mazes with a share :data:`BRAID` of the inner walls left
+  standing removed, so that routes compete (a perfect maze has one simple route between
+  two cells, so only arrival and time are tested there). Named ``braid<size>-<w>-<seed>.map``.
 
 Both are deterministic for a seed (a :class:`numpy.random.Generator` from it, no global RNG)
 and every free cell is 4-connected to every other. In the returned masks row 0 is the first
@@ -26,7 +29,8 @@ from pathlib import Path
 import numpy as np
 
 #: The standard set written by :func:`main`: (kind, size in cells, width or pitch in cells).
-#: Mazes of corridor width 1, 2 and 4 and rooms of pitch 8 and 16, at 64 x 64 and 128 x 128.
+#: Mazes of corridor width 1, 2 and 4 and rooms of pitch 8 and 16, at 64 x 64 and 128 x 128,
+#: and braided mazes.
 STANDARD: tuple[tuple[str, int, int], ...] = (
     ("maze", 64, 1),
     ("maze", 64, 2),
@@ -37,16 +41,26 @@ STANDARD: tuple[tuple[str, int, int], ...] = (
     ("room", 64, 8),
     ("room", 128, 8),
     ("room", 128, 16),
+    ("braid", 64, 1),
+    ("braid", 64, 2),
+    ("braid", 64, 4),
+    ("braid", 128, 2),
 )
+#: The larger set of ``--large``: mazes of the size of Moving AI's ``maze512-*`` maps.
+LARGE: tuple[tuple[str, int, int], ...] = (("maze", 256, 1), ("maze", 512, 1), ("maze", 512, 4))
+#: Share of the inner walls a ``braid`` map removes from its perfect maze.
+BRAID = 0.1
 
 
-def maze(size: int, width: int, seed: int) -> np.ndarray:
+def maze(size: int, width: int, seed: int, braid: float = 0.0) -> np.ndarray:
     """A perfect maze by the recursive backtracker (randomised depth-first search).
 
     The maze has ``n = (size - 1) // (width + 1)`` cells per side, each ``width x width`` free
     grid cells, separated by walls one grid cell wide; the outer border is wall. Grid rows and
     columns beyond ``n * (width + 1) + 1`` (when ``size - 1`` is not a multiple of the pitch)
-    stay blocked.
+    stay blocked. With ``braid > 0`` each wall between two neighbouring maze cells that the
+    search left standing is then removed with that probability: the maze gets loops, so
+    routes compete (a "braided" maze; ``braid = 0`` keeps it perfect).
 
     Parameters
     ----------
@@ -56,6 +70,8 @@ def maze(size: int, width: int, seed: int) -> np.ndarray:
         Corridor width, in grid cells (>= 1).
     seed : int
         Seed of the generator; the same seed gives the same maze.
+    braid : float
+        Probability in ``[0, 1]`` of removing each remaining inner wall (0: a perfect maze).
 
     Returns
     -------
@@ -65,10 +81,13 @@ def maze(size: int, width: int, seed: int) -> np.ndarray:
     Raises
     ------
     ValueError
-        If ``width < 1`` or the map holds fewer than one maze cell per side.
+        If ``width < 1``, ``braid`` is outside ``[0, 1]`` or the map holds fewer than one
+        maze cell per side.
     """
     if width < 1:
         raise ValueError(f"maze: width must be >= 1 cell, got {width}")
+    if not 0.0 <= braid <= 1.0:
+        raise ValueError(f"maze: braid must be in [0, 1], got {braid}")
     pitch = width + 1
     n = (size - 1) // pitch
     if n < 1:
@@ -100,6 +119,16 @@ def maze(size: int, width: int, seed: int) -> np.ndarray:
         # the two cells and the wall between them: a (2w + 1) x w or w x (2w + 1) box
         open_box(r0, c0, width + (a != i) * pitch, width + (b != j) * pitch)
         stack.append((a, b))
+    if braid > 0.0:
+        for i in range(n):
+            for j in range(n):
+                r0, c0 = 1 + i * pitch, 1 + j * pitch
+                for wall in (
+                    blocked[r0 + width, c0 : c0 + width] if i + 1 < n else None,
+                    blocked[r0 : r0 + width, c0 + width] if j + 1 < n else None,
+                ):
+                    if wall is not None and wall.all() and rng.random() < braid:
+                        wall[:] = False  # a view: opens the wall in ``blocked``
     return blocked
 
 
@@ -188,16 +217,20 @@ def map_name(kind: str, size: int, param: int, seed: int) -> str:
 
 
 def generate(kind: str, size: int, param: int, seed: int) -> np.ndarray:
-    """The map of ``kind`` (``"maze"``: ``param`` is the width; ``"room"``: the pitch)."""
+    """The map of ``kind``: ``"maze"`` or ``"braid"`` (``param``: width), ``"room"`` (pitch)."""
     if kind == "maze":
         return maze(size, param, seed)
+    if kind == "braid":
+        return maze(size, param, seed, braid=BRAID)
     if kind == "room":
         return rooms(size, param, seed)
-    raise ValueError(f"kind must be 'maze' or 'room', got {kind!r}")
+    raise ValueError(f"kind must be 'maze', 'braid' or 'room', got {kind!r}")
 
 
-def write_set(out: Path, seed: int = 0) -> list[Path]:
-    """Write the :data:`STANDARD` maps for ``seed`` into ``out`` (created if missing).
+def write_set(
+    out: Path, seed: int = 0, spec: tuple[tuple[str, int, int], ...] = STANDARD
+) -> list[Path]:
+    """Write the maps of ``spec`` for ``seed`` into ``out`` (created if missing).
 
     Parameters
     ----------
@@ -205,15 +238,17 @@ def write_set(out: Path, seed: int = 0) -> list[Path]:
         Target folder.
     seed : int
         Seed of every map (the name carries it).
+    spec : tuple of (str, int, int)
+        ``(kind, size, width or pitch)`` per map: :data:`STANDARD` or :data:`LARGE`.
 
     Returns
     -------
     list of pathlib.Path
-        The files written, in the order of :data:`STANDARD`.
+        The files written, in the order of ``spec``.
     """
     out.mkdir(parents=True, exist_ok=True)
     paths = []
-    for kind, size, param in STANDARD:
+    for kind, size, param in spec:
         path = out / map_name(kind, size, param, seed)
         path.write_text(to_movingai(generate(kind, size, param, seed)))
         paths.append(path)
@@ -221,14 +256,15 @@ def write_set(out: Path, seed: int = 0) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> None:
-    """Command line: ``synthetic_maps.py OUT_DIR [--seed N]``."""
+    """Command line: ``synthetic_maps.py OUT_DIR [--seed N] [--large]``."""
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("out", type=Path, help="folder to write the .map files into")
     ap.add_argument("--seed", type=int, default=0, help="seed of every map (default 0)")
+    ap.add_argument("--large", action="store_true", help="the 256 and 512 mazes instead")
     args = ap.parse_args(argv)
     if args.seed < 0:
         ap.error("--seed must be >= 0")
-    for path in write_set(args.out, args.seed):
+    for path in write_set(args.out, args.seed, LARGE if args.large else STANDARD):
         print(path)
 
 
