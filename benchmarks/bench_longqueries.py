@@ -19,7 +19,8 @@ every query of the other maps and every ``--maps`` folder were never used while 
 Budget: the ``PlannerConfig`` defaults (12 ants x 145 iterations, no node limit), ``>= 3``
 seeds per query. Each plan gets a freshly built graph object, so its time includes the
 per-graph set-up (guidance field, weight tables). Gap = cost / exact optimum - 1; times are
-medians, the colony's beside the exact solver's on the same graph. ``--compare`` adds the
+medians, the colony's beside the exact solver's on the same graph; arrival is the mean share of
+ants that reach the goal. ``--compare`` adds the
 previous defaults (straight-line ``progress`` guidance, gamma 6, explorer gamma 2) as "before".
 """
 

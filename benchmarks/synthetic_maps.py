@@ -29,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 #: The standard set written by :func:`main`: (kind, size in cells, width or pitch in cells).
-#: Mazes of corridor width 1, 2 and 4 and rooms of pitch 8 and 16, at 64 x 64 and 128 x 128,
+#: Mazes of corridor width 1, 2, 4 and 8 and rooms of pitch 8 and 16, at 64 x 64 and 128 x 128,
 #: and braided mazes.
 STANDARD: tuple[tuple[str, int, int], ...] = (
     ("maze", 64, 1),
@@ -38,6 +38,8 @@ STANDARD: tuple[tuple[str, int, int], ...] = (
     ("maze", 128, 1),
     ("maze", 128, 2),
     ("maze", 128, 4),
+    ("maze", 64, 8),
+    ("maze", 128, 8),
     ("room", 64, 8),
     ("room", 128, 8),
     ("room", 128, 16),
@@ -45,6 +47,7 @@ STANDARD: tuple[tuple[str, int, int], ...] = (
     ("braid", 64, 2),
     ("braid", 64, 4),
     ("braid", 128, 2),
+    ("braid", 128, 8),
 )
 #: The larger set of ``--large``: mazes of the size of Moving AI's ``maze512-*`` maps.
 LARGE: tuple[tuple[str, int, int], ...] = (("maze", 256, 1), ("maze", 512, 1), ("maze", 512, 4))
