@@ -41,6 +41,7 @@ from antpath.planner.config import PlannerConfig
 from antpath.planner.graph import Graph
 from antpath.planner.grid_steps import edge_bits
 from antpath.planner.guidance import goal_distance, per_graph
+from antpath.planner.polish import final_pass
 from antpath.planner.result import History, Pheromone, PheromoneSnapshots
 from antpath.planner.warm_start import final_pheromone, initial_state, stalled
 from numpy.typing import NDArray
@@ -314,6 +315,8 @@ def run_colony(
     emask = per_graph(graph, "emask", lambda: edge_mask(graph))
     cost = np.ascontiguousarray(graph.cost)
     length = np.ascontiguousarray(graph.length)
+    lb = (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-12)
+    ws = (lab, lcount, dist, par, pdk, seg, hk, hv, stats)
     done = 0
     kernel_s = 0.0
     while done < iters:
@@ -366,8 +369,8 @@ def run_colony(
             touched,
             rules.window,
             seen,
-            (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-12),
-            (lab, lcount, dist, par, pdk, seg, hk, hv, stats),
+            lb,
+            ws,
             rpath,
             rdir,
             imp_log,
@@ -389,6 +392,20 @@ def run_colony(
             snaps.append(_snapshot(graph, tau, dep, fstate))
         if progress is not None:
             progress(done, iters)
+    improvements = [
+        (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
+    ]
+    if rules.window > 0 and config.gf_final_window > 0 and istate[ck.I_BEST_N] > 0:
+        # the last, wide re-routing pass (planner.polish)
+        istate[ck.I_STAMP] += 1
+        shape = (graph.problem.nx, graph.problem.ny)
+        m, c = final_pass(best, int(istate[ck.I_BEST_N]), (cost, length, nbr, shape[0], lb, emask),
+                          seen, ints[1], int(istate[ck.I_STAMP]), cap - 1, float(config.max_length),
+                          ws, shape, config.gf_final_window)  # fmt: skip
+        if c < fstate[ck.F_BEST]:  # counted as found in the last iteration
+            istate[ck.I_BEST_N], fstate[ck.F_BEST], istate[ck.I_BEST_IT] = m, c, done
+            hist[0][done - 1] = c
+            improvements.append((done, best[:m].copy()))
     nodes = best[: istate[ck.I_BEST_N]].copy()
     pher = None
     if snapshot_every > 0:
@@ -398,9 +415,6 @@ def run_colony(
             else np.zeros((0, graph.problem.ny, graph.problem.nx), np.float32)
         )
         pher = PheromoneSnapshots(np.asarray(snaps_it, dtype=np.int64), values)
-    improvements = [
-        (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
-    ]
     walked = float(seen.sum()) / max(int(graph.usable.sum()), 1)
     final = final_pheromone(graph, tau, dep, fstate)  # its table is built when first read
     elapsed = time.perf_counter() - t0  # the whole call

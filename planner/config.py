@@ -91,6 +91,12 @@ class PlannerConfig:
         which the window re-routing may then use. 0 = every ant uses ``gf_gamma``.
     gf_explore_gamma : float
         Guidance exponent of those explorer ants (>= 0).
+    gf_final_window : int
+        Path nodes per window of one last re-routing pass over the best path when the
+        iterations end, over every cell the run's ants walked (`planner/polish.py`; with
+        ``gf_local_search`` only). It reaches detours longer than the run's 64-node windows
+        and cells walked after the best path was last refined; it takes strictly cheaper
+        routes only. 0 = no last pass; otherwise an integer >= 2 (default 256).
     """
 
     algorithm: str = "aco-gf"
@@ -118,6 +124,7 @@ class PlannerConfig:
     gf_local_search: bool = True
     gf_explore_fraction: float = 0.25
     gf_explore_gamma: float = 1.0
+    gf_final_window: int = 256
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -173,6 +180,12 @@ class PlannerConfig:
                 raise ConfigError(
                     f"planner.{name}", f"must be true or false, got {getattr(self, name)!r}"
                 )
+        w = self.gf_final_window
+        if isinstance(w, bool) or not isinstance(w, int) or (w != 0 and w < 2):
+            raise ConfigError(
+                "planner.gf_final_window",
+                f"must be 0 (no last pass) or an integer >= 2, got {w!r}",
+            )
         if not 0.0 <= self.gf_explore_fraction <= 1.0:
             raise ConfigError(
                 "planner.gf_explore_fraction",

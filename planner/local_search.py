@@ -294,7 +294,10 @@ def _reroute(
         c1 = max(c1, c)
         r0 = min(r0, r)
         r1 = max(r1, r)
-    c0, c1, r0, r1 = c0 - margin, c1 + margin, r0 - margin, r1 + margin
+    # the box, clipped to the grid (no node lies outside it; keeps a wide window's box small)
+    ny = nbr.shape[0] // nx
+    c0, c1 = max(c0 - margin, 0), min(c1 + margin, nx - 1)
+    r0, r1 = max(r0 - margin, 0), min(r1 + margin, ny - 1)
     old = edge_sum(p, d, i, j, cost)
     src = p[i]
     dst = p[j]
