@@ -127,15 +127,18 @@ def nesting_depth(value: Any, level: int = 0) -> int:
 def check_name(name: str, src: str) -> str:
     """The scenario name, checked: it names files and is printed.
 
-    Allowed: 1 to :data:`MAX_NAME` printable characters, none of ``/ \\ : * ? " < > |``,
+    Allowed: 1 to :data:`MAX_NAME` printable characters (at most twice as many bytes in
+    UTF-8: a file name holds 255 bytes with the suffixes), none of ``/ \\ : * ? " < > |``,
     not starting with a dot or a space and not ending with a space or a dot.
     """
     bad = sorted({c for c in name if not c.isprintable() or c in '/\\:*?"<>|'})
-    if not name or len(name) > MAX_NAME or len(name.encode("utf-8")) > 2 * MAX_NAME:
+    size = len(name.encode("utf-8", "surrogatepass"))
+    if not name or len(name) > MAX_NAME or size > 2 * MAX_NAME:
         raise ScenarioError(
             src,
             "name",
-            f"must be 1 to {MAX_NAME} characters (it names the output files), got {len(name)}",
+            f"must be 1 to {MAX_NAME} characters and at most {2 * MAX_NAME} bytes in UTF-8 "
+            f"(it names the output files), got {len(name)} characters ({size} bytes)",
         )
     if bad or name[0] in ". " or name[-1] in ". ":
         shown = ", ".join(repr(c) for c in bad) if bad else "a leading or trailing dot or space"
