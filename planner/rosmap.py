@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import os
+import reprlib
 from pathlib import Path
 from typing import Any
 
@@ -37,12 +38,22 @@ from antpath.inputs import InputError, read_input, rebased
 MAX_YAML_BYTES = 1024**2
 MODES = ("trinary", "scale", "raw")
 REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
+#: Shows a YAML value in a message, clipped: aliases can make a 1 MiB file a value of 10^9
+#: items (``origin: *a`` with nested anchors), whose full ``repr`` is gigabytes.
+_SHOWN = reprlib.Repr()
+_SHOWN.maxlevel, _SHOWN.maxlist, _SHOWN.maxdict = 2, 4, 4
+_SHOWN.maxstring, _SHOWN.maxother, _SHOWN.maxlong = 60, 60, 40
+
+
+def _shown(v: Any) -> str:
+    """``repr(v)``, clipped to a few items and characters."""
+    return _SHOWN.repr(v)
 
 
 def _number(v: Any, key: str, src: str, what: str = "a finite number") -> float:
     """``v`` as a float; a bool, a non-number or a non-finite number is refused."""
     if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-        raise MapFormatError(f"{src}: {key}: must be {what}, got {v!r}")
+        raise MapFormatError(f"{src}: {key}: must be {what}, got {_shown(v)}")
     return float(v)
 
 
@@ -61,13 +72,13 @@ def parse_meta(meta: Any, src: str) -> dict[str, Any]:
             raise MapFormatError(f"{src}: {key}: missing required key")
     image = meta["image"]
     if not isinstance(image, str) or not image.strip():
-        raise MapFormatError(f"{src}: image: must be a file name, got {image!r}")
+        raise MapFormatError(f"{src}: image: must be a file name, got {_shown(image)}")
     resolution = _number(meta["resolution"], "resolution", src)
     if resolution <= 0:
         raise MapFormatError(f"{src}: resolution: must be > 0 metres per pixel, got {resolution}")
     origin = meta["origin"]
     if not isinstance(origin, list) or len(origin) not in (2, 3):
-        raise MapFormatError(f"{src}: origin: must be [x, y, yaw] in metres, got {origin!r}")
+        raise MapFormatError(f"{src}: origin: must be [x, y, yaw] in metres, got {_shown(origin)}")
     unit = ("metres", "metres", "radians")
     x, y, *yaw = (
         _number(v, f"origin[{i}]", src, f"a finite number of {unit[i]}")
@@ -75,25 +86,25 @@ def parse_meta(meta: Any, src: str) -> dict[str, Any]:
     )
     if yaw and yaw[0] != 0:
         raise MapFormatError(
-            f"{src}: origin[2]: yaw {origin[2]!r} rad is not supported (the grid is "
+            f"{src}: origin[2]: yaw {_shown(origin[2])} rad is not supported (the grid is "
             "axis-aligned); rotate the image and set yaw to 0"
         )
     negate = meta["negate"]
     # nav2's map_server reads an int, else a bool; 0 and 1 only here (2 is likelier a typo)
     if type(negate) not in (int, bool) or negate not in (0, 1):
-        raise MapFormatError(f"{src}: negate: must be 0 or 1 (or false/true), got {negate!r}")
+        raise MapFormatError(f"{src}: negate: must be 0 or 1 (or false/true), got {_shown(negate)}")
     occ = _number(meta["occupied_thresh"], "occupied_thresh", src)
     free = _number(meta["free_thresh"], "free_thresh", src)
     for key, v in (("occupied_thresh", occ), ("free_thresh", free)):
         if not 0.0 <= v <= 1.0:
-            raise MapFormatError(f"{src}: {key}: must be in [0, 1], got {v!r}")
+            raise MapFormatError(f"{src}: {key}: must be in [0, 1], got {_shown(v)}")
     if free > occ:
         raise MapFormatError(
             f"{src}: free_thresh: must be <= occupied_thresh = {occ:g}, got {free:g}"
         )
     mode = meta.get("mode", "trinary")
     if mode not in MODES:
-        raise MapFormatError(f"{src}: mode: must be one of {', '.join(MODES)}, got {mode!r}")
+        raise MapFormatError(f"{src}: mode: must be one of {', '.join(MODES)}, got {_shown(mode)}")
     return {
         "image": image,
         "resolution": resolution,
@@ -196,7 +207,7 @@ def load_ros_map(path: str | Path, root: str | Path | None = None) -> OccupancyM
     # and read_input reports a device, FIFO or link loop (resolve() raised on a loop)
     image = Path(os.path.abspath(image))
     if image.suffix.lower() not in (".pgm", ".png"):
-        raise MapFormatError(f"{src}: image: {m['image']!r} must be a .pgm or .png file")
+        raise MapFormatError(f"{src}: image: {_shown(m['image'])} must be a .pgm or .png file")
     try:
         grey, alpha = read_grey(image)
     except MapFormatError as exc:

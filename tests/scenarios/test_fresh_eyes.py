@@ -8,8 +8,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 from antpath.scenarios.cli import main
-from hostile import scenario_file
+from hostile import map_scenario, scenario_file
 from test_bad_input import BASE
 
 
@@ -26,3 +27,31 @@ def test_a_name_of_100_wide_characters_says_it_is_too_many_bytes(tmp_path: Path,
     assert main(["plan", str(path)]) == 2
     err = _one_line(capsys)
     assert "name" in err and "200 bytes" in err and "100 characters (300 bytes)" in err
+
+
+LAUGHS = "".join(
+    f"{k}: &{k} [{', '.join([f'*{p}' if p else '1'] * 9)}]\n"
+    for p, k in zip(["", *"abcdefgh"], "abcdefghi", strict=True)
+)  # i is a list of 9**9 ones, by reference: a few hundred bytes of YAML
+YAML = "image: m.pgm\nresolution: 1.0\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+YAML += "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key"),
+    [
+        ("origin: [0.0, 0.0, 0.0]", "origin: *i", "origin"),
+        ("origin: [0.0, 0.0, 0.0]", "origin: [*i, 0.0, 0.0]", "origin[0]"),
+        ("image: m.pgm", "image: *i", "image"),
+        ("negate: 0", "negate: *i", "negate"),
+    ],
+)
+def test_a_map_yaml_with_nested_aliases_is_refused_in_one_short_line(
+    tmp_path: Path, capsys, old: str, new: str, key: str
+) -> None:
+    # the message printed the whole expanded value: 1.2 GB on one line, 5 GB of memory
+    (tmp_path / "m.yaml").write_text(LAUGHS + YAML.replace(old, new))
+    path = map_scenario(tmp_path, "m.yaml")
+    assert main(["plan", str(path)]) == 2
+    err = _one_line(capsys)
+    assert f"m.yaml: {key}: must be" in err and "..." in err
