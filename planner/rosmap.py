@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import math
 import os
+import re
 import reprlib
 from pathlib import Path
 from typing import Any
@@ -38,6 +39,8 @@ from antpath.inputs import InputError, read_input, rebased
 MAX_YAML_BYTES = 1024**2
 MODES = ("trinary", "scale", "raw")
 REQUIRED = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
+#: A number as YAML 1.2 (map_server's yaml-cpp) writes it; PyYAML's YAML 1.1 needs a dot.
+_YAML12_NUMBER = re.compile(r"[-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?")
 #: Shows a YAML value in a message, clipped: aliases can make a 1 MiB file a value of 10^9
 #: items (``origin: *a`` with nested anchors), whose full ``repr`` is gigabytes.
 _SHOWN = reprlib.Repr()
@@ -51,7 +54,10 @@ def _shown(v: Any) -> str:
 
 
 def _number(v: Any, key: str, src: str, what: str = "a finite number") -> float:
-    """``v`` as a float; a bool, a non-number or a non-finite number is refused."""
+    """``v`` as a float; a bool, a non-number or a non-finite number is refused (a string
+    that YAML 1.2 reads as a number, such as ``5e-2``, is that number)."""
+    if isinstance(v, str) and _YAML12_NUMBER.fullmatch(v):
+        v = float(v)  # PyYAML reads YAML 1.1: 5e-2 and 1.0e2 are strings there, numbers for ROS
     if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
         raise MapFormatError(f"{src}: {key}: must be {what}, got {_shown(v)}")
     return float(v)
