@@ -214,6 +214,12 @@ def load_scenario(
     ScenarioError
         For anything invalid, naming the file and the key.
     """
+    if not isinstance(name_or_path, str | os.PathLike):
+        raise ScenarioError(
+            "load_scenario", "name_or_path",
+            f"must be a scenario file (str or path) or a bundled scenario's name, "
+            f"got {shown(name_or_path)}",
+        )  # fmt: skip
     _check_call(overrides, seed)
     path = resolve(name_or_path)
     src = safe_text(str(path))

@@ -10,8 +10,11 @@ from pathlib import Path
 
 import pytest
 from antpath.scenarios.cli import main
+from antpath.scenarios.errors import ScenarioError
 from hostile import map_scenario, scenario_file
 from test_bad_input import BASE
+
+import antpath
 
 
 def _one_line(capsys) -> str:
@@ -68,3 +71,10 @@ def test_a_map_yaml_with_yaml_1_2_exponents_is_read_as_map_server_reads_it(tmp_p
     grid = load_ros_map(tmp_path / "m.yaml")
     assert grid.resolution == 0.05
     assert grid.origin == pytest.approx((-10.0 + 0.025, 2.0 + 0.025))
+
+
+@pytest.mark.parametrize("arg", [123, None, b"paper_table1"])
+def test_load_scenario_of_a_non_path_names_the_argument(arg) -> None:
+    # was a bare TypeError from pathlib ("expected str, bytes or os.PathLike object, not int")
+    with pytest.raises(ScenarioError, match="load_scenario: name_or_path: must be a scenario"):
+        antpath.load_scenario(arg)
