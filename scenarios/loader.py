@@ -302,7 +302,7 @@ def scenario_from_text(
             raise ScenarioError(
                 seed_src, seed_key, f"must be an integer in [0, 2**63), got {shown(seed)}"
             )
-        data["seed"] = seed
+        data["seed"] = int(seed) if isinstance(seed, np.integer) else seed  # TOML has int
     try:
         return _validated(data, path, files)
     except ScenarioError as exc:  # a value typed after --set is named against --set

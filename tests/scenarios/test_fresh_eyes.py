@@ -8,6 +8,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 from antpath.scenarios.cli import main
 from antpath.scenarios.errors import ScenarioError
@@ -78,3 +79,9 @@ def test_load_scenario_of_a_non_path_names_the_argument(arg) -> None:
     # was a bare TypeError from pathlib ("expected str, bytes or os.PathLike object, not int")
     with pytest.raises(ScenarioError, match="load_scenario: name_or_path: must be a scenario"):
         antpath.load_scenario(arg)
+
+
+def test_load_scenario_takes_a_numpy_integer_seed() -> None:
+    # the call check let np.int64 through, then the file check refused it, naming the file
+    scenario = antpath.load_scenario("paper_table1", seed=np.int64(7))
+    assert scenario.seed == 7 and type(scenario.seed) is int
