@@ -50,15 +50,16 @@ class Journal:
         self.path = Path(path)
 
     def read(self) -> dict[str, dict[str, Any]]:
-        """Results by task key; a line cut short by an interruption is ignored."""
+        """Results by task key; a line cut short by an interruption, or otherwise not JSON
+        (not even UTF-8: the journal is ASCII), is ignored."""
         out: dict[str, dict[str, Any]] = {}
         if not self.path.is_file():
             return out
-        with self.path.open(encoding="utf-8") as fh:
+        with self.path.open("rb") as fh:
             for line in fh:
                 try:
                     row = json.loads(line)
-                except json.JSONDecodeError:
+                except ValueError:  # JSONDecodeError, UnicodeDecodeError
                     continue
                 if isinstance(row, dict) and isinstance(row.get("key"), str):
                     out[row.pop("key")] = row

@@ -85,3 +85,18 @@ def test_load_scenario_takes_a_numpy_integer_seed() -> None:
     # the call check let np.int64 through, then the file check refused it, naming the file
     scenario = antpath.load_scenario("paper_table1", seed=np.int64(7))
     assert scenario.seed == 7 and type(scenario.seed) is int
+
+
+def test_a_journal_line_that_is_not_utf8_is_ignored(tmp_path: Path) -> None:
+    # the journal was read as text: a damaged line that is not UTF-8 (the journal itself
+    # is ASCII) raised UnicodeDecodeError with a traceback instead of being skipped
+    from antpath.scenarios.sweep import JOURNAL, plan_sweep, run_sweep
+
+    sweep = plan_sweep(
+        ["paper_table1"], ["cost.weight=0.5"], 1, fixed=("planner.iterations=6", "planner.ants=4")
+    )
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / JOURNAL).write_bytes(b"\xff\xfe damaged\n")
+    res = run_sweep(sweep, out, figures=False)
+    assert (res.reused, res.ran, res.failed) == (0, 1, 0)
