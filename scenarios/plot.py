@@ -275,7 +275,7 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
         data = json.loads(read_input(path, what="run result"))
     except InputError as exc:
         raise ScenarioError("--run", "", str(exc)) from None
-    except (ValueError, UnicodeDecodeError):
+    except (ValueError, UnicodeDecodeError, RecursionError):  # RecursionError: [[[[...
         raise _bad_run(path, "not a JSON file") from None
     if not isinstance(data, dict) or not isinstance(data.get("scenario"), dict):
         raise _bad_run(path, "not the JSON of 'antpath run' (no scenario block)")

@@ -100,3 +100,11 @@ def test_a_journal_line_that_is_not_utf8_is_ignored(tmp_path: Path) -> None:
     (out / JOURNAL).write_bytes(b"\xff\xfe damaged\n")
     res = run_sweep(sweep, out, figures=False)
     assert (res.reused, res.ran, res.failed) == (0, 1, 0)
+
+
+def test_plot_run_of_a_deeply_nested_json_is_one_line(tmp_path: Path, capsys) -> None:
+    # json.loads raised RecursionError: a 30-line traceback, exit 1
+    (tmp_path / "r.json").write_text("[" * 100_000 + "]" * 100_000)
+    assert main(["plot", "paper_table1", "--run", str(tmp_path / "r.json")]) == 2
+    assert "r.json: not a JSON file" in _one_line(capsys)
+    assert list(tmp_path.iterdir()) == [tmp_path / "r.json"]
