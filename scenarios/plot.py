@@ -244,6 +244,14 @@ def _bad_run(path: Path, msg: str) -> Exception:
     return ScenarioError("--run", "", f"{path}: {msg}")
 
 
+#: Tracking figures of a run JSON the title shows: numbers or null.
+TRACKED = ("rms_m", "final_error_m")
+
+
+def _number_or_none(v: Any) -> bool:
+    return v is None or (isinstance(v, int | float) and not isinstance(v, bool))
+
+
 def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.float64]]:
     """Read an ``antpath run`` JSON of ``scenario`` and the trajectory CSV it names.
 
@@ -286,7 +294,12 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
             f"is a run of {sc.get('name')!r} seed {sc.get('seed')}, not of "
             f"{scenario.name!r} seed {scenario.seed}; give the same scenario, --seed and --set",
         )
-    rel = (data.get("files") or {}).get("trajectory_csv")
+    files, tracking = data.get("files"), data.get("tracking")
+    rel = files.get("trajectory_csv") if isinstance(files, dict) else None
+    if tracking is not None and not (
+        isinstance(tracking, dict) and all(_number_or_none(tracking.get(k)) for k in TRACKED)
+    ):
+        raise _bad_run(path, f"not the JSON of 'antpath run' (tracking: {', '.join(TRACKED)})")
     if not isinstance(rel, str):
         raise _bad_run(path, "names no trajectory_csv (written before run exported it); rerun")
     try:
@@ -298,8 +311,13 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
 
 def check_run_plan(path: Path, data: dict[str, Any], plan: Any) -> None:
     """Refuse a run whose planned waypoints differ from ``plan``'s (other ``--set``)."""
-    wp = (data.get("plan") or {}).get("waypoints")
-    if wp is None or np.shape(wp) != plan.waypoints.shape or not np.allclose(wp, plan.waypoints):
+    block = data.get("plan")
+    wp = block.get("waypoints") if isinstance(block, dict) else None
+    try:  # a ragged or non-numeric list is another plan too
+        wp = None if wp is None else np.asarray(wp, dtype=float)
+    except (TypeError, ValueError):
+        wp = None
+    if wp is None or wp.shape != plan.waypoints.shape or not np.allclose(wp, plan.waypoints):
         raise _bad_run(path, "its plan differs from this scenario's plan; give the same --set")
 
 

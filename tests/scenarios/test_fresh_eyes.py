@@ -6,6 +6,7 @@ or a valid input refused.
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import numpy as np
@@ -108,3 +109,39 @@ def test_plot_run_of_a_deeply_nested_json_is_one_line(tmp_path: Path, capsys) ->
     assert main(["plot", "paper_table1", "--run", str(tmp_path / "r.json")]) == 2
     assert "r.json: not a JSON file" in _one_line(capsys)
     assert list(tmp_path.iterdir()) == [tmp_path / "r.json"]
+
+
+@pytest.fixture(scope="module")
+def run_json(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("run")
+    assert main(["run", "paper_table1", "--no-record", "--out", str(out)]) == 0
+    return out / "paper_table1.json"
+
+
+@pytest.mark.parametrize(
+    ("block", "value", "needle"),
+    [
+        ("files", [1], "names no trajectory_csv"),
+        ("plan", [1], "its plan differs"),
+        ("plan.waypoints", [[0, 0], [1]], "its plan differs"),
+        ("plan.waypoints", "abc", "its plan differs"),
+        ("tracking", [1], "tracking: rms_m, final_error_m"),
+        ("tracking.rms_m", "x", "tracking: rms_m, final_error_m"),
+    ],
+)
+def test_plot_run_of_a_json_with_blocks_of_the_wrong_type_is_one_line(
+    tmp_path: Path, capsys, run_json: Path, block: str, value, needle: str
+) -> None:
+    # AttributeError / ValueError tracebacks ('list' object has no attribute 'get', ...)
+    data = json.loads(run_json.read_text())
+    *parents, key = block.split(".")
+    node = data
+    for p in parents:
+        node = node[p]
+    node[key] = value
+    path = run_json.parent / f"bad_{abs(hash(block + repr(value)))}.json"
+    path.write_text(json.dumps(data))
+    out = tmp_path / "p.png"
+    assert main(["plot", "paper_table1", "--run", str(path), "--out", str(out)]) == 2
+    assert needle in _one_line(capsys)
+    assert not out.exists()
