@@ -274,7 +274,7 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
     ScenarioError
         ``--run``: unreadable, of another scenario or seed, or without a trajectory CSV.
     """
-    from antpath.scenarios.errors import ScenarioError
+    from antpath.scenarios.errors import ScenarioError, shown
     from antpath.scenarios.exports import read_csv_columns
 
     from antpath.inputs import InputError, read_input
@@ -291,7 +291,7 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
     if sc.get("name") != scenario.name or sc.get("seed") != scenario.seed:
         raise _bad_run(
             path,
-            f"is a run of {sc.get('name')!r} seed {sc.get('seed')}, not of "
+            f"is a run of {shown(sc.get('name'))} seed {shown(sc.get('seed'))}, not of "
             f"{scenario.name!r} seed {scenario.seed}; give the same scenario, --seed and --set",
         )
     files, tracking = data.get("files"), data.get("tracking")

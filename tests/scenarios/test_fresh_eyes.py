@@ -145,3 +145,20 @@ def test_plot_run_of_a_json_with_blocks_of_the_wrong_type_is_one_line(
     assert main(["plot", "paper_table1", "--run", str(path), "--out", str(out)]) == 2
     assert needle in _one_line(capsys)
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "needle"),
+    [("seed", "1", "seed '1', not of 'paper_table1' seed 1"), ("name", "x" * 5000, "(5,002 ch")],
+)
+def test_plot_run_of_another_scenario_shows_the_run_s_values_as_they_are(
+    tmp_path: Path, capsys, run_json: Path, key: str, value: str, needle: str
+) -> None:
+    # seed "1" was printed as 'is a run of 'paper_table1' seed 1, not of 'paper_table1' seed 1'
+    # and a long name in full
+    data = json.loads(run_json.read_text())
+    data["scenario"][key] = value
+    path = run_json.parent / f"other_{key}.json"
+    path.write_text(json.dumps(data))
+    assert main(["plot", "paper_table1", "--run", str(path), "--out", str(tmp_path / "p.png")]) == 2
+    assert needle in _one_line(capsys)
