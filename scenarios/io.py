@@ -20,6 +20,7 @@ Reading inputs is :func:`read_input` (re-exported from :mod:`antpath.inputs`).
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -181,14 +182,19 @@ class OutputSet:
         Should an in-place output fail, no file is renamed (the error propagates; the
         temporary files are removed by :meth:`discard`). The renames run with the handled
         signals held, so a Ctrl-C cannot stop them midway.
-        Should a rename itself fail (it stays within one folder, so only a broken file system
-        makes it fail), the files not yet renamed are removed and the error propagates.
+        A target that is a folder (made after the checks before the work, or never checked)
+        is refused before the first rename. Should a rename itself fail (it stays within one
+        folder, so only a broken file system makes it fail), the files not yet renamed are
+        removed and the error propagates.
 
         Returns
         -------
         list of pathlib.Path
             The targets as named, files first, in the order they were added.
         """
+        for _, final, named in self._files:  # os.replace onto a folder fails: not midway
+            if os.path.isdir(final):
+                raise OSError(errno.EISDIR, os.strerror(errno.EISDIR), str(named))
         special = [write_text(target, text) for target, text in self._special]
         self._special = []
         with _cleanup.signals_held():

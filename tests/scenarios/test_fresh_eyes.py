@@ -162,3 +162,27 @@ def test_plot_run_of_another_scenario_shows_the_run_s_values_as_they_are(
     path.write_text(json.dumps(data))
     assert main(["plot", "paper_table1", "--run", str(path), "--out", str(tmp_path / "p.png")]) == 2
     assert needle in _one_line(capsys)
+
+
+def test_an_output_set_with_a_folder_as_one_target_writes_none_of_them(tmp_path: Path) -> None:
+    # os.replace onto the folder failed after the files before it had been renamed
+    from antpath.scenarios.io import output_set
+
+    (tmp_path / "b.txt").mkdir()
+    with pytest.raises(IsADirectoryError, match=r"b\.txt"), output_set() as outputs:
+        outputs.text(tmp_path / "a.txt", "a")
+        outputs.text(tmp_path / "b.txt", "b")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["b.txt"]
+
+
+def test_a_sweep_whose_figure_is_a_folder_leaves_no_table(tmp_path: Path, capsys) -> None:
+    # results.parquet, summary.md and summary.csv appeared, then the figure's rename failed
+    path = scenario_file(tmp_path)
+    (tmp_path / "o" / "sweep_cost.weight.png").mkdir(parents=True)
+    args = ["sweep", str(path), "--grid", "cost.weight=0.5,0.6", "--scheduler", "in-process"]
+    assert main([*args, "--out", str(tmp_path / "o")]) == 1
+    assert "sweep_cost.weight.png" in capsys.readouterr().err
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [
+        "results.journal.jsonl",
+        "sweep_cost.weight.png",
+    ]
