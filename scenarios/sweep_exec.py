@@ -54,6 +54,11 @@ class Journal:
         (not even UTF-8: the journal is ASCII), is ignored."""
         out: dict[str, dict[str, Any]] = {}
         if not self.path.is_file():
+            if os.path.lexists(self.path):  # appended to after each task: refused before any
+                raise ScenarioError(
+                    "--out", "", f"{self.path}: the sweep journal is not a regular file; "
+                    "remove it (a folder, FIFO, device or broken link)",
+                )  # fmt: skip
             return out
         with self.path.open("rb") as fh:
             for line in fh:

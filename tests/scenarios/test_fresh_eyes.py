@@ -186,3 +186,22 @@ def test_a_sweep_whose_figure_is_a_folder_leaves_no_table(tmp_path: Path, capsys
         "results.journal.jsonl",
         "sweep_cost.weight.png",
     ]
+
+
+@pytest.mark.parametrize("kind", ["fifo", "folder"])
+def test_a_journal_that_is_not_a_file_is_refused_before_any_task(
+    tmp_path: Path, capsys, kind: str
+) -> None:
+    # a FIFO failed after the tasks with 'cannot write output: File or stream is not
+    # seekable.' (no file named), a folder with 'Is a directory', both exit 1
+    import os
+
+    path = scenario_file(tmp_path)
+    journal = tmp_path / "o" / "results.journal.jsonl"
+    journal.parent.mkdir()
+    os.mkfifo(journal) if kind == "fifo" else journal.mkdir()
+    args = ["sweep", str(path), "--grid", "cost.weight=0.5", "--scheduler", "in-process"]
+    assert main([*args, "--out", str(tmp_path / "o")]) == 2
+    err = _one_line(capsys)
+    assert "results.journal.jsonl: the sweep journal is not a regular file" in err
+    assert [p.name for p in journal.parent.iterdir()] == [journal.name]
