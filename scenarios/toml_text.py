@@ -11,7 +11,7 @@ import sys
 import tomllib
 from typing import Any
 
-from antpath.scenarios.errors import SHOWN_HEAD, ScenarioError
+from antpath.scenarios.errors import SHOWN_HEAD, ScenarioError, shown
 
 #: Stands in for an integer too long to read, to find where it is (:func:`read_toml`).
 _STAND_IN = 7_340_991_256_077_413_905_318_562_264_093_117_802_615
@@ -97,7 +97,12 @@ def parse_override(text: str, label: str = "--set") -> tuple[list[str], Any]:
     if not key or any(not s for s in parts):
         raise ScenarioError(label, key, "expected a dotted key such as planner.ants")
     try:
-        value = read_toml(f"v = {raw}", label, key)["v"]
+        doc = read_toml(f"v = {raw}", label, key)
+        if len(doc) != 1:  # 'a=1\nb=2' is a document of two keys: the second was dropped
+            raise ScenarioError(
+                label, key, f"expected one value, got more after it: {shown(raw.strip())}"
+            )
+        value = doc["v"]
     except tomllib.TOMLDecodeError:
         value = raw.strip()
     except RecursionError:

@@ -205,3 +205,12 @@ def test_a_journal_that_is_not_a_file_is_refused_before_any_task(
     err = _one_line(capsys)
     assert "results.journal.jsonl: the sweep journal is not a regular file" in err
     assert [p.name for p in journal.parent.iterdir()] == [journal.name]
+
+
+@pytest.mark.parametrize(
+    "item", ["planner.ants=4\nplanner.iterations=3", "cost.weight=0.2\n[planner]\nants=3"]
+)
+def test_an_override_with_a_second_key_after_a_newline_is_refused(item: str) -> None:
+    # the value was read as a TOML document and everything after the first key dropped
+    with pytest.raises(ScenarioError, match="expected one value, got more after it"):
+        antpath.load_scenario("paper_table1", overrides=[item])
