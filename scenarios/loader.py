@@ -166,6 +166,8 @@ def resolve(name_or_path: str | Path) -> Path:
     (``/nonexistent/paper_table1`` is a missing file, never the bundled scenario).
     """
     text = str(name_or_path)
+    if not text.strip():  # Path("") is ".", reported as a folder
+        raise ScenarioError(repr(text), "", "empty; give a scenario file or a bundled name")
     if "\0" in text:
         raise ScenarioError(safe_text(text), "", "the path contains a NUL character")
     p = Path(name_or_path)

@@ -80,6 +80,8 @@ class MapConfig:
                 f"must be >= map.threat_radius = {self.threat_radius:g} m (paths would cross the "
                 f"posts), got {self.safety_radius:g}",
             )
+        if self.occupancy is not None and not self.occupancy.strip():
+            raise ConfigError("map.occupancy", "must name a map file, got an empty string")
         if self.bounds is None and self.occupancy is None:
             raise ConfigError(
                 "map.bounds", "give map.bounds = [xmin, ymin, xmax, ymax] or map.occupancy"

@@ -214,3 +214,11 @@ def test_an_override_with_a_second_key_after_a_newline_is_refused(item: str) -> 
     # the value was read as a TOML document and everything after the first key dropped
     with pytest.raises(ScenarioError, match="expected one value, got more after it"):
         antpath.load_scenario("paper_table1", overrides=[item])
+
+
+def test_an_empty_scenario_or_map_path_is_called_empty(tmp_path: Path, capsys) -> None:
+    # both were '.: the ... file is a folder; give a regular file'
+    assert main(["plan", ""]) == 2
+    assert "'': empty; give a scenario file" in _one_line(capsys)
+    assert main(["plan", str(map_scenario(tmp_path, ""))]) == 2
+    assert "map.occupancy: must name a map file, got an empty string" in _one_line(capsys)
