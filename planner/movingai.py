@@ -103,6 +103,11 @@ def _header(text: str, source: str) -> tuple[int, int, int]:
         words = [w.lower() for w in line.split()]
         if key in ("height", "width"):
             value = words[1] if len(words) == 2 else ""
+            if value.isascii() and value.isdigit() and len(value) > 18:  # int() stops at 4,300
+                raise MapFormatError(
+                    f"{source}: line {n}: {key} {value[:20]}... ({len(value):,} digits) is far "
+                    "more cells than the planner can hold; crop or downsample the map"
+                )
             ok = words[:1] == [key] and value.isascii() and value.isdigit() and int(value) >= 1
             sizes[key] = int(value) if ok else 0
         else:

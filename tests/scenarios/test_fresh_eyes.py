@@ -222,3 +222,15 @@ def test_an_empty_scenario_or_map_path_is_called_empty(tmp_path: Path, capsys) -
     assert "'': empty; give a scenario file" in _one_line(capsys)
     assert main(["plan", str(map_scenario(tmp_path, ""))]) == 2
     assert "map.occupancy: must name a map file, got an empty string" in _one_line(capsys)
+
+
+def test_a_map_header_with_a_5000_digit_height_names_the_file_and_line(
+    tmp_path: Path, capsys
+) -> None:
+    # int() refused it: 'map.occupancy: Exceeds the limit (4300 digits) for integer string
+    # conversion ...; use sys.set_int_max_str_digits()', no file, no line
+    (tmp_path / "m.map").write_text(f"type octile\nheight {'9' * 5000}\nwidth 5\nmap\n.....\n")
+    assert main(["plan", str(map_scenario(tmp_path, "m.map"))]) == 2
+    err = _one_line(capsys)
+    assert "m.map: line 2: height 99999999999999999999... (5,000 digits)" in err
+    assert "set_int_max_str_digits" not in err
