@@ -204,6 +204,10 @@ def load_ros_map(path: str | Path, root: str | Path | None = None) -> OccupancyM
         line = getattr(getattr(exc, "problem_mark", None), "line", None)
         where = f" at line {line + 1}" if line is not None else ""
         raise MapFormatError(f"{src}: invalid YAML{where}") from None
+    except (ValueError, TypeError, AttributeError, RecursionError) as exc:
+        # PyYAML's constructors raise these for !!int 'x', a 2001-13-45 date, a 5,000-digit
+        # integer, !!timestamp 'x'; its parser recurses once per level of [[[...
+        raise MapFormatError(f"{src}: invalid YAML ({_shown(str(exc))})") from None
     m = parse_meta(meta, src)
     name = Path(m["image"])
     image = path.parent / name

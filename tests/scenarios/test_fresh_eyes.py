@@ -234,3 +234,24 @@ def test_a_map_header_with_a_5000_digit_height_names_the_file_and_line(
     err = _one_line(capsys)
     assert "m.map: line 2: height 99999999999999999999... (5,000 digits)" in err
     assert "set_int_max_str_digits" not in err
+
+
+@pytest.mark.parametrize(
+    ("old", "new"),
+    [
+        ("negate: 0", "negate: " + "9" * 5000),
+        ("resolution: 1.0", "resolution: 2001-13-45"),
+        ("resolution: 1.0", "resolution: !!int 'x'"),
+        ("resolution: 1.0", "resolution: !!timestamp 'x'"),
+        ("origin: [0.0, 0.0, 0.0]", "origin: " + "[" * 5000 + "]" * 5000),
+    ],
+    ids=["5000-digits", "bad-date", "bad-int-tag", "bad-timestamp-tag", "deep"],
+)
+def test_a_map_yaml_pyyaml_cannot_construct_is_one_line_naming_it(
+    tmp_path: Path, capsys, old: str, new: str
+) -> None:
+    # ValueError / AttributeError / RecursionError from PyYAML: tracebacks, or a line
+    # without the file ('map.occupancy: month must be in 1..12')
+    (tmp_path / "m.yaml").write_text(YAML.replace(old, new))
+    assert main(["plan", str(map_scenario(tmp_path, "m.yaml"))]) == 2
+    assert "m.yaml: invalid YAML" in _one_line(capsys)
