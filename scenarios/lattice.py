@@ -121,13 +121,23 @@ class GridReport:
                 "unplanned; pick a grid that divides the span to plan all of it"
             )
         b = self.bounds
-        for i, xy, d in self.far_threats:
+        for i, xy, d in self.far_threats[:MAX_LISTED]:
             out.append(
                 f"map.threats[{i}] {_xy(xy)} lies {d:.3g} m outside the map [{b[0]:.6g}, "
                 f"{b[2]:.6g}] x [{b[1]:.6g}, {b[3]:.6g}] m, more than its diagonal: its "
                 "exposure (1/d^4) is almost alike on every path; check its coordinates"
             )
+        if len(self.far_threats) > MAX_LISTED:  # one line, not one per threat (20,000 of them)
+            rest = self.far_threats[MAX_LISTED:]
+            out.append(
+                f"and {len(rest):,} more threats as far out (map.threats[{rest[0][0]}] to "
+                f"map.threats[{rest[-1][0]}], up to {max(d for _, _, d in rest):.3g} m)"
+            )
         return out
+
+
+#: Far threats warned of one by one; the others are counted on one line.
+MAX_LISTED = 3
 
 
 def far_threats(

@@ -255,3 +255,17 @@ def test_a_map_yaml_pyyaml_cannot_construct_is_one_line_naming_it(
     (tmp_path / "m.yaml").write_text(YAML.replace(old, new))
     assert main(["plan", str(map_scenario(tmp_path, "m.yaml"))]) == 2
     assert "m.yaml: invalid YAML" in _one_line(capsys)
+
+
+def test_many_far_threats_are_warned_of_in_a_few_lines(tmp_path: Path) -> None:
+    # 20,000 threats far outside the map printed 20,000 warning lines
+    from antpath.scenarios.lattice import grid_report
+    from antpath.scenarios.loader import load_scenario
+
+    far = ", ".join(f"[{-100 - i}, -100]" for i in range(500))
+    path = scenario_file(tmp_path, BASE.replace("[[9, 9], [15, 5]]", f"[[9, 9], {far}]"))
+    lines = grid_report(load_scenario(path)).warnings()
+    assert len(lines) == 4 and lines[0].startswith("map.threats[1] (-100, -100) lies")
+    assert lines[3].startswith(
+        "and 497 more threats as far out (map.threats[4] to map.threats[500]"
+    )
