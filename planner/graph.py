@@ -34,6 +34,16 @@ OPPOSITE = np.array([4, 5, 6, 7, 0, 1, 2, 3], dtype=np.int64)
 SERIAL_PAIRS = 2_000_000
 
 
+def _below(value: float, bound: float) -> str:
+    """``value`` with 3 significant digits, more when needed to show it below ``bound`` (not
+    "eta = 4 < planner.r_critical = 4" for 3.9936)."""
+    for digits in range(3, 18):
+        text = f"{value:.{digits}g}"
+        if float(text) < float(f"{bound:g}"):
+            return text
+    return f"{value!r}"
+
+
 @dataclass(frozen=True, eq=False)
 class Graph:
     """Usable nodes and edges of a :class:`~planner.problem.Problem`.
@@ -87,13 +97,14 @@ class Graph:
             where = f"threat {i + 1} at ({p.threats[i, 0]:g}, {p.threats[i, 1]:g})"
             if d[i] < p.safety_radius:
                 return (
-                    f"is {d[i]:.3g} m from {where}, inside map.safety_radius = "
-                    f"{p.safety_radius:g} m"
+                    f"is {_below(d[i], p.safety_radius)} m from {where}, inside "
+                    f"map.safety_radius = {p.safety_radius:g} m"
                 )
             eta = 1.0 / self.eps[node] if self.eps[node] > 0 else np.inf
             if eta < self.r_critical:
                 return (
-                    f"has heuristic eta = {eta:.3g} < planner.r_critical = {self.r_critical:g} "
+                    f"has heuristic eta = {_below(eta, self.r_critical)} < planner.r_critical = "
+                    f"{self.r_critical:g} "
                     f"(nearest is {where}, {d[i]:.3g} m away)"
                 )
         return None

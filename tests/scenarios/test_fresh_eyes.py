@@ -21,6 +21,9 @@ import antpath
 
 def _one_line(capsys) -> str:
     err = capsys.readouterr().err.strip()
+    # a cold kernel cache announces the compile on its own lines (once per process)
+    notice = ("antpath: compiling kernels", "antpath: kernels compiled")
+    err = "\n".join(ln for ln in err.splitlines() if not ln.startswith(notice))
     assert "Traceback" not in err and len(err.splitlines()) == 1, err[:2000]
     assert len(err) < 400, err[:400]
     return err
@@ -269,3 +272,11 @@ def test_many_far_threats_are_warned_of_in_a_few_lines(tmp_path: Path) -> None:
     assert lines[3].startswith(
         "and 497 more threats as far out (map.threats[4] to map.threats[500]"
     )
+
+
+def test_an_excluded_start_shows_eta_below_r_critical(tmp_path: Path, capsys) -> None:
+    # eta = 3.99... was shown as 'eta = 4 < planner.r_critical = 4'
+    path = scenario_file(tmp_path)
+    assert main(["plan", str(path), "--set", "map.start=[8, 8]"]) == 2
+    err = _one_line(capsys)
+    assert "eta = 3.99" in err and "< planner.r_critical = 4 " in err
