@@ -103,6 +103,9 @@ def _parse(argv: Sequence[str] | None) -> argparse.Namespace:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``antpath`` command; returns the exit code."""
     args = _parse(argv)
+    if sys.stdout is None:  # `antpath plan X >&-`: the report (or --json -) has nowhere to go
+        print("antpath: error: cannot write standard output: it is closed", file=sys.stderr)
+        return 1
     _cleanup.state["complete"] = False  # set when this command's outputs are committed
     try:
         return _run(args)

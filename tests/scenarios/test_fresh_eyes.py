@@ -280,3 +280,28 @@ def test_an_excluded_start_shows_eta_below_r_critical(tmp_path: Path, capsys) ->
     assert main(["plan", str(path), "--set", "map.start=[8, 8]"]) == 2
     err = _one_line(capsys)
     assert "eta = 3.99" in err and "< planner.r_critical = 4 " in err
+
+
+@pytest.mark.parametrize(
+    "args", [["plan", "paper_table1"], ["plan", "paper_table1", "--json", "-"]]
+)
+def test_a_closed_standard_output_is_one_line_exit_1(tmp_path: Path, args: list[str]) -> None:
+    # `antpath plan X >&-`: sys.stdout is None; the report's flush (or the JSON's write) was
+    # an AttributeError traceback after the work
+    import os
+    import subprocess
+    import sys
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "antpath", *args],
+        cwd=tmp_path,
+        stderr=subprocess.PIPE,
+        text=True,
+        timeout=120,
+        preexec_fn=lambda: os.close(1),
+        env={**os.environ, "ANTPATH_QUIET_COMPILE": "1"},
+        check=False,
+    )
+    assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
+    assert proc.stderr.strip() == "antpath: error: cannot write standard output: it is closed"
+    assert list(tmp_path.iterdir()) == []
