@@ -179,6 +179,8 @@ def resolve(name_or_path: str | Path) -> Path:
     (``/nonexistent/paper_table1`` is a missing file, never the bundled scenario).
     """
     text = str(name_or_path)
+    if not text.strip():  # Path("") is ".", reported as a folder
+        raise ScenarioError(repr(text), "", "empty; give a scenario file or a bundled name")
     if "\0" in text:
         raise ScenarioError(safe_text(text), "", "the path contains a NUL character")
     p = Path(name_or_path)
@@ -227,6 +229,12 @@ def load_scenario(
     ScenarioError
         For anything invalid, naming the file and the key.
     """
+    if not isinstance(name_or_path, str | os.PathLike):
+        raise ScenarioError(
+            "load_scenario", "name_or_path",
+            f"must be a scenario file (str or path) or a bundled scenario's name, "
+            f"got {shown(name_or_path)}",
+        )  # fmt: skip
     _check_call(overrides, seed)
     path = resolve(name_or_path)
     src = safe_text(str(path))
@@ -309,7 +317,7 @@ def scenario_from_text(
             raise ScenarioError(
                 seed_src, seed_key, f"must be an integer in [0, 2**63), got {shown(seed)}"
             )
-        data["seed"] = seed
+        data["seed"] = int(seed) if isinstance(seed, np.integer) else seed  # TOML has int
     try:
         return _validated(data, path, files)
     except ScenarioError as exc:  # a value typed after --set is named against --set

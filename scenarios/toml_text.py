@@ -11,7 +11,7 @@ import sys
 import tomllib
 from typing import Any
 
-from antpath.scenarios.errors import SHOWN_HEAD, ScenarioError
+from antpath.scenarios.errors import SHOWN_HEAD, ScenarioError, shown
 
 #: Stands in for an integer too long to read, to find where it is (:func:`read_toml`).
 _STAND_IN = 7_340_991_256_077_413_905_318_562_264_093_117_802_615
@@ -97,7 +97,12 @@ def parse_override(text: str, label: str = "--set") -> tuple[list[str], Any]:
     if not key or any(not s for s in parts):
         raise ScenarioError(label, key, "expected a dotted key such as planner.ants")
     try:
-        value = read_toml(f"v = {raw}", label, key)["v"]
+        doc = read_toml(f"v = {raw}", label, key)
+        if len(doc) != 1:  # 'a=1\nb=2' is a document of two keys: the second was dropped
+            raise ScenarioError(
+                label, key, f"expected one value, got more after it: {shown(raw.strip())}"
+            )
+        value = doc["v"]
     except tomllib.TOMLDecodeError:
         value = raw.strip()
     except RecursionError:
@@ -127,15 +132,18 @@ def nesting_depth(value: Any, level: int = 0) -> int:
 def check_name(name: str, src: str) -> str:
     """The scenario name, checked: it names files and is printed.
 
-    Allowed: 1 to :data:`MAX_NAME` printable characters, none of ``/ \\ : * ? " < > |``,
+    Allowed: 1 to :data:`MAX_NAME` printable characters (at most twice as many bytes in
+    UTF-8: a file name holds 255 bytes with the suffixes), none of ``/ \\ : * ? " < > |``,
     not starting with a dot or a space and not ending with a space or a dot.
     """
     bad = sorted({c for c in name if not c.isprintable() or c in '/\\:*?"<>|'})
-    if not name or len(name) > MAX_NAME or len(name.encode("utf-8")) > 2 * MAX_NAME:
+    size = len(name.encode("utf-8", "surrogatepass"))
+    if not name or len(name) > MAX_NAME or size > 2 * MAX_NAME:
         raise ScenarioError(
             src,
             "name",
-            f"must be 1 to {MAX_NAME} characters (it names the output files), got {len(name)}",
+            f"must be 1 to {MAX_NAME} characters and at most {2 * MAX_NAME} bytes in UTF-8 "
+            f"(it names the output files), got {len(name)} characters ({size} bytes)",
         )
     if bad or name[0] in ". " or name[-1] in ". ":
         shown = ", ".join(repr(c) for c in bad) if bad else "a leading or trailing dot or space"
