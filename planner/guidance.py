@@ -102,7 +102,7 @@ def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
     relaxed from ``v`` takes ``v``'s parent as its own, priced by the straight segment, and the
     segment's line of sight is checked when the cell is expanded (if it is blocked, the cell
     falls back to its best expanded grid neighbour). Where the goal is in sight the value is
-    the straight-line distance, computed as ``planner.colony.edge_weights`` computes it.
+    the straight-line distance, computed as ``planner.weights.edge_weights`` computes it.
     """
     ny, nx = blocked.shape
     n = nx * ny

@@ -1,6 +1,6 @@
 """Static edge weights of the colonies, compiled: ``heuristic^beta x guidance^gamma``.
 
-Built once per graph and setting by :func:`planner.colony.edge_weights` (see there for the
+Built once per graph and setting by :func:`planner.weights.edge_weights` (see there for the
 terms); the ants read them in :mod:`planner.colony_kernel`.
 """
 

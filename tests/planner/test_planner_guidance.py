@@ -95,7 +95,7 @@ def test_the_issue_den520d_query_no_longer_locks_into_the_wrong_corridor() -> No
     p, g = _movingai("den520d.map", (145, 30), (16, 146))
     cfg = PlannerConfig(ants=12, iterations=40)
     # the defaults the issue measured: straight-line guidance, gamma 6, explorer gamma 2, and
-    # no last re-routing pass (which alone repairs this query now: tests/planner/test_planner_polish.py)
+    # no last re-routing pass (which alone repairs this query now; see test_planner_polish.py)
     old = dataclasses.replace(cfg, gf_guidance="progress", gf_gamma=6.0, gf_explore_gamma=2.0,
                               gf_final_window=0)  # fmt: skip
     before = plan(p, old, np.random.default_rng(0), graph=g)

@@ -63,5 +63,5 @@ def test_the_last_pass_never_makes_a_plan_worse(braid_query, seed: int) -> None:
 
 @pytest.mark.parametrize("bad", [1, -3, 2.5, True, "256"])
 def test_gf_final_window_is_checked(bad: object) -> None:
-    with pytest.raises(ConfigError, match="planner.gf_final_window"):
+    with pytest.raises(ConfigError, match=r"planner\.gf_final_window"):
         PlannerConfig(gf_final_window=bad)  # type: ignore[arg-type]
