@@ -118,15 +118,18 @@ def speed(runs: int, pmp_runs: int) -> None:
     g = build_graph(p, 0.0)
     print(
         "Warm: 5 plans (seeds 0-4) on one graph, its per-graph tables cached (as for re-plans "
-        "with other seeds or budgets): the median and the best rate of the five, each the "
-        "plan's ant-steps over its whole call; first: a new graph object each time (guidance "
+        "with other seeds or budgets): the median, the slowest and the fastest rate of the five, "
+        "each the plan's ant-steps over its whole call (the seeds walk 1.0-2.1 M steps; the "
+        "window re-routing costs about the same per plan, so seeds with fewer steps rate "
+        "lower); first: a new graph object each time (guidance "
         "field, weight tables and edge mask built inside the call), the best of 3.\n"
     )
     print(
         "| algorithm | iterations | ant-steps (median) | colony s (median) | kernel s (median) "
-        "| M steps/s colony, median | best | M steps/s kernel, median | first plan: M steps/s |"
+        "| M steps/s colony, median | slowest | fastest | M steps/s kernel, median "
+        "| first plan: M steps/s |"
     )
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for algo in COLONIES:
         cfg = PlannerConfig(algorithm=algo, ants=32, iterations=40, max_nodes=0, r_critical=0.0)
         run_colony(g, cfg, np.random.default_rng(0))  # warm
@@ -137,7 +140,7 @@ def speed(runs: int, pmp_runs: int) -> None:
         print(
             f"| {algo} | 40 | {_med([o.ant_steps for o in warm]):,.0f} | "
             f"{_med([o.time_s for o in warm]):.3f} | {_med([o.kernel_s for o in warm]):.3f} | "
-            f"{_med(rates):.1f} | {max(rates):.1f} | "
+            f"{_med(rates):.1f} | {min(rates):.1f} | {max(rates):.1f} | "
             f"{_med([o.ant_steps / o.kernel_s / 1e6 for o in warm]):.1f} | {frate:.1f} |"
         )
 
