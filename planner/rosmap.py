@@ -48,6 +48,46 @@ _SHOWN.maxlevel, _SHOWN.maxlist, _SHOWN.maxdict = 2, 4, 4
 _SHOWN.maxstring, _SHOWN.maxother, _SHOWN.maxlong = 60, 60, 40
 
 
+class _DuplicateKey(Exception):
+    """A mapping of the map YAML names a key twice (``key``, 1-based ``line``)."""
+
+    def __init__(self, key: Any, line: int) -> None:
+        super().__init__(key, line)
+        self.key, self.line = key, line
+
+
+def _strict_loader() -> type:
+    """PyYAML's safe loader, read as map_server's yaml-cpp reads the file: a key given twice
+    is refused (PyYAML keeps the last one silently), and ``1:30`` stays a string (YAML 1.1's
+    base-60 numbers; PyYAML read it as 90), so the number check refuses it."""
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        def construct_mapping(self, node: Any, deep: bool = False) -> dict:
+            seen: set[Any] = set()
+            for key_node, _ in node.value:
+                key = self.construct_object(key_node, deep=deep)
+                try:
+                    if key in seen:
+                        raise _DuplicateKey(key, key_node.start_mark.line + 1)
+                    seen.add(key)
+                except TypeError:  # an unhashable key: PyYAML's own error follows
+                    pass
+            return super().construct_mapping(node, deep=deep)
+
+    def no_base60(base: Any) -> Any:
+        def construct(loader: Any, node: Any) -> Any:
+            value = loader.construct_scalar(node)
+            return value if ":" in str(value) else base(loader, node)
+
+        return construct
+
+    for tag, base in (("int", yaml.SafeLoader.construct_yaml_int),
+                      ("float", yaml.SafeLoader.construct_yaml_float)):  # fmt: skip
+        Loader.add_constructor(f"tag:yaml.org,2002:{tag}", no_base60(base))
+    return Loader
+
+
 def _shown(v: Any) -> str:
     """``repr(v)``, clipped to a few items and characters."""
     return _SHOWN.repr(v)
@@ -199,7 +239,11 @@ def load_ros_map(path: str | Path, root: str | Path | None = None) -> OccupancyM
     except UnicodeDecodeError:
         raise MapFormatError(f"{src}: not UTF-8 text") from None
     try:
-        meta = yaml.safe_load(text)
+        meta = yaml.load(text, Loader=_strict_loader())  # a SafeLoader subclass
+    except _DuplicateKey as exc:
+        raise MapFormatError(
+            f"{src}: {_shown(exc.key)} is given twice (line {exc.line}); give each key once"
+        ) from None
     except yaml.YAMLError as exc:
         line = getattr(getattr(exc, "problem_mark", None), "line", None)
         where = f" at line {line + 1}" if line is not None else ""

@@ -305,3 +305,22 @@ def test_a_closed_standard_output_is_one_line_exit_1(tmp_path: Path, args: list[
     assert proc.returncode == 1 and "Traceback" not in proc.stderr, proc.stderr[-2000:]
     assert proc.stderr.strip() == "antpath: error: cannot write standard output: it is closed"
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "want"),
+    [
+        ("negate: 0", "negate: 0\nnegate: 1", "m.yaml: 'negate' is given twice (line 5)"),
+        ("resolution: 1.0", "resolution: 1:30", "m.yaml: resolution: must be"),
+        ("resolution: 1.0", "resolution: 1:30.5", "m.yaml: resolution: must be"),
+    ],
+    ids=["duplicate-key", "base-60-int", "base-60-float"],
+)
+def test_a_map_yaml_duplicate_key_or_base_60_number_is_refused_as_map_server_would(
+    tmp_path: Path, capsys, old: str, new: str, want: str
+) -> None:
+    # PyYAML (YAML 1.1) kept the last of two keys silently and read 1:30 as 90; map_server's
+    # yaml-cpp refuses both
+    (tmp_path / "m.yaml").write_text(YAML.replace(old, new))
+    assert main(["plan", str(map_scenario(tmp_path, "m.yaml"))]) == 2
+    assert want in _one_line(capsys)
