@@ -211,9 +211,7 @@ def run_colony(
     par = np.empty(len(lab), np.int64)
     pdk = np.empty(len(lab), np.int64)
     seg = np.empty(cap if rules.window > 0 else 1, np.int64)
-    margin = max(2, rules.window // 4)
-    side = min(max(graph.problem.nx, graph.problem.ny), rules.window + 2 * margin + 1)
-    heap = 8 * side * side + 8 if rules.window > 0 else 1  # A* heap of the largest box
+    heap = ls.heap_entries(rules.window, graph.problem.nx, graph.problem.ny) if rules.window else 1
     hk, hv = np.empty(heap), np.empty(heap, np.int64)
     stats = np.zeros(4, np.int64)
     memo = ls.new_memo(graph.problem.nx, graph.problem.ny)

@@ -421,6 +421,27 @@ def _reroute(
     return m + shift
 
 
+def heap_entries(window: int, nx: int, ny: int) -> int:
+    """Entries of an A* heap that holds every push of :func:`window_search`'s largest box.
+
+    Parameters
+    ----------
+    window : int
+        Path nodes per window (> 0); the box is the window's bounding box grown by
+        ``max(2, window // 4)`` cells, the margin :func:`window_search` uses.
+    nx, ny : int
+        Grid size in nodes (the box is no larger than the grid).
+
+    Returns
+    -------
+    int
+        Eight pushes per node of the box, and room for the first.
+    """
+    margin = max(2, window // 4)
+    side = min(max(nx, ny), window + 2 * margin + 1)
+    return 8 * side * side + 8
+
+
 @njit(cache=True)
 def window_search(
     p, d, m, g, seen, onpath, stamp, window, cap, max_length, ws, memo, now

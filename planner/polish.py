@@ -22,7 +22,7 @@ from __future__ import annotations
 import numpy as np
 from antpath.planner.local_search import dir_to as _dir_to
 from antpath.planner.local_search import edge_sum as _edge_sum
-from antpath.planner.local_search import new_memo
+from antpath.planner.local_search import heap_entries, new_memo
 from antpath.planner.local_search import window_search as _window_search
 from numpy.typing import NDArray
 
@@ -34,7 +34,7 @@ def _final_pass(
     p, m, g, seen, onpath, stamp, window, cap, max_length, ws, memo
 ):  # pragma: no cover - compiled
     """Window re-routing of the node path ``p[:m]`` in place; returns ``(m, cost)``."""
-    cost, _, nbr, nx = g[0], g[1], g[2], g[3]
+    cost, nbr, nx = g[0], g[2], g[3]
     d = np.zeros(p.shape[0], np.int64)
     for t in range(1, m):
         d[t] = _dir_to(p[t - 1], p[t], nx, nbr)
@@ -92,9 +92,7 @@ def final_pass(
         The new node count and the path's cost (sum of its edge costs, in path order).
     """
     nx, ny = shape
-    margin = max(2, window // 4)
-    side = min(max(nx, ny), window + 2 * margin + 1)
-    heap = 8 * side * side + 8  # the A* heap of the largest box (its pages used as needed)
+    heap = heap_entries(window, nx, ny)  # (its pages are used only as needed)
     if len(ws[6]) < heap:
         ws = (*ws[:6], np.empty(heap), np.empty(heap, np.int64), ws[8])
     memo = new_memo(nx, ny)  # entries of the run's smaller windows do not carry over
