@@ -189,3 +189,42 @@ def test_memo_entry_is_ignored_once_a_cell_of_its_box_is_newly_walked() -> None:
     p, d, onpath = fresh_state()
     m = reroute(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 8, 0.0, ws, memo, 3)
     assert ws[8][0] == 2 and m == 7 and list(p[:7]) == [5, 10, 11, 12, 13, 14, 9]
+
+
+def test_reroute_breaks_estimate_ties_towards_the_window_end(monkeypatch) -> None:
+    # An open 48 x 48 grid with uniform step costs (weight 0): the path runs 40 cells east,
+    # then 20 north. Every cheapest route (20 diagonal and 20 straight steps in any order)
+    # ties on the A* estimate, so without the tilt the search expands most of the
+    # parallelogram between them (459 nodes, measured); with it, only the route's own 40.
+    p = Problem.from_bounds((0, 0, 47, 47), 1.0, threats=np.zeros((0, 2)), start=(0, 0),
+                            goal=(47, 47), weight=0.0)  # fmt: skip
+    graph = build_graph(p, 0.0)
+    nx, n = 48, 48 * 48
+    cells = [(c, 0) for c in range(41)] + [(40, r) for r in range(1, 21)]
+    m = len(cells)
+    g = (graph.cost, graph.length, graph.nbr, nx, 1.0 - 1e-12, edge_bits(graph.nbr))
+
+    def reroute() -> tuple[int, float, int]:
+        path = np.zeros(2 * m, np.int64)
+        dirs = np.zeros(2 * m, np.int64)
+        path[:m] = [r * nx + c for c, r in cells]
+        for t in range(1, m):
+            dirs[t] = local_search.dir_to.py_func(path[t - 1], path[t], nx, graph.nbr)
+        onpath = np.zeros(n, np.int64)
+        onpath[path[:m]] = 2
+        ws = (np.zeros(n, np.int64), np.zeros(1, np.int64), np.empty(n), np.empty(n, np.int64),
+              np.empty(n, np.int64), np.empty(2 * m, np.int64), np.empty(1),
+              np.empty(1, np.int64), np.zeros(4, np.int64))  # fmt: skip
+        k = local_search._reroute.py_func(path, dirs, m, 0, m - 1, g, np.ones(n, np.uint8),
+                                          onpath, 2, 2, 2 * m, 0.0, ws,
+                                          local_search.new_memo(48, 48), 1)  # fmt: skip
+        return k, local_search.edge_sum.py_func(path, dirs, 0, k - 1, graph.cost), ws[8][1]
+
+    cheapest = 20 * np.sqrt(2.0) + 20.0
+    nodes, cost, expanded = reroute()
+    assert nodes == 41 and cost == pytest.approx(cheapest, rel=1e-12)
+    assert expanded <= 41
+    monkeypatch.setattr(local_search, "TIE_TILT", 0.0)  # the search as it was
+    nodes, cost, expanded = reroute()
+    assert nodes == 41 and cost == pytest.approx(cheapest, rel=1e-12)
+    assert expanded > 400
