@@ -100,8 +100,30 @@ def _parse(argv: Sequence[str] | None) -> argparse.Namespace:
     return args
 
 
+def _quiet_stderr() -> None:
+    """``antpath plan X 2>&-``: messages go nowhere, the exit codes stay (2 for bad input).
+
+    Python leaves ``sys.stderr`` None when descriptor 2 is closed: ``print(file=None)`` then
+    wrote the error line to standard output and the first ``sys.stderr.flush()`` was an
+    AttributeError (exit 1). Descriptor 2 is held by the null device, so no output file
+    opened later becomes descriptor 2 (where rerun's or numba's own stderr lines would land).
+    """
+    try:
+        os.fstat(2)
+    except OSError:  # closed: the next descriptor opened would be 2
+        fd = os.open(os.devnull, os.O_WRONLY)
+        if fd != 2:
+            os.dup2(fd, 2)
+            os.close(fd)
+        sys.stderr = open(2, "w", closefd=False)
+    else:  # descriptor 2 is open but sys.stderr was set to None in-process
+        sys.stderr = open(os.devnull, "w")
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``antpath`` command; returns the exit code."""
+    if sys.stderr is None:
+        _quiet_stderr()
     args = _parse(argv)
     if sys.stdout is None:  # `antpath plan X >&-`: the report (or --json -) has nowhere to go
         print("antpath: error: cannot write standard output: it is closed", file=sys.stderr)

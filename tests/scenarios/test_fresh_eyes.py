@@ -307,6 +307,46 @@ def test_a_closed_standard_output_is_one_line_exit_1(tmp_path: Path, args: list[
     assert list(tmp_path.iterdir()) == []
 
 
+def _closed_stderr(tmp_path: Path, args: list[str]):
+    import os
+    import subprocess
+    import sys
+
+    return subprocess.run(
+        [sys.executable, "-m", "antpath", *args],
+        cwd=tmp_path,
+        stdout=subprocess.PIPE,
+        text=True,
+        timeout=120,
+        preexec_fn=lambda: os.close(2),  # `2>&-`: not /dev/null, no descriptor 2 at all
+        env={**os.environ, "ANTPATH_QUIET_COMPILE": "1"},
+        check=False,
+    )
+
+
+@pytest.mark.parametrize("json_to", [None, "-", "out/r.json"])
+def test_bad_input_with_a_closed_standard_error_exits_2_writing_nothing(
+    tmp_path: Path, json_to: str | None
+) -> None:
+    # `antpath plan bad 2>&-`: sys.stderr is None; the error line went to standard output
+    # (print(file=None)) and the exit was 1 (an AttributeError at the closing flush)
+    path = scenario_file(tmp_path, BASE.replace("grid = 2.0\n", ""))
+    args = ["plan", str(path)] + ([] if json_to is None else ["--json", json_to])
+    proc = _closed_stderr(tmp_path, args)
+    assert proc.returncode == 2, proc.stdout[-2000:]
+    assert proc.stdout == ""
+    assert list(tmp_path.iterdir()) == [path]
+
+
+def test_a_plan_with_a_closed_standard_error_writes_its_json_and_exits_0(tmp_path: Path) -> None:
+    # the same closed stderr on a good plan: the progress bar's isatty() on None was exit 1
+    # and no JSON; the kernel notices went to standard output
+    proc = _closed_stderr(tmp_path, ["plan", "paper_table1", "--json", "r.json"])
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    assert proc.stdout.startswith("scenario paper_table1"), proc.stdout[:200]
+    assert json.loads((tmp_path / "r.json").read_text())["scenario"]["name"] == "paper_table1"
+
+
 @pytest.mark.parametrize(
     ("old", "new", "want"),
     [
