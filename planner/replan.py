@@ -25,6 +25,7 @@ from dataclasses import replace
 
 import numpy as np
 from antpath.planner.cost import edge_cost, point_segment_distance
+from antpath.planner.free_space import FreeSpace
 from antpath.planner.graph import DIRECTIONS, OPPOSITE, Graph, build_graph
 from antpath.planner.graph_kernels import add_threat_inplace
 from antpath.planner.problem import Problem
@@ -199,20 +200,42 @@ def link_clear(graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64]) -> 
     return not _crosses_blocked(graph, a, b)
 
 
-def link_leaves(graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
+def link_leaves(
+    graph: Graph, a: NDArray[np.float64], b: NDArray[np.float64], footprint: float = 0.0
+) -> bool:
     """True when the segment ``a -> b`` (m) is a way out for a robot at ``a``: it crosses no
     blocked cell, keeps ``safety_radius`` from every threat ``a`` is outside of, and leads
     away from every threat ``a`` is inside of (its distance to it never decreases along the
-    segment: ``(b - a) . (a - threat) >= 0``)."""
+    segment: ``(b - a) . (a - threat) >= 0``).
+
+    With ``footprint`` (m, the radius of the disc the robot sweeps: half its diagonal), the
+    disc along the segment, not only its centre, stays clear of every blocked cell square and
+    wall and out of the safety zone of every threat ``a`` is outside of; where an end of the
+    segment is already closer than ``footprint`` to one, the segment may come that close to
+    it and no closer (it cannot do better at its ends). The walls and cells are checked at
+    the points of :meth:`planner.free_space.FreeSpace.sample`, ``h`` apart, with ``h / 2``
+    added (down to the ends' own clearance); the threats exactly.
+    """
     p = graph.problem
     if len(p.threats) and p.safety_radius > 0.0:
         inside = np.hypot(*(p.threats - a).T) < p.safety_radius
-        d = point_segment_distance(p.threats[~inside], a, b)
-        if len(d) and float(np.min(d)) < p.safety_radius:
+        out = p.threats[~inside]
+        d = point_segment_distance(out, a, b)
+        ends = np.minimum(np.hypot(*(out - a).T), np.hypot(*(out - b).T))
+        need = np.maximum(np.minimum(p.safety_radius + max(footprint, 0.0), ends - 1e-9),
+                          p.safety_radius)  # fmt: skip
+        if len(d) and np.any(d < need):
             return False
         if np.any((p.threats[inside] - a) @ (b - a) > 0.0):
             return False
-    return not _crosses_blocked(graph, a, b)
+    if _crosses_blocked(graph, a, b):
+        return False
+    if footprint <= 0.0:
+        return True
+    space = FreeSpace(graph, footprint, None)
+    clear = space.wall_clearance(space.sample(np.stack((a, b))))
+    need = min(footprint + 0.5 * space.h, float(clear[0]), float(clear[-1]))
+    return bool(np.all(clear >= need))
 
 
 def _near_nodes(
@@ -272,12 +295,14 @@ def snap_start(
     return int(cand[int(np.argmin(d))]), False
 
 
-def escape_node(graph: Graph, pose: tuple[float, float, float], radius_cells: int = 3) -> int:
+def escape_node(
+    graph: Graph, pose: tuple[float, float, float], radius_cells: int = 3, footprint: float = 0.0
+) -> int:
     """The usable node a robot at ``pose`` inside an exclusion zone can leave it for.
 
     Among usable nodes within ``radius_cells`` cells reached by a straight way out
     (:func:`link_leaves`: no blocked cell, no other safety zone entered, leading away from
-    every threat the robot is inside of), the one minimising
+    every threat the robot is inside of; for the robot's ``footprint`` disc), the one minimising
     ``distance + grid * (1 - cos bearing)`` as in :func:`snap_start`.
 
     Parameters
@@ -288,6 +313,8 @@ def escape_node(graph: Graph, pose: tuple[float, float, float], radius_cells: in
         ``(x, y, heading)`` of the robot in metres and radians.
     radius_cells : int
         Search radius in cells around the pose's nearest node.
+    footprint : float
+        Radius of the disc the robot sweeps along the straight, m (0: its centre line only).
 
     Returns
     -------
@@ -297,7 +324,7 @@ def escape_node(graph: Graph, pose: tuple[float, float, float], radius_cells: in
     cand, xy, _, score = _near_nodes(graph, pose, radius_cells)
     here = np.array([pose[0], pose[1]])
     for i in np.argsort(score, kind="stable"):
-        if link_leaves(graph, here, xy[i]):
+        if link_leaves(graph, here, xy[i], footprint):
             return int(cand[i])
     return -1
 

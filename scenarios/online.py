@@ -149,6 +149,8 @@ class Replanner:
         self.warnings: list[str] = []
         self.notes: list[str] = []  # escapes taken (one line each)
         self.pinned: Pinned | None = None  # an escape driven, watched until the robot is off
+        robot = scenario.robot  # the disc the robot sweeps turning in place, m
+        self.footprint = 0.5 * math.hypot(robot.length, robot.width)
         warm_up_replan()  # so that the first re-plan's compute time is not kernel loading
 
     # -- the closed loop's hooks -------------------------------------------------------------
@@ -197,7 +199,7 @@ class Replanner:
         if self.pinned is not None and self.flight is None:
             dt = 1.0 / self.scenario.controller.control_rate
             swap, done = unpin(self.pinned, self.world, pose, v, dt, s_ref, ref,
-                               self.make_reference)  # fmt: skip
+                               self.make_reference, self.footprint)  # fmt: skip
             self.pinned = None if done else self.pinned
             if swap is not None:
                 self.swaps.append((t, swap.full.points))
@@ -258,7 +260,7 @@ class Replanner:
             x, y, heading, _ = stop.pose_at(s_join)
             join_xy = np.array([x, y])
             head = join_xy[None, :]
-            node = escape_node(self.world, (x, y, heading))
+            node = escape_node(self.world, (x, y, heading), footprint=self.footprint)
         last = records[-1]
         if self.pheromone is not None:
             p = self.world.problem
@@ -335,8 +337,7 @@ class Replanner:
         u = np.array([math.cos(heading), math.sin(heading)])
         d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, p.grid)
         xmin, ymin, xmax, ymax = p.bounds
-        robot = self.scenario.robot
-        space = FreeSpace(self.world, 0.5 * math.hypot(robot.length, robot.width), None)
+        space = FreeSpace(self.world, self.footprint, None)
         for f in (1.0, 0.5, 0.25):
             end = join_xy + f * d * u
             inside = xmin <= end[0] <= xmax and ymin <= end[1] <= ymax

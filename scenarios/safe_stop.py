@@ -147,11 +147,14 @@ def unpin(
     s_ref: float,
     ref: Reference,
     make_reference: Callable[[Graph, NDArray, NDArray, float], Reference],
+    footprint: float = 0.0,
 ) -> tuple[Swap | None, bool]:
     """The escape started again where the robot stands, when it stopped short of the
     escape's start (braking harder than it can, into a post): after :data:`STALL_TIME` s below
     :data:`STALL_SPEED` more than :data:`STALL_DISTANCE` from the start, a reference from the
-    robot's pose (a turn in place, the straight to the escape node, the plan) is swapped in.
+    robot's pose (a turn in place, the straight to the escape node, the plan) is swapped in,
+    when that straight is a way out for the robot's ``footprint`` disc (radius, m; see
+    :func:`planner.replan.link_leaves`).
 
     Returns
     -------
@@ -167,7 +170,7 @@ def unpin(
     pinned.stalled_s += dt
     if pinned.stalled_s < STALL_TIME:
         return None, False
-    if not link_leaves(world, here, pinned.nodes_xy[0]):
+    if not link_leaves(world, here, pinned.nodes_xy[0], footprint):
         return None, True
     new = make_reference(pinned.graph, here[None, :], pinned.nodes_xy, pose[2])
     x0, y0, _, _ = ref.pose_at(s_ref)

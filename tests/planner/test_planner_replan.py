@@ -211,3 +211,65 @@ def test_stall_stops_early_and_is_deterministic() -> None:
     np.testing.assert_array_equal(a.history.best_cost, full.history.best_cost[:n])
     h = a.history.best_cost
     assert h[-1] >= h[-21] * (1 - 1e-4)
+
+
+#: Half the diagonal of the default robot (0.5 m x 0.4 m): the disc it sweeps, m.
+FOOTPRINT = 0.5 * np.hypot(0.5, 0.4)
+
+
+def _clip_case() -> tuple:
+    # driving +x along y = 4, stopped at (5.9, 4) by a post dropped at (6.3, 4.5) as the cell
+    # of node (6, 2) is blocked (tests/scenarios/test_escape.py drives it): the straight to
+    # node (8, 2) passes 0.034 m from that cell's corner (7, 3), its centre outside the cell
+    p = Problem.from_bounds((0, 0, 20, 10), 2.0, threats=[(15.0, 9.0)], start=(0, 4),
+                            goal=(20, 4), safety_radius=1.0)  # fmt: skip
+    g = block_cells(add_threats(build_graph(p, 4.0), [(6.3, 4.5)]), (5.2, 1.2, 6.8, 2.8))
+    return g, (5.9, 4.0, 0.0)
+
+
+def test_an_escape_straight_is_checked_for_the_robot_s_footprint_against_a_block() -> None:
+    g, pose = _clip_case()
+    a = np.array(pose[:2])
+    b = np.array([8.0, 2.0])
+    u = (b - a) / np.hypot(*(b - a))
+    corner = np.array([7.0, 3.0]) - a
+    assert abs(corner[0] * u[1] - corner[1] * u[0]) < 0.04  # the robot's side hits the corner
+    assert link_leaves(g, a, b)  # the centre line alone: accepted (the old check)
+    np.testing.assert_allclose(g.problem.node_xy(escape_node(g, pose)), [8.0, 2.0])
+    assert not link_leaves(g, a, b, FOOTPRINT)
+    node = escape_node(g, pose, footprint=FOOTPRINT)
+    np.testing.assert_allclose(g.problem.node_xy(node), [4.0, 4.0])  # straight back
+    assert link_leaves(g, a, np.array([4.0, 4.0]), FOOTPRINT)
+
+
+def test_an_escape_straight_keeps_the_footprint_out_of_another_safety_zone() -> None:
+    # no block; a second threat 1.15 m from the straight to (8, 2): its centre line outside
+    # the threat's safety zone (1 m), the robot's side 0.17 m inside; 1.85 m from both ends
+    g, pose = _clip_case()
+    a, b = np.array(pose[:2]), np.array([8.0, 2.0])
+    n = np.array([(b - a)[1], -(b - a)[0]]) / np.hypot(*(b - a))  # towards (6, 2)
+    t = 0.5 * (a + b) + 1.15 * n
+    assert np.hypot(*(t - a)) > 1.8 and np.hypot(*(t - b)) > 1.8
+    p = replace(g.problem, blocked=np.zeros_like(g.problem.blocked))
+    g2 = add_threats(add_threats(build_graph(p, 4.0), [(6.3, 4.5)]), [t])
+    assert g2.usable[g2.problem.node_of((8.0, 2.0))]
+    assert link_leaves(g2, a, b) and not link_leaves(g2, a, b, FOOTPRINT)
+    assert link_leaves(g2, a, np.array([4.0, 4.0]), FOOTPRINT)
+
+
+def test_an_escape_straight_may_keep_as_close_to_a_wall_as_its_ends_are() -> None:
+    # a 0.5 m grid, finer than the robot: a node beside a blocked row is 0.25 m from it, less
+    # than the footprint (0.32 m); a straight along the row at that distance is a way out
+    # (the footprint is asked only as far as the ends allow). A straight past a blocked cell
+    # standing out of the row, 0.75 m from it at both ends, its centre 0.25 m from that cell
+    # at its middle, is not (the centre line alone: accepted)
+    blocked = np.zeros((9, 21), bool)
+    blocked[0, :] = True  # the row y = 0 (its cells' edge at y = 0.25)
+    blocked[1, 8] = True  # the cell of (4, 0.5): [3.75, 4.25] x [0.25, 0.75]
+    p = Problem(0.0, 0.0, 0.5, blocked, np.empty((0, 2)), (1.0, 2.0), (9.0, 2.0))
+    g = build_graph(p, 0.0)
+    assert link_leaves(g, np.array([1.0, 0.5]), np.array([3.0, 0.5]), FOOTPRINT)
+    a, b = np.array([3.0, 1.0]), np.array([5.0, 1.0])
+    assert link_leaves(g, a, b) and not link_leaves(g, a, b, FOOTPRINT)
+    a, b = np.array([3.0, 1.5]), np.array([5.0, 1.5])  # 0.75 m from that cell
+    assert link_leaves(g, a, b, FOOTPRINT)

@@ -108,3 +108,34 @@ def test_no_way_out_ends_blocked_exit_3_one_line(tmp_path: Path, capsys) -> None
     assert doc["tracking"]["status"] == "blocked" and doc["tracking"]["contacts"] == 0
     assert doc["tracking"]["reason"] == blocked[0].removeprefix("blocked: ")
     assert all(ev["escape"] is None for ev in doc["events"])
+
+
+def test_the_escape_straight_keeps_the_robot_s_side_off_a_block(tmp_path: Path, capsys) -> None:
+    # driving +x along y = 4; at t = 6 s a post appears ahead-left and the cell of node (6, 2)
+    # is blocked. From the stop (5.90, 4.00) the best-scored way out, node (8, 2), lies along
+    # a straight whose centre line passes 0.034 m outside that cell's corner (7, 3): checked
+    # on its centre line only, it was taken, the robot's side struck the corner and stayed
+    # pressed there (1 contact, exit 5). For the robot's footprint it is refused: straight
+    # back to (4, 4)
+    path = tmp_path / "clip.toml"
+    path.write_text(
+        'name = "clip"\n[map]\nbounds = [0, 0, 20, 10]\ngrid = 2.0\nthreats = [[15, 9]]\n'
+        "start = [0, 4]\ngoal = [20, 4]\n"
+        "[[events]]\ntime = 6.0\nadd_threat = [6.3, 4.5]\n"
+        "[[events]]\ntime = 6.0\nblock = [5.2, 1.2, 6.8, 2.8]\n"
+    )
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record"])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    notes = [line for line in err.splitlines() if line.startswith("note: ")]
+    assert len(notes) == 1 and "stop at (5.90, 4.00) m" in notes[0], err
+    assert "to node (4, 4)" in notes[0]
+    doc = json.loads((out / "clip.json").read_text())
+    tr = doc["tracking"]
+    assert tr["status"] == "reached" and tr["contacts"] == 0
+    sc = load_scenario(path)
+    x, y = np.loadtxt(out / "clip_trajectory.csv", delimiter=",", skiprows=1, usecols=(1, 2),
+                      unpack=True)  # fmt: skip
+    gap = np.hypot(np.maximum(np.abs(x - 6.0) - 1.0, 0.0), np.maximum(np.abs(y - 2.0) - 1.0, 0.0))
+    assert np.min(gap) > 0.5 * math.hypot(sc.robot.length, sc.robot.width)  # off the block
