@@ -15,13 +15,15 @@ Each control tick :meth:`Replanner.tick`
 5. when no path remains, swaps in the current reference cut short of the exclusion zone of
    the change (:func:`scenarios.safe_stop.stop_reference`); the controller brakes onto its
    end and the run ends ``blocked``;
-6. when the change leaves no clear link from the robot to any node (a post dropped within
-   the safety radius of the robot), escapes: the robot brakes at once
-   (:func:`scenarios.safe_stop.brake_reference`, a stop needs no plan), and the plan made
-   meanwhile starts from the stop point with a turn in place and a straight leading away from
-   the post to the nearest usable node (:func:`planner.replan.escape_node`), re-planned from
-   there; a note says so (``events[i].escape``, stderr). Without any way out the run ends
-   ``blocked`` where the robot stops.
+6. when the change leaves no clear link from the robot to any node (a post dropped within the
+   safety radius of the robot), or the new plan would turn at a join point without a stub
+   while the robot's braking run past it is not clear (a post just beyond it), escapes: the
+   robot brakes at once (:func:`scenarios.safe_stop.brake_reference`, a stop needs no plan),
+   and the plan made meanwhile starts from the stop point with a turn in place and a straight
+   leading away from the post to the nearest usable node
+   (:func:`planner.replan.escape_node`), re-planned from there; a note says so
+   (``events[i].escape``, stderr). Without any way out the run ends ``blocked`` where the
+   robot stops.
 
 Events detected while a re-plan is in flight wait for it and are planned together next.
 """
@@ -151,6 +153,8 @@ class Replanner:
         self.pinned: Pinned | None = None  # an escape driven, watched until the robot is off
         robot = scenario.robot  # the disc the robot sweeps turning in place, m
         self.footprint = 0.5 * math.hypot(robot.length, robot.width)
+        #: standard deviation of the x and y the supervisor is given, m (sensing and faults)
+        self.noise = math.hypot(scenario.sensing.values()[1], scenario.faults.position_noise)
         warm_up_replan()  # so that the first re-plan's compute time is not kernel loading
 
     # -- the closed loop's hooks -------------------------------------------------------------
@@ -199,7 +203,7 @@ class Replanner:
         if self.pinned is not None and self.flight is None:
             dt = 1.0 / self.scenario.controller.control_rate
             swap, done = unpin(self.pinned, self.world, pose, v, dt, s_ref, ref,
-                               self.make_reference, self.footprint)  # fmt: skip
+                               self.make_reference, self.footprint, self.noise)  # fmt: skip
             self.pinned = None if done else self.pinned
             if swap is not None:
                 self.swaps.append((t, swap.full.points))
@@ -251,8 +255,13 @@ class Replanner:
         join_xy = np.array([x, y])
         head = self._head(join_xy, heading)
         node, clear = snap_start(self.world, (head[-1, 0], head[-1, 1], heading))
+        if clear and len(head) == 1:  # no stub: the new plan turns at the join point, which
+            # the robot reaches at speed v; its braking run on from there must be clear too
+            ctrl = self.scenario.controller
+            run = max(v, 0.0) ** 2 / (2.0 * ctrl.decel)
+            clear = run <= 1e-9 or self._straight_ok(join_xy, heading, run)
         brake = None
-        if not clear:  # inside a safety zone, or boxed in: stop now, then a way out
+        if not clear:  # inside a safety zone, boxed in or sliding into one: stop now, way out
             stop = brake_reference(self.scenario, ref, s_ref, v, self.world.problem.threats)
             brake = Swap(stop, *tail(stop, s_ref))
             self.swaps.append((t, stop.points))
@@ -333,17 +342,21 @@ class Replanner:
         cell), shortened to a half and a quarter unless the robot's footprint along it stays
         clear of blocked cells and walls, outside the safety radii and above ``R``
         (:class:`planner.free_space.FreeSpace`); shape (2, 2), or (1, 2) without a stub."""
-        p = self.world.problem
+        d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, self.world.problem.grid)
         u = np.array([math.cos(heading), math.sin(heading)])
-        d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, p.grid)
-        xmin, ymin, xmax, ymax = p.bounds
-        space = FreeSpace(self.world, self.footprint, None)
         for f in (1.0, 0.5, 0.25):
-            end = join_xy + f * d * u
-            inside = xmin <= end[0] <= xmax and ymin <= end[1] <= ymax
-            if inside and space.segment_ok(join_xy, end):
-                return np.vstack([join_xy, end])
+            if self._straight_ok(join_xy, heading, f * d):
+                return np.vstack([join_xy, join_xy + f * d * u])
         return join_xy[None, :]
+
+    def _straight_ok(self, xy: NDArray[np.float64], heading: float, d: float) -> bool:
+        """True when the straight of ``d`` m from ``xy`` along ``heading`` ends inside the
+        bounds and the robot's footprint along it is usable (:class:`FreeSpace`)."""
+        p = self.world.problem
+        end = xy + d * np.array([math.cos(heading), math.sin(heading)])
+        xmin, ymin, xmax, ymax = p.bounds
+        inside = xmin <= end[0] <= xmax and ymin <= end[1] <= ymax
+        return inside and FreeSpace(self.world, self.footprint, None).segment_ok(xy, end)
 
     def _swap(self, t: float, s_ref: float, ref: Reference) -> Swap:
         f = self.flight

@@ -34,6 +34,10 @@ MIN_AHEAD = 1e-3
 #: of an escape's start, stopped against something (:func:`unpin`); once LEFT_DISTANCE (m) from
 #: the start it is on its way.
 STALL_SPEED, STALL_TIME, STALL_DISTANCE, LEFT_DISTANCE = 0.01, 0.25, 0.01, 0.5
+#: With pose noise of standard deviation sigma (m, per axis) on the pose the supervisor sees,
+#: the robot is short of the start only beyond STALL_DISTANCE + STALL_SIGMAS * sigma: a robot
+#: turning in place a few mm off its start read 15-30 mm away under 1 cm noise.
+STALL_SIGMAS = 3.0
 #: Gap (m) kept between the robot's footprint (turning in place) and a post at a stop point.
 CONTACT_MARGIN = 0.02
 
@@ -148,10 +152,12 @@ def unpin(
     ref: Reference,
     make_reference: Callable[[Graph, NDArray, NDArray, float], Reference],
     footprint: float = 0.0,
+    noise: float = 0.0,
 ) -> tuple[Swap | None, bool]:
     """The escape started again where the robot stands, when it stopped short of the
     escape's start (braking harder than it can, into a post): after :data:`STALL_TIME` s below
-    :data:`STALL_SPEED` more than :data:`STALL_DISTANCE` from the start, a reference from the
+    :data:`STALL_SPEED` more than :data:`STALL_DISTANCE` (+ :data:`STALL_SIGMAS` x ``noise``,
+    the standard deviation in m of the x and y in ``pose``) from the start, a reference from the
     robot's pose (a turn in place, the straight to the escape node, the plan) is swapped in,
     when that straight is a way out for the robot's ``footprint`` disc (radius, m; see
     :func:`planner.replan.link_leaves`).
@@ -164,7 +170,7 @@ def unpin(
     """
     here = np.array(pose[:2])
     away = float(np.hypot(*(here - pinned.join_xy)))
-    if away <= STALL_DISTANCE or abs(v) >= STALL_SPEED:
+    if away <= STALL_DISTANCE + STALL_SIGMAS * noise or abs(v) >= STALL_SPEED:
         pinned.stalled_s = 0.0
         return None, away > LEFT_DISTANCE
     pinned.stalled_s += dt

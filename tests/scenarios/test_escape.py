@@ -15,6 +15,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 from antpath.scenarios.cli import main
 from antpath.scenarios.loader import DATA_DIR, load_scenario
 
@@ -139,3 +140,41 @@ def test_the_escape_straight_keeps_the_robot_s_side_off_a_block(tmp_path: Path, 
                       unpack=True)  # fmt: skip
     gap = np.hypot(np.maximum(np.abs(x - 6.0) - 1.0, 0.0), np.maximum(np.abs(y - 2.0) - 1.0, 0.0))
     assert np.min(gap) > 0.5 * math.hypot(sc.robot.length, sc.robot.width)  # off the block
+
+
+def _run_noisy(tmp_path: Path, capsys, post: tuple[float, float], setting: str, seed: int):
+    path = _near_scenario(tmp_path, post)
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record", "--set", setting,
+                 "--seed", str(seed)])  # fmt: skip
+    err = capsys.readouterr().err
+    notes = [line for line in err.splitlines() if line.startswith("note: ")]
+    doc = json.loads((out / "paper_table1_new_threat.json").read_text())
+    return code, err, notes, doc["tracking"]
+
+
+@pytest.mark.parametrize("seed", [1, 4])
+def test_a_post_dropped_next_to_the_robot_is_escaped_with_realistic_sensing(
+    tmp_path: Path, capsys, seed: int
+) -> None:
+    # 50 Hz, 1 cm / 0.5 deg noise, 0.1 s latency (compensated). Seed 1: the robot is 1.22 m
+    # from the post at the drop, the join point 1.02 m, just outside the safety zone: the
+    # re-plan turned back there without a stub, the robot reached it at 1 m/s, ran on into
+    # the post and stayed pinned (1 contact, exit 5; no escape, so no stall check). Now its
+    # braking run past the join is checked too: it brakes at once and escapes. Seed 4: the
+    # robot turning in place 9 mm from the escape's start was read 15-30 mm from it and
+    # taken for stalled ("came to rest ... escaping from where it stands")
+    code, err, notes, tr = _run_noisy(tmp_path, capsys, NEAR, 'sensing.profile="realistic"', seed)
+    assert code == 0, err
+    assert len(notes) == 1 and "escape: braked at once" in notes[0], err
+    assert tr["status"] == "reached" and tr["contacts"] == 0
+
+
+def test_a_pinned_robot_is_still_unpinned_under_pose_noise(tmp_path: Path, capsys) -> None:
+    # a guard (passes on the code before the noise-aware stall distance as well): 1 cm pose
+    # noise on every tick, the post at (7.1, 7.3); the robot, too close to stop, is pressed
+    # against the post short of the stop point and the stall check still finds it
+    code, err, notes, tr = _run_noisy(tmp_path, capsys, (7.1, 7.3), "faults.position_noise=0.01", 3)
+    assert code == 0, err
+    assert len(notes) == 2 and "escaping from where it stands" in notes[1], err
+    assert tr["status"] == "reached" and tr["contacts"] >= 1
