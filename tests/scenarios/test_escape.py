@@ -15,6 +15,7 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 from antpath.scenarios.cli import main
 from antpath.scenarios.loader import DATA_DIR, load_scenario
 
@@ -108,3 +109,72 @@ def test_no_way_out_ends_blocked_exit_3_one_line(tmp_path: Path, capsys) -> None
     assert doc["tracking"]["status"] == "blocked" and doc["tracking"]["contacts"] == 0
     assert doc["tracking"]["reason"] == blocked[0].removeprefix("blocked: ")
     assert all(ev["escape"] is None for ev in doc["events"])
+
+
+def test_the_escape_straight_keeps_the_robot_s_side_off_a_block(tmp_path: Path, capsys) -> None:
+    # driving +x along y = 4; at t = 6 s a post appears ahead-left and the cell of node (6, 2)
+    # is blocked. From the stop (5.90, 4.00) the best-scored way out, node (8, 2), lies along
+    # a straight whose centre line passes 0.034 m outside that cell's corner (7, 3): checked
+    # on its centre line only, it was taken, the robot's side struck the corner and stayed
+    # pressed there (1 contact, exit 5). For the robot's footprint it is refused: straight
+    # back to (4, 4)
+    path = tmp_path / "clip.toml"
+    path.write_text(
+        'name = "clip"\n[map]\nbounds = [0, 0, 20, 10]\ngrid = 2.0\nthreats = [[15, 9]]\n'
+        "start = [0, 4]\ngoal = [20, 4]\n"
+        "[[events]]\ntime = 6.0\nadd_threat = [6.3, 4.5]\n"
+        "[[events]]\ntime = 6.0\nblock = [5.2, 1.2, 6.8, 2.8]\n"
+    )
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record"])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    notes = [line for line in err.splitlines() if line.startswith("note: ")]
+    assert len(notes) == 1 and "stop at (5.90, 4.00) m" in notes[0], err
+    assert "to node (4, 4)" in notes[0]
+    doc = json.loads((out / "clip.json").read_text())
+    tr = doc["tracking"]
+    assert tr["status"] == "reached" and tr["contacts"] == 0
+    sc = load_scenario(path)
+    x, y = np.loadtxt(out / "clip_trajectory.csv", delimiter=",", skiprows=1, usecols=(1, 2),
+                      unpack=True)  # fmt: skip
+    gap = np.hypot(np.maximum(np.abs(x - 6.0) - 1.0, 0.0), np.maximum(np.abs(y - 2.0) - 1.0, 0.0))
+    assert np.min(gap) > 0.5 * math.hypot(sc.robot.length, sc.robot.width)  # off the block
+
+
+def _run_noisy(tmp_path: Path, capsys, post: tuple[float, float], setting: str, seed: int):
+    path = _near_scenario(tmp_path, post)
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record", "--set", setting,
+                 "--seed", str(seed)])  # fmt: skip
+    err = capsys.readouterr().err
+    notes = [line for line in err.splitlines() if line.startswith("note: ")]
+    doc = json.loads((out / "paper_table1_new_threat.json").read_text())
+    return code, err, notes, doc["tracking"]
+
+
+@pytest.mark.parametrize("seed", [1, 4])
+def test_a_post_dropped_next_to_the_robot_is_escaped_with_realistic_sensing(
+    tmp_path: Path, capsys, seed: int
+) -> None:
+    # 50 Hz, 1 cm / 0.5 deg noise, 0.1 s latency (compensated). Seed 1: the robot is 1.22 m
+    # from the post at the drop, the join point 1.02 m, just outside the safety zone: the
+    # re-plan turned back there without a stub, the robot reached it at 1 m/s, ran on into
+    # the post and stayed pinned (1 contact, exit 5; no escape, so no stall check). Now its
+    # braking run past the join is checked too: it brakes at once and escapes. Seed 4: the
+    # robot turning in place 9 mm from the escape's start was read 15-30 mm from it and
+    # taken for stalled ("came to rest ... escaping from where it stands")
+    code, err, notes, tr = _run_noisy(tmp_path, capsys, NEAR, 'sensing.profile="realistic"', seed)
+    assert code == 0, err
+    assert len(notes) == 1 and "escape: braked at once" in notes[0], err
+    assert tr["status"] == "reached" and tr["contacts"] == 0
+
+
+def test_a_pinned_robot_is_still_unpinned_under_pose_noise(tmp_path: Path, capsys) -> None:
+    # a guard (passes on the code before the noise-aware stall distance as well): 1 cm pose
+    # noise on every tick, the post at (7.1, 7.3); the robot, too close to stop, is pressed
+    # against the post short of the stop point and the stall check still finds it
+    code, err, notes, tr = _run_noisy(tmp_path, capsys, (7.1, 7.3), "faults.position_noise=0.01", 3)
+    assert code == 0, err
+    assert len(notes) == 2 and "escaping from where it stands" in notes[1], err
+    assert tr["status"] == "reached" and tr["contacts"] >= 1
