@@ -113,12 +113,24 @@ def test_numbas_scipy_imports_are_deferred_not_disabled() -> None:
     }
 
 
+def test_pyyaml_and_cffi_are_deferred_in_the_console_script_only(monkeypatch, tmp_path) -> None:
+    for name in ("cffi", "yaml"):
+        monkeypatch.delitem(sys.modules, name, raising=False)
+    monkeypatch.chdir(tmp_path)
+    assert not {"cffi", "yaml"} & set(_numba._deferred())  # a user's process: numba as usual
+    monkeypatch.setitem(_startup.state, "console", True)
+    assert {"cffi", "yaml"} <= set(_numba._deferred())
+    (tmp_path / ".numba_config.yaml").write_text("DEBUG_CACHE: 0\n")  # numba reads it with yaml
+    assert "yaml" not in _numba._deferred() and "cffi" in _numba._deferred()
+
+
 def test_the_hidden_package_is_hidden_from_the_hiding_thread_only() -> None:
     import threading
 
-    hidden = _numba._Hidden("colorsys")
-    with pytest.raises(ModuleNotFoundError):
-        hidden.find_spec("colorsys")
+    hidden = _numba._Hidden("colorsys", "wave")
+    for name in ("colorsys", "wave.sub"):
+        with pytest.raises(ModuleNotFoundError):
+            hidden.find_spec(name)
     assert hidden.find_spec("json") is None
     seen: list[object] = []
     other = threading.Thread(target=lambda: seen.append(hidden.find_spec("colorsys")))
