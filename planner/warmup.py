@@ -17,8 +17,9 @@ from antpath.planner.api import plan
 from antpath.planner.config import ALGORITHMS, PlannerConfig
 from antpath.planner.problem import Problem
 
-#: Configurations whose kernels this process has loaded (a cache, so a second call is free).
-_LOADED: set[PlannerConfig] = set()
+#: (configuration, snapshots) pairs whose kernels this process has loaded (a cache, so a
+#: second call is free).
+_LOADED: set[tuple[PlannerConfig, bool]] = set()
 
 
 def _tiny_problem() -> Problem:
@@ -28,7 +29,7 @@ def _tiny_problem() -> Problem:
     )  # fmt: skip
 
 
-def load_kernels(config: PlannerConfig) -> float:
+def load_kernels(config: PlannerConfig, snapshots: bool = True) -> float:
     """Load (or compile) every kernel a plan with ``config`` calls, once per process.
 
     Parameters
@@ -36,6 +37,9 @@ def load_kernels(config: PlannerConfig) -> float:
     config : PlannerConfig
         The configuration to be timed; the same algorithm and options are run with two ants
         for two iterations on a 5 x 5 problem (``r_critical`` 0, so no node is excluded).
+    snapshots : bool
+        Also load the kernel of pheromone snapshots (a second plan of the 5 x 5 problem, with
+        ``snapshot_every=1``); a plan keeping none, as ``antpath plan``'s, never calls it.
 
     Returns
     -------
@@ -45,12 +49,13 @@ def load_kernels(config: PlannerConfig) -> float:
         process has already loaded them for such a configuration.
     """
     key = replace(config, ants=2, iterations=2, r_critical=0.0)
-    if key in _LOADED:
+    if (key, True) in _LOADED or (key, snapshots) in _LOADED:
         return 0.0
     t0 = time.perf_counter()
     plan(_tiny_problem(), key, np.random.default_rng(0))
-    plan(_tiny_problem(), key, np.random.default_rng(0), snapshot_every=1)
-    _LOADED.add(key)
+    if snapshots:
+        plan(_tiny_problem(), key, np.random.default_rng(0), snapshot_every=1)
+    _LOADED.add((key, snapshots))
     return time.perf_counter() - t0
 
 

@@ -42,7 +42,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
         if args.json is not None:
             check_outputs([("--json", args.json, True)], inputs_of(scenario))
         graph = build_scenario_graph(scenario)  # budget and start/goal checks, before output
-        load_kernels(scenario)
+        load_kernels(scenario, snapshots=False)  # a plan without a recording keeps none
     bar = Progress("planning")
     graph, result = plan_scenario(scenario, graph=graph, progress=bar)
     bar.close()

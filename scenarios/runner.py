@@ -61,7 +61,7 @@ def snapshot_interval(iterations: int, most: int = MAX_SNAPSHOTS) -> int:
     return max(1, -(-iterations // most))
 
 
-def load_kernels(scenario: Scenario) -> float:
+def load_kernels(scenario: Scenario, snapshots: bool = True) -> float:
     """Load (or, on a version's first use, compile) the kernels this scenario's plan calls.
 
     :func:`plan_scenario` calls it before planning, so a plan's ``time_s`` never includes
@@ -71,6 +71,8 @@ def load_kernels(scenario: Scenario) -> float:
     ----------
     scenario : Scenario
         Its ``planner`` table selects the kernels.
+    snapshots : bool
+        Also those of a plan keeping pheromone snapshots (for a recording).
 
     Returns
     -------
@@ -79,7 +81,7 @@ def load_kernels(scenario: Scenario) -> float:
     """
     from antpath.planner.warmup import load_kernels as load
 
-    return load(scenario.planner)
+    return load(scenario.planner, snapshots)
 
 
 def plan_scenario(
@@ -108,7 +110,7 @@ def plan_scenario(
     plan : PlanResult
     """
     check_budget(scenario, snapshots=snapshots)
-    load_kernels(scenario)
+    load_kernels(scenario, snapshots)
     graph = graph if graph is not None else build_scenario_graph(scenario)
     plan_rng, _ = rngs(scenario.seed)
     every = snapshot_interval(scenario.planner.iterations) if snapshots else 0

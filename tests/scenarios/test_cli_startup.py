@@ -59,11 +59,16 @@ def test_planning_loads_no_scipy_simulator_controller_design_plotting_or_rerun()
     assert not any(loaded.values()), loaded
 
 
-# the console script's process: its last exit hook prints what it imported (the command
-# ends with os._exit after running the exit hooks, see antpath._startup.exit_now)
+# the console script's process: its last exit hook prints what it imported and how many
+# overloads of the snapshot kernel it loaded (the command ends with os._exit after running
+# the exit hooks, see antpath._startup.exit_now)
 _COMMAND = """
 import atexit, json, sys
-atexit.register(lambda: print(json.dumps(sorted(sys.modules))))
+def report():
+    ck = sys.modules.get("antpath.planner.colony_kernel")
+    snapshot = len(ck.true_pheromone.overloads) if ck is not None else None
+    print(json.dumps({"modules": sorted(sys.modules), "snapshot_kernel": snapshot}))
+atexit.register(report)
 sys.argv = ["antpath", "plan", "paper_table1"]
 from antpath._entry import main
 sys.exit(main())
@@ -75,9 +80,14 @@ def test_the_plan_command_imports_no_heavy_library_and_runs_the_exit_hooks() -> 
         [sys.executable, "-c", _COMMAND], capture_output=True, text=True, check=True
     ).stdout
     assert "aco-gf     solved" in out  # the plan table came first, complete
-    loaded = {m.split(".")[0] for m in json.loads(out.strip().splitlines()[-1])}
+    got = json.loads(out.strip().splitlines()[-1])
+    loaded = {m.split(".")[0] for m in got["modules"]}
     assert {"numba", "numpy"} <= loaded
     assert not loaded & {"scipy", "pymunk", "control", "matplotlib", "rerun", "pandas", "pyarrow"}
+    # numba's optional PyYAML and cffi imports are left out in the command's process, and a
+    # plan keeping no snapshots loads no snapshot kernel
+    assert not loaded & {"yaml", "cffi", "pycparser"}
+    assert got["snapshot_kernel"] == 0
 
 
 @pytest.mark.parametrize("unbuffered", [False, True])
@@ -160,7 +170,7 @@ def test_kernels_are_loaded_before_the_plan_is_timed(monkeypatch) -> None:
         calls.append("plan")
         return real_plan(*args, **kwargs)
 
-    monkeypatch.setattr(runner, "load_kernels", lambda scenario: calls.append("load") or 0.0)
+    monkeypatch.setattr(runner, "load_kernels", lambda scenario, snapshots: calls.append("load"))
     monkeypatch.setattr(antpath.planner, "plan", plan)
     scenario = antpath.load_scenario("paper_table1", ["planner.iterations=3"])
     runner.plan_scenario(scenario)
@@ -178,13 +188,13 @@ def test_load_kernels_runs_once_per_configuration() -> None:
 def test_a_kernel_compile_is_reported_apart_from_time_ms(monkeypatch, capsys) -> None:
     from antpath import _numba
 
-    def compiling(scenario):
+    def compiling(scenario, snapshots):
         monkeypatch.setattr(_numba, "_COMPILES", _numba.compiles() + 1)
         return 17.5
 
     monkeypatch.setattr(runner, "load_kernels", compiling)
     cli._load_kernels(antpath.load_scenario("paper_table1"))
     assert "kernels compiled in 17.5 s" in capsys.readouterr().err
-    monkeypatch.setattr(runner, "load_kernels", lambda scenario: 1.7)  # a slow load, no compile
+    monkeypatch.setattr(runner, "load_kernels", lambda scenario, snapshots: 1.7)  # slow, no compile
     cli._load_kernels(antpath.load_scenario("paper_table1"))
     assert capsys.readouterr() == ("", "")
