@@ -71,6 +71,24 @@ def in_process_plan_time_s(repeat: int) -> list[float]:
     return [antpath.plan(scenario).time_s for _ in range(repeat)]
 
 
+def bytecode_cached() -> tuple[int, int]:
+    """How many of antpath's modules have cached bytecode, of how many (``.pyc`` files).
+
+    The others are compiled from source by every run: with ``PYTHONDONTWRITEBYTECODE`` set
+    and an editable install, all of them (some 0.1 s of ``antpath plan``).
+    """
+    import importlib.util
+
+    files = []
+    for name in ("antpath", "antpath.planner", "antpath.sim", "antpath.controller",
+                 "antpath.scenarios"):  # fmt: skip
+        spec = importlib.util.find_spec(name)
+        if spec is not None and spec.submodule_search_locations:
+            files += Path(next(iter(spec.submodule_search_locations))).glob("*.py")
+    cached = sum(Path(importlib.util.cache_from_source(str(f))).exists() for f in files)
+    return cached, len(files)
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeat", type=int, default=7, help="runs per figure (default 7)")
@@ -79,8 +97,11 @@ def main() -> None:
     cli = _antpath()
     subprocess.run([*cli, "plan", "paper_table1"], check=True, stdout=subprocess.DEVNULL)  # warm
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    cached, modules = bytecode_cached()
+    flag = " (PYTHONDONTWRITEBYTECODE is set)" if sys.flags.dont_write_bytecode else ""
     print(f"antpath start-up, warm kernel cache; {n} runs each; load average {load:.2f}, "
-          f"{os.cpu_count()} CPUs")  # fmt: skip
+          f"{os.cpu_count()} CPUs; bytecode cached for {cached} of {modules} antpath "
+          f"modules{flag}")  # fmt: skip
     base = statistics.median(wall([sys.executable, "-c", "pass"], n)[0])
     rows = [("python -c pass (baseline)", wall([sys.executable, "-c", "pass"], n), None)]
     for label, argv, target in (
