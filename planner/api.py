@@ -102,7 +102,8 @@ def plan(
         (:func:`planner.replan.map_pheromone`); ignored by ``dijkstra``.
     stall : int
         Colonies stop after this many iterations without a better path (0: the full budget;
-        see :func:`planner.colony.run_colony`).
+        see :func:`planner.colony.run_colony`). ``aco-gf`` also stops by
+        ``config.gf_stall_steps`` (a stall counted in ant steps), whichever comes first.
 
     Returns
     -------

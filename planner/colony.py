@@ -42,7 +42,7 @@ from antpath.planner.grid_steps import edge_bits
 from antpath.planner.guidance import per_graph
 from antpath.planner.polish import final_pass
 from antpath.planner.result import History, Pheromone, PheromoneSnapshots
-from antpath.planner.warm_start import final_pheromone, initial_state, stalled
+from antpath.planner.warm_start import final_pheromone, initial_state, stalled, steps_stall
 from antpath.planner.weights import weight_tables
 from numpy.typing import NDArray
 
@@ -179,7 +179,9 @@ def run_colony(
         Stop when the best path is less than ``planner.warm_start.STALL_RTOL`` cheaper than
         ``stall`` iterations earlier (checked every ``stall // 4`` iterations; 0: run all
         ``config.iterations``). Before the first arrival the colony runs on. The history then
-        covers the iterations run.
+        covers the iterations run. ``aco-gf`` also stops after ``config.gf_stall_steps`` ant
+        steps without improvement (:func:`planner.warm_start.steps_stall`; its first chunk is
+        one iteration, which the step rate is read from), whichever stall comes first.
 
     Returns
     -------
@@ -237,8 +239,13 @@ def run_colony(
     ws = (lab, lcount, dist, par, pdk, seg, hk, hv, stats)
     done = 0
     kernel_s = 0.0
+    # gf_stall_steps: one first iteration measures the walk; checks stay on the chunk grid
+    stall_steps = config.gf_stall_steps if config.algorithm == "aco-gf" else 0
+    base_chunk, anchor, by_steps = chunk, 0, 0
     while done < iters:
-        upto = min(iters, done + chunk)
+        upto = min(iters, anchor + ((done - anchor) // chunk + 1) * chunk)
+        if stall_steps > 0 and done == 0:
+            upto = 1
         tk = time.perf_counter()
         reached = ck.run_iterations(
             nbr,
@@ -300,10 +307,15 @@ def run_colony(
         kernel_s += time.perf_counter() - tk
         if reached < upto:  # the improvement log is full
             imp_nodes = np.concatenate([imp_nodes, np.empty(len(imp_nodes) + cap, np.int64)])
+            anchor = reached  # the next chunk starts here
         done = reached
         if done < upto:
             continue
-        if stalled(hist[0], done, stall):
+        if stall_steps > 0:
+            by_steps = steps_stall(stall_steps, int(istate[ck.I_STEPS]), done)
+            if by_steps < iters and snapshot_every == 0:
+                chunk = min(base_chunk, max(1, by_steps // 4))
+        if stalled(hist[0], done, stall) or stalled(hist[0], done, by_steps):
             break
         if snapshot_every > 0 and done % snapshot_every == 0:
             snaps_it.append(done)

@@ -97,6 +97,14 @@ class PlannerConfig:
         ``gf_local_search`` only). It reaches detours longer than the run's 64-node windows
         and cells walked after the best path was last refined; it takes strictly cheaper
         routes only. 0 = no last pass; otherwise an integer >= 2 (default 256).
+    gf_stall_steps : int
+        Stop once the ants (all of them) have walked about this many steps since the best
+        path last got 0.01 % cheaper: a stall of ``ceil(gf_stall_steps / s)`` iterations,
+        ``s`` the mean ant steps per iteration so far (checked every quarter of it). It
+        scales with the length of the walks: a 512 x 512 maze route of 30,000 nodes stops
+        after about 28 idle iterations of 12 ants; a run that walks fewer steps than this in
+        all never stops early (Table I walks about 43,000). 0 = always the whole budget;
+        otherwise an integer >= 1 (default 10^7; see ``docs/planner.md``).
     """
 
     algorithm: str = "aco-gf"
@@ -125,6 +133,7 @@ class PlannerConfig:
     gf_explore_fraction: float = 0.25
     gf_explore_gamma: float = 1.0
     gf_final_window: int = 256
+    gf_stall_steps: int = 10_000_000
 
     def __post_init__(self) -> None:
         if self.algorithm not in ALGORITHMS:
@@ -185,6 +194,11 @@ class PlannerConfig:
             raise ConfigError(
                 "planner.gf_final_window",
                 f"must be 0 (no last pass) or an integer >= 2, got {w!r}",
+            )
+        v = self.gf_stall_steps
+        if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+            raise ConfigError(
+                "planner.gf_stall_steps", f"must be an integer >= 0 (0: off), got {v!r}"
             )
         if not 0.0 <= self.gf_explore_fraction <= 1.0:
             raise ConfigError(

@@ -71,6 +71,19 @@ def stalled(best_cost: NDArray[np.float64], done: int, stall: int) -> bool:
     return bool(best_cost[done - 1] >= best_cost[done - 1 - stall] * (1.0 - STALL_RTOL))
 
 
+def steps_stall(stall_steps: int, steps: int, done: int) -> int:
+    """The stall, in iterations, of a budget of ``stall_steps`` ant steps without improvement.
+
+    ``ceil(stall_steps / (steps / done))``: the iterations in which the colony walks
+    ``stall_steps`` steps (all ants) at its mean rate so far, so it scales with the length of
+    the walks (a long maze route stops after a few iterations without improvement, a short
+    query never). 0 when ``stall_steps`` is 0 (off) or nothing was walked yet.
+    """
+    if stall_steps <= 0 or done <= 0 or steps <= 0:
+        return 0
+    return max(1, -(-stall_steps * done // steps))
+
+
 def final_pheromone(
     graph: Graph, tau: NDArray[np.float64], dep: NDArray[np.uint8], fstate: NDArray[np.float64]
 ) -> Pheromone:
