@@ -241,9 +241,11 @@ def run_colony(
     kernel_s = 0.0
     # gf_stall_steps: one first iteration measures the walk; checks stay on the chunk grid
     stall_steps = config.gf_stall_steps if config.algorithm == "aco-gf" else 0
-    base_chunk, anchor, by_steps = chunk, 0, 0
+    base_chunk, by_steps = chunk, 0
     while done < iters:
-        upto = min(iters, anchor + ((done - anchor) // chunk + 1) * chunk)
+        # the next point of the chunk grid (after a full improvement log the kernel stops
+        # early: it resumes there, so snapshots and stall checks stay on their iterations)
+        upto = min(iters, (done // chunk + 1) * chunk)
         if stall_steps > 0 and done == 0:
             upto = 1
         tk = time.perf_counter()
@@ -307,7 +309,6 @@ def run_colony(
         kernel_s += time.perf_counter() - tk
         if reached < upto:  # the improvement log is full
             imp_nodes = np.concatenate([imp_nodes, np.empty(len(imp_nodes) + cap, np.int64)])
-            anchor = reached  # the next chunk starts here
         done = reached
         if done < upto:
             continue

@@ -114,6 +114,22 @@ def test_pheromone_snapshots_and_progress(t1_graph) -> None:
     assert plan(p, PlannerConfig(iterations=3), np.random.default_rng(0), graph=g).pheromone is None
 
 
+def test_snapshots_stay_on_their_grid_when_the_improvement_log_grows(t1_graph) -> None:
+    # At the paper budget with L_m = 30 (the paper_table1 scenario) the best path improves
+    # often enough on these seeds that the kernel's log of improved paths fills and the
+    # kernel stops early to grow it. The run must resume on the chunk grid: it resumed from
+    # where it stopped, so 1 of the 72 snapshots of a recording (every 2nd iteration) was kept.
+    p, g = t1_graph
+    cfg = PlannerConfig(max_nodes=30)
+    for seed in (0, 1):
+        res = plan(p, cfg, np.random.default_rng(seed), graph=g, snapshot_every=2)
+        assert res.pheromone is not None
+        assert res.pheromone.iterations.tolist() == list(range(2, cfg.iterations + 1, 2))
+        plain = plan(p, cfg, np.random.default_rng(seed), graph=g)  # chunks change no plan
+        np.testing.assert_array_equal(res.nodes, plain.nodes)
+        np.testing.assert_array_equal(res.history.best_cost, plain.history.best_cost)
+
+
 @pytest.mark.parametrize("algorithm", ["aco-gf", "paper", "ant-system"])
 def test_the_largest_q_keeps_pheromone_finite_without_warnings(algorithm: str) -> None:
     # planner.q = 1e40 overflowed the float32 snapshots (1e308 also float64 sums), printing
