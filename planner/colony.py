@@ -180,8 +180,11 @@ def run_colony(
         ``stall`` iterations earlier (checked every ``stall // 4`` iterations; 0: run all
         ``config.iterations``). Before the first arrival the colony runs on. The history then
         covers the iterations run. ``aco-gf`` also stops after ``config.gf_stall_steps`` ant
-        steps without improvement (:func:`planner.warm_start.steps_stall`; its first chunk is
-        one iteration, which the step rate is read from), whichever stall comes first.
+        steps without improvement (:func:`planner.warm_start.steps_stall`: checked after the
+        first iteration, which the step rate is read from, then every quarter of that
+        stall), whichever stall comes first. Each rule is checked on its own iterations
+        only, so the iteration a run stops at does not depend on ``snapshot_every`` or
+        ``progress``.
 
     Returns
     -------
@@ -221,14 +224,17 @@ def run_colony(
     rdir = np.empty(len(seg), np.int64)
     imp_log = np.zeros((iters, 3), np.int64)
     imp_nodes = np.empty(2 * cap, np.int64)  # grown on demand
+    # The kernel stops between iterations at the points of each grid in use: snapshots or
+    # progress (outputs), and each stall rule's checks. A stall is checked on its own grid
+    # only, so where a run stops does not depend on its snapshots or progress bar.
     if snapshot_every > 0:
-        chunk = snapshot_every
-    elif progress is not None:
-        chunk = max(1, -(-iters // 20))
+        out_every = snapshot_every
     else:
-        chunk = iters
-    if stall > 0:
-        chunk = min(chunk, max(1, stall // 4))
+        out_every = max(1, -(-iters // 20)) if progress is not None else 0
+    stall_every = max(1, stall // 4) if stall > 0 else 0
+    # gf_stall_steps: the first iteration measures the walk, then a quarter of the stall
+    stall_steps = config.gf_stall_steps if config.algorithm == "aco-gf" else 0
+    steps_every = 1 if stall_steps > 0 else 0
     snaps_it: list[int] = []
     snaps: list[NDArray[np.float32]] = []
     nbr = np.ascontiguousarray(graph.nbr)
@@ -239,15 +245,12 @@ def run_colony(
     ws = (lab, lcount, dist, par, pdk, seg, hk, hv, stats)
     done = 0
     kernel_s = 0.0
-    # gf_stall_steps: one first iteration measures the walk; checks stay on the chunk grid
-    stall_steps = config.gf_stall_steps if config.algorithm == "aco-gf" else 0
-    base_chunk, by_steps = chunk, 0
     while done < iters:
-        # the next point of the chunk grid (after a full improvement log the kernel stops
-        # early: it resumes there, so snapshots and stall checks stay on their iterations)
-        upto = min(iters, (done // chunk + 1) * chunk)
-        if stall_steps > 0 and done == 0:
-            upto = 1
+        # the next grid point (after a full improvement log the kernel stops early: it
+        # resumes from there towards the same point)
+        upto = min(
+            [iters] + [(done // e + 1) * e for e in (out_every, stall_every, steps_every) if e]
+        )
         tk = time.perf_counter()
         reached = ck.run_iterations(
             nbr,
@@ -312,11 +315,12 @@ def run_colony(
         done = reached
         if done < upto:
             continue
-        if stall_steps > 0:
+        if steps_every and done % steps_every == 0:
             by_steps = steps_stall(stall_steps, int(istate[ck.I_STEPS]), done)
-            if by_steps < iters and snapshot_every == 0:
-                chunk = min(base_chunk, max(1, by_steps // 4))
-        if stalled(hist[0], done, stall) or stalled(hist[0], done, by_steps):
+            steps_every = max(1, by_steps // 4)
+            if stalled(hist[0], done, by_steps):
+                break
+        if stall_every and done % stall_every == 0 and stalled(hist[0], done, stall):
             break
         if snapshot_every > 0 and done % snapshot_every == 0:
             snaps_it.append(done)

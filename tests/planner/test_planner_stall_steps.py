@@ -92,3 +92,25 @@ def test_other_colonies_ignore_it(table1, algorithm) -> None:
 def test_gf_stall_steps_is_checked(bad: object) -> None:
     with pytest.raises(ConfigError, match=r"planner\.gf_stall_steps.*integer >= 0"):
         PlannerConfig(gf_stall_steps=bad)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("rule", "values"), [("gf_stall_steps", (2000, 20000)), ("stall", (40, 60))]
+)
+def test_where_a_stall_stops_does_not_depend_on_snapshots_or_progress(table1, rule, values):
+    # Each stall rule is checked on its own iterations. They were checked at every chunk end,
+    # and snapshots and a progress bar cut chunks of their own: with gf_stall_steps = 2000,
+    # seeds 0-5 stopped after 13, 16, 9, 11, 8, 13 iterations plainly and after 15, 20, 10,
+    # 15, 10, 15 with a snapshot every 5 (so `antpath run` and `antpath plan` disagreed).
+    for value in values:
+        for seed in range(6):
+            cfg = PlannerConfig(max_nodes=30, **({rule: value} if rule != "stall" else {}))
+            kw = {"stall": value} if rule == "stall" else {}
+            runs = [
+                plan(table1.problem, cfg, np.random.default_rng(seed), graph=table1, **kw, **extra)
+                for extra in ({}, {"snapshot_every": 5}, {"progress": lambda d, t: None})
+            ]
+            ran = [len(r.history.best_cost) for r in runs]
+            assert ran[0] == ran[1] == ran[2], (rule, value, seed, ran)
+            _same(runs[0], runs[1])
+            _same(runs[0], runs[2])
