@@ -15,16 +15,13 @@ Each control tick :meth:`Replanner.tick`
 5. when no path remains, swaps in the current reference cut short of the exclusion zone of
    the change (:func:`scenarios.safe_stop.stop_reference`); the controller brakes onto its
    end and the run ends ``blocked``;
-6. when the change leaves no clear link from the robot to any node (a post dropped within the
-   safety radius of the robot), or the new plan would turn at a join point without a stub
-   while the robot's braking run past it is not clear (a post just beyond it), escapes: the
-   robot brakes at once (:func:`scenarios.safe_stop.brake_reference`, a stop needs no plan),
-   and the plan made meanwhile starts from the stop point with a turn in place and a straight
-   leading away from the post to the nearest usable node
-   (:func:`planner.replan.escape_node`), re-planned from there; a note says so
-   (``events[i].escape``, stderr). Without any way out the run ends ``blocked`` where the
-   robot stops.
-
+6. when the change leaves no clear link from the robot to any node (a post dropped within
+   its safety radius), or the new plan turns at a join point without a stub while the
+   braking run past it enters a safety zone (a post just beyond), escapes: the robot brakes at
+   once (:func:`scenarios.safe_stop.brake_reference`), and the plan made meanwhile starts from
+   the stop with a turn in place and a straight away from the post to the nearest usable node
+   (:func:`planner.replan.escape_node`); a note says so (``events[i].escape``, stderr).
+   Without any way out the run ends ``blocked`` where the robot stops.
 Events detected while a re-plan is in flight wait for it and are planned together next.
 """
 
@@ -45,6 +42,7 @@ from antpath.planner.replan import (
     block_cells,
     cells_under,
     escape_node,
+    link_leaves,
     map_pheromone,
     remove_threats,
     snap_start,
@@ -151,8 +149,7 @@ class Replanner:
         self.warnings: list[str] = []
         self.notes: list[str] = []  # escapes taken (one line each)
         self.pinned: Pinned | None = None  # an escape driven, watched until the robot is off
-        robot = scenario.robot  # the disc the robot sweeps turning in place, m
-        self.footprint = 0.5 * math.hypot(robot.length, robot.width)
+        self.footprint = 0.5 * math.hypot(scenario.robot.length, scenario.robot.width)  # m
         #: standard deviation of the x and y the supervisor is given, m (sensing and faults)
         self.noise = math.hypot(scenario.sensing.values()[1], scenario.faults.position_noise)
         warm_up_replan()  # so that the first re-plan's compute time is not kernel loading
@@ -259,7 +256,7 @@ class Replanner:
             # the robot reaches at speed v; its braking run on from there must be clear too
             ctrl = self.scenario.controller
             run = max(v, 0.0) ** 2 / (2.0 * ctrl.decel)
-            clear = run <= 1e-9 or self._straight_ok(join_xy, heading, run)
+            clear = run <= 1e-9 or self._straight_ok(join_xy, heading, run, disc=False)
         brake = None
         if not clear:  # inside a safety zone, boxed in or sliding into one: stop now, way out
             stop = brake_reference(self.scenario, ref, s_ref, v, self.world.problem.threats)
@@ -349,14 +346,20 @@ class Replanner:
                 return np.vstack([join_xy, join_xy + f * d * u])
         return join_xy[None, :]
 
-    def _straight_ok(self, xy: NDArray[np.float64], heading: float, d: float) -> bool:
+    def _straight_ok(
+        self, xy: NDArray[np.float64], heading: float, d: float, disc: bool = True
+    ) -> bool:
         """True when the straight of ``d`` m from ``xy`` along ``heading`` ends inside the
-        bounds and the robot's footprint along it is usable (:class:`FreeSpace`)."""
-        p = self.world.problem
+        bounds and the robot's footprint along it is usable (:class:`FreeSpace`); with
+        ``disc`` False its centre line only (:func:`link_leaves`, as the grid plan keeps it:
+        for a braking run, which near the walls of a fine grid the footprint rule refuses)."""
         end = xy + d * np.array([math.cos(heading), math.sin(heading)])
-        xmin, ymin, xmax, ymax = p.bounds
-        inside = xmin <= end[0] <= xmax and ymin <= end[1] <= ymax
-        return inside and FreeSpace(self.world, self.footprint, None).segment_ok(xy, end)
+        xmin, ymin, xmax, ymax = self.world.problem.bounds
+        if not (xmin <= end[0] <= xmax and ymin <= end[1] <= ymax):
+            return False
+        if not disc:
+            return link_leaves(self.world, xy, end)
+        return FreeSpace(self.world, self.footprint, None).segment_ok(xy, end)
 
     def _swap(self, t: float, s_ref: float, ref: Reference) -> Swap:
         f = self.flight

@@ -178,3 +178,27 @@ def test_a_pinned_robot_is_still_unpinned_under_pose_noise(tmp_path: Path, capsy
     assert code == 0, err
     assert len(notes) == 2 and "escaping from where it stands" in notes[1], err
     assert tr["status"] == "reached" and tr["contacts"] >= 1
+
+
+def test_a_far_threat_on_a_fine_grid_near_a_wall_is_no_emergency(tmp_path: Path, capsys) -> None:
+    # 0.5 m cells, a corridor whose plan runs 0.25 m from a blocked row: the robot's footprint
+    # disc (0.32 m) is closer than that to it at every point. A threat added 3 m off the path
+    # leaves the plan as it was; the braking run past the join was checked for the footprint,
+    # failed there, and the robot braked at once and 'escaped' (a note, a stop at (4.98, 0.5)).
+    rows = ["@" * 41] + ["." * 41] * 7 + ["@" * 41]
+    (tmp_path / "corr.map").write_text(
+        "type octile\nheight 9\nwidth 41\nmap\n" + "\n".join(rows) + "\n"
+    )
+    path = tmp_path / "fine.toml"
+    path.write_text(
+        'name = "fine"\n[map]\noccupancy = "corr.map"\norigin = [0, 0]\ngrid = 0.5\n'
+        "threats = [[10.0, 3.5]]\nsafety_radius = 1.0\nstart = [1.0, 0.5]\ngoal = [19.0, 0.5]\n"
+        "[planner]\nr_critical = 0.0\n[[events]]\ntime = 4.0\nadd_threat = [14.0, 3.5]\n"
+    )
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record"])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    assert not [line for line in err.splitlines() if line.startswith("note: ")], err
+    doc = json.loads((out / "fine.json").read_text())
+    assert doc["events"][0]["escape"] is None and doc["tracking"]["contacts"] == 0
