@@ -36,10 +36,19 @@ MIN_AHEAD = 1e-3
 STALL_SPEED, STALL_TIME, STALL_DISTANCE, LEFT_DISTANCE = 0.01, 0.25, 0.01, 0.5
 #: With pose noise of standard deviation sigma (m, per axis) on the pose the supervisor sees,
 #: the robot is short of the start only beyond STALL_DISTANCE + STALL_SIGMAS * sigma: a robot
-#: turning in place a few mm off its start read 15-30 mm away under 1 cm noise.
+#: turning in place a few mm off its start read 15-30 mm away under 1 cm noise. The margin is
+#: capped at half of LEFT_DISTANCE (:func:`stall_distance`), or noise above 0.16 m would turn
+#: the watch off.
 STALL_SIGMAS = 3.0
 #: Gap (m) kept between the robot's footprint (turning in place) and a post at a stop point.
 CONTACT_MARGIN = 0.02
+
+
+def stall_distance(noise: float) -> float:
+    """Distance (m) from an escape's start beyond which a slow robot counts as stalled short
+    of it, for pose noise of standard deviation ``noise`` (m, per axis): ``STALL_DISTANCE +
+    STALL_SIGMAS * noise``, at most ``LEFT_DISTANCE / 2``."""
+    return min(STALL_DISTANCE + STALL_SIGMAS * max(noise, 0.0), 0.5 * LEFT_DISTANCE)
 
 
 def samples(ref: Reference, s0: float, step: float) -> tuple[NDArray[np.float64], NDArray]:
@@ -170,7 +179,7 @@ def unpin(
     """
     here = np.array(pose[:2])
     away = float(np.hypot(*(here - pinned.join_xy)))
-    if away <= STALL_DISTANCE + STALL_SIGMAS * noise or abs(v) >= STALL_SPEED:
+    if away <= stall_distance(noise) or abs(v) >= STALL_SPEED:
         pinned.stalled_s = 0.0
         return None, away > LEFT_DISTANCE
     pinned.stalled_s += dt

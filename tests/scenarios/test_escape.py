@@ -202,3 +202,14 @@ def test_a_far_threat_on_a_fine_grid_near_a_wall_is_no_emergency(tmp_path: Path,
     assert not [line for line in err.splitlines() if line.startswith("note: ")], err
     doc = json.loads((out / "fine.json").read_text())
     assert doc["events"][0]["escape"] is None and doc["tracking"]["contacts"] == 0
+
+
+def test_the_stall_distance_grows_with_noise_but_stays_below_the_leave_distance() -> None:
+    from antpath.scenarios import safe_stop as ss
+
+    assert ss.stall_distance(0.0) == ss.STALL_DISTANCE
+    assert ss.stall_distance(0.01) == pytest.approx(ss.STALL_DISTANCE + 0.03)
+    # sensing noise may be up to 1 m: 3 sigma above LEFT_DISTANCE would turn the watch off
+    # (a pinned robot short of its start never counted as stalled)
+    for sigma in (0.2, 1.0):
+        assert ss.stall_distance(sigma) == 0.5 * ss.LEFT_DISTANCE < ss.LEFT_DISTANCE
