@@ -12,8 +12,8 @@ import numpy as np
 from antpath.planner.grid_steps import DC as _DC
 from antpath.planner.grid_steps import DR as _DR
 from antpath.planner.hints import prefetch as _prefetch
-from antpath.planner.local_search import MEMO_SHIFT
 from antpath.planner.local_search import dir_to as _dir_to
+from antpath.planner.window_reroute import MEMO_SHIFT
 
 from antpath._numba import njit
 

@@ -35,7 +35,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from antpath.planner import colony_kernel as ck
-from antpath.planner import local_search as ls
+from antpath.planner import window_reroute as ls
 from antpath.planner.config import PlannerConfig
 from antpath.planner.graph import Graph
 from antpath.planner.grid_steps import edge_bits
@@ -81,7 +81,7 @@ class ColonyOutcome:
     one is ``nodes``). ``walked_fraction`` is the share of usable nodes any ant of the run
     stepped on: the subgraph the window re-routing may search; ``window_searches`` counts the
     window re-routes run and ``window_expanded`` the nodes they expanded; ``window_reused``
-    the re-routes skipped by the memo of :mod:`planner.local_search` (not in
+    the re-routes skipped by the memo of :mod:`planner.window_reroute` (not in
     ``window_searches``).
     """
 

@@ -21,7 +21,7 @@ import numpy as np
 from antpath.planner.ant_walk import walk_ants as _walk_ants
 from antpath.planner.local_search import edge_sum as _edge_sum
 from antpath.planner.local_search import local_search as _local_search
-from antpath.planner.local_search import window_search as _window_search
+from antpath.planner.window_reroute import window_search as _window_search
 
 from antpath._numba import njit
 
@@ -121,7 +121,7 @@ def run_iterations(  # pragma: no cover - compiled
         ``fstate`` bounds).
     max_nodes : most nodes of a path (0 = number of graph nodes).  max_length : metres, 0 =
         none.
-    window : path nodes per window of ``local_search.window_search`` run after the local
+    window : path nodes per window of ``window_reroute.window_search`` run after the local
         search (0 = none).  seen : (n,) uint8, set for every node an ant has walked (the
         window search uses only those).  lb_step : lower bound of the cost of one
         straight grid step (``(1 - weight) grid`` shrunk by 1e-12).  ws : its scratch
@@ -133,7 +133,7 @@ def run_iterations(  # pragma: no cover - compiled
     hw_explore : (n, 8) float32, the static weights of the explorer ants (weaker guidance).
     n_explore : the first ``n_explore`` ants of each iteration walk with ``hw_explore``
         instead of ``hw`` (0 = none).
-    memo : the window re-route memo (``local_search.new_memo``); the walk stamps its
+    memo : the window re-route memo (``window_reroute.new_memo``); the walk stamps its
         first-walk record.
     visited : (n,) uint8 tabu marks, the stamp ``1 + istate[I_VSTAMP] % 255`` of the ant
         walking (cleared whenever the stamp wraps to 1; one byte per node keeps it in cache).

@@ -30,7 +30,7 @@ import numpy as np
 from antpath.planner.graph import Graph
 from antpath.planner.grid_steps import DC as _DC
 from antpath.planner.grid_steps import DR as _DR
-from antpath.planner.local_search import _heap_pop
+from antpath.planner.window_reroute import _heap_pop
 from numpy.typing import NDArray
 
 from antpath._numba import njit

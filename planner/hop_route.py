@@ -1,6 +1,6 @@
 """Hop-limited re-route of a path window: the fallback of the window re-routing.
 
-The window re-routing of :mod:`planner.local_search` replaces a window of the path by the
+The window re-routing of :mod:`planner.window_reroute` replaces a window of the path by the
 cheapest route between its end nodes (an A* over the walked nodes of the window's box).  When
 the node limit ``max_nodes`` binds, that cheapest route can need more nodes than the path may
 gain, and it used to be refused outright: with ``cost.weight = 1`` (no length term) the
@@ -39,7 +39,7 @@ def hop_route(
     ----------
     src, dst : the window's end nodes.  hops : most edges of the route (>= 1).
     box : ``(c0, c1, r0, r1)`` cell box (inclusive) the route stays in.
-    g : ``(cost, length, nbr, nx, lb, emask)`` as in ``local_search._reroute`` (``lb`` a lower
+    g : ``(cost, length, nbr, nx, lb, emask)`` as in ``window_reroute._reroute`` (``lb`` a lower
         bound of the cost of one straight grid step, >= 0).
     seen, onpath, stamp : only nodes with ``seen`` set and ``onpath != stamp`` (or ``dst``)
         are used; ``src`` is on the path, so it is never re-entered.

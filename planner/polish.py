@@ -1,7 +1,7 @@
 """The last re-routing pass of ``aco-gf``: wide windows over the best path, once the ants stop.
 
 During the run the colony kernel re-routes each iteration's best path in windows of
-``colony.WINDOW`` path nodes over the nodes walked so far (:mod:`planner.local_search`). Two
+``colony.WINDOW`` path nodes over the nodes walked so far (:mod:`planner.window_reroute`). Two
 things are out of its reach, both measured on braided mazes with threats (loops in the
 corridors; ``docs/planner.md``, "Held-out structures"):
 
@@ -22,8 +22,8 @@ from __future__ import annotations
 import numpy as np
 from antpath.planner.local_search import dir_to as _dir_to
 from antpath.planner.local_search import edge_sum as _edge_sum
-from antpath.planner.local_search import heap_entries, new_memo
-from antpath.planner.local_search import window_search as _window_search
+from antpath.planner.window_reroute import heap_entries, new_memo
+from antpath.planner.window_reroute import window_search as _window_search
 from numpy.typing import NDArray
 
 from antpath._numba import njit
@@ -66,7 +66,7 @@ def final_pass(
     m : int
         Its node count.
     g : tuple
-        ``(cost, length, nbr, nx, lb, emask)`` as for :func:`planner.local_search.window_search`.
+        ``(cost, length, nbr, nx, lb, emask)`` as for :func:`planner.window_reroute.window_search`.
     seen : numpy.ndarray of uint8, shape (n,)
         The nodes the run's ants walked (the only nodes a route may use).
     onpath : numpy.ndarray of int32, shape (n,)

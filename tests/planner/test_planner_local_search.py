@@ -1,10 +1,11 @@
-"""The local search and the window re-route memo of ``planner.local_search``."""
+"""The local search (``planner.local_search``) and the window re-routing and its memo
+(``planner.window_reroute``)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-from antpath.planner import PlannerConfig, Problem, build_graph, local_search
+from antpath.planner import PlannerConfig, Problem, build_graph, local_search, window_reroute
 from antpath.planner.colony import run_colony
 from antpath.planner.grid_steps import edge_bits
 
@@ -131,13 +132,13 @@ def test_window_reroute_refuses_a_detour_longer_than_the_node_budget() -> None:
           np.zeros(4, np.int64))  # fmt: skip
     g = (cost, length, nbr, nx, 0.0, edge_bits(nbr))
     seen = np.ones(n, np.uint8)
-    memo = local_search.new_memo(nx, 3)
-    m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 5, 0.0, ws, memo, 1)
+    memo = window_reroute.new_memo(nx, 3)
+    m = window_reroute._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 5, 0.0, ws, memo, 1)
     assert m == 5 and list(p[:5]) == [5, 6, 7, 8, 9]
     # with room for the detour it is taken: 7 nodes over the top row
     ws = (*ws[:5], np.empty(8, np.int64), *ws[6:])
-    memo = local_search.new_memo(nx, 3)  # (the refused search above is in the old one)
-    m = local_search._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 7, 0.0, ws, memo, 1)
+    memo = window_reroute.new_memo(nx, 3)  # (the refused search above is in the old one)
+    m = window_reroute._reroute.py_func(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 7, 0.0, ws, memo, 1)
     assert m == 7 and list(p[:7]) == [5, 10, 11, 12, 13, 14, 9]
 
 
@@ -172,12 +173,12 @@ def test_memo_entry_is_ignored_once_a_cell_of_its_box_is_newly_walked() -> None:
           np.empty(n, np.int64), np.empty(8, np.int64), np.empty(1), np.empty(1, np.int64),
           np.zeros(4, np.int64))  # fmt: skip
     g = (cost, length, nbr, nx, 0.0, edge_bits(nbr))
-    memo = local_search.new_memo(nx, 3)
+    memo = window_reroute.new_memo(nx, 3)
     bwalk = memo[4]
     seen = np.zeros(n, np.uint8)
     seen[5:10] = 1  # the middle row only
     bwalk[0] = 1  # walked in iteration 1
-    reroute = local_search._reroute.py_func
+    reroute = window_reroute._reroute.py_func
     p, d, onpath = fresh_state()
     assert reroute(p, d, 5, 0, 4, g, seen, onpath, 2, 2, 8, 0.0, ws, memo, 1) == 5
     assert ws[8][0] == 1 and ws[8][3] == 0  # searched, nothing found
@@ -215,16 +216,16 @@ def test_reroute_breaks_estimate_ties_towards_the_window_end(monkeypatch) -> Non
         ws = (np.zeros(n, np.int64), np.zeros(1, np.int64), np.empty(n), np.empty(n, np.int64),
               np.empty(n, np.int64), np.empty(2 * m, np.int64), np.empty(1),
               np.empty(1, np.int64), np.zeros(4, np.int64))  # fmt: skip
-        k = local_search._reroute.py_func(path, dirs, m, 0, m - 1, g, np.ones(n, np.uint8),
+        k = window_reroute._reroute.py_func(path, dirs, m, 0, m - 1, g, np.ones(n, np.uint8),
                                           onpath, 2, 2, 2 * m, 0.0, ws,
-                                          local_search.new_memo(48, 48), 1)  # fmt: skip
+                                          window_reroute.new_memo(48, 48), 1)  # fmt: skip
         return k, local_search.edge_sum.py_func(path, dirs, 0, k - 1, graph.cost), ws[8][1]
 
     cheapest = 20 * np.sqrt(2.0) + 20.0
     nodes, cost, expanded = reroute()
     assert nodes == 41 and cost == pytest.approx(cheapest, rel=1e-12)
     assert expanded <= 41
-    monkeypatch.setattr(local_search, "TIE_TILT", 0.0)  # the search as it was
+    monkeypatch.setattr(window_reroute, "TIE_TILT", 0.0)  # the search as it was
     nodes, cost, expanded = reroute()
     assert nodes == 41 and cost == pytest.approx(cheapest, rel=1e-12)
     assert expanded > 400
