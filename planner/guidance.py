@@ -30,7 +30,7 @@ import numpy as np
 from antpath.planner.graph import Graph
 from antpath.planner.grid_steps import DC as _DC
 from antpath.planner.grid_steps import DR as _DR
-from antpath.planner.window_reroute import _heap_pop
+from antpath.planner.window_reroute import _heap_pop, _heap_push
 from numpy.typing import NDArray
 
 from antpath._numba import njit
@@ -165,17 +165,7 @@ def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
                     hv2[:size] = hv[:size]
                     hk = hk2
                     hv = hv2
-                i = size
-                size += 1
-                while i > 0:
-                    par = (i - 1) >> 1
-                    if hk[par] <= nd:
-                        break
-                    hk[i] = hk[par]
-                    hv[i] = hv[par]
-                    i = par
-                hk[i] = nd
-                hv[i] = u
+                size = _heap_push(hk, hv, size, nd, u)
     return dist
 
 
