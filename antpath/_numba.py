@@ -5,13 +5,18 @@ read-only install, is ignored by other users and outlives ``pip uninstall``; and
 cached function on its own file only, although a kernel embeds the compiled code of the
 kernels it calls in other modules. Here every antpath kernel is cached under
 
-    <root>/<version>-<sha256 of every antpath source, first 12 hex digits>/
+    <root>/<version>-<sha256 of the kernel sources, first 12 hex digits>/
+
+The kernel sources (:func:`kernel_sources`) are the modules that compile kernels (they import
+``njit`` from here) and the modules they import upper-case constants from (numba freezes
+global arrays and numbers into the machine code; functions a kernel calls are kernels
+themselves, and classes never enter compiled code). Editing any other file compiles nothing.
 
 where ``<root>`` is ``$NUMBA_CACHE_DIR/antpath`` when that variable is set, else the user's
 cache folder (``platformdirs.user_cache_dir("antpath")``, e.g. ``~/.cache/antpath``), else a
 folder of the user's own in the system's temporary directory (``antpath-cache-<uid>``, mode
 0700; skipped when it exists but belongs to someone else or is open to others). A new
-version or any edited source means a new folder, so nothing is ever deleted at import and no
+version or any edited kernel source means a new folder, so nothing is ever deleted at import and no
 stale kernel is loaded.
 When no folder is writable at all, kernels are compiled in memory on every run (slow, but
 working). The first compile of a process prints one line on stderr (where to, and that it
@@ -32,6 +37,7 @@ start.
 
 from __future__ import annotations
 
+import ast
 import functools
 import hashlib
 import importlib.util
@@ -134,7 +140,9 @@ def _source_dirs() -> list[Path]:
 
 
 def source_key() -> str:
-    """``<version>-<hash>``: the cache key of this installation's kernel sources.
+    """``<version>-<hash>``: the version of this installation's code, every source counted
+    (a sweep's results are reused only by the same code; the kernel cache uses
+    :func:`kernel_key`).
 
     Returns
     -------
@@ -149,6 +157,65 @@ def source_key() -> str:
         for src in sorted(folder.glob("*.py")):
             h.update(f"{folder.name}/{src.name}".encode())
             h.update(src.read_bytes())
+    return f"{__version__}-{h.hexdigest()[:12]}"
+
+
+def _antpath_imports(tree: ast.Module) -> list[tuple[str, list[str]]]:
+    """``(module, names)`` of each ``from antpath.X import names`` in a module, at any depth."""
+    out = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("antpath."):
+            out.append((node.module or "", [a.name for a in node.names]))
+    return out
+
+
+@functools.cache
+def kernel_sources() -> tuple[Path, ...]:
+    """The files whose contents the compiled kernels depend on (module docstring).
+
+    Returns
+    -------
+    tuple of pathlib.Path
+        Every antpath module that imports ``njit`` from :mod:`antpath._numba`, with the
+        antpath modules it imports upper-case names (constants) from, sorted.
+    """
+    files: dict[str, Path] = {}
+    for folder in _source_dirs():
+        for src in folder.glob("*.py"):
+            files[f"{folder.name}/{src.stem}"] = src
+    by_module = {}
+    for key, src in files.items():
+        pkg, stem = key.split("/")
+        name = f"antpath.{stem}" if pkg == "antpath" else f"antpath.{pkg}.{stem}"
+        by_module[name] = src
+    out: set[Path] = set()
+    for src in files.values():
+        tree = ast.parse(src.read_bytes())
+        imports = _antpath_imports(tree)
+        if not any(m == "antpath._numba" and "njit" in names for m, names in imports):
+            continue
+        out.add(src)
+        for module, names in imports:
+            if module in by_module and any(n.isupper() for n in names):
+                out.add(by_module[module])
+    return tuple(sorted(out))
+
+
+def kernel_key() -> str:
+    """``<version>-<hash>``: the cache folder's key, over the :func:`kernel_sources` only.
+
+    Returns
+    -------
+    str
+        The package version and the first 12 hex digits of a sha256 over the folder names,
+        file names and bytes of the kernel sources.
+    """
+    from antpath import __version__
+
+    h = hashlib.sha256()
+    for src in kernel_sources():
+        h.update(f"{src.parent.name}/{src.name}".encode())
+        h.update(src.read_bytes())
     return f"{__version__}-{h.hexdigest()[:12]}"
 
 
@@ -199,12 +266,13 @@ def cache_dir() -> Path | None:
     Returns
     -------
     pathlib.Path or None
-        ``<root>/<version>-<hash>`` (see the module docstring); created on first call.
+        ``<root>/<version>-<hash>`` (:func:`kernel_key`, see the module docstring); created on
+        first call.
     """
     global _ROOT, _RESOLVED
     if not _RESOLVED:
         _RESOLVED = True
-        key = source_key()
+        key = kernel_key()
         for root in _candidates():
             folder = root / key
             if root.name.startswith("antpath-cache-") and not _private(root):

@@ -17,17 +17,12 @@ from dataclasses import dataclass
 
 import numpy as np
 from antpath.planner.cost import edge_cost, node_threat
+from antpath.planner.directions import DIRECTIONS, OPPOSITE
 from antpath.planner.errors import ConfigError
 from antpath.planner.graph_kernels import edge_geometry, edge_geometry_serial
 from antpath.planner.problem import Problem
 from numpy.typing import NDArray
 
-#: Neighbour offsets (dc, dr) in the order E, NE, N, NW, W, SW, S, SE; ``OPPOSITE[k]`` is the
-#: reverse direction of ``k``.
-DIRECTIONS = np.array(
-    [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)], dtype=np.int64
-)
-OPPOSITE = np.array([4, 5, 6, 7, 0, 1, 2, 3], dtype=np.int64)
 #: Below this many (edge, threat) pairs per direction the edge geometry runs on one thread
 #: (same results bit for bit): waking the thread pool costs more than such work, tens of
 #: milliseconds on a loaded machine.

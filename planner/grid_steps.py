@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import numpy as np
-from antpath.planner.graph import DIRECTIONS
+from antpath.planner.directions import DIRECTIONS
 from numpy.typing import NDArray
 
 from antpath._numba import njit
 
-#: Column and row offset of each direction of :data:`planner.graph.DIRECTIONS`.
+#: Column and row offset of each direction of :data:`planner.directions.DIRECTIONS`.
 DC = np.ascontiguousarray(DIRECTIONS[:, 0])
 DR = np.ascontiguousarray(DIRECTIONS[:, 1])
 

@@ -27,18 +27,16 @@ from antpath.controller.compensation import LatencyCompensator
 from antpath.controller.config import ControllerConfig
 from antpath.controller.design import MotorModel, design_pi
 from antpath.controller.metrics import TrackingMetrics, cross_track, tracking_metrics
-from antpath.controller.pid import PIGains, WheelPI, pi_step
+from antpath.controller.pid import PIGains, WheelPI
 from antpath.controller.pursuit import Pose, PurePursuit, ReferencePath, wheel_setpoints
 from antpath.planner.reference import Reference
+from antpath.scenarios.drive_kernel import pi_drive_step
 from antpath.scenarios.event_record import post_clearance
 from antpath.scenarios.loader import Scenario
 from antpath.scenarios.supervisor import Supervisor
 from antpath.sim import RobotConfig, Simulator, WorldGeometry, world_geometry
-from antpath.sim.drive import encoder, wheel_forces
 from antpath.sim.sensing import PoseSensor
 from numpy.typing import ArrayLike, NDArray
-
-from antpath._numba import njit
 
 ProgressFn = Callable[[float, float], None]
 
@@ -136,21 +134,6 @@ class DriveResult:
         """Simulated seconds per second of process CPU time."""
         t = self.trajectory.t
         return float(t[-1] - t[0]) / self.cpu_time_s if self.cpu_time_s > 0 else math.inf
-
-
-@njit(cache=True)
-def pi_drive_step(
-    heading: float,
-    vx: float,
-    vy: float,
-    omega: float,
-    p: NDArray[np.float64],
-    cbuf: NDArray[np.float64],
-) -> tuple[float, float, float]:
-    """One physics step of wheel PI + drive (cacheable, for :meth:`Simulator.run_kernel`)."""
-    wl, wr = encoder(heading, vx, vy, omega, p)
-    dl, dr = pi_step(cbuf, wl, wr)
-    return wheel_forces(heading, vx, vy, omega, dl, dr, p)
 
 
 def motor_model(robot: RobotConfig) -> MotorModel:

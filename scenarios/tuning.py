@@ -21,7 +21,8 @@ from typing import Any
 import numpy as np
 from antpath.controller.design import predict, step_figures
 from antpath.controller.pid import WheelPI
-from antpath.scenarios.closed_loop import motor_model, pi_drive_step, wheel_gains
+from antpath.scenarios.closed_loop import motor_model, wheel_gains
+from antpath.scenarios.drive_kernel import pi_drive_step
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario
 from antpath.sim import FaultConfig, Simulator, world_geometry

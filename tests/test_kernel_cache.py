@@ -36,11 +36,11 @@ def _block(path: Path) -> None:
 
 def test_numba_cache_dir_wins(fresh: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(fresh / "numba"))
-    assert _numba.cache_dir() == fresh / "numba" / "antpath" / _numba.source_key()
+    assert _numba.cache_dir() == fresh / "numba" / "antpath" / _numba.kernel_key()
 
 
 def test_user_cache_folder_by_default(fresh: Path) -> None:
-    assert _numba.cache_dir() == fresh / "home" / "cache" / _numba.source_key()
+    assert _numba.cache_dir() == fresh / "home" / "cache" / _numba.kernel_key()
 
 
 def test_temporary_folder_when_home_is_not_writable(fresh: Path) -> None:
@@ -88,6 +88,35 @@ def test_key_is_version_and_source_hash(monkeypatch: pytest.MonkeyPatch, tmp_pat
     assert _numba.source_key() != a  # an edited source means a new folder
 
 
+def test_cache_key_counts_kernel_sources_and_their_constants_only(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    src = tmp_path / "planner"
+    src.mkdir()
+    (src / "k.py").write_text(
+        "from antpath._numba import njit\nfrom antpath.planner.consts import LIMIT\n"
+        "from antpath.planner.types import Thing\n"
+    )
+    (src / "consts.py").write_text("LIMIT = 1\n")
+    (src / "types.py").write_text("class Thing: ...\n")
+    (src / "app.py").write_text("x = 1\n")
+    monkeypatch.setattr(_numba, "_source_dirs", lambda: [src])
+    _numba.kernel_sources.cache_clear()
+    try:
+        assert {p.name for p in _numba.kernel_sources()} == {"k.py", "consts.py"}
+        a = _numba.kernel_key()
+        (src / "app.py").write_text("x = 2\n")  # no kernel: same folder, nothing recompiles
+        (src / "types.py").write_text("class Thing:\n    pass\n")  # a class: same folder
+        assert _numba.kernel_key() == a
+        (src / "consts.py").write_text("LIMIT = 2\n")  # a constant a kernel freezes
+        assert _numba.kernel_key() != a
+        b = _numba.kernel_key()
+        (src / "k.py").write_text((src / "k.py").read_text() + "# edited\n")
+        assert _numba.kernel_key() != b
+    finally:
+        _numba.kernel_sources.cache_clear()
+
+
 def test_kernels_are_cached_in_the_cache_folder_never_beside_the_sources() -> None:
     from antpath.planner import graph_kernels
 
@@ -111,7 +140,7 @@ def test_a_kernel_imported_under_a_bare_name_still_caches_in_the_cache_folder(
     import sys
 
     code = (
-        "from scenarios.closed_loop import pi_drive_step as k\n"
+        "from scenarios.drive_kernel import pi_drive_step as k\n"
         "print(type(k._cache._impl.locator).__name__)"
     )
     root = Path(antpath.__file__).resolve().parents[1]
