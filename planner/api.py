@@ -5,13 +5,15 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 from antpath.planner.colony import run_colony
 from antpath.planner.config import PlannerConfig
 from antpath.planner.cost import path_cost
-from antpath.planner.dijkstra import ExactResult, solve_exact
+from antpath.planner.dijkstra import EXACT_UNREACHABLE, ExactResult, solve_exact
+from antpath.planner.footprint import unreachable_reason
 from antpath.planner.graph import Graph, build_graph
 from antpath.planner.problem import Problem
 from antpath.planner.result import NO_PATH, SOLVED, History, Pheromone, PlanResult
@@ -130,6 +132,8 @@ def plan(
         raise ValueError("graph was not built from this problem with config.r_critical")
     t0 = time.perf_counter()
     exact = solve_exact(graph, config.max_nodes, config.max_length)
+    if exact.status == EXACT_UNREACHABLE and graph.body is not None:
+        exact = replace(exact, message=unreachable_reason(graph, exact.message))
     exact_time = time.perf_counter() - t0
     optimum = exact.cost if exact.status in ("solved", "max_length_exceeded") else math.inf
     if config.algorithm == "dijkstra":

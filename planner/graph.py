@@ -7,7 +7,9 @@ Rules (fixed, so that results of different algorithms are comparable):
 * an edge joins 8-neighbours; it is usable when both ends are, the segment stays at least
   ``safety_radius`` from every threat (and never through a threat point, where the threat
   integral is infinite), and a diagonal does not cut the corner of a blocked cell;
-* edge cost is Eq. 1 with the exact threat integral (:mod:`planner.cost`).
+* edge cost is Eq. 1 with the exact threat integral (:mod:`planner.cost`);
+* with the robot's body (``problem.footprint``), a node is usable only where the body fits and
+  edges keep to the rules of :mod:`planner.footprint` (narrow nodes: one axis only).
 """
 
 from __future__ import annotations
@@ -19,6 +21,7 @@ import numpy as np
 from antpath.planner.cost import edge_cost, node_threat
 from antpath.planner.directions import DIRECTIONS, OPPOSITE
 from antpath.planner.errors import ConfigError
+from antpath.planner.footprint import BodyRules, edges_clear, node_rules
 from antpath.planner.graph_kernels import edge_geometry, edge_geometry_serial
 from antpath.planner.problem import Problem
 from numpy.typing import NDArray
@@ -61,6 +64,8 @@ class Graph:
         no usable edge.
     start, goal : int
         Node numbers of the start and the goal.
+    body : BodyRules or None
+        What the robot's body allows at each node (None for a point robot).
     """
 
     problem: Problem
@@ -73,6 +78,7 @@ class Graph:
     cost: NDArray[np.float64]
     start: int
     goal: int
+    body: BodyRules | None = None
 
     @property
     def n(self) -> int:
@@ -80,12 +86,17 @@ class Graph:
         return self.problem.n
 
     def node_issue(self, node: int) -> str | None:
-        """Why ``node`` is not usable, or None when it is."""
+        """Why ``node`` cannot be a start or a goal (not usable, or, with the robot's body, not
+        wide enough to turn in place), or None when it can."""
         p = self.problem
         c, r = node % p.nx, node // p.nx
-        if p.blocked[r, c]:
-            return "lies on a blocked cell"
         xy = p.node_xy(node)
+        if p.blocked[r, c]:
+            if self.body is not None and p.footprint is not None:
+                return "lies on a blocked cell" + nearest_fit(p, self.body, xy)
+            return "lies on a blocked cell"
+        if self.body is not None and p.footprint is not None and not self.body.wide[node]:
+            return body_issue(p, float(self.body.clearance[node]), self.body, xy)
         if len(p.threats):
             d = np.hypot(*(p.threats - xy).T)
             i = int(np.argmin(d))
@@ -132,7 +143,62 @@ class Graph:
         return self.problem.node_xy(np.asarray(nodes, dtype=np.int64)).reshape(-1, 2)
 
 
-def build_graph(problem: Problem, r_critical: float = 0.0) -> Graph:
+def body_issue(p: Problem, clear: float, body: BodyRules, xy: NDArray[np.float64]) -> str:
+    """Why the robot cannot stand (and turn) at ``xy``, with the nearest node where it can."""
+    fp = p.footprint
+    assert fp is not None
+    text = (
+        f"is {clear:.3g} m from the nearest wall or blocked cell; the robot "
+        f"({fp.length:g} x {fp.width:g} m, robot.clearance = {fp.margin:g} m) needs "
+        f"{fp.turning:.3g} m to turn in place there"
+    )
+    return text + nearest_fit(p, body, xy)
+
+
+def nearest_fit(p: Problem, body: BodyRules, xy: NDArray[np.float64]) -> str:
+    """``"; the nearest point where the robot fits is (x, y)"``: the nearest node where it can
+    turn in place (or that it fits nowhere)."""
+    ok = np.flatnonzero(body.wide & ~p.blocked.reshape(-1))
+    if not len(ok):
+        return "; the robot fits nowhere on this map"
+    d = np.hypot(*(p.node_xy(ok) - xy).T)
+    x, y = p.node_xy(int(ok[np.argmin(d)]))
+    return f"; the nearest point where the robot fits is ({x:g}, {y:g})"
+
+
+def apply_body(
+    p: Problem,
+    usable: NDArray[np.bool_],
+    nbr: NDArray[np.int32],
+    arrays: tuple[NDArray[np.float64], ...],
+) -> BodyRules:
+    """Restrict a point robot's usable nodes and edges to where the body fits, in place."""
+    fp, field = p.footprint, p.field()
+    assert fp is not None
+    ids = np.arange(p.n, dtype=np.int64)
+    xy = p.node_xy(ids)
+    rules = node_rules(field, fp, xy, p.grid)
+    usable &= rules.usable
+    for k in range(4):
+        src = np.flatnonzero(nbr[:, k] >= 0)
+        dst = nbr[src, k].astype(np.int64)
+        keep = usable[src] & usable[dst]
+        keep &= (rules.wide[src] | (rules.axis[src] == k)) & (
+            rules.wide[dst] | (rules.axis[dst] == k)
+        )
+        idx = np.flatnonzero(keep)
+        keep[idx] = edges_clear(field, fp.inscribed, xy[src[idx]], xy[dst[idx]])
+        drop, kr = src[~keep], OPPOSITE[k]
+        back = nbr[drop, k].astype(np.int64)
+        nbr[drop, k] = -1
+        nbr[back, kr] = -1
+        for arr in arrays:
+            arr[drop, k] = np.inf
+            arr[back, kr] = np.inf
+    return rules
+
+
+def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = True) -> Graph:
     """Build the usable graph of a problem.
 
     Parameters
@@ -142,6 +208,9 @@ def build_graph(problem: Problem, r_critical: float = 0.0) -> Graph:
     r_critical : float
         Critical value ``R`` of the heuristic ``eta = 1 / eps`` (m^4); nodes with ``eta < R``
         are excluded. 0 keeps every node.
+    check_ends : bool
+        Refuse an unusable start or goal (default); False builds the graph whatever they are
+        (an update while the robot drives: check ``usable`` yourself).
 
     Returns
     -------
@@ -204,6 +273,7 @@ def build_graph(problem: Problem, r_critical: float = 0.0) -> Graph:
         nbr[src, k], nbr[dst, kr] = dst, src
         length[src, k], length[dst, kr] = seg_len, seg_len
         threat[src, k], threat[dst, kr] = seg_threat, seg_threat
+    body = apply_body(p, usable, nbr, (length, threat)) if p.footprint is not None else None
     cost = np.where(nbr >= 0, edge_cost(length, threat, p.weight), np.inf)
 
     g = Graph(
@@ -217,13 +287,14 @@ def build_graph(problem: Problem, r_critical: float = 0.0) -> Graph:
         cost=cost,
         start=p.node_of(p.start),
         goal=p.node_of(p.goal),
+        body=body,
     )
-    for name, node in (("start", g.start), ("goal", g.goal)):
+    for name, node in (("start", g.start), ("goal", g.goal)) if check_ends else ():
         issue = g.node_issue(node)
         if issue is not None:
             x, y = p.node_xy(node)
             raise ConfigError(f"map.{name}", f"the {name} node ({x:g}, {y:g}) {issue}")
-    if g.start == g.goal:
+    if check_ends and g.start == g.goal:
         raise ConfigError("map.goal", "start and goal snap to the same grid node")
     for arr in (eps, usable, nbr, length, threat, cost):
         arr.setflags(write=False)

@@ -199,6 +199,22 @@ def downsample_any(blocked: NDArray[np.bool_], grid: float, resolution: float) -
     return count > 0
 
 
+def map_cells(
+    occ: OccupancyMap,
+    grid: float,
+    *,
+    resolution: float | None = None,
+    origin: tuple[float, float] | None = None,
+    unknown_blocked: bool = True,
+) -> tuple[NDArray[np.bool_], float, tuple[float, float]]:
+    """The map's blocked cells as planned (unknown ones too, by default), their size (m) and
+    the map's lower-left corner (m); the same resolution and origin rules as :func:`node_grid`."""
+    res = occ.resolution if occ.resolution is not None else (resolution or grid)
+    ox, oy = occ.origin if occ.origin is not None else (origin or (0.0, 0.0))
+    cells = occ.blocked | occ.unknown if unknown_blocked else occ.blocked
+    return cells, float(res), (ox - 0.5 * res, oy - 0.5 * res)
+
+
 def node_grid(
     occ: OccupancyMap,
     grid: float,
@@ -226,18 +242,16 @@ def node_grid(
     -------
     NodeGrid
     """
-    res = occ.resolution if occ.resolution is not None else (resolution or grid)
-    ox, oy = occ.origin if occ.origin is not None else (origin or (0.0, 0.0))
-    cells = occ.blocked | occ.unknown if unknown_blocked else occ.blocked
+    cells, res, (x0, y0) = map_cells(occ, grid, resolution=resolution, origin=origin,
+                                     unknown_blocked=unknown_blocked)  # fmt: skip
     if res == grid:
         nodes = np.array(cells, dtype=bool)  # one node per cell, exactly
     else:
         nodes = downsample_any(cells, grid, res)
     h, w = occ.shape
-    x0, y0 = ox - 0.5 * res, oy - 0.5 * res
     return NodeGrid(
         blocked=nodes,
-        xmin=ox + 0.5 * (grid - res),
-        ymin=oy + 0.5 * (grid - res),
+        xmin=x0 + 0.5 * grid,
+        ymin=y0 + 0.5 * grid,
         map_extent=(x0, y0, x0 + w * res, y0 + h * res),
     )

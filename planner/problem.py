@@ -4,10 +4,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
 from antpath.planner.errors import ConfigError
 from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from antpath.planner.clearance import ClearanceField
+    from antpath.planner.footprint import Footprint
 
 #: Bytes of planner state per grid node (graph tables, pheromone, colony buffers), used to
 #: refuse grids that will not fit in memory before any work is done.
@@ -70,6 +75,13 @@ class Problem:
         ``k`` of Eq. 1 in [0, 1]: ``k * threat + (1 - k) * length``.
     safety_radius : float
         No node and no edge closer than this to a threat centre, in metres.
+    footprint : Footprint, optional
+        The robot's body (:mod:`planner.footprint`): nodes and edges where it does not fit are
+        not usable. None (default): a point robot, only ``blocked`` counts.
+    clearance : ClearanceField, optional
+        The map's clearance field the body is checked on (:mod:`planner.clearance`); default
+        with a footprint: the blocked node squares and the walls half a cell beyond the outer
+        nodes.
     """
 
     xmin: float
@@ -81,6 +93,8 @@ class Problem:
     goal: tuple[float, float]
     weight: float = 0.5
     safety_radius: float = 0.0
+    footprint: Footprint | None = field(default=None, repr=False)
+    clearance: ClearanceField | None = field(default=None, repr=False)
     nx: int = field(init=False)
     ny: int = field(init=False)
 
@@ -131,6 +145,17 @@ class Problem:
             ("ny", ny),
         ):
             object.__setattr__(self, k, v)
+
+    def field(self) -> ClearanceField:
+        """The clearance field the body is checked on: ``clearance`` when given, else (made
+        once) the blocked node squares and the walls half a cell beyond the outer nodes."""
+        if self.clearance is None:
+            from antpath.planner.clearance import clearance_field
+
+            corner = (self.xmin - 0.5 * self.grid, self.ymin - 0.5 * self.grid)
+            object.__setattr__(self, "clearance", clearance_field(self.blocked, self.grid, corner))
+        assert self.clearance is not None
+        return self.clearance
 
     @classmethod
     def from_bounds(

@@ -113,6 +113,23 @@ def cells_under(graph: Graph, rect: tuple[float, float, float, float]) -> NDArra
     return rowmask[:, None] & colmask[None, :]
 
 
+def covered_rect(
+    problem: Problem, rect: tuple[float, float, float, float]
+) -> tuple[float, float, float, float] | None:
+    """The union of the node squares that ``rect`` (m) overlaps, ``(x0, y0, x1, y1)`` in metres
+    (what a block event blocks), or None when it overlaps none."""
+    h = 0.5 * problem.grid
+    cx = problem.xmin + np.arange(problem.nx) * problem.grid
+    cy = problem.ymin + np.arange(problem.ny) * problem.grid
+    x0, y0, x1, y1 = rect
+    cols = np.flatnonzero((cx + h > x0) & (cx - h < x1))
+    rows = np.flatnonzero((cy + h > y0) & (cy - h < y1))
+    if not len(cols) or not len(rows):
+        return None
+    return (float(cx[cols[0]] - h), float(cy[rows[0]] - h), float(cx[cols[-1]] + h),
+            float(cy[rows[-1]] + h))  # fmt: skip
+
+
 def block_cells(graph: Graph, rect: tuple[float, float, float, float]) -> Graph:
     """The graph with the cells under ``rect`` blocked (equal to a rebuild).
 
@@ -132,6 +149,14 @@ def block_cells(graph: Graph, rect: tuple[float, float, float, float]) -> Graph:
     p = graph.problem
     new = cells_under(graph, rect) & ~p.blocked
     blocked = p.blocked | new
+    if p.footprint is not None:  # the body's rules reach further than the cells' neighbours
+        box = covered_rect(p, rect)
+        if box is None:
+            return graph
+        field = p.field().with_box(box)
+        rebuilt = build_graph(replace(p, blocked=blocked, clearance=field), graph.r_critical,
+                              check_ends=False)  # fmt: skip
+        return replace(rebuilt, start=graph.start, goal=graph.goal)
     problem = replace(p, blocked=blocked)
     usable = np.array(graph.usable) & ~new.reshape(-1)
     nbr, length, threat = np.array(graph.nbr), np.array(graph.length), np.array(graph.threat)
@@ -174,7 +199,7 @@ def remove_threats(graph: Graph, indices: ArrayLike) -> Graph:
     keep = np.ones(len(p.threats), bool)
     keep[np.asarray(indices, dtype=np.int64)] = False
     problem = replace(p, threats=p.threats[keep])
-    g = build_graph(problem, graph.r_critical)
+    g = build_graph(problem, graph.r_critical, check_ends=False)
     return replace(g, start=graph.start, goal=graph.goal)
 
 

@@ -49,7 +49,8 @@ class SmoothingConfig:
     min_turn_radius : float
         Radius the corners are rounded with where they fit, m (0: as large as fits).
     footprint_radius : float
-        Disc that must stay clear of blocked cells and walls, m.
+        For a point-robot problem, the disc that must stay clear of blocked cells and walls,
+        m; a problem with the robot's body (``problem.footprint``) checks the body instead.
     spacing : float
         Largest arc length between reference samples, m.
     min_radius : float
@@ -303,7 +304,7 @@ def smooth(
                 xy, hs, ks = dep
                 old = path_cost(w[:2], p.threats, p.weight)[0]
                 new = path_cost(np.vstack((start, xy, w[1])), p.threats, p.weight)[0]
-                if (new - old <= slack and space.points_ok(xy)
+                if (new - old <= slack and space.points_ok(xy, heading=hs)
                         and space.segment_ok(xy[-1], w[1])):  # fmt: skip
                     b.add(xy, hs, ks)
                     w = np.vstack((xy[-1], w[1:]))
@@ -334,7 +335,7 @@ def smooth(
                 bb = xy[-1]
                 corner = path_cost(np.stack((a, v, bb)), p.threats, p.weight)[0]
                 delta = path_cost(np.vstack((a, xy)), p.threats, p.weight)[0] - corner
-                if delta <= slack and space.points_ok(xy):
+                if delta <= slack and space.points_ok(xy, heading=hs):
                     b.straight(a)
                     b.add(xy, hs, ks)
                     slack -= delta

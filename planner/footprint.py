@@ -1,0 +1,366 @@
+"""The robot's body in the plan: where a ``length x width`` rectangle fits, and turns.
+
+The planning graph stays a graph of points; the body enters through the map's clearance
+field (:mod:`planner.clearance`) and two radii of a :class:`Footprint`:
+
+* ``inscribed = width / 2 + margin``: a node is usable only this far from every blocked cell,
+  wall and box, and so is every point of an edge (its straight, checked exactly). Driving
+  straight, the body then keeps ``margin`` sideways.
+* ``turning = hypot(length, width) / 2 + margin``: the disc the body sweeps turning in place.
+  A node this clear is *wide*: paths may turn there, and the body's ends overhanging a straight
+  run are inside it. A usable node that is not wide is *narrow*: it keeps only the edges along
+  one axis (E-W, NE-SW, N-S or NW-SE, the one along which the clearance stays highest, i.e.
+  along the passage), so a path through narrow nodes runs straight from a wide node to a wide
+  node and never turns where the body cannot.
+
+The start and the goal must be wide (the robot turns there onto and off its path).
+Smoothed paths check the rectangle itself at each sample's heading, through a cover of
+discs (:meth:`Footprint.cover`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from antpath.planner.clearance import ClearanceField
+from antpath.planner.errors import ConfigError
+from numpy.typing import NDArray
+
+#: The four axes (E, NE, N, NW) as unit-cell offsets; an edge in direction k lies on axis k % 4.
+AXES = np.array([(1, 0), (1, 1), (0, 1), (-1, 1)], dtype=np.float64)
+#: Lateral excess of the disc cover over the half-width, as a fraction of ``max(L, W)``.
+COVER_TOL = 0.01
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """A rectangular robot body and the clearance it keeps from walls.
+
+    Parameters
+    ----------
+    length, width : float
+        Body size along and across the heading, m (> 0).
+    margin : float
+        Clearance kept beyond the body, m (>= 0): room for the tracking error.
+    """
+
+    length: float
+    width: float
+    margin: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name in ("length", "width"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0.0):
+                raise ConfigError(f"robot.{name}", f"must be a finite number > 0 m, got {v!r}")
+        if not (math.isfinite(self.margin) and self.margin >= 0.0):
+            raise ConfigError(
+                "robot.clearance", f"must be a finite number >= 0 m, got {self.margin!r}"
+            )
+
+    @property
+    def inscribed(self) -> float:
+        """Clearance a straight run needs at the body's centre line, m."""
+        return 0.5 * self.width + self.margin
+
+    @property
+    def turning(self) -> float:
+        """Clearance a turn in place needs at the centre, m (half-diagonal + margin)."""
+        return 0.5 * math.hypot(self.length, self.width) + self.margin
+
+    def cover(self) -> tuple[NDArray[np.float64], float]:
+        """Discs covering the rectangle: centres in the body frame (m, x forward) and radius.
+
+        An ``n x m`` grid of equal sub-rectangles, each inside a disc through its corners;
+        the smallest grid whose discs stick out sideways by at most ``COVER_TOL * max(L, W)``
+        and at the ends by at most a quarter of the half-length.
+        """
+        hl, hw = 0.5 * self.length, 0.5 * self.width
+        tol = COVER_TOL * max(self.length, self.width)
+        for count in range(1, 400):
+            best = None
+            for m in range(1, count + 1):
+                if count % m:
+                    continue
+                n = count // m
+                a, b = hl / n, hw / m
+                r = math.hypot(a, b)
+                if r - b <= tol and r - a <= 0.25 * hl + tol:
+                    best = (n, m, r)
+                    break
+            if best is not None:
+                n, m, r = best
+                xs = -hl + (2 * np.arange(n) + 1) * hl / n
+                ys = -hw + (2 * np.arange(m) + 1) * hw / m
+                gx, gy = np.meshgrid(xs, ys, indexing="ij")
+                return np.column_stack((gx.ravel(), gy.ravel())), r
+        raise AssertionError("unreachable: a fine enough cover always exists")  # pragma: no cover
+
+    def body_clear(
+        self,
+        field: ClearanceField,
+        xy: NDArray[np.float64],
+        heading: NDArray[np.float64],
+        slack: float = 0.0,
+    ) -> NDArray[np.bool_]:
+        """Whether the body (with its margin) at each pose is clear of every blocked cell.
+
+        Checked on the disc cover (:meth:`cover`): never clear when the body is not, and
+        conservative by at most ``COVER_TOL * max(L, W)`` sideways and about a quarter of the
+        half-length at the front and back (0.046 m for the default 0.5 x 0.4 m robot).
+
+        Parameters
+        ----------
+        field : ClearanceField
+        xy : numpy.ndarray, shape (K, 2)
+            Body centres, m.
+        heading : numpy.ndarray, shape (K,)
+            Headings, rad.
+        slack : float
+            Extra clearance asked of every disc, m (half the spacing of poses sampled along a
+            path, so that nothing hides between them).
+        """
+        xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        th = np.asarray(heading, dtype=np.float64).reshape(-1)
+        centres, r = self.cover()
+        reach = float(np.max(np.hypot(*centres.T))) + r + self.margin + slack
+        ok = np.ones(len(xy), dtype=bool)
+        near = np.flatnonzero(field.bound(xy) < reach)  # the others clear at any heading
+        if not len(near):
+            return ok
+        p0, c, s = xy[near], np.cos(th[near]), np.sin(th[near])
+        sub = np.ones(len(near), dtype=bool)
+        for bx, by in centres:
+            p = np.column_stack((p0[:, 0] + c * bx - s * by, p0[:, 1] + s * bx + c * by))
+            sub &= field.clear(p, r + self.margin + slack)
+        ok[near] = sub
+        return ok
+
+
+@dataclass(frozen=True, eq=False)
+class BodyRules:
+    """Per node of a lattice, what the body allows.
+
+    Attributes
+    ----------
+    clearance : numpy.ndarray of float32, shape (n,)
+        Distance from the node to the nearest blocked cell, wall or box, m (exact up to the
+        turning radius; beyond it a lower bound at least that large).
+    usable : numpy.ndarray of bool
+        At least ``inscribed`` clear.
+    wide : numpy.ndarray of bool
+        At least ``turning`` clear.
+    axis : numpy.ndarray of int8
+        For narrow nodes, the one axis (0-3, :data:`AXES`) their edges may lie on; -1 for
+        wide or unusable nodes.
+    """
+
+    clearance: NDArray[np.float32]
+    usable: NDArray[np.bool_]
+    wide: NDArray[np.bool_]
+    axis: NDArray[np.int8]
+
+
+def node_rules(
+    field: ClearanceField, fp: Footprint, xy: NDArray[np.float64], grid: float
+) -> BodyRules:
+    """The body's rules at each node (module docstring).
+
+    Parameters
+    ----------
+    field : ClearanceField
+    fp : Footprint
+    xy : numpy.ndarray, shape (n, 2)
+        Node positions, m.
+    grid : float
+        Node spacing ``G``, m (the neighbours the axis is chosen from).
+    """
+    d = field.distance(xy, fp.turning)
+    usable = d >= fp.inscribed
+    wide = d >= fp.turning
+    axis = np.full(len(xy), -1, dtype=np.int8)
+    narrow = np.flatnonzero(usable & ~wide)
+    if len(narrow):
+        p = xy[narrow]
+        score = np.empty((len(narrow), 4))
+        for k, u in enumerate(AXES):
+            off = grid * u
+            score[:, k] = np.minimum(
+                field.distance(p + off, fp.turning), field.distance(p - off, fp.turning)
+            )
+        axis[narrow] = np.argmax(score, axis=1).astype(np.int8)
+    return BodyRules(clearance=d.astype(np.float32), usable=usable, wide=wide, axis=axis)
+
+
+def edges_clear(
+    field: ClearanceField, need: float, a: NDArray[np.float64], b: NDArray[np.float64]
+) -> NDArray[np.bool_]:
+    """Whether every point of each segment ``a[i] -> b[i]`` (m; one length for all) is at least
+    ``need`` (m) clear.
+
+    The segments are sampled on the half-cell lattice where their ends are lattice points
+    (exact values there; an axis-aligned segment between lattice points is nearest to every
+    square at one of them, so those samples decide it exactly). A segment whose lower bounds
+    clear ``need`` plus half the sample spacing is accepted, one with a sample closer than
+    ``need`` refused; the few left are sampled 16 times more densely and decided by exact
+    distances (conservative by a 32nd of the lattice step).
+    """
+    a = np.asarray(a, dtype=np.float64).reshape(-1, 2)
+    b = np.asarray(b, dtype=np.float64).reshape(-1, 2)
+    ok = np.ones(len(a), dtype=bool)
+    if not len(a):
+        return ok
+    if field.lattice is None:  # the map's edge is concave along a segment: its ends decide
+        if len(field.boxes):
+            for i in range(len(a)):
+                ok[i] = field.segment_clear(a[i], b[i], need)
+        return ok
+    d = b - a
+    length = float(np.hypot(*d[0]))
+    step = field.lattice_step
+    span = float(np.max(np.abs(d[0])))  # per axis: a multiple of the step lands on lattice
+    n = round(span / step)
+    if n < 1 or abs(span / step - n) > 1e-9:
+        n = max(1, math.ceil(length / step))
+    axis = bool(np.all(np.min(np.abs(d), axis=1) == 0.0))
+    sure = np.ones(len(a), dtype=bool)
+    exact = np.ones(len(a), dtype=bool)
+    for j in range(n + 1):
+        p = a + (j / n) * d
+        lb, on = field.lattice_bound(p)
+        ok &= field.clear(p, need)
+        exact &= on
+        sure &= lb >= need + 0.5 * length / n
+    if axis and not len(field.boxes):
+        sure |= exact  # decided by the lattice samples already (ok holds the answer)
+    todo = np.flatnonzero(ok & ~sure)
+    if len(todo):
+        fine = 16 * n
+        for j in range(1, fine):
+            if j % 16 == 0:
+                continue
+            sub = todo[ok[todo]]
+            if not len(sub):
+                break
+            p = a[sub] + (j / fine) * d[sub]
+            ok[sub] &= field.clear(p, need + 0.5 * length / fine)
+    return ok
+
+
+def closest_pose(
+    field: ClearanceField,
+    length: float,
+    width: float,
+    xy: NDArray[np.float64],
+    heading: NDArray[np.float64],
+    spacing: float = 0.005,
+) -> tuple[int, float]:
+    """The pose at which the body comes closest to a blocked cell, wall or box, and that
+    distance (m; 0 when it overlaps one); ``(-1, nan)`` without poses.
+
+    Poses whose centre clearance rules them out (more than the half-diagonal above the best
+    found) are skipped; the others are measured on the rectangle's outline ``spacing`` apart
+    (within ``spacing / 2`` of the truth) and on an interior grid (an overlap).
+    """
+    xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+    th = np.asarray(heading, dtype=np.float64).reshape(-1)
+    if not len(xy):
+        return -1, math.nan
+    hl, hw = 0.5 * length, 0.5 * width
+    diag = math.hypot(hl, hw)
+    reach = diag + 1.0
+    centre = field.distance(xy, reach)
+    at = int(np.argmin(centre))
+    best = float(centre[at]) - hw  # an upper bound: the body's side is that close
+    nx = max(2, math.ceil(length / spacing) + 1)
+    ny = max(2, math.ceil(width / spacing) + 1)
+    u = np.linspace(-hl, hl, nx)
+    v = np.linspace(-hw, hw, ny)
+    outline = np.vstack([
+        np.column_stack((u, np.full(nx, -hw))), np.column_stack((u, np.full(nx, hw))),
+        np.column_stack((np.full(ny, -hl), v)), np.column_stack((np.full(ny, hl), v)),
+    ])  # fmt: skip
+    step = max(spacing, 0.02)
+    gu, gv = np.meshgrid(np.linspace(-hl, hl, max(2, math.ceil(length / step) + 1)),
+                         np.linspace(-hw, hw, max(2, math.ceil(width / step) + 1)))  # fmt: skip
+    inside = np.column_stack((gu.ravel(), gv.ravel()))
+    for i in np.flatnonzero(centre - diag < best):
+        if centre[i] - diag >= best:
+            continue
+        c, s = math.cos(th[i]), math.sin(th[i])
+        rot = np.array([[c, -s], [s, c]])
+        if np.any(field.distance(xy[i] + inside @ rot.T, 0.0) <= 0.0):
+            return int(i), 0.0
+        d = float(np.min(field.distance(xy[i] + outline @ rot.T, reach)))
+        if d < best:
+            at, best = int(i), d
+    return at, max(best, 0.0)
+
+
+def widest_passage(
+    clearance: NDArray[np.float32],
+    free: NDArray[np.bool_],
+    shape: tuple[int, int],
+    start: int,
+    goal: int,
+) -> float | None:
+    """Clearance (m) of the best bottleneck between two nodes, or None when they are not
+    joined even for a point robot.
+
+    The largest ``c`` such that ``start`` and ``goal`` are joined through 8-connected
+    ``free`` nodes of clearance at least ``c`` (bisection on connected components; the edges'
+    own rules are not applied, so it is an upper estimate): a passage about ``2 c`` wide.
+    """
+    from scipy import ndimage
+
+    grid = free.reshape(shape)
+    eight = np.ones((3, 3), dtype=bool)
+
+    def joined(c: float) -> bool:
+        mask = grid & (clearance.reshape(shape) >= c)
+        if not (mask.flat[start] and mask.flat[goal]):
+            return False
+        labels, _ = ndimage.label(mask, structure=eight)
+        return bool(labels.flat[start] == labels.flat[goal])
+
+    if not joined(0.0):
+        return None
+    lo, hi = 0.0, float(min(clearance[start], clearance[goal]))
+    if joined(hi):
+        return hi
+    for _ in range(20):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if joined(mid) else (lo, mid)
+        if hi - lo < 1e-3:
+            break
+    return lo
+
+
+def unreachable_reason(graph: Any, plain: str) -> str:
+    """Why no route joins start and goal when the body is in the graph: the robot does not fit
+    (with the widest passage on the way) where a point robot would pass; else ``plain``."""
+    p, body = graph.problem, graph.body
+    fp = p.footprint
+    if body is None or fp is None:
+        return plain
+    free = ~p.blocked.reshape(-1)
+    c = widest_passage(body.clearance, free, (p.ny, p.nx), graph.start, graph.goal)
+    if c is None:
+        return plain
+    out = (
+        f"the robot does not fit through: driving straight it needs passages at least "
+        f"{2 * fp.inscribed:.2f} m wide (robot.width {fp.width:g} m + 2 x robot.clearance "
+        f"{fp.margin:g} m) and {2 * fp.turning:.2f} m to turn in place, and the widest passage "
+        f"between start and goal is about {2 * c:.2f} m"
+    )
+    if c >= fp.inscribed:
+        out += (
+            f" (wide enough, but no route of grid nodes runs straight through it at map.grid = "
+            f"{p.grid:g} m: a finer grid may find one)"
+        )
+    if len(p.threats):
+        out += "; the threats (map.safety_radius, planner.r_critical) may cut routes too"
+    return out
