@@ -19,7 +19,10 @@ Definitions (issues 3 and 9; documented in docs/tracking.md):
 * plan deviation: largest distance of the driven path from the grid plan;
 * corner overshoot: largest distance to the outside of a corner (away from its turn) within
   one lookahead of a corner vertex;
-* time overhead: ``time_to_goal / (path_length / cruise) - 1``.
+* time overhead: ``time_to_goal / (path_length / cruise) - 1``;
+* min wall clearance: the smallest distance from the robot's body (its rectangle) to a
+  blocked map cell or wall while it drove to the goal (measured by the closed loop on the
+  map's clearance field; 0 when the body overlapped one).
 """
 
 from __future__ import annotations
@@ -196,6 +199,7 @@ class TrackingMetrics:
     plan_deviation_max_m: float = math.nan
     corner_overshoot_m: float = math.nan
     time_overhead: float = math.nan
+    min_wall_clearance_m: float = math.nan
 
     def to_dict(self) -> dict[str, Any]:
         """The figures under the keys of ``antpath run --json`` (``tracking``)."""

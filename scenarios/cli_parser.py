@@ -8,7 +8,13 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, EXIT_NOT_REACHED, EXIT_REGRESSION
+from antpath.scenarios.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_CONTACT,
+    EXIT_NO_PATH,
+    EXIT_NOT_REACHED,
+    EXIT_REGRESSION,
+)
 
 _EXIT_CODES = (
     (0, "success"),
@@ -17,6 +23,7 @@ _EXIT_CODES = (
     (EXIT_NO_PATH, "no path found (plan, run; figures: Fig. 3 not drawn)"),
     (EXIT_REGRESSION, "a regression baseline failed (baseline)"),
     (EXIT_NOT_REACHED, "the goal was not reached in the time allowed (run; outputs written)"),
+    (EXIT_CONTACT, "the robot touched a wall, a blocked cell or a post (run; outputs written)"),
     (130, "interrupted (Ctrl-C, SIGINT)"),
     (143, "terminated (SIGTERM)"),
     (129, "hung up (SIGHUP)"),

@@ -20,7 +20,13 @@ from antpath.scenarios.cli_common import (
     say_to,
     scenario_of,
 )
-from antpath.scenarios.errors import EXIT_NO_PATH, EXIT_NOT_REACHED, ScenarioError, safe_text
+from antpath.scenarios.errors import (
+    EXIT_CONTACT,
+    EXIT_NO_PATH,
+    EXIT_NOT_REACHED,
+    ScenarioError,
+    safe_text,
+)
 from antpath.scenarios.io import check_outputs, write_json
 from antpath.scenarios.progress import Progress
 
@@ -121,10 +127,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     if run.status == "blocked":
         print(f"blocked: {run.reason}", file=sys.stderr)
         return EXIT_NO_PATH
+    if run.status == "contact":
+        print(f"contact: {run.reason}", file=sys.stderr)
+        return EXIT_CONTACT
     if run.status == "timeout":
-        m = run.drive.metrics
-        print(f"goal not reached in the time allowed: {m.final_error_m:.2f} m short at the end,"
-              f" {m.contacts} contact(s)", file=sys.stderr)  # fmt: skip
+        print(f"goal not reached in the time allowed: {run.reason}", file=sys.stderr)
         return EXIT_NOT_REACHED
     return 0
 

@@ -29,12 +29,14 @@ from antpath.controller.design import MotorModel, design_pi
 from antpath.controller.metrics import TrackingMetrics, cross_track, tracking_metrics
 from antpath.controller.pid import PIGains, WheelPI
 from antpath.controller.pursuit import Pose, PurePursuit, ReferencePath, wheel_setpoints
+from antpath.planner.footprint import closest_pose
 from antpath.planner.reference import Reference
+from antpath.planner.replan import covered_rect
 from antpath.scenarios.drive_kernel import pi_drive_step
 from antpath.scenarios.event_record import post_clearance
 from antpath.scenarios.loader import Scenario
 from antpath.scenarios.supervisor import Supervisor
-from antpath.sim import RobotConfig, Simulator, WorldGeometry, world_geometry
+from antpath.sim import Contact, RobotConfig, Simulator, WorldGeometry, world_geometry
 from antpath.sim.sensing import PoseSensor
 from numpy.typing import ArrayLike, NDArray
 
@@ -103,6 +105,8 @@ class DriveResult:
     time_limit_s : float
     contacts : dict
         Contacts begun per obstacle kind (``post``, ``box``, ``wall``).
+    contact_list : list of Contact
+        Every contact begun, in order (time, where, what).
     gains : PIGains
         Wheel-PI gains used.
     wall_time_s, cpu_time_s : float
@@ -118,6 +122,7 @@ class DriveResult:
     goal_index: int
     time_limit_s: float
     contacts: dict[str, int] = field(default_factory=dict)
+    contact_list: list[Contact] = field(default_factory=list)
     gains: PIGains | None = None
     wall_time_s: float = 0.0
     cpu_time_s: float = 0.0
@@ -155,17 +160,62 @@ def wheel_gains(robot: RobotConfig, ctrl: ControllerConfig) -> PIGains:
 
 
 def scenario_geometry(scenario: Scenario) -> WorldGeometry:
-    """Posts, merged occupancy boxes and walls of a scenario's map."""
+    """Posts, merged occupancy boxes and walls of a scenario's map: its blocked cells at the
+    map's own resolution inside the map's outer edges (whatever grid plans on it); without a
+    map, the walls half a cell beyond the outer nodes."""
     m = scenario.map
+    field = scenario.clearance
+    posts = np.array(m.threats, dtype=float).reshape(-1, 2)
+    if field.blocked is not None or scenario.occupancy is not None:
+        x0, y0, x1, y1 = field.extent
+        if field.blocked is not None:
+            cells, res = field.blocked, field.res
+        else:  # a map without a blocked cell
+            cells, res = np.zeros((1, 1), dtype=bool), min(x1 - x0, y1 - y0)
+        return world_geometry(
+            grid=res,
+            origin=(x0 + 0.5 * res, y0 + 0.5 * res),
+            shape=cells.shape,
+            posts=posts,
+            post_radius=m.threat_radius,
+            blocked=cells,
+            extent=field.extent,
+        )
     problem = scenario.problem()
     return world_geometry(
         grid=m.grid,
         origin=(problem.xmin, problem.ymin),
         shape=(problem.ny, problem.nx),
-        posts=np.array(m.threats, dtype=float).reshape(-1, 2),
+        posts=posts,
         post_radius=m.threat_radius,
-        blocked=scenario.blocked,
+        blocked=None,
     )
+
+
+def wall_clearance_along(
+    scenario: Scenario,
+    t: NDArray[np.float64],
+    xy: NDArray[np.float64],
+    heading: NDArray[np.float64],
+) -> float:
+    """The body's smallest clearance to the map's blocked cells and walls along a drive, m
+    (blocks that events add counted from their time on)."""
+    r = scenario.robot
+    field = scenario.clearance
+    best = closest_pose(field, r.length, r.width, xy, heading)[1]
+    problem = None
+    for ev in sorted(scenario.events, key=lambda e: e.time):
+        if ev.block is None:
+            continue
+        problem = problem or scenario.problem()
+        box = covered_rect(problem, ev.block)
+        if box is None:
+            continue
+        field = field.with_box(box)
+        later = t >= ev.time
+        if later.any():
+            best = min(best, closest_pose(field, r.length, r.width, xy[later], heading[later])[1])
+    return best
 
 
 def time_limit(pp: PurePursuit, ctrl: ControllerConfig) -> float:
@@ -357,6 +407,10 @@ def drive(
     if scenario.events:  # posts appear and disappear: count each while it stands
         clear = post_clearance(scenario.map, scenario.events, traj.t, xy)
         metrics = replace(metrics, min_clearance_m=clear)
+    body = wall_clearance_along(scenario, traj.t[: end + 1], xy[: end + 1], traj.heading[: end + 1])
+    metrics = replace(metrics, min_wall_clearance_m=body)
+    if not reached and not (supervisor is not None and supervisor.stopped_short):
+        metrics = replace(metrics, speed_deviation=math.nan)  # timed out: no cruise to judge
     return DriveResult(
         trajectory=traj,
         metrics=metrics,
@@ -364,6 +418,7 @@ def drive(
         goal_index=end,
         time_limit_s=limit,
         contacts=dict(sim.contacts),
+        contact_list=list(sim.contact_log),
         gains=gains,
         wall_time_s=wall,
         cpu_time_s=cpu,

@@ -13,6 +13,7 @@ EXIT_BAD_INPUT = 2
 EXIT_NO_PATH = 3
 EXIT_REGRESSION = 4
 EXIT_NOT_REACHED = 5
+EXIT_CONTACT = 6
 
 
 def safe_text(text: str) -> str:

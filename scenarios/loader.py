@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import copy
 import dataclasses
+import functools
 import os
 import re
 import tempfile
@@ -27,7 +28,9 @@ from typing import Any
 import numpy as np
 from antpath.controller.config import ControllerConfig
 from antpath.planner import ConfigError, PlannerConfig, Problem
-from antpath.planner.occupancy import OccupancyMap
+from antpath.planner.clearance import ClearanceField, clearance_field, walls_only
+from antpath.planner.footprint import Footprint
+from antpath.planner.occupancy import OccupancyMap, map_cells
 from antpath.scenarios.catalog import DATA_DIR, bundled
 from antpath.scenarios.errors import ScenarioError, from_override, safe_text, shown, written
 from antpath.scenarios.events import EventConfig, ReplanConfig, check_start_clear, parse_events
@@ -111,6 +114,29 @@ class Scenario:
     occupancy: OccupancyMap | None = field(default=None, repr=False)
     map_file: Path | None = None
 
+    @functools.cached_property
+    def clearance(self) -> ClearanceField:
+        """The map's clearance field (:mod:`planner.clearance`), computed once per scenario:
+        the map's blocked cells at its own resolution and its outer edges; without a map, the
+        walls half a cell beyond the outer nodes."""
+        m = self.map
+        if self.occupancy is not None:
+            blocked = m.unknown == "blocked"
+            cells, res, corner = map_cells(self.occupancy, m.grid, resolution=m.resolution,
+                                           origin=m.origin, unknown_blocked=blocked)  # fmt: skip
+            return clearance_field(cells, res, corner)
+        assert m.bounds is not None
+        x0, y0, x1, y1 = m.bounds
+        h = 0.5 * m.grid
+        return walls_only((x0 - h, y0 - h, x1 + h, y1 + h))
+
+    @property
+    def footprint(self) -> Footprint:
+        """The robot's body as the plan sees it: ``robot.length x robot.width`` and
+        ``robot.clearance``."""
+        r = self.robot
+        return Footprint(r.length, r.width, r.clearance)
+
     def problem(self) -> Problem:
         """The planning problem of this scenario (raises :class:`ScenarioError`)."""
         m = self.map
@@ -120,6 +146,8 @@ class Scenario:
             "goal": m.goal,
             "weight": self.cost.weight,
             "safety_radius": m.safety_radius,
+            "footprint": self.footprint,
+            "clearance": self.clearance,
         }
         try:
             if self.blocked is not None:

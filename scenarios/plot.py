@@ -12,6 +12,7 @@ Plotting functions take results as input; :func:`write_plot` is the composition 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -31,6 +32,8 @@ BLOCKED_COLOUR, OCCUPIED_COLOUR, UNKNOWN_COLOUR = "#4a4a5e", "black", "#9c9cb0"
 PLAN_COLOUR, OPTIMUM_COLOUR, DRIVEN_COLOUR = "tab:blue", "black", "tab:green"
 #: Colour of the smoothed reference the robot follows.
 REFERENCE_COLOUR = "tab:orange"
+#: Colours of the free nodes where the robot's body does not fit, and where it cannot turn.
+NO_FIT_COLOUR, NARROW_COLOUR = "#f4c7c3", "#fbe9d0"
 _OUTLINE = patheffects.withStroke(linewidth=2, foreground="white")
 
 
@@ -91,6 +94,13 @@ def draw_map(ax: Any, graph: Any, scenario: Any = None, label_threats: bool = Tr
             interpolation="bilinear",
             alpha=0.9,
         )
+    body = getattr(graph, "body", None)
+    if body is not None:  # where the body does not fit, and where it cannot turn in place
+        free = ~p.blocked
+        _draw_cells(ax, free & ~body.usable.reshape(p.ny, p.nx), extent, NO_FIT_COLOUR,
+                    "robot does not fit (body + robot.clearance)")  # fmt: skip
+        _draw_cells(ax, free & body.usable.reshape(p.ny, p.nx) & ~body.wide.reshape(p.ny, p.nx),
+                    extent, NARROW_COLOUR, "no turning in place (straight runs only)")  # fmt: skip
     _draw_cells(ax, p.blocked, extent, BLOCKED_COLOUR, "blocked node")
     occ = getattr(scenario, "occupancy", None)
     ext = getattr(scenario, "map_extent", None)
@@ -121,6 +131,16 @@ def draw_map(ax: Any, graph: Any, scenario: Any = None, label_threats: bool = Tr
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     return im
+
+
+def _draw_body(ax: Any, scenario: Any, xy: Any, heading: float, label: str, colour: str) -> None:
+    """The robot's outline (``robot.length x robot.width``) at a pose."""
+    r = scenario.robot
+    hl, hw = 0.5 * r.length, 0.5 * r.width
+    c, s = math.cos(heading), math.sin(heading)
+    corners = np.array([(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw), (-hl, -hw)])
+    pts = np.asarray(xy, dtype=float) + corners @ np.array([[c, s], [-s, c]])
+    ax.plot(*pts.T, "-", color=colour, lw=1.2, zorder=7, label=label)
 
 
 def draw_paths(ax: Any, plan: Any, exact: Any, label: str) -> int:
@@ -176,8 +196,9 @@ def plot_plan(
     graph : Graph
     plan, exact : PlanResult
         The planner's result and Dijkstra's on the same graph.
-    driven : numpy.ndarray, shape (T, 2), optional
-        Driven robot positions in metres.
+    driven : numpy.ndarray, shape (T, 2) or (T, 3), optional
+        Driven robot positions in metres (and headings in radians: the body is then drawn
+        where it came closest to a wall).
     tracking : dict, optional
         Tracking metrics (``rms_m``, ``final_error_m``, ... in metres) for the title.
     smoothed : Smoothed, optional
@@ -203,15 +224,28 @@ def plot_plan(
         ax.plot(ref.x, ref.y, "-", color=REFERENCE_COLOUR, lw=1.4, zorder=4.5,
                 label=f"smoothed ({smoothed.length:.1f} m, {smoothed.corners} corners, "
                 f"{smoothed.slowed} slowed)")  # fmt: skip
+    if plan.solved:
+        start = plan.waypoints[0]
+        d = plan.waypoints[1] - start
+        _draw_body(ax, scenario, start, math.atan2(d[1], d[0]), "body at the start", "black")
     if driven is not None and len(driven):
+        driven = np.asarray(driven)
         ax.plot(
-            *np.asarray(driven).T,
+            *driven[:, :2].T,
             "-",
             color=DRIVEN_COLOUR,
             lw=1.1,
             zorder=5,
             label="driven trajectory",
         )
+        if driven.shape[1] >= 3:
+            from antpath.planner.footprint import closest_pose
+
+            r = scenario.robot
+            i, d = closest_pose(scenario.clearance, r.length, r.width, driven[:, :2], driven[:, 2])
+            if i >= 0:
+                _draw_body(ax, scenario, driven[i, :2], float(driven[i, 2]),
+                           f"body at its closest to a wall ({d:.3f} m)", "tab:red")  # fmt: skip
     handles, labels = ax.get_legend_handles_labels()
     fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=7, frameon=False)
     if im is not None:
@@ -266,8 +300,8 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
     -------
     data : dict
         The JSON.
-    driven : numpy.ndarray, shape (T, 2)
-        Driven positions in metres.
+    driven : numpy.ndarray, shape (T, 3)
+        Driven positions in metres and headings in radians.
 
     Raises
     ------
@@ -303,10 +337,10 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
     if not isinstance(rel, str):
         raise _bad_run(path, "names no trajectory_csv (written before run exported it); rerun")
     try:
-        cols = read_csv_columns(Path(path).parent / rel, ("x_m", "y_m"))
+        cols = read_csv_columns(Path(path).parent / rel, ("x_m", "y_m", "heading_rad"))
     except ValueError as exc:
         raise ScenarioError("--run", "", str(exc)) from None
-    return data, np.c_[cols["x_m"], cols["y_m"]]
+    return data, np.c_[cols["x_m"], cols["y_m"], cols["heading_rad"]]
 
 
 def check_run_plan(path: Path, data: dict[str, Any], plan: Any) -> None:

@@ -87,6 +87,7 @@ def tracking_rows(metrics: dict[str, Any]) -> str:
         "plan_deviation_max_m": ("max distance from the grid plan", 1, "m"),
         "corner_overshoot_m": ("corner overshoot", 1000, "mm"),
         "time_overhead": ("time over length / cruise", 100, "%"),
+        "min_wall_clearance_m": ("min clearance of the body to walls", 1, "m"),
     }
     rows = []
     for key, value in metrics.items():

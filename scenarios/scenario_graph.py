@@ -57,6 +57,10 @@ def _end_inputs(scenario: Scenario, problem: planner.Problem, key: str) -> list[
     c, r = node % problem.nx, node // problem.nx
     if problem.blocked[r, c]:
         return ["map.occupancy"] if scenario.map.occupancy is not None else []
+    fp = scenario.footprint
+    if scenario.clearance.distance(problem.node_xy(node)[None, :], fp.turning)[0] < fp.turning:
+        keys = ["robot.length", "robot.width", "robot.clearance"]
+        return keys + (["map.occupancy"] if scenario.map.occupancy is not None else [])
     if not len(problem.threats):
         return []
     d = np.hypot(*(problem.threats - problem.node_xy(node)).T)

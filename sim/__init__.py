@@ -18,11 +18,12 @@ if TYPE_CHECKING:  # pragma: no cover
     from antpath.sim.drive import duty_step, encoder, wheel_forces
     from antpath.sim.errors import ConfigError
     from antpath.sim.sensing import PoseSensor, SensingConfig
-    from antpath.sim.simulator import RobotState, Simulator
+    from antpath.sim.simulator import Contact, RobotState, Simulator
     from antpath.sim.world import WorldGeometry, merge_cells, world_geometry
 
 __all__ = [
     "ConfigError",
+    "Contact",
     "FaultConfig",
     "PoseSensor",
     "RobotConfig",
@@ -41,6 +42,7 @@ __all__ = [
 # package loads no numba, pymunk or python-control.
 _WHERE = {
     "ConfigError": "errors",
+    "Contact": "simulator",
     "FaultConfig": "config",
     "PoseSensor": "sensing",
     "RobotConfig": "config",

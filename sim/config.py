@@ -56,6 +56,9 @@ class RobotConfig:
         Rolling-resistance coefficient (force / normal load), [0, 0.5].
     physics_rate : float
         Physics steps per second (Hz), [60, 2000].
+    clearance : float
+        Clearance the plan keeps between the body and every wall or blocked cell, in metres,
+        [0, 1]: room for the tracking error (the body's margin, :mod:`planner.footprint`).
     """
 
     mass: float = 10.0  # [kg]
@@ -72,6 +75,7 @@ class RobotConfig:
     mu: float = 0.9  # [-]
     rolling_resistance: float = 0.015  # [-]
     physics_rate: float = 240.0  # [Hz]
+    clearance: float = 0.05  # [m] kept between the body and walls by the plan
 
     def __post_init__(self) -> None:
         _check("robot.mass", self.mass, 0.0, 1000.0, lo_open=True)
@@ -88,6 +92,7 @@ class RobotConfig:
         _check("robot.mu", self.mu, 0.0, 3.0, lo_open=True)
         _check("robot.rolling_resistance", self.rolling_resistance, 0.0, 0.5)
         _check("robot.physics_rate", self.physics_rate, 60.0, 2000.0)
+        _check("robot.clearance", self.clearance, 0.0, 1.0)
 
     @property
     def moment(self) -> float:

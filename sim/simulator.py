@@ -73,6 +73,36 @@ class RobotState:
     energy: float
 
 
+@dataclass(frozen=True)
+class Contact:
+    """A contact begun between the chassis and an obstacle.
+
+    Attributes
+    ----------
+    t : float
+        Simulated time, s.
+    x, y : float
+        Where the chassis touched (the contact point on the obstacle), m.
+    robot_x, robot_y : float
+        The robot's centre then, m.
+    what : str
+        ``"post"`` (a threat post), ``"box"`` (a blocked map cell) or ``"wall"`` (the map's
+        outer edge).
+    """
+
+    t: float
+    x: float
+    y: float
+    robot_x: float
+    robot_y: float
+    what: str
+
+    def to_dict(self) -> dict[str, float | str]:
+        """The contact under the keys of the run JSON's ``tracking.contact_list``."""
+        return {"t_s": self.t, "x_m": self.x, "y_m": self.y, "robot_x_m": self.robot_x,
+                "robot_y_m": self.robot_y, "what": self.what}  # fmt: skip
+
+
 class Simulator:
     """A differential-drive robot in a static world.
 
@@ -116,6 +146,7 @@ class Simulator:
         chassis.friction = 0.5
         self.space.add(self.body, chassis)
         self.contacts = {"post": 0, "box": 0, "wall": 0}
+        self.contact_log: list[Contact] = []
         for kind, ctype in (("post", POST), ("box", BOX), ("wall", WALL)):
             self.space.on_collision(ROBOT, ctype, begin=self._count, data=kind)
         self.buf = drive_buffer(robot, faults)
@@ -126,6 +157,14 @@ class Simulator:
 
     def _count(self, arbiter: pymunk.Arbiter, space: pymunk.Space, kind: str) -> None:
         self.contacts[kind] += 1
+        pts = arbiter.contact_point_set.points
+        if pts:
+            at = pts[0].point_b
+            x, y = float(at.x), float(at.y)
+        else:  # pragma: no cover - a begin always has a point in pymunk 7
+            x, y = float(self.body.position.x), float(self.body.position.y)
+        p = self.body.position
+        self.contact_log.append(Contact(self.t, x, y, float(p.x), float(p.y), kind))
 
     @property
     def t(self) -> float:

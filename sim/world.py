@@ -1,6 +1,7 @@
 """Static geometry of the simulated world: threat posts, merged occupancy boxes, walls.
 
-A blocked occupancy cell is the square of side ``grid`` centred on its node; runs of
+A blocked occupancy cell is the square of side ``grid`` centred on its centre (a map cell, at
+the map's own resolution); runs of
 blocked cells are merged greedily into rectangles (each row into maximal runs, then a run
 grows upwards while the row above holds the identical run), so a 256 x 256 map needs a few
 thousand shapes instead of tens of thousands.
@@ -78,6 +79,7 @@ def world_geometry(
     posts: NDArray[np.float64],
     post_radius: float,
     blocked: NDArray[np.bool_] | None,
+    extent: tuple[float, float, float, float] | None = None,
 ) -> WorldGeometry:
     """The obstacles of a map.
 
@@ -95,16 +97,19 @@ def world_geometry(
         Post radius, metres.
     blocked : numpy.ndarray of bool or None
         Occupancy mask ``(ny, nx)``.
+    extent : tuple of float, optional
+        ``(xmin, ymin, xmax, ymax)`` of the walls, m; default: enclosing every cell square,
+        half a cell beyond the outer cell centres.
 
     Returns
     -------
     WorldGeometry
-        The walls enclose every cell square: half a cell beyond the outer nodes.
     """
     ny, nx = shape
     ox, oy = origin
     h = 0.5 * grid
-    extent = (ox - h, oy - h, ox + (nx - 1) * grid + h, oy + (ny - 1) * grid + h)
+    if extent is None:
+        extent = (ox - h, oy - h, ox + (nx - 1) * grid + h, oy + (ny - 1) * grid + h)
     cells = merge_cells(blocked) if blocked is not None else np.zeros((0, 4), dtype=np.int64)
     boxes = np.column_stack(
         (

@@ -23,6 +23,7 @@ KEYS = {
     "distance_m",
     "energy_j",
     "min_clearance_m",
+    "min_wall_clearance_m",
     "contacts",
     "reached_goal",
     "speed_deviation",

@@ -72,11 +72,16 @@ def test_a_robot_too_close_to_stop_is_not_left_pinned(tmp_path: Path, capsys) ->
     out = tmp_path / "out"
     code = main(["run", str(path), "--out", str(out), "--no-record"])
     err = capsys.readouterr().err
-    assert code == 0, err
+    # the post touched the robot: a contact is a failure (exit 6) even though it escaped
+    assert code == 6, err
+    assert "contact: the robot touched a threat post" in err and "goal was reached" in err
     notes = [line for line in err.splitlines() if line.startswith("note: ")]
     assert len(notes) == 2 and "escaping from where it stands" in notes[1], err
     doc = json.loads((out / "paper_table1_new_threat.json").read_text())
-    assert doc["tracking"]["status"] == "reached" and doc["tracking"]["contacts"] >= 1
+    tr = doc["tracking"]
+    assert tr["status"] == "contact" and tr["reached_goal"] and tr["contacts"] >= 1
+    assert tr["contact_list"][0]["what"] == "post"
+    assert tr["contact_list"][0]["t_s"] >= load_scenario(path).events[0].time
     t, x, y = np.loadtxt(out / "paper_table1_new_threat_trajectory.csv", delimiter=",",
                          skiprows=1, usecols=(0, 1, 2), unpack=True)  # fmt: skip
     d = np.hypot(x - post[0], y - post[1])
@@ -175,25 +180,29 @@ def test_a_pinned_robot_is_still_unpinned_under_pose_noise(tmp_path: Path, capsy
     # noise on every tick, the post at (7.1, 7.3); the robot, too close to stop, is pressed
     # against the post short of the stop point and the stall check still finds it
     code, err, notes, tr = _run_noisy(tmp_path, capsys, (7.1, 7.3), "faults.position_noise=0.01", 3)
-    assert code == 0, err
+    assert code == 6, err  # pressed against the post: a contact, though it then escaped
     assert len(notes) == 2 and "escaping from where it stands" in notes[1], err
-    assert tr["status"] == "reached" and tr["contacts"] >= 1
+    assert tr["status"] == "contact" and tr["reached_goal"] and tr["contacts"] >= 1
 
 
 def test_a_far_threat_on_a_fine_grid_near_a_wall_is_no_emergency(tmp_path: Path, capsys) -> None:
-    # 0.5 m cells, a corridor whose plan runs 0.25 m from a blocked row: the robot's footprint
-    # disc (0.32 m) is closer than that to it at every point. A threat added 3 m off the path
-    # leaves the plan as it was; the braking run past the join was checked for the footprint,
-    # failed there, and the robot braked at once and 'escaped' (a note, a stop at (4.98, 0.5)).
-    rows = ["@" * 41] + ["." * 41] * 7 + ["@" * 41]
+    # 0.5 m cells: open rooms at both ends joined by a 1 m corridor whose plan runs 0.25 m
+    # from a blocked row (narrow nodes: the body fits only driving straight). A threat added
+    # 3 m off the path leaves the plan as it was; the braking run past the join must be
+    # checked as the grid plan keeps it (the body driving straight), not for a disc of the
+    # body's half-diagonal, which failed there and made the robot brake at once and 'escape'
+    # rows from the top: wall; 5 rows of two rooms with a block between them (x 6-14 m);
+    # 2 rows open end to end (the corridor, y 0.5 and 1 m); wall (y 0)
+    rooms = "." * 12 + "@" * 17 + "." * 12
+    rows = ["@" * 41] + [rooms] * 5 + ["." * 41] * 2 + ["@" * 41]
     (tmp_path / "corr.map").write_text(
         "type octile\nheight 9\nwidth 41\nmap\n" + "\n".join(rows) + "\n"
     )
     path = tmp_path / "fine.toml"
     path.write_text(
         'name = "fine"\n[map]\noccupancy = "corr.map"\norigin = [0, 0]\ngrid = 0.5\n'
-        "threats = [[10.0, 3.5]]\nsafety_radius = 1.0\nstart = [1.0, 0.5]\ngoal = [19.0, 0.5]\n"
-        "[planner]\nr_critical = 0.0\n[[events]]\ntime = 4.0\nadd_threat = [14.0, 3.5]\n"
+        "threats = [[10.0, 3.5]]\nsafety_radius = 1.0\nstart = [1.0, 1.0]\ngoal = [19.0, 1.0]\n"
+        "[planner]\nr_critical = 0.0\n[[events]]\ntime = 6.0\nadd_threat = [10.0, 3.0]\n"
     )
     out = tmp_path / "out"
     code = main(["run", str(path), "--out", str(out), "--no-record"])
@@ -202,6 +211,11 @@ def test_a_far_threat_on_a_fine_grid_near_a_wall_is_no_emergency(tmp_path: Path,
     assert not [line for line in err.splitlines() if line.startswith("note: ")], err
     doc = json.loads((out / "fine.json").read_text())
     assert doc["events"][0]["escape"] is None and doc["tracking"]["contacts"] == 0
+    t, x, y = np.loadtxt(out / "fine_trajectory.csv", delimiter=",", skiprows=1,
+                         usecols=(0, 1, 2), unpack=True)  # fmt: skip
+    inside = (x > 7.0) & (x < 13.0)  # the robot drove the corridor on the plan, 0.25 m in
+    assert inside.any() and np.all(np.abs(y[inside] - 1.0) < 0.01), y[inside]
+    assert np.any(inside & (t > 6.0))  # ... during and after the event
 
 
 def test_the_stall_distance_grows_with_noise_but_stays_below_the_leave_distance() -> None:

@@ -90,11 +90,13 @@ def test_plot_of_the_run_reads_the_trajectory_csv(tmp_path: Path) -> None:
     _, plan = plan_scenario(sc)
     driven, tracking = load_run(tmp_path / "paper_table1.json", sc, plan)
     tr = np.array(_rows(tmp_path / "paper_table1_trajectory.csv")[1:], dtype=float)
-    np.testing.assert_array_equal(driven, tr[:, 1:3])
+    np.testing.assert_array_equal(driven, tr[:, 1:4])  # x, y and heading
     assert tracking["reached_goal"] is True
 
 
-def _far_scenario(tmp_path: Path, grid: float, bounds: str, start: str) -> Path:
+def _far_scenario(
+    tmp_path: Path, grid: float, bounds: str, start: str, goal: str = "[20, 20]"
+) -> Path:
     path = tmp_path / "far.toml"
     path.write_text(textwrap.dedent(f"""
         name = "far"
@@ -102,7 +104,7 @@ def _far_scenario(tmp_path: Path, grid: float, bounds: str, start: str) -> Path:
         bounds = {bounds}
         grid = {grid}
         start = {start}
-        goal = [20, 20]
+        goal = {goal}
         [planner]
         algorithm = "dijkstra"
         """))  # fmt: skip
@@ -131,8 +133,10 @@ def test_bounds_not_a_multiple_of_g_are_rejected(tmp_path: Path, capsys) -> None
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "far.toml: map.grid: G = 0.7 m does not divide" in err
     assert "use map.bounds = [0, 0, 19.6, 19.6]" in err and not js.exists()
-    # a multiple within float round-off is accepted: 0.1 x 200 = 20
-    assert main(["plan", str(_far_scenario(tmp_path, 0.1, "[0, 0, 20, 20]", "[0, 0]"))]) == 0
+    # a multiple within float round-off is accepted: 0.1 x 200 = 20 (start and goal 1 m in
+    # from the walls, where the robot's body can turn)
+    sc = _far_scenario(tmp_path, 0.1, "[0, 0, 20, 20]", "[1, 1]", "[19, 19]")
+    assert main(["plan", str(sc)]) == 0
     assert "x 0 to 20 m" in capsys.readouterr().out
 
 
