@@ -217,32 +217,45 @@ class ClearanceField:
             best[off] = b
         return best, on
 
+    def _padded(self) -> NDArray[np.bool_]:
+        """The blocked cells with :data:`MAX_EXACT_CELLS` free cells round them (made once)."""
+        pad = getattr(self, "_pad_cache", None)
+        if pad is None:
+            assert self.blocked is not None
+            pad = np.pad(self.blocked, MAX_EXACT_CELLS, constant_values=False)
+            object.__setattr__(self, "_pad_cache", pad)
+        return pad
+
     def _raster_exact(self, pts: NDArray[np.float64], reach: float) -> NDArray[np.float64]:
         """Exact distance to the blocked cells up to ``reach`` (beyond it a lower bound that is
         at least ``reach``, unless the window is clipped at :data:`MAX_EXACT_CELLS`)."""
-        b = self.blocked
-        assert b is not None
         res = self.res
-        h, w = b.shape
         k = min(math.ceil(reach / res) + 1, MAX_EXACT_CELLS)
-        c = np.floor((pts[:, 0] - self.extent[0]) / res).astype(np.int64)
-        r = np.floor((pts[:, 1] - self.extent[1]) / res).astype(np.int64)
+        dr, dc = np.meshgrid(np.arange(-k, k + 1), np.arange(-k, k + 1), indexing="ij")
+        near = np.hypot(np.maximum(np.abs(dr) - 1, 0), np.maximum(np.abs(dc) - 1, 0)) * res
+        keep = near < k * res  # cells that can be closer than the window's promise
+        dr, dc = dr[keep], dc[keep]
+        bp = self._padded()
+        m = MAX_EXACT_CELLS
+        h, w = bp.shape
+        c = np.clip(np.floor((pts[:, 0] - self.extent[0]) / res).astype(np.int64), -m, w - 2 * m)
+        r = np.clip(np.floor((pts[:, 1] - self.extent[1]) / res).astype(np.int64), -m, h - 2 * m)
         best = np.full(len(pts), np.inf)
-        for dr in range(-k, k + 1):
-            rr = r + dr
-            okr = (rr >= 0) & (rr < h)
-            for dc in range(-k, k + 1):
-                cc = c + dc
-                ok = okr & (cc >= 0) & (cc < w)
-                hit = np.zeros(len(pts), dtype=bool)
-                hit[ok] = b[rr[ok], cc[ok]]
-                if not hit.any():
-                    continue
-                cx0 = self.extent[0] + cc * res
-                cy0 = self.extent[1] + rr * res
-                dx = np.maximum(np.maximum(cx0 - pts[:, 0], pts[:, 0] - cx0 - res), 0.0)
-                dy = np.maximum(np.maximum(cy0 - pts[:, 1], pts[:, 1] - cy0 - res), 0.0)
-                best = np.where(hit, np.minimum(best, np.hypot(dx, dy)), best)
+        step = max(1, 4_000_000 // len(dr))
+        for i in range(0, len(pts), step):
+            sl = slice(i, i + step)
+            rr = r[sl, None] + dr[None, :]
+            cc = c[sl, None] + dc[None, :]
+            hit = bp[rr + m, cc + m]
+            if not hit.any():
+                continue
+            px, py = pts[sl, 0:1], pts[sl, 1:2]
+            cx0 = self.extent[0] + cc * res
+            cy0 = self.extent[1] + rr * res
+            dx = np.maximum(np.maximum(cx0 - px, px - cx0 - res), 0.0)
+            dy = np.maximum(np.maximum(cy0 - py, py - cy0 - res), 0.0)
+            d = np.where(hit, np.hypot(dx, dy), np.inf)
+            best[sl] = d.min(axis=1)
         # exact below k res (every cell outside the window is at least that far); beyond it a
         # lower bound, raised to the lattice's where that is higher (a clipped window)
         return np.maximum(np.minimum(best, k * res), self._raster_bound(pts))
@@ -277,19 +290,25 @@ class ClearanceField:
         Decided exactly: where the lower bound of :meth:`bound` falls short, the distance to
         the cells round the point is computed.
         """
+        return self.check(points, need)[0]
+
+    def check(
+        self, points: ArrayLike, need: float | ArrayLike
+    ) -> tuple[NDArray[np.bool_], NDArray[np.float64], NDArray[np.bool_]]:
+        """:meth:`clear`, with the :meth:`lattice_bound` it was decided from (one pass)."""
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         need_a = np.broadcast_to(np.asarray(need, dtype=np.float64), (len(pts),))
-        ok = self._walls(pts) >= need_a
-        if self.lattice is None or not ok.any():
-            return ok
+        walls = self._walls(pts)
+        ok = walls >= need_a
+        if self.lattice is None:
+            return ok, walls, np.ones(len(pts), dtype=bool)
         lb, exact = self._raster_bound_exact(pts)
         ok[exact] &= lb[exact] >= need_a[exact]
         unsure = ok & ~exact & (lb < need_a)
         if unsure.any():
             reach = float(np.max(need_a[unsure]))
-            exact = self._raster_exact(pts[unsure], reach)
-            ok[unsure] = exact >= need_a[unsure]
-        return ok
+            ok[unsure] = self._raster_exact(pts[unsure], reach) >= need_a[unsure]
+        return ok, np.minimum(walls, np.maximum(lb, 0.0)), exact
 
     def distance(self, points: ArrayLike, reach: float) -> NDArray[np.float64]:
         """The clearance at each point, exact up to ``reach`` (m; beyond it ``>= reach``)."""

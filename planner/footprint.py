@@ -132,11 +132,11 @@ class Footprint:
         if not len(near):
             return ok
         p0, c, s = xy[near], np.cos(th[near]), np.sin(th[near])
-        sub = np.ones(len(near), dtype=bool)
-        for bx, by in centres:
-            p = np.column_stack((p0[:, 0] + c * bx - s * by, p0[:, 1] + s * bx + c * by))
-            sub &= field.clear(p, r + self.margin + slack)
-        ok[near] = sub
+        bx, by = centres[:, 0][None, :], centres[:, 1][None, :]  # all discs in one look-up
+        px = p0[:, :1] + c[:, None] * bx - s[:, None] * by
+        py = p0[:, 1:] + s[:, None] * bx + c[:, None] * by
+        hit = field.clear(np.column_stack((px.ravel(), py.ravel())), r + self.margin + slack)
+        ok[near] = hit.reshape(len(near), len(centres)).all(axis=1)
         return ok
 
 
@@ -198,8 +198,8 @@ def node_rules(
 def edges_clear(
     field: ClearanceField, need: float, a: NDArray[np.float64], b: NDArray[np.float64]
 ) -> NDArray[np.bool_]:
-    """Whether every point of each segment ``a[i] -> b[i]`` (m; one length for all) is at least
-    ``need`` (m) clear.
+    """Whether every point of each segment ``a[i] -> b[i]`` (m; one length and direction for
+    all, or a single segment) is at least ``need`` (m) clear.
 
     The segments are sampled on the half-cell lattice where their ends are lattice points
     (exact values there; an axis-aligned segment between lattice points is nearest to every
@@ -226,27 +226,19 @@ def edges_clear(
     if n < 1 or abs(span / step - n) > 1e-9:
         n = max(1, math.ceil(length / step))
     axis = bool(np.all(np.min(np.abs(d), axis=1) == 0.0))
-    sure = np.ones(len(a), dtype=bool)
-    exact = np.ones(len(a), dtype=bool)
-    for j in range(n + 1):
-        p = a + (j / n) * d
-        lb, on = field.lattice_bound(p)
-        ok &= field.clear(p, need)
-        exact &= on
-        sure &= lb >= need + 0.5 * length / n
+    t = np.arange(n + 1) / n
+    pts = (a[None, :, :] + t[:, None, None] * d[None, :, :]).reshape(-1, 2)
+    hit, lb, on = field.check(pts, need)
+    ok = hit.reshape(n + 1, -1).all(axis=0)
+    sure = (lb >= need + 0.5 * length / n).reshape(n + 1, -1).all(axis=0)
     if axis and not len(field.boxes):
-        sure |= exact  # decided by the lattice samples already (ok holds the answer)
+        sure |= on.reshape(n + 1, -1).all(axis=0)  # the lattice samples decide it (ok holds it)
     todo = np.flatnonzero(ok & ~sure)
     if len(todo):
         fine = 16 * n
-        for j in range(1, fine):
-            if j % 16 == 0:
-                continue
-            sub = todo[ok[todo]]
-            if not len(sub):
-                break
-            p = a[sub] + (j / fine) * d[sub]
-            ok[sub] &= field.clear(p, need + 0.5 * length / fine)
+        t = np.array([j / fine for j in range(1, fine) if j % 16])
+        sub = (a[todo][None, :, :] + t[:, None, None] * d[todo][None, :, :]).reshape(-1, 2)
+        ok[todo] = field.clear(sub, need + 0.5 * length / fine).reshape(len(t), -1).all(axis=0)
     return ok
 
 
@@ -261,9 +253,11 @@ def closest_pose(
     """The pose at which the body comes closest to a blocked cell, wall or box, and that
     distance (m; 0 when it overlaps one); ``(-1, nan)`` without poses.
 
-    Poses whose centre clearance rules them out (more than the half-diagonal above the best
-    found) are skipped; the others are measured on the rectangle's outline ``spacing`` apart
-    (within ``spacing / 2`` of the truth) and on an interior grid (an overlap).
+    Each pose's body clearance lies between its centre clearance minus the half-diagonal and
+    minus the half-width. Poses are measured in the order of the lower bound, until it
+    reaches the best found: on the rectangle's outline ``spacing`` apart (within
+    ``spacing / 2`` of the truth) and, where the centre is closer than the half-diagonal, on
+    an interior grid (an overlap).
     """
     xy = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
     th = np.asarray(heading, dtype=np.float64).reshape(-1)
@@ -271,8 +265,7 @@ def closest_pose(
         return -1, math.nan
     hl, hw = 0.5 * length, 0.5 * width
     diag = math.hypot(hl, hw)
-    reach = diag + 1.0
-    centre = field.distance(xy, reach)
+    centre = field.distance(xy, diag + 1.0)
     at = int(np.argmin(centre))
     best = float(centre[at]) - hw  # an upper bound: the body's side is that close
     nx = max(2, math.ceil(length / spacing) + 1)
@@ -287,14 +280,15 @@ def closest_pose(
     gu, gv = np.meshgrid(np.linspace(-hl, hl, max(2, math.ceil(length / step) + 1)),
                          np.linspace(-hw, hw, max(2, math.ceil(width / step) + 1)))  # fmt: skip
     inside = np.column_stack((gu.ravel(), gv.ravel()))
-    for i in np.flatnonzero(centre - diag < best):
-        if centre[i] - diag >= best:
-            continue
+    lower = centre - diag
+    for i in np.argsort(lower, kind="stable"):
+        if lower[i] >= best:
+            break
         c, s = math.cos(th[i]), math.sin(th[i])
         rot = np.array([[c, -s], [s, c]])
-        if np.any(field.distance(xy[i] + inside @ rot.T, 0.0) <= 0.0):
+        if centre[i] < diag and np.any(field.distance(xy[i] + inside @ rot.T, 0.0) <= 0.0):
             return int(i), 0.0
-        d = float(np.min(field.distance(xy[i] + outline @ rot.T, reach)))
+        d = float(np.min(field.distance(xy[i] + outline @ rot.T, max(best, 0.0))))
         if d < best:
             at, best = int(i), d
     return at, max(best, 0.0)

@@ -13,7 +13,8 @@ the map's clearance field (:mod:`planner.clearance`, one look-up per point):
 * the heuristic ``eta = 1 / eps`` (Eq. 5) not below the critical value ``R`` of the graph.
 
 Points are checked at a spacing ``h``; the wall test adds ``h / 2`` (distance is 1-Lipschitz,
-so no obstacle hides between samples), the ``eta`` test is on the samples. Sharp corners need
+so no obstacle hides between samples), the ``eta`` test is on the samples. A straight segment
+with the body is checked without samples (:meth:`FreeSpace.segment_ok`). Sharp corners need
 no check here: a simplified grid plan turns only at wide nodes, where the body can turn in
 place (:mod:`planner.footprint`).
 """
@@ -25,6 +26,7 @@ import math
 
 import numpy as np
 from antpath.planner.cost import node_threat, point_segment_distance
+from antpath.planner.footprint import edges_clear
 from antpath.planner.graph import Graph
 from numpy.typing import NDArray
 
@@ -121,10 +123,27 @@ class FreeSpace:
         return True
 
     def segment_ok(self, a: NDArray[np.float64], b: NDArray[np.float64]) -> bool:
-        """True when the straight segment ``a -> b`` is usable (the body along its heading)."""
+        """True when the straight segment ``a -> b`` is usable (the body along its heading).
+
+        With the robot's body: the centre line at least ``inscribed`` clear (exactly,
+        :func:`planner.footprint.edges_clear`) and the body clear at both ends. The body
+        sweeps a rectangle along the segment, inside the band ``width / 2`` round the centre
+        line and the body at the two ends, so this is exact and needs no samples.
+        """
         if len(self.threats):
             d = point_segment_distance(self.threats, a[None, :], b[None, :])
             if np.any(d < self.safety):
                 return False
-        pts, heading = self.sample_poses(np.stack((a, b)))
-        return self.points_ok(pts, threat_margin=0.0, heading=heading)
+        if self.body is None:
+            pts = self.sample(np.stack((a, b)))
+            return self.points_ok(pts, threat_margin=0.0)
+        ends = np.stack((a, b))
+        heading = math.atan2(b[1] - a[1], b[0] - a[0])
+        if not np.all(self.body.body_clear(self.field, ends, np.full(2, heading))):
+            return False
+        if not edges_clear(self.field, self.body.inscribed, a[None, :], b[None, :])[0]:
+            return False
+        if len(self.threats) and math.isfinite(self.eps_max):
+            pts = self.sample(ends)
+            return not np.any(node_threat(pts, self.threats) > self.eps_max)
+        return True

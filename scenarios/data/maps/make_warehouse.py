@@ -24,17 +24,17 @@ WIDTH, HEIGHT = 48.0, 30.0  # [m]
 FREE, OCCUPIED, UNKNOWN = 254, 0, 205
 
 
-def _box(img: np.ndarray, x0: float, y0: float, x1: float, y1: float, value: int) -> None:
-    """Paint the rectangle [x0, x1] x [y0, y1] (metres, y up) with ``value``."""
-    h = img.shape[0]
-    c0, c1 = round(x0 / RESOLUTION), round(x1 / RESOLUTION)
-    r0, r1 = round(y0 / RESOLUTION), round(y1 / RESOLUTION)
-    img[h - r1 : h - r0, c0:c1] = value
+def warehouse(resolution: float = RESOLUTION) -> np.ndarray:
+    """The floor as uint8 pixels, first row = top, at ``resolution`` m/pixel."""
+    img = np.full((round(HEIGHT / resolution), round(WIDTH / resolution)), UNKNOWN, np.uint8)
 
+    def _box(img: np.ndarray, x0: float, y0: float, x1: float, y1: float, value: int) -> None:
+        """Paint the rectangle [x0, x1] x [y0, y1] (metres, y up) with ``value``."""
+        h = img.shape[0]
+        c0, c1 = round(x0 / resolution), round(x1 / resolution)
+        r0, r1 = round(y0 / resolution), round(y1 / resolution)
+        img[h - r1 : h - r0, c0:c1] = value
 
-def warehouse() -> np.ndarray:
-    """The floor as uint8 pixels, first row = top."""
-    img = np.full((round(HEIGHT / RESOLUTION), round(WIDTH / RESOLUTION)), UNKNOWN, np.uint8)
     _box(img, 0.5, 0.5, 47.5, 29.5, OCCUPIED)  # outer walls ...
     _box(img, 0.8, 0.8, 47.2, 29.2, FREE)  # ... 0.3 m thick
     # office block: wall along y = 18 with two doors, wall along x = 14 with one door
@@ -67,16 +67,17 @@ mode: trinary
 """
 
 
-def write(folder: Path) -> tuple[Path, Path]:
-    """Write ``warehouse.pgm`` (binary P5) and ``warehouse.yaml`` into ``folder``."""
-    img = warehouse()
+def write(folder: Path, resolution: float = RESOLUTION) -> tuple[Path, Path]:
+    """Write ``warehouse.pgm`` (binary P5) and ``warehouse.yaml`` into ``folder`` (the
+    bundled files at the default resolution; other resolutions for benchmarks)."""
+    img = warehouse(resolution)
     pgm = folder / "warehouse.pgm"
     header = (
-        f"P5\n# antpath warehouse floor, {RESOLUTION} m/pixel\n{img.shape[1]} {img.shape[0]}\n255\n"
+        f"P5\n# antpath warehouse floor, {resolution} m/pixel\n{img.shape[1]} {img.shape[0]}\n255\n"
     )
     pgm.write_bytes(header.encode("ascii") + img.tobytes())
     yaml = folder / "warehouse.yaml"
-    yaml.write_text(YAML.format(res=RESOLUTION), encoding="utf-8")
+    yaml.write_text(YAML.format(res=resolution), encoding="utf-8")
     return pgm, yaml
 
 
