@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import atexit
 import os
+import shutil
 import signal
 import sys
 import threading
@@ -65,7 +66,10 @@ def remove_all() -> None:
     """Remove every registered temporary file that still exists, then the empty folders."""
     for name in list(_TEMPS):
         try:
-            os.unlink(name)
+            if os.path.isdir(name) and not os.path.islink(name):  # a folder output's holder
+                shutil.rmtree(name, ignore_errors=True)
+            else:
+                os.unlink(name)
         except OSError:
             pass
         _TEMPS.discard(name)

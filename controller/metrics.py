@@ -25,6 +25,7 @@ Definitions (issues 3 and 9; documented in docs/tracking.md):
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import asdict, dataclass
 from typing import Any
 
@@ -206,7 +207,7 @@ def tracking_metrics(
     t: ArrayLike,
     xy: ArrayLike,
     energy: ArrayLike,
-    polyline: ArrayLike,
+    polyline: ArrayLike | Sequence[ArrayLike],
     lookahead: float,
     end: int,
     reached_goal: bool,
@@ -218,6 +219,7 @@ def tracking_metrics(
     cruise_expected: ArrayLike | None = None,
     cruise: float = 0.0,
     plan: ArrayLike | None = None,
+    path_index: ArrayLike | None = None,
 ) -> TrackingMetrics:
     """All figures of a run.
 
@@ -229,8 +231,9 @@ def tracking_metrics(
         Robot-centre positions, m; the last sample is the stopped robot.
     energy : array_like, shape (T,)
         Cumulative electrical energy drawn, J.
-    polyline : array_like, shape (N, 2)
-        The planned path, m; its last vertex is the goal.
+    polyline : array_like, shape (N, 2), or a sequence of them
+        The planned path, m; its last vertex is the goal. With ``path_index``, the paths in
+        force one after another (a recorded run that re-planned).
     lookahead : float
         Lookahead distance that bounds the corner transients, m.
     end : int
@@ -251,14 +254,23 @@ def tracking_metrics(
         Cruise speed, m/s (> 0 for the speed deviation and the time overhead).
     plan : array_like, shape (K, 2), optional
         The grid plan (for the plan deviation); default ``polyline``.
+    path_index : array_like of int, shape (T,), optional
+        With a sequence of paths: the path each sample is measured against (cross-track
+        error, corners, overshoot); the goal is the last vertex of the last sample's path.
     """
     tt = np.asarray(t, dtype=float)
     p = np.asarray(xy, dtype=float).reshape(-1, 2)
-    poly = np.asarray(polyline, dtype=float).reshape(-1, 2)
+    paths = [polyline] if path_index is None else list(polyline)  # type: ignore[arg-type]
+    polys = [np.asarray(q, dtype=float).reshape(-1, 2) for q in paths]
+    which = np.zeros(len(p), np.int64) if path_index is None else np.asarray(path_index)
+    poly = polys[int(which[-1])]
     seg = p[: end + 1]
-    e = cross_track(seg, poly)
-    ss = steady_state_mask(seg, poly, lookahead)
-    grid = poly if plan is None else np.asarray(plan, dtype=float).reshape(-1, 2)
+    e, ss, overshoot = np.empty(len(seg)), np.empty(len(seg), dtype=bool), 0.0
+    for i in np.unique(which[: end + 1]):
+        g = which[: end + 1] == i
+        e[g] = cross_track(seg[g], polys[i])
+        ss[g] = steady_state_mask(seg[g], polys[i], lookahead)
+        overshoot = max(overshoot, corner_overshoot(seg[g], polys[i], lookahead))
     speed_dev = math.nan
     if speed is not None and cruise_expected is not None and cruise > 0.0:
         v = np.asarray(speed, dtype=float)[: end + 1]
@@ -282,7 +294,7 @@ def tracking_metrics(
         contacts=int(contacts),
         reached_goal=bool(reached_goal),
         speed_deviation=speed_dev,
-        plan_deviation_max_m=float(np.max(cross_track(seg, grid))),
-        corner_overshoot_m=corner_overshoot(seg, poly, lookahead),
+        plan_deviation_max_m=float(np.max(e if plan is None else cross_track(seg, plan))),
+        corner_overshoot_m=overshoot,
         time_overhead=t_goal / ideal - 1.0 if ideal > 0 else math.nan,
     )

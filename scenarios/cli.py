@@ -20,6 +20,7 @@ from antpath.scenarios.cli_batch import cmd_baseline, cmd_figures, cmd_sweep
 from antpath.scenarios.cli_common import display, load_kernels
 from antpath.scenarios.cli_parser import EPILOG, build_parser
 from antpath.scenarios.cli_single import cmd_plan, cmd_plot, cmd_run, cmd_tune
+from antpath.scenarios.cli_track import cmd_track
 from antpath.scenarios.errors import EXIT_BAD_INPUT, ScenarioError, from_override, safe_text
 
 from antpath import _cleanup  # standard library only
@@ -63,6 +64,7 @@ COMMANDS = {
     "run": cmd_run,
     "tune": cmd_tune,
     "plot": cmd_plot,
+    "track": cmd_track,
     "figures": cmd_figures,
     "baseline": cmd_baseline,
     "sweep": cmd_sweep,

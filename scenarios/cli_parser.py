@@ -83,6 +83,80 @@ def build_parser() -> argparse.ArgumentParser:
     _add_out(p, "recordings")
     _add_json(p, "also write the JSON summary here ('-': stdout)")
     p.add_argument("--no-record", action="store_true", help="do not write the .rrd recording")
+    p.add_argument(
+        "--bag",
+        nargs="?",
+        const="",
+        default=None,
+        metavar="DIR",
+        help="also write the run as a ROS 2 bag folder (default DIR: <out>/<name>_bag)",
+    )
+    p.add_argument(
+        "--bag-storage",
+        choices=("mcap", "sqlite3"),
+        default="mcap",
+        help="storage of the bag (default mcap)",
+    )
+
+    p = sub.add_parser(
+        "track",
+        help="measure the tracking of a recorded run (ROS 2 bag): the table of 'antpath run'",
+    )
+    p.add_argument("bag", type=Path, help="bag folder (or its .mcap / .db3 file)")
+    p.add_argument(
+        "--pose-topic",
+        default="/odom",
+        help="Odometry, PoseStamped or PoseWithCovarianceStamped (default /odom)",
+    )
+    p.add_argument(
+        "--plan-topic",
+        default="/plan",
+        help="nav_msgs/Path followed; each pose uses the last path before it "
+        "(default /plan; antpath's own bags: /reference is what the robot followed)",
+    )
+    p.add_argument(
+        "--map-topic",
+        default=None,
+        help="nav_msgs/OccupancyGrid the poses must lie in (default /map if present)",
+    )
+    p.add_argument(
+        "--lookahead",
+        type=float,
+        default=None,
+        metavar="M",
+        help="corner reach for the steady-state error (default: the bag's, else "
+        "the controller's default)",
+    )
+    p.add_argument(
+        "--cruise",
+        type=float,
+        default=None,
+        metavar="M/S",
+        help="cruise speed, for the speed deviation (default: the bag's)",
+    )
+    p.add_argument(
+        "--goal-tolerance",
+        type=float,
+        default=None,
+        metavar="M",
+        help="goal reached within this distance of the path's end (default: the "
+        "bag's goal stamp, else 0.25 m)",
+    )
+    _add_json(p, "write the figures as JSON ('-': stdout)")
+    p.add_argument(
+        "--csv",
+        type=Path,
+        default=None,
+        metavar="PATH",
+        help="write the measured poses and their cross-track error as CSV",
+    )
+    p.add_argument(
+        "--plot",
+        type=Path,
+        default=None,
+        metavar="FILE.png",
+        help="draw the map, the paths and the poses (PNG)",
+    )
 
     p = sub.add_parser("tune", help="print the wheel-PI design and its measured step response")
     p.add_argument("scenario", help="scenario file or bundled name")

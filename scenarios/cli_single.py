@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 from antpath.scenarios.cli_common import (
@@ -73,7 +74,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     check_budget(scenario, snapshots=record, simulate=True)
     check_folder(args.out, "--out")
     targets = RunOutputs.in_folder(args.out, scenario.name, record, args.json)
+    if args.bag is not None:
+        bag = args.out / f"{scenario.name}_bag" if args.bag == "" else Path(args.bag)
+        targets = replace(targets, bag=bag, bag_storage=args.bag_storage)
     check_outputs(targets.checked(), inputs_of(scenario))
+    targets.check_bag()
     graph = build_scenario_graph(scenario)  # start/goal checks before any output exists
     load_kernels(scenario)
     plan_bar, drive_bar = Progress("planning"), Progress("driving")

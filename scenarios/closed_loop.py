@@ -112,6 +112,8 @@ class DriveResult:
         result; on a shared machine the CPU time is the steadier figure).
     plan : numpy.ndarray, shape (K, 2) or None
         The grid plan the reference came from.
+    cruise_expected : numpy.ndarray of bool, shape (T,) or None
+        Samples at which the planned speed is cruise (those of ``speed_deviation``).
     """
 
     trajectory: Trajectory
@@ -124,6 +126,7 @@ class DriveResult:
     wall_time_s: float = 0.0
     cpu_time_s: float = 0.0
     plan: NDArray[np.float64] | None = None
+    cruise_expected: NDArray[np.bool_] | None = None
 
     @property
     def real_time_factor(self) -> float:
@@ -354,7 +357,7 @@ def drive(
         plan_deviation=cross_track(xy, grid_plan),
     )
     s_plan, v_plan = pp.planned_speed()
-    cruise_floor = ctrl.cruise_speed * (1.0 - 1e-9)
+    expected = np.interp(traj.arc_length, s_plan, v_plan) >= ctrl.cruise_speed * (1.0 - 1e-9)
     metrics = tracking_metrics(
         t=traj.t,
         xy=xy,
@@ -367,7 +370,7 @@ def drive(
         posts=scenario.map.threats,
         post_radius=scenario.map.threat_radius,
         speed=traj.v,
-        cruise_expected=np.interp(traj.arc_length, s_plan, v_plan) >= cruise_floor,
+        cruise_expected=expected,
         cruise=ctrl.cruise_speed,
         plan=grid_plan,
     )
@@ -385,4 +388,5 @@ def drive(
         wall_time_s=wall,
         cpu_time_s=cpu,
         plan=grid_plan,
+        cruise_expected=expected,
     )

@@ -33,6 +33,7 @@ from pathlib import Path
 from typing import Any
 
 from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.io_folders import discard_folder, place_folder, temporary_folder
 
 from antpath import _cleanup
 from antpath.inputs import InputError, read_input, read_text_input
@@ -152,6 +153,7 @@ class OutputSet:
     def __init__(self) -> None:
         self._files: list[tuple[Path, Path, Path]] = []  # (temporary, final, as named)
         self._special: list[tuple[Path | str, str]] = []
+        self._folders: list[tuple[Path, Path, Path]] = []  # (holder, inside, final)
         #: The targets written by :meth:`commit`, as named.
         self.written: list[Path] = []
 
@@ -167,6 +169,14 @@ class OutputSet:
         """Call ``writer(temporary file)`` for ``target``; an ``OSError`` names ``target``."""
         with naming(target):
             writer(self.path(target))
+
+    def folder(self, target: Path, writer: Callable[[Path], object]) -> None:
+        """Call ``writer(new folder path)`` for the folder ``target``, moved onto it (an older
+        folder there replaced) by :meth:`commit` (:mod:`scenarios.io_folders`)."""
+        with naming(target):
+            holder, inside = temporary_folder(Path(target))
+            self._folders.append((holder, inside, Path(target)))
+            writer(inside)
 
     def text(self, target: Path | str, text: str) -> None:
         """Write ``text`` (UTF-8) to ``target``: ``-``, a device or FIFO at :meth:`commit`
@@ -198,6 +208,12 @@ class OutputSet:
         special = [write_text(target, text) for target, text in self._special]
         self._special = []
         with _cleanup.signals_held():
+            while self._folders:
+                holder, inside, final = self._folders[0]
+                with naming(final):
+                    place_folder(holder, inside, final)
+                self.written.append(final)
+                self._folders.pop(0)
             while self._files:
                 tmp, final, named = self._files[0]
                 with naming(named):
@@ -213,7 +229,9 @@ class OutputSet:
         """Remove every temporary file not yet renamed (nothing reaches a target)."""
         for tmp, _, _ in self._files:
             _discard(tmp)
-        self._files = []
+        for holder, _, _ in self._folders:
+            discard_folder(holder)
+        self._files, self._folders = [], []
         self._special = []
 
 

@@ -1,4 +1,5 @@
-"""The outputs of ``antpath run``: JSON summary, ``.rrd`` recording and three CSVs, as a set.
+"""The outputs of ``antpath run``: JSON summary, ``.rrd`` recording, three CSVs and the
+optional ROS 2 bag folder, as a set.
 
 Every file is written under a temporary name in its folder and all are renamed onto their
 names only once every one is complete (:func:`scenarios.io.output_set`): a failed write, a
@@ -16,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.io import is_stdout, json_text, output_set
 
 
@@ -33,12 +35,18 @@ class RunOutputs:
         ``waypoints_csv``, ``trajectory_csv`` and ``reference_csv`` (the JSON ``files`` keys).
     json : pathlib.Path or None
         The ``--json`` target (``-``: standard output).
+    bag : pathlib.Path or None
+        The ``--bag`` folder (a ROS 2 bag, :mod:`scenarios.bag_write`); None without it.
+    bag_storage : str
+        ``"mcap"`` or ``"sqlite3"``.
     """
 
     summary: Path
     recording: Path | None
     csvs: dict[str, Path]
     json: Path | None = None
+    bag: Path | None = None
+    bag_storage: str = "mcap"
 
     @classmethod
     def in_folder(cls, out: Path, name: str, record: bool, json: Path | None) -> RunOutputs:
@@ -46,6 +54,18 @@ class RunOutputs:
         csvs = {k: out / f"{name}_{k.removesuffix('_csv')}.csv"
                 for k in ("waypoints_csv", "trajectory_csv", "reference_csv")}  # fmt: skip
         return cls(out / f"{name}.json", out / f"{name}.rrd" if record else None, csvs, json)
+
+    def check_bag(self) -> None:
+        """Refuse an unusable ``--bag`` folder before any work (a file, a folder that is not
+        a bag, one of the file outputs)."""
+        if self.bag is None:
+            return
+        from antpath.scenarios.io_folders import check_folder_output
+
+        check_folder_output(self.bag, "--bag", "metadata.yaml")
+        for _, path, _ in self.checked():
+            if str(path) != "-" and os.path.realpath(path) == os.path.realpath(self.bag):
+                raise ScenarioError("--bag", "", f"{self.bag} is also a file output of this run")
 
     def checked(self) -> list[tuple[str, Path, bool]]:
         """``(option, path, special_ok)`` of every output (:func:`scenarios.io.check_outputs`)."""
@@ -107,6 +127,10 @@ def write_run_outputs(run: Any, targets: RunOutputs) -> list[Path]:
             outputs.write(
                 csvs["reference_csv"], lambda tmp: write_reference_csv(tmp, run.smoothed.reference)
             )
+        if targets.bag is not None:
+            from antpath.scenarios.bag_write import write_bag
+
+            outputs.folder(targets.bag, lambda tmp: write_bag(tmp, run, targets.bag_storage))
         for target, text in texts.items():
             outputs.text(target, text)
     return outputs.written
