@@ -71,7 +71,7 @@ def path_message(ns: int, xy: ArrayLike) -> Any:
     p = np.asarray(xy, dtype=float).reshape(-1, 2)
     d = np.diff(p, axis=0)
     heading = np.arctan2(d[:, 1], d[:, 0]) if len(d) else np.zeros(0)
-    heading = np.append(heading, heading[-1] if len(heading) else 0.0)
+    heading = np.append(heading, heading[-1] if len(heading) else 0.0)[: len(p)]
     h = header(ns)
     poses = [
         ty["geometry_msgs/msg/PoseStamped"](header=h, pose=pose(x, y, a))

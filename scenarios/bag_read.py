@@ -229,6 +229,11 @@ def read_recorded(
     finally:
         reader.close()
     ns, xy, v = _poses(pose_msgs, src, pose_topic)
+    frames = {m.header.frame_id for _, m in pose_msgs} | {m.header.frame_id for _, m in path_msgs}
+    if len(frames - {""}) > 1:
+        raise ScenarioError(src, pose_topic, f"poses and paths on {plan_topic} are in different "
+                            f"frames ({', '.join(sorted(frames - {''}))}); give a pose topic in "
+                            "the paths' frame (e.g. /amcl_pose), as no tf is applied")  # fmt: skip
     paths = []
     for k, (stamp, m) in enumerate(path_msgs):
         if not m.poses:

@@ -11,11 +11,15 @@ from rosbags.rosbag2 import StoragePlugin, Writer
 RATE = 60.0  # [Hz] of the pose tracks made here
 
 
-def pose_message(msgtype: str, ns: int, x: float, y: float, heading: float, v: float = 0.0):
+def pose_message(
+    msgtype: str, ns: int, x: float, y: float, heading: float, v: float = 0.0, frame: str = "map"
+):
     """A pose of any supported type at ``ns``."""
     ty = bm.typestore().types
     if msgtype == "nav_msgs/msg/Odometry":
-        return bm.odometry(ns, x, y, heading, v, 0.0)
+        msg = bm.odometry(ns, x, y, heading, v, 0.0)
+        msg.header.frame_id = frame
+        return msg
     if msgtype == "geometry_msgs/msg/PoseStamped":
         return ty[msgtype](header=bm.header(ns), pose=bm.pose(x, y, heading))
     cov = ty["geometry_msgs/msg/PoseWithCovariance"](
@@ -35,6 +39,7 @@ def write_bag(
     plan_type: str = "nav_msgs/msg/Path",
     storage: str = "mcap",
     log_times: list[int] | None = None,
+    pose_frame: str = "map",
 ) -> Path:
     """A bag with ``poses`` ``(ns, x, y, heading)``, ``paths`` ``(ns, xy)`` and a map.
 
@@ -62,7 +67,11 @@ def write_bag(
             for k, (ns, x, y, h) in enumerate(poses):
                 log = ns if log_times is None else log_times[k]
                 w.write(
-                    c, log, ts.serialize_cdr(pose_message(pose_type, ns, x, y, h, 1.0), pose_type)
+                    c,
+                    log,
+                    ts.serialize_cdr(
+                        pose_message(pose_type, ns, x, y, h, 1.0, pose_frame), pose_type
+                    ),
                 )
     return path
 
