@@ -16,7 +16,17 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from antpath.scenarios.bag_messages import NS, typestore
+from antpath.scenarios.bag_map import GridMap, read_grid
+from antpath.scenarios.bag_messages import NS
+from antpath.scenarios.bag_open import (
+    connections,
+    custom_data,
+    decode,
+    messages,
+    open_bag,
+    raw_messages,
+)
+from antpath.scenarios.bag_packed import PackedStream
 from antpath.scenarios.errors import ScenarioError, safe_text
 from numpy.typing import NDArray
 
@@ -27,33 +37,6 @@ POSE_TYPES = (
     "geometry_msgs/msg/PoseWithCovarianceStamped",
 )
 PATH_TYPE = "nav_msgs/msg/Path"
-MAP_TYPE = "nav_msgs/msg/OccupancyGrid"
-
-
-@dataclass(frozen=True, eq=False)
-class GridMap:
-    """An ``OccupancyGrid`` as arrays.
-
-    Attributes
-    ----------
-    cells : numpy.ndarray of int8, shape (H, W)
-        0 free, 100 occupied, -1 unknown (other values as published); row 0 at the bottom.
-    resolution : float
-        Cell size, m.
-    corner : tuple of float
-        Lower-left corner of cell (0, 0), m.
-    """
-
-    cells: NDArray[np.int8]
-    resolution: float
-    corner: tuple[float, float]
-
-    @property
-    def extent(self) -> tuple[float, float, float, float]:
-        """``(xmin, ymin, xmax, ymax)`` of the map, m."""
-        h, w = self.cells.shape
-        x0, y0 = self.corner
-        return (x0, y0, x0 + w * self.resolution, y0 + h * self.resolution)
 
 
 @dataclass(frozen=True, eq=False)
@@ -93,71 +76,24 @@ class RecordedRun:
     skipped: int = 0
 
 
-def open_bag(path: Path) -> Any:
-    """An open ``rosbags`` reader of the bag folder (or ``.mcap`` / ``.db3`` file) ``path``."""
-    from rosbags.rosbag2 import Reader, ReaderError
+def _pose_fields(
+    raw: list[tuple[int, str, Any]], src: str, topic: str
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], set[str]]:
+    """Stamps (ns), positions (m), twist speeds (m/s, NaN without) and frames of the poses.
 
-    src = safe_text(str(path))
-    if not path.exists():
-        raise ScenarioError(src, "", "no such bag (give a bag folder, .mcap or .db3 file)")
-    try:
-        reader = Reader(path)
-        reader.open()
-    except (ReaderError, OSError, ValueError, KeyError, TypeError) as exc:
-        raise ScenarioError(src, "", f"not a readable ROS 2 bag: {safe_text(str(exc))}") from None
-    if reader.message_count == 0:
-        reader.close()
-        raise ScenarioError(src, "", "the bag holds no messages")
-    return reader
-
-
-def _connections(reader: Any, src: str, topic: str, allowed: tuple[str, ...]) -> list[Any]:
-    conns = [c for c in reader.connections if c.topic == topic]
-    if not conns:
-        have = ", ".join(sorted({c.topic for c in reader.connections}))
-        raise ScenarioError(src, topic, f"no such topic in the bag (topics: {have})")
-    bad = sorted({c.msgtype for c in conns} - set(allowed))
-    if bad:
-        raise ScenarioError(src, topic, f"has type {bad[0]}; allowed: {', '.join(allowed)}")
-    return conns
-
-
-def _messages(reader: Any, conns: list[Any], src: str, topic: str) -> list[tuple[int, Any]]:
-    """``(bag time ns, message)`` of ``conns``; an undecodable message is bad input."""
-    de = typestore().deserialize_cdr
-    out = []
-    try:
-        for conn, stamp, raw in reader.messages(connections=conns):
-            out.append((int(stamp), de(raw, conn.msgtype)))
-    except Exception as exc:  # a corrupt message: rosbags raises its own and struct errors
-        raise ScenarioError(
-            src, topic, f"a message cannot be decoded: {safe_text(str(exc))}"
-        ) from None
-    if not out:
-        raise ScenarioError(src, topic, "the topic has no messages")
-    return out
-
-
-def read_grid(reader: Any, src: str, topic: str) -> GridMap:
-    """The last ``OccupancyGrid`` on ``topic`` (refused when rotated or empty)."""
-    _, msg = _messages(reader, _connections(reader, src, topic, (MAP_TYPE,)), src, topic)[-1]
-    info = msg.info
-    q = info.origin.orientation
-    if abs(q.z) > 1e-9 or abs(q.x) > 1e-9 or abs(q.y) > 1e-9:
-        raise ScenarioError(src, topic, "the map's origin is rotated; only yaw 0 is supported")
-    h, w, res = int(info.height), int(info.width), float(info.resolution)
-    if h * w == 0 or not np.isfinite(res) or res <= 0.0 or len(msg.data) != h * w:
-        raise ScenarioError(
-            src,
-            topic,
-            f"a {w} x {h} map of resolution {res:g} m with "
-            f"{len(msg.data)} cells: needs width x height cells, resolution > 0",
-        )
-    cells = np.asarray(msg.data, dtype=np.int8).reshape(h, w)
-    return GridMap(cells, res, (float(info.origin.position.x), float(info.origin.position.y)))
-
-
-def _poses(msgs: list[tuple[int, Any]], src: str, topic: str) -> tuple[NDArray, NDArray, NDArray]:
+    One layout throughout (the usual case) is parsed at once (:mod:`scenarios.bag_packed`);
+    otherwise each message is decoded.
+    """
+    (first,) = decode(raw[:1], src, topic)
+    m0, types = first[1], {msgtype for _, msgtype, _ in raw}
+    if len(types) == 1:
+        child = getattr(m0, "child_frame_id", "")
+        fields = PackedStream(raw[0][1], m0.header.frame_id, child).parse([r for *_, r in raw])
+        if fields is not None:
+            xy = np.column_stack((fields["x"], fields["y"]))
+            v = fields.get("v", np.full(len(raw), np.nan))
+            return fields["ns"], xy, v, {m0.header.frame_id}
+    msgs = decode(raw, src, topic)
     n = len(msgs)
     ns, xy, v = np.empty(n, np.int64), np.empty((n, 2)), np.full(n, np.nan)
     for k, (_, m) in enumerate(msgs):
@@ -167,6 +103,14 @@ def _poses(msgs: list[tuple[int, Any]], src: str, topic: str) -> tuple[NDArray, 
         xy[k] = p.x, p.y
         if hasattr(m, "twist"):
             v[k] = m.twist.twist.linear.x
+    return ns, xy, v, {m.header.frame_id for _, m in msgs}
+
+
+def _poses(
+    raw: list[tuple[int, str, Any]], src: str, topic: str
+) -> tuple[NDArray[np.int64], NDArray[np.float64], NDArray[np.float64], set[str]]:
+    """:func:`_pose_fields`, checked: stamps strictly increasing, positions finite."""
+    ns, xy, v, frames = _pose_fields(raw, src, topic)
     step = np.diff(ns)
     if np.any(step <= 0):
         k = int(np.flatnonzero(step <= 0)[0]) + 1
@@ -181,7 +125,7 @@ def _poses(msgs: list[tuple[int, Any]], src: str, topic: str) -> tuple[NDArray, 
         raise ScenarioError(src, topic, "a pose is not finite")
     if np.isnan(v).any():  # no twist: speed from successive positions
         v = np.concatenate(([0.0], np.hypot(*np.diff(xy, axis=0).T) / (step / NS)))
-    return ns, xy, v
+    return ns, xy, v, frames
 
 
 def read_recorded(
@@ -214,22 +158,22 @@ def read_recorded(
     src = safe_text(str(path))
     reader = open_bag(path)
     try:
-        pose_msgs = _messages(
-            reader, _connections(reader, src, pose_topic, POSE_TYPES), src, pose_topic
+        pose_raw = raw_messages(
+            reader, connections(reader, src, pose_topic, POSE_TYPES), src, pose_topic
         )
-        path_msgs = _messages(
-            reader, _connections(reader, src, plan_topic, (PATH_TYPE,)), src, plan_topic
+        path_msgs = messages(
+            reader, connections(reader, src, plan_topic, (PATH_TYPE,)), src, plan_topic
         )
         grid = None
         if map_topic is not None and (
             map_required or any(c.topic == map_topic for c in reader.connections)
         ):
             grid = read_grid(reader, src, map_topic)
-        custom = _custom(reader)
+        custom = custom_data(reader)
     finally:
         reader.close()
-    ns, xy, v = _poses(pose_msgs, src, pose_topic)
-    frames = {m.header.frame_id for _, m in pose_msgs} | {m.header.frame_id for _, m in path_msgs}
+    ns, xy, v, frames = _poses(pose_raw, src, pose_topic)
+    frames |= {m.header.frame_id for _, m in path_msgs}
     if len(frames - {""}) > 1:
         raise ScenarioError(src, pose_topic, f"poses and paths on {plan_topic} are in different "
                             f"frames ({', '.join(sorted(frames - {''}))}); give a pose topic in "
@@ -239,7 +183,7 @@ def read_recorded(
         if not m.poses:
             raise ScenarioError(src, plan_topic, f"path {k} (at {stamp / NS:.3f} s) has no poses")
         paths.append(np.array([(p.pose.position.x, p.pose.position.y) for p in m.poses]))
-    log = np.array([s for s, _ in pose_msgs], dtype=np.int64)
+    log = np.array([t for t, _, _ in pose_raw], dtype=np.int64)
     index = np.searchsorted(np.array([s for s, _ in path_msgs]), log, side="right") - 1
     keep = index >= 0
     if not keep.any():
@@ -267,9 +211,3 @@ def read_recorded(
     return RecordedRun(
         ns[keep], ns[keep] / NS, xy[keep], v[keep], paths, index[keep], grid, custom, skipped
     )
-
-
-def _custom(reader: Any) -> dict[str, str]:
-    """The bag's ``custom_data`` (rosbags keeps it on the directory reader's metadata)."""
-    meta = getattr(getattr(reader, "storage", None), "metadata", None)
-    return dict(getattr(meta, "custom", None) or {}) if meta is not None else {}

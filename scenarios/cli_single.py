@@ -78,7 +78,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         bag = args.out / f"{scenario.name}_bag" if args.bag == "" else Path(args.bag)
         targets = replace(targets, bag=bag, bag_storage=args.bag_storage)
     check_outputs(targets.checked(), inputs_of(scenario))
-    targets.check_bag()
+    targets.check_bag(inputs_of(scenario))
     graph = build_scenario_graph(scenario)  # start/goal checks before any output exists
     load_kernels(scenario)
     plan_bar, drive_bar = Progress("planning"), Progress("driving")

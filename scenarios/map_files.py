@@ -93,10 +93,17 @@ def read_occupancy(
     map_path = folder / m.occupancy
     if root is not None and Path(m.occupancy).is_absolute():
         map_path = rebased(root, m.occupancy)
-    try:
-        occ = load_occupancy(map_path, max_cells=max_nodes(), root=root)
-    except (MapFormatError, ValueError) as exc:
-        raise ScenarioError(src, "map.occupancy", safe_text(str(exc))) from None
+    from antpath.scenarios.bag_map import is_bag, occupancy_from_bag
+
+    if is_bag(map_path):
+        occ = occupancy_from_bag(map_path, m.topic or "/map", src, max_cells=max_nodes())
+    elif m.topic is not None:
+        raise ScenarioError(src, "map.topic", "only with a ROS 2 bag as map.occupancy")
+    else:
+        try:
+            occ = load_occupancy(map_path, max_cells=max_nodes(), root=root)
+        except (MapFormatError, ValueError) as exc:
+            raise ScenarioError(src, "map.occupancy", safe_text(str(exc))) from None
     if occ.kind == "ros":
         for key in ("origin", "resolution"):
             if getattr(m, key) is not None:

@@ -38,8 +38,9 @@ class MapConfig:
         No node and no edge closer than this to a threat centre, metres.
     occupancy : str or None
         Map file, relative to the scenario file: a Moving AI ``.map``, a ROS map_server
-        ``.yaml`` (with its PGM / PNG image), or a ``.png`` / ``.pgm`` image (needs
-        ``resolution``). See "Your own maps" in the README.
+        ``.yaml`` (with its PGM / PNG image), a ``.png`` / ``.pgm`` image (needs
+        ``resolution``), or a ROS 2 bag (folder, ``.mcap`` or ``.db3``) with a
+        `nav_msgs/OccupancyGrid` on `topic`. See "Your own maps" in the README.
     origin : tuple of float or None
         With a `.map` or an image: coordinates of the centre of map cell (col 0, bottom row),
         metres; none means (0, 0). A ROS YAML gives its own origin.
@@ -49,6 +50,9 @@ class MapConfig:
         when any map cell overlapping its `grid` square is.
     unknown : str
         Map cells of unknown occupancy (ROS / image maps): `"blocked"` (default) or `"free"`.
+    topic : str or None
+        With a bag `occupancy`: the topic of its `nav_msgs/OccupancyGrid` (the last one
+        recorded is used); default `/map`.
     """
 
     grid: float
@@ -62,6 +66,7 @@ class MapConfig:
     origin: tuple[float, float] | None = None
     resolution: float | None = None
     unknown: str = "blocked"
+    topic: str | None = None
 
     def __post_init__(self) -> None:
         if self.grid <= 0:
@@ -89,7 +94,7 @@ class MapConfig:
         if self.bounds is not None and self.occupancy is not None:
             raise ConfigError("map.bounds", "omit map.bounds when map.occupancy is given")
         if self.occupancy is None:
-            for key in ("origin", "resolution"):
+            for key in ("origin", "resolution", "topic"):
                 if getattr(self, key) is not None:
                     raise ConfigError(f"map.{key}", "only with map.occupancy (a map file)")
         if self.resolution is not None and not self.resolution > 0:

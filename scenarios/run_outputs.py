@@ -55,17 +55,22 @@ class RunOutputs:
                 for k in ("waypoints_csv", "trajectory_csv", "reference_csv")}  # fmt: skip
         return cls(out / f"{name}.json", out / f"{name}.rrd" if record else None, csvs, json)
 
-    def check_bag(self) -> None:
+    def check_bag(self, inputs: list[tuple[str, Path]]) -> None:
         """Refuse an unusable ``--bag`` folder before any work (a file, a folder that is not
-        a bag, one of the file outputs)."""
+        a bag, one of the file outputs, or holding one of the run's ``inputs``)."""
         if self.bag is None:
             return
         from antpath.scenarios.io_folders import check_folder_output
 
         check_folder_output(self.bag, "--bag", "metadata.yaml")
+        bag = Path(os.path.realpath(self.bag))
         for _, path, _ in self.checked():
-            if str(path) != "-" and os.path.realpath(path) == os.path.realpath(self.bag):
+            if str(path) != "-" and Path(os.path.realpath(path)) == bag:
                 raise ScenarioError("--bag", "", f"{self.bag} is also a file output of this run")
+        for what, path in inputs:
+            real = Path(os.path.realpath(path))
+            if real == bag or bag in real.parents:
+                raise ScenarioError("--bag", "", f"{self.bag} holds this run's {what}")
 
     def checked(self) -> list[tuple[str, Path, bool]]:
         """``(option, path, special_ok)`` of every output (:func:`scenarios.io.check_outputs`)."""
