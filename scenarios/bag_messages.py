@@ -5,17 +5,14 @@ The messages are the standard ones RViz and Foxglove show: ``nav_msgs/OccupancyG
 ``visualization_msgs/MarkerArray`` (ROS 2 Humble definitions). Time is the simulated clock:
 a stamp is ``round(t * 1e9)`` nanoseconds from 0.
 
-The two per-sample streams (odometry and tf, 60 a second) are serialised in one go
-(:class:`PackedStream`): ``rosbags`` serialises one message, the byte offsets of its variable
-fields are found by serialising it again with each field changed, and the rows of a numpy
-array of those bytes are then patched with every sample's values. A test compares the
-patched messages with ``rosbags``' own serialisation of the same values.
+The per-sample streams (odometry and tf, 60 a second) are serialised and parsed in one go by
+:mod:`scenarios.bag_packed`.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from functools import cache
 from typing import Any
 
@@ -185,99 +182,3 @@ def transform(ns: int, x: float, y: float, heading: float) -> Any:
         header=header(ns), child_frame_id=ROBOT_FRAME, transform=tr
     )
     return ty["tf2_msgs/msg/TFMessage"](transforms=[stamped])
-
-
-#: The varying fields of the per-sample messages: (name, dtype), in the builder's order.
-_FIELDS = (
-    ("sec", "<i4"),
-    ("nanosec", "<u4"),
-    ("x", "<f8"),
-    ("y", "<f8"),
-    ("qz", "<f8"),
-    ("qw", "<f8"),
-    ("v", "<f8"),
-    ("omega", "<f8"),
-)
-
-
-class PackedStream:
-    """Serialise many messages that differ only in stamp, position, heading and speeds.
-
-    Parameters
-    ----------
-    msgtype : str
-        ``"nav_msgs/msg/Odometry"`` or ``"tf2_msgs/msg/TFMessage"``.
-    """
-
-    def __init__(self, msgtype: str) -> None:
-        self.msgtype = msgtype
-        build = self._builder(msgtype)
-        ser = typestore().serialize_cdr
-        base = np.frombuffer(bytes(ser(build({}), msgtype)), dtype=np.uint8)
-        self.base, self.offsets = base, {}
-        for name, dt in _FIELDS:
-            size = np.dtype(dt).itemsize
-            mark = 0x5A3C1E0F if size == 4 else 1.2345678901234567e300
-            changed = np.flatnonzero(
-                np.frombuffer(bytes(ser(build({name: mark}), msgtype)), dtype=np.uint8) != base
-            )
-            if len(changed) == 0:
-                continue  # not in this message (tf has no speeds)
-            if len(changed) != size or changed[-1] - changed[0] != size - 1:
-                raise RuntimeError(f"{msgtype}: field {name} is not at one fixed offset")
-            self.offsets[name] = (int(changed[0]), dt)
-
-    @staticmethod
-    def _builder(msgtype: str) -> Callable[[dict[str, float]], Any]:
-        def build(values: dict[str, float]) -> Any:
-            f = {name: values.get(name, 0) for name, _ in _FIELDS}
-            if msgtype.startswith("nav_msgs"):
-                msg = odometry(0, f["x"], f["y"], 0.0, f["v"], f["omega"])
-                h, q = msg.header, msg.pose.pose.orientation
-            else:
-                msg = transform(0, f["x"], f["y"], 0.0)
-                h, q = msg.transforms[0].header, msg.transforms[0].transform.rotation
-            h.stamp.sec, h.stamp.nanosec = int(f["sec"]), int(f["nanosec"])
-            q.z, q.w = float(f["qz"]), float(f["qw"])
-            return msg
-
-        return build
-
-    def rows(
-        self,
-        ns: NDArray[np.int64],
-        x: ArrayLike,
-        y: ArrayLike,
-        heading: ArrayLike,
-        v: ArrayLike | None = None,
-        omega: ArrayLike | None = None,
-    ) -> NDArray[np.uint8]:
-        """One serialised message per sample, shape (T, bytes).
-
-        Parameters
-        ----------
-        ns : numpy.ndarray of int64
-            Stamps, ns.
-        x, y : array_like
-            Positions, m.
-        heading : array_like
-            Headings, rad.
-        v, omega : array_like, optional
-            Forward speed (m/s) and yaw rate (rad/s), for odometry.
-        """
-        h = 0.5 * np.asarray(heading, dtype=float)
-        values = {
-            "sec": ns // NS,
-            "nanosec": ns % NS,
-            "x": x,
-            "y": y,
-            "qz": np.sin(h),
-            "qw": np.cos(h),
-            "v": v,
-            "omega": omega,
-        }
-        out = np.tile(self.base, (len(ns), 1))
-        for name, (off, dt) in self.offsets.items():
-            col = np.ascontiguousarray(values[name], dtype=dt)
-            out[:, off : off + col.itemsize] = col.view(np.uint8).reshape(len(ns), -1)
-        return out

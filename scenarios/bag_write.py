@@ -30,6 +30,7 @@ from typing import Any
 
 import numpy as np
 from antpath.scenarios import bag_messages as bm
+from antpath.scenarios.bag_packed import PackedStream
 from numpy.typing import NDArray
 
 #: Storage formats of ``--bag-storage`` (rosbags' plugin names).
@@ -156,8 +157,8 @@ def write_bag(path: Path, run: Any, storage: str = "mcap") -> Path:
             for stamp, msg in events:
                 w.write(conn, stamp, ts.serialize_cdr(msg, "visualization_msgs/msg/MarkerArray"))
         streams = [
-            ("/odom", bm.PackedStream("nav_msgs/msg/Odometry"), (tr.v, tr.omega)),
-            ("/tf", bm.PackedStream("tf2_msgs/msg/TFMessage"), ()),
+            ("/odom", PackedStream("nav_msgs/msg/Odometry"), (tr.v, tr.omega)),
+            ("/tf", PackedStream("tf2_msgs/msg/TFMessage"), ()),
         ]
         conns, rows = [], []
         for topic, stream, extra in streams:

@@ -21,11 +21,11 @@ def pose_message(
         msg.header.frame_id = frame
         return msg
     if msgtype == "geometry_msgs/msg/PoseStamped":
-        return ty[msgtype](header=bm.header(ns), pose=bm.pose(x, y, heading))
+        return ty[msgtype](header=bm.header(ns, frame), pose=bm.pose(x, y, heading))
     cov = ty["geometry_msgs/msg/PoseWithCovariance"](
         pose=bm.pose(x, y, heading), covariance=np.zeros(36)
     )
-    return ty[msgtype](header=bm.header(ns), pose=cov)
+    return ty[msgtype](header=bm.header(ns, frame), pose=cov)
 
 
 def write_bag(

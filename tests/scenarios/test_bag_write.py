@@ -15,25 +15,6 @@ from hostile import no_temp_files, scenario_file
 from rosbags.rosbag2 import Reader
 
 
-@pytest.mark.parametrize("msgtype", ["nav_msgs/msg/Odometry", "tf2_msgs/msg/TFMessage"])
-def test_packed_rows_are_rosbags_own_serialisation(msgtype: str) -> None:
-    rng = np.random.default_rng(5)
-    n = 7
-    ns = np.array([0, 1, 999_999_999, 10**9, 16_666_667, 3_600 * 10**9 + 7, 2**40])
-    x, y, h, v, w = (rng.uniform(-50, 50, n) for _ in range(5))
-    stream = bm.PackedStream(msgtype)
-    odom = msgtype.startswith("nav_msgs")
-    rows = stream.rows(ns, x, y, h, v, w) if odom else stream.rows(ns, x, y, h)
-    ser = bm.typestore().serialize_cdr
-    for k in range(n):
-        msg = (
-            bm.odometry(int(ns[k]), x[k], y[k], h[k], v[k], w[k])
-            if odom
-            else bm.transform(int(ns[k]), x[k], y[k], h[k])
-        )
-        assert rows[k].tobytes() == bytes(ser(msg, msgtype)), k
-
-
 def _run(tmp_path: Path, *extra: str) -> tuple[Path, dict]:
     path = scenario_file(tmp_path)
     out = tmp_path / "out"
