@@ -2,9 +2,12 @@
 
 * ``-`` means standard output; a character device or a FIFO (``/dev/null``, ``/dev/stdout``,
   a named pipe) is opened and written directly; anything else is written to a temporary file
-  beside the target and renamed onto it (through symbolic links: the link is kept), so a
-  failure leaves the old file untouched and no temporary file behind (the temporary files are
-  registered with :mod:`antpath._cleanup`, which removes them on a signal too).
+  beside the target and renamed onto it, so a failure leaves the old file untouched and no
+  temporary file behind (the temporary files are registered with :mod:`antpath._cleanup`,
+  which removes them on a signal too). A symbolic link at the target is never written
+  through: the new file replaces the link itself (the file it named is left as it was); a
+  link to a device or FIFO (``/dev/stdout``) is written in place where the caller allows
+  that. Nothing is ever renamed onto a device, FIFO or socket.
 * :func:`check_outputs` refuses, before any work, an output that is one of the run's inputs,
   the same file as another output, a folder, or in a folder that cannot be written.
 * :func:`output_set` makes several outputs appear together: each is written under a temporary
@@ -86,14 +89,28 @@ def _special(target: Path) -> bool:
     return stat.S_ISCHR(mode) or stat.S_ISFIFO(mode)
 
 
+def _renamable(target: Path) -> None:
+    """Refuse (``OSError``) a ``target`` that exists and is neither a regular file nor a
+    symbolic link: renaming onto a device, FIFO or socket would replace it (as root, even
+    ``/dev/null``). A link is fine: the rename replaces the link, not what it names."""
+    try:
+        mode = os.lstat(target).st_mode
+    except FileNotFoundError:
+        return
+    if not (stat.S_ISREG(mode) or stat.S_ISLNK(mode)):
+        raise OSError(errno.EEXIST, "not a regular file; it is never replaced", str(target))
+
+
 def _temporary_beside(target: Path) -> tuple[Path, Path]:
     """``(temporary file, final target)``: a new registered file beside ``target``.
 
-    A symbolic link at ``target`` is followed (the final target is the file it names). The
-    temporary file has the usual permissions (``0666`` less the umask) and is registered with
+    A symbolic link at ``target`` is not followed: the final target is the link itself, which
+    the rename replaces (the file it names is never written). The temporary file has the
+    usual permissions (``0666`` less the umask) and is registered with
     :mod:`antpath._cleanup`, so a signal removes it.
     """
-    target = Path(os.path.realpath(target)) if os.path.islink(target) else Path(target)
+    target = Path(target)
+    _renamable(target)
     _cleanup.make_folder(target.parent)  # removed again if the command leaves it empty
     with _cleanup.signals_held():  # a signal between the two calls would leak the file
         fd, tmp_name = tempfile.mkstemp(
@@ -126,7 +143,7 @@ def _discard(tmp: Path) -> None:
 def atomic_path(target: Path) -> Iterator[Path]:
     """Yield a temporary path next to ``target``; rename it onto ``target`` on success.
 
-    A symbolic link at ``target`` is followed (its target file is replaced, the link kept).
+    A symbolic link at ``target`` is replaced by the new file (what it names is untouched).
     On any exception the temporary file is removed and the exception propagates, so no
     half-written output is ever left under the target's name.
     """
@@ -195,6 +212,8 @@ class OutputSet:
         for _, final, named in self._files:  # os.replace onto a folder fails: not midway
             if os.path.isdir(final):
                 raise OSError(errno.EISDIR, os.strerror(errno.EISDIR), str(named))
+            with naming(named):
+                _renamable(final)  # a device or FIFO made there since: never replaced
         special = [write_text(target, text) for target, text in self._special]
         self._special = []
         with _cleanup.signals_held():

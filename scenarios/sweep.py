@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pyarrow as pa
 import pyarrow.parquet as pq
-from antpath.scenarios.io import output_set
+from antpath.scenarios.io import check_outputs, output_set
 from antpath.scenarios.report import counted
 from antpath.scenarios.sweep_exec import IN_PROCESS, Journal, check_scheduler, execute
 from antpath.scenarios.sweep_grid import GridAxis, ScenarioSource, Task, build_tasks, parse_grid
@@ -135,6 +135,7 @@ def run_sweep(
     SweepOutcome
     """
     out = Path(out)
+    check_sweep_outputs(sweep, out, figures=figures)
     _cleanup.make_folder(out)  # removed again if the sweep ends with nothing in it
     _cleanup.keep(out / JOURNAL, "the finished tasks: the same command again resumes the sweep")
     results, reused, wall = execute(
@@ -150,6 +151,28 @@ def run_sweep(
     text, written = write_outputs(table, sweep.keys, out, figures=figures)
     failed = table.column("status").to_pylist().count(ERROR)
     return SweepOutcome(table, text, written, table.num_rows - reused, reused, failed, wall)
+
+
+def check_sweep_outputs(sweep: Sweep, out: Path, *, figures: bool = True) -> None:
+    """Refuse, before any task runs, an output in ``out`` that cannot be written or that is
+    one of the sweep's inputs (a scenario or map file in the output folder under an output's
+    name), as ``run``, ``plot`` and ``figures`` do.
+
+    Raises
+    ------
+    ScenarioError
+        Naming ``--out``, the file and what is wrong (a folder, a device, an input).
+    """
+    names = [RESULTS, SUMMARY_MD, SUMMARY_CSV, JOURNAL]
+    if figures:  # every name a figure may get (only keys with several values get one)
+        from antpath.scenarios.sweep_figures import figure_name
+
+        names += sorted({figure_name(k) for k in [*sweep.keys, "scenario"]})
+    inputs: list[tuple[str, Path]] = []
+    for src in sweep.sources.values():
+        inputs.append(("scenario file", Path(src.path)))
+        inputs += [("map file", Path(src.path).parent / rel) for rel, _ in src.maps]
+    check_outputs([("--out", out / name, False) for name in names], inputs)
 
 
 def write_outputs(

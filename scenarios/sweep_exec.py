@@ -53,6 +53,11 @@ class Journal:
         """Results by task key; a line cut short by an interruption, or otherwise not JSON
         (not even UTF-8: the journal is ASCII), is ignored."""
         out: dict[str, dict[str, Any]] = {}
+        if self.path.is_symlink():  # appended to: never through a link to another file
+            raise ScenarioError(
+                "--out", "", f"{self.path}: the sweep journal is a symbolic link; remove it "
+                "(the journal is appended to, and never through a link)",
+            )  # fmt: skip
         if not self.path.is_file():
             if os.path.lexists(self.path):  # appended to after each task: refused before any
                 raise ScenarioError(
@@ -75,7 +80,8 @@ class Journal:
         if not rows:
             return
         text = "".join(json.dumps({"key": k, **r}, allow_nan=False) + "\n" for k, r in rows)
-        with naming(self.path), self.path.open("a+b") as fh:
+        flags = os.O_RDWR | os.O_APPEND | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0)
+        with naming(self.path), os.fdopen(os.open(self.path, flags, 0o666), "a+b") as fh:
             if fh.tell() > 0:  # end a line an interruption cut short, so this one stays whole
                 fh.seek(-1, os.SEEK_END)
                 if fh.read(1) != b"\n":
