@@ -11,6 +11,7 @@ from __future__ import annotations
 import errno
 import os
 import stat
+from collections.abc import Iterator
 from pathlib import Path
 
 #: Largest scenario file read, bytes (scenario files are a few kB).
@@ -40,31 +41,9 @@ def _size(n: int) -> str:
     return f"{n / 1024**2:.1f} MiB" if n >= 1024**2 else f"{n:,} bytes"
 
 
-def read_input(path: str | Path, limit: int = MAX_MAP_BYTES, what: str = "input file") -> bytes:
-    """The bytes of a regular file of at most ``limit`` bytes.
-
-    Parameters
-    ----------
-    path : str or pathlib.Path
-        The file (symbolic links are followed; a loop is an error).
-    limit : int
-        Largest accepted size in bytes (default :data:`MAX_MAP_BYTES`), checked with ``stat``
-        before reading; at most
-        ``limit + 1`` bytes are ever read (a file growing while read is refused too).
-    what : str
-        What the file is, for messages (``"scenario file"``, ``"map file"``).
-
-    Returns
-    -------
-    bytes
-
-    Raises
-    ------
-    InputError
-        If the file is missing, not a regular file (folder, FIFO, device, socket), a
-        symbolic-link loop, larger than ``limit`` or unreadable. The message is one line.
-    """
-    path = Path(path)
+def _open_checked(path: Path, limit: int, what: str) -> int:
+    """A read-only descriptor of ``path`` once it is known to be a regular file of at most
+    ``limit`` bytes (checked by ``stat`` before the open and ``fstat`` after it)."""
     try:
         st = os.stat(path)
     except FileNotFoundError:
@@ -90,6 +69,39 @@ def read_input(path: str | Path, limit: int = MAX_MAP_BYTES, what: str = "input 
         st = os.fstat(fd)
         if not stat.S_ISREG(st.st_mode):
             raise InputError(f"{path}: the {what} is {_kind(st.st_mode)}; give a regular file")
+    except BaseException:
+        os.close(fd)
+        raise
+    return fd
+
+
+def read_input(path: str | Path, limit: int = MAX_MAP_BYTES, what: str = "input file") -> bytes:
+    """The bytes of a regular file of at most ``limit`` bytes.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The file (symbolic links are followed; a loop is an error).
+    limit : int
+        Largest accepted size in bytes (default :data:`MAX_MAP_BYTES`), checked with ``stat``
+        before reading; at most
+        ``limit + 1`` bytes are ever read (a file growing while read is refused too).
+    what : str
+        What the file is, for messages (``"scenario file"``, ``"map file"``).
+
+    Returns
+    -------
+    bytes
+
+    Raises
+    ------
+    InputError
+        If the file is missing, not a regular file (folder, FIFO, device, socket), a
+        symbolic-link loop, larger than ``limit`` or unreadable. The message is one line.
+    """
+    path = Path(path)
+    fd = _open_checked(path, limit, what)
+    try:
         chunks, total = [], 0
         while total <= limit:
             chunk = os.read(fd, min(1024**2, limit + 1 - total))
@@ -104,6 +116,33 @@ def read_input(path: str | Path, limit: int = MAX_MAP_BYTES, what: str = "input 
     if total > limit:
         raise InputError(f"{path}: the {what} is more than the limit of {_size(limit)}")
     return b"".join(chunks)
+
+
+def input_lines(path: str | Path, limit: int, what: str = "input file") -> Iterator[bytes]:
+    """The lines of a regular file of at most ``limit`` bytes, read as they are needed.
+
+    The same checks as :func:`read_input`, for files too large to hold in memory at once (a
+    long run's trajectory CSV); a line longer than 1 MiB ends the file with an error.
+
+    Raises
+    ------
+    InputError
+        As :func:`read_input`, or on a line longer than 1 MiB.
+    """
+    path = Path(path)
+    fd = _open_checked(path, limit, what)
+    with os.fdopen(fd, "rb") as fh:
+        total = 0
+        try:
+            while line := fh.readline(1024**2 + 1):
+                total += len(line)
+                if len(line) > 1024**2:
+                    raise InputError(f"{path}: the {what} has a line longer than 1 MiB")
+                if total > limit:  # grew while read
+                    raise InputError(f"{path}: the {what} is more than the limit of {_size(limit)}")
+                yield line
+        except OSError as exc:
+            raise InputError(f"{path}: cannot read the {what} ({exc.strerror})") from None
 
 
 def read_text_input(path: str | Path, limit: int, what: str = "input file") -> str:

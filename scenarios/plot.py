@@ -276,6 +276,7 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
     """
     from antpath.scenarios.errors import ScenarioError, shown
     from antpath.scenarios.exports import read_csv_columns
+    from antpath.scenarios.run_outputs import SETTINGS_KEY, settings_digest
 
     from antpath.inputs import InputError, read_input
 
@@ -294,6 +295,13 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
             f"is a run of {shown(sc.get('name'))} seed {shown(sc.get('seed'))}, not of "
             f"{scenario.name!r} seed {scenario.seed}; give the same scenario, --seed and --set",
         )
+    if sc.get(SETTINGS_KEY) != settings_digest(scenario):
+        raise _bad_run(
+            path,
+            "was run with other settings than this scenario with these --set overrides"
+            if isinstance(sc.get(SETTINGS_KEY), str)
+            else f"records no {SETTINGS_KEY} (written by an older antpath); run it again",
+        )
     files, tracking = data.get("files"), data.get("tracking")
     rel = files.get("trajectory_csv") if isinstance(files, dict) else None
     if tracking is not None and not (
@@ -302,6 +310,9 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
         raise _bad_run(path, f"not the JSON of 'antpath run' (tracking: {', '.join(TRACKED)})")
     if not isinstance(rel, str):
         raise _bad_run(path, "names no trajectory_csv (written before run exported it); rerun")
+    own = f"{scenario.name}_trajectory.csv"
+    if "\0" in rel or Path(rel).name != own:  # only the run's own CSV is ever opened
+        raise _bad_run(path, f"files.trajectory_csv must name the run's own {own}")
     try:
         cols = read_csv_columns(Path(path).parent / rel, ("x_m", "y_m"))
     except ValueError as exc:

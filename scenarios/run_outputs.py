@@ -18,6 +18,28 @@ from typing import Any
 
 from antpath.scenarios.io import is_stdout, json_text, output_set
 
+#: Key of the ``scenario`` block naming :func:`settings_digest` (``plot --run`` checks it).
+SETTINGS_KEY = "settings_sha256"
+
+
+def settings_digest(scenario: Any) -> str:
+    """sha256 (first 16 hex digits) of every setting a run depends on besides name and seed.
+
+    Over the bound tables (map, cost, planner, robot, controller, faults, sensing, replan),
+    the events and the node occupancy: the same scenario with the same ``--set`` values gives
+    the same digest wherever it is run from; any other value of any key, another.
+    """
+    import hashlib
+
+    h = hashlib.sha256()
+    s = scenario
+    for part in (s.map, s.cost, s.planner, s.robot, s.controller, s.faults, s.sensing,
+                 s.replan, s.events, s.node_origin):  # fmt: skip
+        h.update(repr(part).encode("utf-8") + b"\0")
+    if s.blocked is not None:
+        h.update(repr(s.blocked.shape).encode() + s.blocked.tobytes())
+    return h.hexdigest()[:16]
+
 
 @dataclass(frozen=True)
 class RunOutputs:
@@ -80,6 +102,7 @@ def write_run_outputs(run: Any, targets: RunOutputs) -> list[Path]:
     csvs = {k: v for k, v in targets.csvs.items() if k != "reference_csv" or smoothed}
     # the JSON texts first: a figure that cannot be serialised fails before any file is written
     data = run.to_dict()
+    data["scenario"][SETTINGS_KEY] = settings_digest(run.scenario)
     texts = {}
     for target in (targets.summary, targets.json):
         if target is None:
