@@ -33,6 +33,7 @@ start.
 from __future__ import annotations
 
 import functools
+import glob
 import hashlib
 import importlib.util
 import os
@@ -278,6 +279,49 @@ class AntpathCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheL
 if AntpathCacheLocator not in caching.CacheImpl._locator_classes:
     caching.CacheImpl._locator_classes.insert(0, AntpathCacheLocator)
     event.register("numba:compile", _CompileListener())
+
+_numba_load_overload = caching.Cache.load_overload
+_DAMAGE_SHOWN = False
+
+
+def _remove_damaged(cache_file: Any) -> None:
+    """Remove one function's cache files (index, data, numba's leftover temporary files)."""
+    index = Path(cache_file._index_path)
+    stem = index.name.removesuffix(".nbi")
+    for path in index.parent.glob(f"{glob.escape(stem)}.*"):
+        if path.suffix in (".nbi", ".nbc") or ".tmp." in path.name:
+            try:
+                path.unlink()
+            except OSError:
+                pass
+
+
+def _load_overload_or_recompile(self: Any, sig: Any, target_context: Any) -> Any:
+    """Numba's cache load, where a damaged cache file (cut short by a crash or a full disk
+    during a compile: an empty ``.nbi``, a truncated ``.nbc``) is removed and the kernel
+    compiled again, with one line on stderr per process (instead of an ``EOFError`` or
+    ``UnpicklingError`` on every later command)."""
+    global _DAMAGE_SHOWN
+    try:
+        return _numba_load_overload(self, sig, target_context)
+    except Exception:  # any unreadable entry: compile again
+        cache_file = getattr(self, "_cache_file", None)
+        if cache_file is None or not isinstance(self._impl.locator, AntpathCacheLocator):
+            raise
+        _remove_damaged(cache_file)
+        if not _DAMAGE_SHOWN:
+            _DAMAGE_SHOWN = True
+            print(
+                f"antpath: a damaged kernel cache file in {Path(cache_file._index_path).parent}"
+                " was removed; compiling that kernel again",
+                file=sys.stderr,
+                flush=True,
+            )
+        return None
+
+
+if caching.Cache.load_overload is _numba_load_overload:
+    caching.Cache.load_overload = _load_overload_or_recompile
 
 _numba_save_overload = caching.Cache.save_overload
 

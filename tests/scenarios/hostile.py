@@ -49,8 +49,11 @@ def antpath(cwd: Path, *args: str, fsize: int | None = None) -> subprocess.Compl
     )
 
 
-def child(cwd: Path, source: str, *args: str) -> subprocess.CompletedProcess:
-    """Run Python ``source`` (it calls antpath's entry point) in a bounded child process."""
+def child(
+    cwd: Path, source: str, *args: str, env: dict[str, str] | None = None
+) -> subprocess.CompletedProcess:
+    """Run Python ``source`` (it calls antpath's entry point) in a bounded child process;
+    ``env`` adds to (or replaces) variables of the environment."""
     return subprocess.run(
         [sys.executable, "-c", source, *args],
         cwd=cwd,
@@ -58,7 +61,7 @@ def child(cwd: Path, source: str, *args: str) -> subprocess.CompletedProcess:
         text=True,
         timeout=TIMEOUT,
         preexec_fn=_limits(),
-        env=_env(),
+        env=_env() | (env or {}),
         check=False,
     )
 

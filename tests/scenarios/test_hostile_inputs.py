@@ -16,6 +16,7 @@ from hostile import (
     antpath,
     assert_clean,
     char_device,
+    child,
     map_scenario,
     scenario_file,
 )
@@ -354,3 +355,36 @@ def test_plot_run_of_millions_of_rows_is_thinned_not_refused(tmp_path: Path, a_r
     proc = antpath(tmp_path, "plot", "s.toml", "--run", "r/t.json", "--out", "p.png")
     assert_clean(proc, 0)
     assert (tmp_path / "p.png").read_bytes()[:4] == b"\x89PNG"
+
+
+# ---- a damaged kernel cache ------------------------------------------------------------
+
+_KERNEL = """
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location("antpath._probe_kernel", sys.argv[1])
+module = sys.modules[spec.name] = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(module)
+print(module.twice(21.0))
+"""
+_PROBE = "from antpath._numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2 * x\n"
+
+
+@pytest.mark.parametrize("damage", ["truncated-nbc", "empty-nbi"])
+def test_a_damaged_kernel_cache_is_removed_and_compiled_again(tmp_path: Path, damage: str) -> None:
+    # an antpath kernel (a module named antpath.*) cached into a folder of the test's own
+    (tmp_path / "probe.py").write_text(_PROBE)
+    env = {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    first = child(tmp_path, _KERNEL, str(tmp_path / "probe.py"), env=env)
+    assert_clean(first, 0)
+    (nbi,) = (tmp_path / "cache").rglob("*.nbi")
+    (nbc,) = (tmp_path / "cache").rglob("*.nbc")
+    if damage == "truncated-nbc":
+        nbc.write_bytes(nbc.read_bytes()[:40])  # a crash or a full disk midway
+    else:
+        nbi.write_bytes(b"")
+    again = child(tmp_path, _KERNEL, str(tmp_path / "probe.py"), env=env)
+    assert_clean(again, 0, "damaged kernel cache file", "compiling that kernel again")
+    assert again.stdout.strip() == "42.0" and len(again.stderr.strip().splitlines()) == 1
+    third = child(tmp_path, _KERNEL, str(tmp_path / "probe.py"), env=env)
+    assert_clean(third, 0)  # the cache is whole again: loaded, nothing said
+    assert third.stderr == "" and not [p for p in nbi.parent.iterdir() if ".tmp." in p.name]
