@@ -55,7 +55,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_REGRESSION, ScenarioError
+from antpath.scenarios.baseline_schema import describe, layout_error
+from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_REGRESSION, ScenarioError, shown
 from antpath.scenarios.io import write_json
 from antpath.scenarios.loader import Scenario, bundled, load_scenario
 from antpath.scenarios.report import table
@@ -275,10 +276,13 @@ def load_baseline(name: str, seed: int) -> dict[str, Any]:
             f"no baseline {path.name} in {path.parent}; create it with "
             f"`antpath baseline --update {name}`"
         ) from None
-    except (OSError, ValueError) as exc:
+    except (OSError, ValueError, RecursionError) as exc:
         raise BaselineError(f"cannot read {path}: {exc}") from None
-    if data.get("format") != FORMAT:
-        raise BaselineError(f"{path}: format {data.get('format')!r}, expected {FORMAT}")
+    if isinstance(data, dict) and data.get("format") != FORMAT:
+        raise BaselineError(f"{path}: format {shown(data.get('format'))}, expected {FORMAT}")
+    problem = layout_error(data, tuple(TOLERANCES))
+    if problem is not None:
+        raise BaselineError(describe(path, problem))
     return data
 
 

@@ -249,6 +249,10 @@ def _check(
 ) -> Estimate:
     """The estimate of :func:`check_budget`, refused when over a limit."""
     est = estimate(scenario, snapshots=snapshots, simulate=simulate, path_length=path_length)
+    if simulate:  # a robot that cannot drive at the cruise speed: refused before any work
+        from antpath.scenarios.drive_reach import check_drive
+
+        check_drive(scenario)
     src = str(scenario.source)
     p = scenario.planner
     grid_key, grid_advice = _grid_advice(scenario)

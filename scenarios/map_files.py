@@ -107,6 +107,7 @@ def read_occupancy(
         raise ScenarioError(
             src, "map.resolution", "required with an image map: metres per pixel, e.g. 0.05"
         )
+    _check_span(occ, m, src, map_path.name)
     try:
         lattice = node_grid(
             occ,
@@ -118,3 +119,25 @@ def read_occupancy(
     except ConfigError as exc:
         raise ScenarioError(src, exc.field, exc.message) from None
     return occ, lattice
+
+
+def _check_span(occ: OccupancyMap, m: MapConfig, src: str, name: str) -> None:
+    """Refuse a map whose cells at their resolution (and origin) reach beyond +-1e9 m, the
+    coordinates a scenario accepts (``resolution = 1e300`` overflowed the size message)."""
+    from antpath.scenarios.map_table import MAX_COORDINATE
+
+    ros = occ.kind == "ros"
+    res = occ.resolution if ros else m.resolution
+    res = m.grid if res is None else res  # a .map without map.resolution: one node per cell
+    origin = (occ.origin if ros else m.origin) or (0.0, 0.0)
+    h, w = occ.blocked.shape
+    reach = max(abs(o) for o in origin) + res * max(h, w)
+    if not reach <= MAX_COORDINATE:  # also inf and nan
+        key, where = ("map.occupancy", f"{name}: resolution") if ros else ("map.resolution", "")
+        raise ScenarioError(
+            src,
+            key,
+            f"{where + ': ' if where else ''}{w} x {h} cells of {res:g} m"
+            f"{' from the origin' if any(origin) else ''} reach {reach:.3g} m, beyond the "
+            f"+-{MAX_COORDINATE:g} m a map may span; give the resolution in metres per cell",
+        )

@@ -8,12 +8,16 @@ from dataclasses import dataclass
 from antpath.sim.errors import ConfigError
 
 
-def _check(field: str, value: float, lo: float, hi: float, *, lo_open: bool = False) -> None:
-    """Raise :class:`ConfigError` unless ``lo (<)<= value <= hi`` and finite."""
+def _check(
+    field: str, value: float, lo: float, hi: float, *, lo_open: bool = False, zero_ok: bool = False
+) -> None:
+    """Raise :class:`ConfigError` unless ``lo (<)<= value <= hi`` and finite (``zero_ok``: the
+    message says 0 is allowed too)."""
     ok = math.isfinite(value) and (value > lo if lo_open else value >= lo) and value <= hi
     if not ok:
         left = "(" if lo_open else "["
-        raise ConfigError(field, f"must be in {left}{lo:g}, {hi:g}], got {value!r}")
+        zero = "0 or " if zero_ok else ""
+        raise ConfigError(field, f"must be {zero}in {left}{lo:g}, {hi:g}], got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -30,28 +34,29 @@ class RobotConfig:
     Parameters
     ----------
     mass : float
-        Chassis mass in kg, (0, 1000].
+        Chassis mass in kg, [0.1, 1000].
     inertia : float
-        Yaw moment of inertia about the centre in kg m^2; 0 means the box value
-        ``mass * (length^2 + width^2) / 12``.
+        Yaw moment of inertia about the centre in kg m^2, 0 or [1e-4, 1000]; 0 means the box
+        value ``mass * (length^2 + width^2) / 12``.
     length, width : float
-        Chassis footprint in metres (along and across the heading), (0, 5].
+        Chassis footprint in metres (along and across the heading), [0.05, 5].
     track : float
-        Distance between the two wheel contact points in metres, (0, 5].
+        Distance between the two wheel contact points in metres, [0.05, 5].
     wheel_radius : float
-        Drive-wheel radius in metres, (0, 1].
+        Drive-wheel radius in metres, [0.01, 1].
     wheel_inertia : float
-        Spin inertia of one wheel and its gearing in kg m^2 (matters only while slipping).
+        Spin inertia of one wheel and its gearing in kg m^2 (matters only while slipping),
+        [1e-6, 10].
     top_speed : float
-        No-load rim speed at full duty in m/s, (0, 20].
+        No-load rim speed at full duty in m/s, [0.05, 20].
     stall_torque : float
-        Motor torque at full duty and zero speed, N m, (0, 1000].
+        Motor torque at full duty and zero speed, N m, [0.001, 1000].
     torque_limit : float
-        Largest torque the drive delivers (current limit), N m, (0, stall_torque].
+        Largest torque the drive delivers (current limit), N m, [0.001, stall_torque].
     motor_lag : float
-        Time constant of the torque lag in seconds, (0, 1].
+        Time constant of the torque lag in seconds, [1e-4, 1].
     mu : float
-        Tyre friction coefficient, (0, 3].
+        Tyre friction coefficient, [0.01, 3].
     rolling_resistance : float
         Rolling-resistance coefficient (force / normal load), [0, 0.5].
     physics_rate : float
@@ -74,18 +79,21 @@ class RobotConfig:
     physics_rate: float = 240.0  # [Hz]
 
     def __post_init__(self) -> None:
-        _check("robot.mass", self.mass, 0.0, 1000.0, lo_open=True)
-        _check("robot.inertia", self.inertia, 0.0, 1000.0)
-        _check("robot.length", self.length, 0.0, 5.0, lo_open=True)
-        _check("robot.width", self.width, 0.0, 5.0, lo_open=True)
-        _check("robot.track", self.track, 0.0, 5.0, lo_open=True)
-        _check("robot.wheel_radius", self.wheel_radius, 0.0, 1.0, lo_open=True)
-        _check("robot.wheel_inertia", self.wheel_inertia, 0.0, 10.0, lo_open=True)
-        _check("robot.top_speed", self.top_speed, 0.0, 20.0, lo_open=True)
-        _check("robot.stall_torque", self.stall_torque, 0.0, 1000.0, lo_open=True)
-        _check("robot.torque_limit", self.torque_limit, 0.0, self.stall_torque, lo_open=True)
-        _check("robot.motor_lag", self.motor_lag, 0.0, 1.0, lo_open=True)
-        _check("robot.mu", self.mu, 0.0, 3.0, lo_open=True)
+        # plausible ranges of a mobile robot: near-zero values made pymunk, numpy or the
+        # motor design fail deep inside a run (5e-324 kg, a 1e-300 m wheel)
+        _check("robot.mass", self.mass, 0.1, 1000.0)
+        if self.inertia != 0.0:
+            _check("robot.inertia", self.inertia, 1e-4, 1000.0, zero_ok=True)
+        _check("robot.length", self.length, 0.05, 5.0)
+        _check("robot.width", self.width, 0.05, 5.0)
+        _check("robot.track", self.track, 0.05, 5.0)
+        _check("robot.wheel_radius", self.wheel_radius, 0.01, 1.0)
+        _check("robot.wheel_inertia", self.wheel_inertia, 1e-6, 10.0)
+        _check("robot.top_speed", self.top_speed, 0.05, 20.0)
+        _check("robot.stall_torque", self.stall_torque, 1e-3, 1000.0)
+        _check("robot.torque_limit", self.torque_limit, 1e-3, self.stall_torque)
+        _check("robot.motor_lag", self.motor_lag, 1e-4, 1.0)
+        _check("robot.mu", self.mu, 0.01, 3.0)
         _check("robot.rolling_resistance", self.rolling_resistance, 0.0, 0.5)
         _check("robot.physics_rate", self.physics_rate, 60.0, 2000.0)
 
