@@ -7,6 +7,7 @@ Each returns its exit code (see :mod:`scenarios.cli`) and refuses bad options wi
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 
 from antpath.scenarios.cli_common import check_folder, display, inputs_of
@@ -41,10 +42,14 @@ def cmd_figures(args: argparse.Namespace) -> int:
 def cmd_sweep(args: argparse.Namespace) -> int:
     from antpath.scenarios.sweep import JOURNAL, plan_sweep, run_sweep
 
-    if args.workers is not None and args.workers < 1:
-        raise ScenarioError("--workers", "", f"must be >= 1, got {args.workers}")
     if args.workers is not None and args.scheduler != "local":
         raise ScenarioError("--workers", "", "applies to --scheduler local only")
+    cores = os.cpu_count() or 1
+    if args.workers is not None and not 1 <= args.workers <= cores:
+        raise ScenarioError(
+            "--workers", "", f"must be from 1 to {cores} (the cores of this machine), got "
+            f"{args.workers:,}",
+        )  # fmt: skip
     sweep = plan_sweep(
         args.scenarios,
         args.grid,

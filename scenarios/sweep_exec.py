@@ -25,7 +25,13 @@ from typing import Any
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.io import naming
 from antpath.scenarios.sweep_grid import ScenarioSource, Task
-from antpath.scenarios.sweep_task import describe, empty_result, run_batch, run_task
+from antpath.scenarios.sweep_task import (
+    describe,
+    empty_result,
+    result_problem,
+    run_batch,
+    run_task,
+)
 
 ProgressFn = Callable[[float, float], None]
 #: How ``--scheduler`` names the built-in schedulers.
@@ -100,6 +106,11 @@ def check_scheduler(scheduler: str) -> None:
             scheduler,
             f"expected {IN_PROCESS}, {LOCAL} or the address tcp://HOST:PORT of a Dask scheduler",
         )
+    port = scheduler.rpartition(":")[2]
+    if not (port.isascii() and port.isdigit() and 1 <= int(port) <= 65535):
+        raise ScenarioError(
+            "--scheduler", scheduler, "the port must be a number from 1 to 65535"
+        )  # fmt: skip
 
 
 def _dask() -> Any:
@@ -185,17 +196,60 @@ def _warm_up() -> None:
     warm_up()
 
 
-def _reachable(address: str, timeout: float = 5.0) -> None:
-    """Open and close a TCP connection to ``tcp://HOST:PORT`` (fails fast when refused)."""
-    import socket
+#: Seconds a ``tcp://`` scheduler has to accept the connection and send its handshake.
+CONNECT_TIMEOUT = 5.0
+#: Largest first message of a Dask scheduler (its handshake: a few hundred bytes).
+MAX_HANDSHAKE = 1024**2
 
+
+def _reachable(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
+    """Connect to ``tcp://HOST:PORT`` and read the handshake a Dask scheduler sends first.
+
+    A Dask listener writes one message as soon as a connection opens: 8 bytes of length
+    (little-endian), then that many bytes. Anything else within ``timeout`` seconds (silence,
+    an HTTP server waiting for a request, bytes that are no such length) is not a Dask
+    scheduler, and is refused here: distributed's own handshake is outside its connect
+    timeout and waited forever, or read a huge "length" into memory.
+
+    Raises
+    ------
+    ScenarioError
+        Naming ``--scheduler`` and what the server did.
+    OSError
+        The connection was refused or failed.
+    """
+    import socket
+    import struct
+    import time
+
+    check_scheduler(address)
     host, _, port = address.removeprefix("tcp://").rpartition(":")
-    try:
-        port_n = int(port)
-    except ValueError:
-        raise ScenarioError("--scheduler", address, "the port must be a number") from None
-    with socket.create_connection((host.strip("[]"), port_n), timeout=timeout):
-        pass
+    deadline = time.monotonic() + timeout
+
+    def read(sock: socket.socket, n: int) -> bytes:
+        data = b""
+        while len(data) < n:
+            sock.settimeout(max(0.01, deadline - time.monotonic()))
+            try:
+                chunk = sock.recv(min(n - len(data), 65536))
+            except TimeoutError:
+                chunk = None
+            if not chunk:
+                what = "closed the connection" if chunk == b"" else "sent no Dask handshake"
+                raise ScenarioError(
+                    "--scheduler", address,
+                    f"not a Dask scheduler: it {what} within {timeout:g} s",
+                )  # fmt: skip
+            data += chunk
+        return data
+
+    with socket.create_connection((host.strip("[]"), int(port)), timeout=timeout) as sock:
+        (length,) = struct.unpack("<Q", read(sock, 8))
+        if not 0 < length <= MAX_HANDSHAKE:
+            raise ScenarioError(
+                "--scheduler", address, "not a Dask scheduler: its first bytes are no handshake"
+            )
+        read(sock, length)
 
 
 def _batches(tasks: Sequence[Task], workers: int) -> list[list[Task]]:
@@ -251,8 +305,10 @@ def execute(
         and shut-down left out).
     """
     done = journal.read()
-    wanted = {t.key for t in tasks}
-    results = {k: r for k, r in done.items() if k in wanted}
+    wanted = {t.key: t.simulate for t in tasks}  # a row unlike a result is run again
+    results = {
+        k: r for k, r in done.items() if k in wanted and result_problem(r, wanted[k]) is None
+    }
     todo = [t for t in tasks if t.key not in results]
     total, reused = len(tasks), len(results)
 

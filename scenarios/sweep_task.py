@@ -63,6 +63,49 @@ def empty_result(error: str, simulate: bool) -> dict[str, Any]:
     return out
 
 
+#: ``status`` values a task result may have.
+STATUSES = ("solved", "no_path", ERROR)
+_KINDS = {
+    "string": lambda v: isinstance(v, str),
+    "float64": lambda v: (
+        (isinstance(v, float) and math.isfinite(v))
+        or (isinstance(v, int) and not isinstance(v, bool) and abs(v) < 2**53)
+    ),
+    "int64": lambda v: isinstance(v, int) and not isinstance(v, bool) and -(2**63) <= v < 2**63,
+    "bool": lambda v: isinstance(v, bool),
+}
+
+
+def result_problem(row: Any, simulate: bool) -> str | None:
+    """What makes ``row`` (a journaled result) unlike one :func:`run_task` returns, or None.
+
+    Every column of the task's kind is present with its type (or null), ``status`` is one of
+    :data:`STATUSES` and figures that cannot be negative (gap, lengths, times) are not: a
+    journal edited by hand or damaged is input like any other, never reused unchecked.
+    """
+    if not isinstance(row, dict):
+        return "not an object"
+    cols = {**PLAN_COLUMNS, **(TRACK_COLUMNS if simulate else {}), **TIMING_COLUMNS}
+    for col, kind in cols.items():
+        if col not in row:
+            return f"{col}: missing"
+        v = row[col]
+        if v is not None and not _KINDS[kind](v):
+            return f"{col}: not a {kind} value"
+        if col in _UNSIGNED and v is not None and v < 0:
+            return f"{col}: negative"
+    if row["status"] not in STATUSES:
+        return f"status: not one of {', '.join(STATUSES)}"
+    return None
+
+
+#: Columns that are never negative.
+_UNSIGNED = frozenset(
+    {"cost", "length", "threat_cost", "optimal_cost", "gap", "arrival_rate", "path_nodes",
+     "ant_steps", "walked_fraction", "compute_s", "cpu_s", "plan_s"}
+)  # fmt: skip
+
+
 def describe(exc: BaseException) -> str:
     """One line naming an exception: its type and message."""
     text = " ".join(str(exc).split())
