@@ -97,7 +97,7 @@ def _renamable(target: Path) -> None:
         mode = os.lstat(target).st_mode
     except FileNotFoundError:
         return
-    if not (stat.S_ISREG(mode) or stat.S_ISLNK(mode)):
+    if not (stat.S_ISREG(mode) or stat.S_ISLNK(mode) or stat.S_ISDIR(mode)):  # a folder: EISDIR
         raise OSError(errno.EEXIST, "not a regular file; it is never replaced", str(target))
 
 

@@ -163,6 +163,7 @@ def check_sweep_outputs(sweep: Sweep, out: Path, *, figures: bool = True) -> Non
     ScenarioError
         Naming ``--out``, the file and what is wrong (a folder, a device, an input).
     """
+    Journal(out / JOURNAL).check()  # its own message: a link, folder or device there
     names = [RESULTS, SUMMARY_MD, SUMMARY_CSV, JOURNAL]
     if figures:  # every name a figure may get (only keys with several values get one)
         from antpath.scenarios.sweep_figures import figure_name

@@ -55,10 +55,15 @@ class Journal:
     def __init__(self, path: Path) -> None:
         self.path = Path(path)
 
-    def read(self) -> dict[str, dict[str, Any]]:
-        """Results by task key; a line cut short by an interruption, or otherwise not JSON
-        (not even UTF-8: the journal is ASCII), is ignored."""
-        out: dict[str, dict[str, Any]] = {}
+    def check(self) -> bool:
+        """True when the journal exists as a regular file, False when it does not exist.
+
+        Raises
+        ------
+        ScenarioError
+            It is a symbolic link (it is appended to, never through a link), a folder, a
+            FIFO or a device.
+        """
         if self.path.is_symlink():  # appended to: never through a link to another file
             raise ScenarioError(
                 "--out", "", f"{self.path}: the sweep journal is a symbolic link; remove it "
@@ -70,6 +75,14 @@ class Journal:
                     "--out", "", f"{self.path}: the sweep journal is not a regular file; "
                     "remove it (a folder, FIFO, device or broken link)",
                 )  # fmt: skip
+            return False
+        return True
+
+    def read(self) -> dict[str, dict[str, Any]]:
+        """Results by task key; a line cut short by an interruption, or otherwise not JSON
+        (not even UTF-8: the journal is ASCII), is ignored (:meth:`check` first)."""
+        out: dict[str, dict[str, Any]] = {}
+        if not self.check():
             return out
         with self.path.open("rb") as fh:
             for line in fh:

@@ -179,16 +179,14 @@ def test_an_output_set_with_a_folder_as_one_target_writes_none_of_them(tmp_path:
 
 
 def test_a_sweep_whose_figure_is_a_folder_leaves_no_table(tmp_path: Path, capsys) -> None:
-    # results.parquet, summary.md and summary.csv appeared, then the figure's rename failed
+    # results.parquet, summary.md and summary.csv appeared, then the figure's rename failed;
+    # since the outputs are checked before any task: exit 2 and no task run
     path = scenario_file(tmp_path)
     (tmp_path / "o" / "sweep_cost.weight.png").mkdir(parents=True)
     args = ["sweep", str(path), "--grid", "cost.weight=0.5,0.6", "--scheduler", "in-process"]
-    assert main([*args, "--out", str(tmp_path / "o")]) == 1
+    assert main([*args, "--out", str(tmp_path / "o")]) == 2
     assert "sweep_cost.weight.png" in capsys.readouterr().err
-    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [
-        "results.journal.jsonl",
-        "sweep_cost.weight.png",
-    ]
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["sweep_cost.weight.png"]
 
 
 @pytest.mark.parametrize("kind", ["fifo", "folder"])

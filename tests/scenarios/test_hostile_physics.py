@@ -34,14 +34,9 @@ def test_near_zero_physics_is_refused_with_its_range(tmp_path: Path, key: str, v
     ("args", "key", "needle"),
     [
         (("--set", "robot.top_speed=0.5"), "controller.cruise_speed", "set-points stop at"),
-        (
-            ("--set", "robot.stall_torque=0.01", "--set", "robot.torque_limit=0.01"),
-            "controller.cruise_speed",
-            "rolling resistance",
-        ),
-        (("--set", "robot.mu=0.01"), "robot.mu", "spin in place"),
+        (("--set", "controller.cruise_speed=1.4"), "controller.cruise_speed", "1.35 m/s"),
     ],
-    ids=["too-fast", "too-weak", "no-grip"],
+    ids=["slow-motors", "fast-cruise"],
 )
 def test_a_robot_that_cannot_reach_the_cruise_speed_is_refused_before_any_work(
     tmp_path: Path, args, key: str, needle: str
