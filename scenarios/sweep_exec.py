@@ -25,7 +25,13 @@ from typing import Any
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.io import naming
 from antpath.scenarios.sweep_grid import ScenarioSource, Task
-from antpath.scenarios.sweep_task import describe, empty_result, run_batch, run_task
+from antpath.scenarios.sweep_task import (
+    describe,
+    empty_result,
+    result_problem,
+    run_batch,
+    run_task,
+)
 
 ProgressFn = Callable[[float, float], None]
 #: How ``--scheduler`` names the built-in schedulers.
@@ -49,16 +55,34 @@ class Journal:
     def __init__(self, path: Path) -> None:
         self.path = Path(path)
 
-    def read(self) -> dict[str, dict[str, Any]]:
-        """Results by task key; a line cut short by an interruption, or otherwise not JSON
-        (not even UTF-8: the journal is ASCII), is ignored."""
-        out: dict[str, dict[str, Any]] = {}
+    def check(self) -> bool:
+        """True when the journal exists as a regular file, False when it does not exist.
+
+        Raises
+        ------
+        ScenarioError
+            It is a symbolic link (it is appended to, never through a link), a folder, a
+            FIFO or a device.
+        """
+        if self.path.is_symlink():  # appended to: never through a link to another file
+            raise ScenarioError(
+                "--out", "", f"{self.path}: the sweep journal is a symbolic link; remove it "
+                "(the journal is appended to, and never through a link)",
+            )  # fmt: skip
         if not self.path.is_file():
             if os.path.lexists(self.path):  # appended to after each task: refused before any
                 raise ScenarioError(
                     "--out", "", f"{self.path}: the sweep journal is not a regular file; "
                     "remove it (a folder, FIFO, device or broken link)",
                 )  # fmt: skip
+            return False
+        return True
+
+    def read(self) -> dict[str, dict[str, Any]]:
+        """Results by task key; a line cut short by an interruption, or otherwise not JSON
+        (not even UTF-8: the journal is ASCII), is ignored (:meth:`check` first)."""
+        out: dict[str, dict[str, Any]] = {}
+        if not self.check():
             return out
         with self.path.open("rb") as fh:
             for line in fh:
@@ -75,7 +99,8 @@ class Journal:
         if not rows:
             return
         text = "".join(json.dumps({"key": k, **r}, allow_nan=False) + "\n" for k, r in rows)
-        with naming(self.path), self.path.open("a+b") as fh:
+        flags = os.O_RDWR | os.O_APPEND | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0)
+        with naming(self.path), os.fdopen(os.open(self.path, flags, 0o666), "a+b") as fh:
             if fh.tell() > 0:  # end a line an interruption cut short, so this one stays whole
                 fh.seek(-1, os.SEEK_END)
                 if fh.read(1) != b"\n":
@@ -94,6 +119,11 @@ def check_scheduler(scheduler: str) -> None:
             scheduler,
             f"expected {IN_PROCESS}, {LOCAL} or the address tcp://HOST:PORT of a Dask scheduler",
         )
+    port = scheduler.rpartition(":")[2]
+    if not (port.isascii() and port.isdigit() and 1 <= int(port) <= 65535):
+        raise ScenarioError(
+            "--scheduler", scheduler, "the port must be a number from 1 to 65535"
+        )  # fmt: skip
 
 
 def _dask() -> Any:
@@ -179,17 +209,60 @@ def _warm_up() -> None:
     warm_up()
 
 
-def _reachable(address: str, timeout: float = 5.0) -> None:
-    """Open and close a TCP connection to ``tcp://HOST:PORT`` (fails fast when refused)."""
-    import socket
+#: Seconds a ``tcp://`` scheduler has to accept the connection and send its handshake.
+CONNECT_TIMEOUT = 5.0
+#: Largest first message of a Dask scheduler (its handshake: a few hundred bytes).
+MAX_HANDSHAKE = 1024**2
 
+
+def _reachable(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
+    """Connect to ``tcp://HOST:PORT`` and read the handshake a Dask scheduler sends first.
+
+    A Dask listener writes one message as soon as a connection opens: 8 bytes of length
+    (little-endian), then that many bytes. Anything else within ``timeout`` seconds (silence,
+    an HTTP server waiting for a request, bytes that are no such length) is not a Dask
+    scheduler, and is refused here: distributed's own handshake is outside its connect
+    timeout and waited forever, or read a huge "length" into memory.
+
+    Raises
+    ------
+    ScenarioError
+        Naming ``--scheduler`` and what the server did.
+    OSError
+        The connection was refused or failed.
+    """
+    import socket
+    import struct
+    import time
+
+    check_scheduler(address)
     host, _, port = address.removeprefix("tcp://").rpartition(":")
-    try:
-        port_n = int(port)
-    except ValueError:
-        raise ScenarioError("--scheduler", address, "the port must be a number") from None
-    with socket.create_connection((host.strip("[]"), port_n), timeout=timeout):
-        pass
+    deadline = time.monotonic() + timeout
+
+    def read(sock: socket.socket, n: int) -> bytes:
+        data = b""
+        while len(data) < n:
+            sock.settimeout(max(0.01, deadline - time.monotonic()))
+            try:
+                chunk = sock.recv(min(n - len(data), 65536))
+            except TimeoutError:
+                chunk = None
+            if not chunk:
+                what = "closed the connection" if chunk == b"" else "sent no Dask handshake"
+                raise ScenarioError(
+                    "--scheduler", address,
+                    f"not a Dask scheduler: it {what} within {timeout:g} s",
+                )  # fmt: skip
+            data += chunk
+        return data
+
+    with socket.create_connection((host.strip("[]"), int(port)), timeout=timeout) as sock:
+        (length,) = struct.unpack("<Q", read(sock, 8))
+        if not 0 < length <= MAX_HANDSHAKE:
+            raise ScenarioError(
+                "--scheduler", address, "not a Dask scheduler: its first bytes are no handshake"
+            )
+        read(sock, length)
 
 
 def _batches(tasks: Sequence[Task], workers: int) -> list[list[Task]]:
@@ -245,8 +318,10 @@ def execute(
         and shut-down left out).
     """
     done = journal.read()
-    wanted = {t.key for t in tasks}
-    results = {k: r for k, r in done.items() if k in wanted}
+    wanted = {t.key: t.simulate for t in tasks}  # a row unlike a result is run again
+    results = {
+        k: r for k, r in done.items() if k in wanted and result_problem(r, wanted[k]) is None
+    }
     todo = [t for t in tasks if t.key not in results]
     total, reused = len(tasks), len(results)
 
