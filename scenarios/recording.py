@@ -67,6 +67,7 @@ ENTITIES: dict[str, str] = {
     "world/robot": "robot pose: footprint box and heading arrow (sim_time)",
     "world/robot/trail": "path driven so far (sim_time)",
     "world/robot/lookahead": "pure-pursuit lookahead point (sim_time)",
+    "world/contacts": "where the body touched a wall, a blocked cell or a post (static)",
     "plots/cross_track_error": "distance from the robot to the path it follows, m (sim_time)",
     "plots/plan_deviation": "distance from the robot to the grid plan, m (sim_time)",
     "plots/speed": "robot forward speed, m/s (sim_time)",

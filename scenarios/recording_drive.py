@@ -93,6 +93,21 @@ def log_drive(rec: rr.RecordingStream, scenario: Any, drive: Any) -> None:
         rec.send_columns(
             "world/robot/lookahead", indexes=[col], columns=rr.Points2D.columns(positions=look)
         )
+    contacts = list(getattr(drive, "contact_list", []) or [])
+    if contacts:  # every contact marked where it happened, with its time and what was hit
+        rec.log(
+            "world/contacts",
+            rr.Points2D(
+                [(c.x, c.y) for c in contacts],
+                radii=0.12,
+                colors=[255, 0, 0],
+                labels=[
+                    f"contact {i + 1} at t = {c.t:.2f} s: {c.what}" for i, c in enumerate(contacts)
+                ],
+                draw_order=ORDER["robot"],
+            ),
+            static=True,
+        )
     cte = _field(tr, "cross_track")
     if cte is not None:
         _scalars(rec, "plots/cross_track_error", col, cte, ["cross-track error (m)"])

@@ -98,6 +98,8 @@ def tracking_rows(metrics: dict[str, Any]) -> str:
             text = "-"
         elif isinstance(value, int):
             text = str(value)
+        elif unit == "mm" and abs(value) >= 1.0:  # a stuck robot metres away: say metres
+            text, unit = f"{value:.3f}", "m"
         else:
             text = f"{value * scale:.3f}"
         rows.append((label, text, unit))

@@ -70,10 +70,10 @@ def test_a_start_in_a_wall_exits_2_naming_the_key_and_the_nearest_fit(
 def test_a_contact_is_a_failure_exit_6_with_the_first_contact_named(tmp_path: Path, capsys) -> None:
     path = _floor(tmp_path, 1.0)
     out = tmp_path / "out"
-    code = main(["run", str(path), "--out", str(out), "--no-record", "--set",
+    code = main(["run", str(path), "--out", str(out), "--set",
                  "faults.push_time=2.0", "--set", "faults.push_force=[0, 400]", "--set",
                  "faults.push_duration=0.5"])  # fmt: skip
-    err = capsys.readouterr().err
+    printed, err = capsys.readouterr()
     assert code == 6, err
     line = [x for x in err.splitlines() if x.startswith("contact: ")]
     assert len(line) == 1 and "touched a blocked map cell at t = " in line[0]
@@ -83,6 +83,12 @@ def test_a_contact_is_a_failure_exit_6_with_the_first_contact_named(tmp_path: Pa
     assert first["what"] == "box" and first["t_s"] >= 2.0 and first["y_m"] > 4.5
     assert tr["reason"].startswith("the robot touched a blocked map cell")
     assert tr["min_wall_clearance_m"] == 0.0
+    from antpath.scenarios.recording_read import read_recording_summary
+
+    assert "world/contacts" in read_recording_summary(out / "floor.rrd")["entities"]
+    if tr["final_error_m"] >= 1.0:  # stopped metres short: the table says metres, not mm
+        row = [x for x in printed.splitlines() if x.startswith("final position error")]
+        assert row and row[0].split()[-1] == "m", row
 
 
 @pytest.mark.parametrize("grid", [0.1, 0.25])

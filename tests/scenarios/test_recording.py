@@ -91,8 +91,10 @@ def test_entities_and_timelines(table1_rrd):
     assert s["application_id"] == "antpath"
     assert s["timelines"] == ["iteration", "sim_time"]
     assert s["blueprints"] == 1
-    # the events layer appears only in runs with [[events]] (tests/scenarios/test_online.py)
-    assert set(s["entities"]) == set(ENTITIES) - {"world/occupancy"} - set(EVENT_ENTITIES)
+    # the events layer appears only in runs with [[events]] (tests/scenarios/test_online.py),
+    # the contacts only in runs with one (tests/scenarios/test_footprint_runs.py)
+    absent = {"world/occupancy", "world/contacts"} | set(EVENT_ENTITIES)
+    assert set(s["entities"]) == set(ENTITIES) - absent
     for static in (
         "world",
         "world/threats",
