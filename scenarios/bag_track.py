@@ -12,7 +12,8 @@ options, else from these rules:
   cruise samples are the bag's, else the poses farther than one lookahead from every corner
   and from the goal of the last path.
 
-Energy, contacts and post clearance are not in a pose track and are not reported.
+Energy, contacts, post clearance and the body's wall clearance are not in a pose track and
+are not reported.
 """
 
 from __future__ import annotations
@@ -37,9 +38,16 @@ from numpy.typing import NDArray
 #: Distance (m) from the path's end within which a pose counts as at the goal (Nav2's default
 #: ``xy_goal_tolerance``), for bags that do not name the goal stamp.
 GOAL_TOLERANCE = 0.25
-#: Figures of a run that a pose track cannot give: energy, contacts, post clearance, and the
-#: distance from the grid plan (the track has only the path it followed).
-NOT_TRACKED = ("energy_j", "min_clearance_m", "contacts", "plan_deviation_max_m")
+#: Figures of a run that a pose track cannot give: energy, contacts, post clearance, the body's
+#: wall clearance (a bag has no robot size) and the distance from the grid plan (the track has
+#: only the path it followed).
+NOT_TRACKED = (
+    "energy_j",
+    "min_clearance_m",
+    "contacts",
+    "plan_deviation_max_m",
+    "min_wall_clearance_m",
+)
 #: The figures a pose track gives (``TrackingMetrics`` keys), in the order printed.
 TRACK_KEYS = tuple(f.name for f in fields(TrackingMetrics) if f.name not in NOT_TRACKED)
 

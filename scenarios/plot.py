@@ -300,8 +300,8 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
     -------
     data : dict
         The JSON.
-    driven : numpy.ndarray, shape (T, 3)
-        Driven positions in metres and headings in radians.
+    driven : numpy.ndarray, shape (T, 3) or (T, 2)
+        Driven positions in metres and headings in radians (when the CSV has them).
 
     Raises
     ------
@@ -347,11 +347,17 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
     own = f"{scenario.name}_trajectory.csv"
     if "\0" in rel or Path(rel).name != own:  # only the run's own CSV is ever opened
         raise _bad_run(path, f"files.trajectory_csv must name the run's own {own}")
+    csv = Path(path).parent / rel
     try:
-        cols = read_csv_columns(Path(path).parent / rel, ("x_m", "y_m", "heading_rad"))
+        try:
+            cols = read_csv_columns(csv, ("x_m", "y_m", "heading_rad"))
+        except ValueError as exc:  # headings only draw the body: without them, positions
+            if "'heading_rad'" not in str(exc):
+                raise
+            cols = read_csv_columns(csv, ("x_m", "y_m"))
     except ValueError as exc:
         raise ScenarioError("--run", "", str(exc)) from None
-    return data, np.c_[cols["x_m"], cols["y_m"], cols["heading_rad"]]
+    return data, np.column_stack([cols[k] for k in ("x_m", "y_m", "heading_rad") if k in cols])
 
 
 def check_run_plan(path: Path, data: dict[str, Any], plan: Any) -> None:
