@@ -37,12 +37,12 @@ start.
 
 from __future__ import annotations
 
-import ast
 import functools
 import glob
 import hashlib
 import importlib.util
 import os
+import re
 import stat
 import sys
 import tempfile
@@ -161,12 +161,18 @@ def source_key() -> str:
     return f"{__version__}-{h.hexdigest()[:12]}"
 
 
-def _antpath_imports(tree: ast.Module) -> list[tuple[str, list[str]]]:
-    """``(module, names)`` of each ``from antpath.X import names`` in a module, at any depth."""
+#: ``from antpath.X import a, b`` or ``from antpath.X import (a, b)``, at any indentation.
+_IMPORT = re.compile(r"^[ \t]*from[ \t]+(antpath\.[\w.]+)[ \t]+import[ \t]+(\([^)]*\)|[^\n#]+)",
+                     re.MULTILINE)  # fmt: skip
+
+
+def _antpath_imports(text: str) -> list[tuple[str, list[str]]]:
+    """``(module, names)`` of each ``from antpath.X import names`` in a module's source (a
+    text scan: parsing every source with ``ast`` cost about a second at each start)."""
     out = []
-    for node in ast.walk(tree):
-        if isinstance(node, ast.ImportFrom) and (node.module or "").startswith("antpath."):
-            out.append((node.module or "", [a.name for a in node.names]))
+    for module, names in _IMPORT.findall(text):
+        items = names.strip("()").replace("\n", " ").split(",")
+        out.append((module, [n.split(" as ")[0].strip() for n in items if n.strip()]))
     return out
 
 
@@ -191,8 +197,7 @@ def kernel_sources() -> tuple[Path, ...]:
         by_module[name] = src
     out: set[Path] = set()
     for src in files.values():
-        tree = ast.parse(src.read_bytes())
-        imports = _antpath_imports(tree)
+        imports = _antpath_imports(src.read_text(encoding="utf-8", errors="replace"))
         if not any(m == "antpath._numba" and "njit" in names for m, names in imports):
             continue
         out.add(src)
