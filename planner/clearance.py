@@ -260,16 +260,6 @@ class ClearanceField:
         # lower bound, raised to the lattice's where that is higher (a clipped window)
         return np.maximum(np.minimum(best, k * res), self._raster_bound(pts))
 
-    def lattice_bound(self, points: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.bool_]]:
-        """:meth:`bound` and where it is exact: on a half-cell lattice point (or where no
-        raster is)."""
-        pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
-        d = self._walls(pts)
-        if self.lattice is None:
-            return d, np.ones(len(pts), dtype=bool)
-        lb, on = self._raster_bound_exact(pts)
-        return np.minimum(d, np.maximum(lb, 0.0)), on
-
     def bound(self, points: ArrayLike) -> NDArray[np.float64]:
         """A lower bound of the clearance at each point, m (exact on the half-cell lattice).
 
@@ -295,7 +285,8 @@ class ClearanceField:
     def check(
         self, points: ArrayLike, need: float | ArrayLike
     ) -> tuple[NDArray[np.bool_], NDArray[np.float64], NDArray[np.bool_]]:
-        """:meth:`clear`, with the :meth:`lattice_bound` it was decided from (one pass)."""
+        """:meth:`clear`, with the lower bound of :meth:`bound` it was decided from and where
+        that bound is exact (a half-cell lattice point, or no raster), in one pass."""
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         need_a = np.broadcast_to(np.asarray(need, dtype=np.float64), (len(pts),))
         walls = self._walls(pts)
