@@ -164,25 +164,60 @@ class BodyRules:
     axis: NDArray[np.int8]
 
 
+def _runs_to_wide(
+    narrow: NDArray[np.bool_],
+    wide: NDArray[np.bool_],
+    shape: tuple[int, int],
+    step: tuple[int, int],
+) -> NDArray[np.bool_]:
+    """For each node: moving by ``step = (dc, dr)`` over narrow nodes, is the first node that
+    is not narrow a wide one? (Pointer jumping: each round doubles the run followed.)"""
+    ny, nx = shape
+    n = ny * nx
+    ids = np.arange(n, dtype=np.int64)
+    c, r = ids % nx + step[0], ids // nx + step[1]
+    inside = (c >= 0) & (c < nx) & (r >= 0) & (r < ny)
+    nxt = np.where(inside, c + r * nx, n)  # n: off the map, neither narrow nor wide
+    ptr = np.append(np.where(narrow, nxt, ids), n)
+    for _ in range(max(ny, nx).bit_length() + 1):
+        jumped = ptr[ptr]
+        if np.array_equal(jumped, ptr):
+            break
+        ptr = jumped
+    end = ptr[:n]
+    return np.append(wide, False)[end] & ~np.append(narrow, False)[end]
+
+
 def node_rules(
-    field: ClearanceField, fp: Footprint, xy: NDArray[np.float64], grid: float
+    field: ClearanceField,
+    fp: Footprint,
+    xy: NDArray[np.float64],
+    grid: float,
+    shape: tuple[int, int] | None = None,
 ) -> BodyRules:
     """The body's rules at each node (module docstring).
+
+    A narrow node's axis is one whose straight runs of narrow nodes reach a wide node both
+    ways (a door between two rooms, an aisle between its ends), the one along which the
+    clearance stays highest when several do (or none: such a node cannot be on a path).
 
     Parameters
     ----------
     field : ClearanceField
     fp : Footprint
     xy : numpy.ndarray, shape (n, 2)
-        Node positions, m.
+        Node positions, m (node ``c + r nx`` at column ``c``, row ``r``).
     grid : float
         Node spacing ``G``, m (the neighbours the axis is chosen from).
+    shape : tuple of int, optional
+        ``(ny, nx)`` of the lattice, for the runs; without it the clearance alone decides.
     """
     d = field.distance(xy, fp.turning)
     usable = d >= fp.inscribed
     wide = d >= fp.turning
     axis = np.full(len(xy), -1, dtype=np.int8)
-    narrow = np.flatnonzero(usable & ~wide)
+    narrow_mask = usable & ~wide
+    narrow = np.flatnonzero(narrow_mask)
     if len(narrow):
         p = xy[narrow]
         score = np.empty((len(narrow), 4))
@@ -191,6 +226,11 @@ def node_rules(
             score[:, k] = np.minimum(
                 field.distance(p + off, fp.turning), field.distance(p - off, fp.turning)
             )
+            if shape is not None:  # an axis whose runs end at wide nodes both ways first
+                dc, dr = int(u[0]), int(u[1])
+                both = _runs_to_wide(narrow_mask, wide, shape, (dc, dr))
+                both &= _runs_to_wide(narrow_mask, wide, shape, (-dc, -dr))
+                score[:, k] += np.where(both[narrow], 1e6, 0.0)
         axis[narrow] = np.argmax(score, axis=1).astype(np.int8)
     return BodyRules(clearance=d.astype(np.float32), usable=usable, wide=wide, axis=axis)
 

@@ -177,7 +177,7 @@ def apply_body(
     assert fp is not None
     ids = np.arange(p.n, dtype=np.int64)
     xy = p.node_xy(ids)
-    rules = node_rules(field, fp, xy, p.grid)
+    rules = node_rules(field, fp, xy, p.grid, (p.ny, p.nx))
     usable &= rules.usable
     for k in range(4):
         src = np.flatnonzero(nbr[:, k] >= 0)
