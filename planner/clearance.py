@@ -35,6 +35,17 @@ from numpy.typing import ArrayLike, NDArray
 MAX_EXACT_CELLS = 24
 
 
+#: Bytes per half-cell lattice point while the field is computed: the float32 result and the
+#: distance transform's working set (about three float64 arrays; 30 B a point were measured
+#: on a 2048 x 2048 map).
+FIELD_BYTES_PER_POINT = 32.0
+
+
+def field_bytes(h: int, w: int) -> float:
+    """Peak memory of :func:`clearance_field` for a raster of ``h x w`` cells, bytes."""
+    return (2.0 * h + 1.0) * (2.0 * w + 1.0) * FIELD_BYTES_PER_POINT
+
+
 def lattice_seeds(blocked: NDArray[np.bool_]) -> NDArray[np.bool_]:
     """The half-cell lattice points on a closed blocked square, shape ``(2H + 1, 2W + 1)``.
 

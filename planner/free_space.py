@@ -30,6 +30,9 @@ from antpath.planner.footprint import edges_clear
 from antpath.planner.graph import Graph
 from numpy.typing import NDArray
 
+#: Largest spacing of the points checked along a path, m (finer on a fine grid or raster).
+MAX_CHECK_SPACING = 0.05
+
 
 class FreeSpace:
     """The usability rules of a graph, for points and straight segments off the lattice.
@@ -56,7 +59,7 @@ class FreeSpace:
         self.safety = p.safety_radius
         self.eps_max = 1.0 / graph.r_critical if graph.r_critical > 0.0 else math.inf
         step = self.field.lattice_step if self.field.lattice is not None else math.inf
-        self.h = min(0.25 * p.grid, 0.05, step)
+        self.h = min(0.25 * p.grid, MAX_CHECK_SPACING, step)
         self.reach = max(footprint_radius, 0.0) + self.h
         need = max(footprint_radius, 0.0)
         if self.body is None and plan is not None and len(plan) >= 2:

@@ -15,8 +15,10 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+from antpath.planner.clearance import field_bytes
 from antpath.planner.errors import MapFormatError
 from antpath.planner.occupancy import OccupancyMap
+from antpath.planner.problem import MAX_MEMORY_BYTES
 from numpy.typing import NDArray
 
 from antpath.inputs import InputError, read_input
@@ -69,12 +71,26 @@ def read_grey(path: str | Path) -> tuple[NDArray[np.float64], NDArray[np.float64
         raise MapFormatError(
             f"{path}: image is {w} x {h} pixels; allowed 1 to {MAX_PIXELS:,} pixels"
         )
+    need = decoded_bytes(im.mode, h, w) + field_bytes(h, w)
+    if need > MAX_MEMORY_BYTES:
+        raise MapFormatError(
+            f"{path}: image is {w} x {h} pixels: decoding it and its clearance field would need "
+            f"about {need / 1024**3:.1f} GiB, more than the limit of "
+            f"{MAX_MEMORY_BYTES / 1024**3:.0f} GiB; crop or downsample the image"
+        )
     try:
         im.load()
         return _grey_alpha(im)
     except (OSError, ValueError, SyntaxError) as exc:
         why = " ".join(str(exc).split())
         raise MapFormatError(f"{path}: cannot decode the image ({why})") from None
+
+
+def decoded_bytes(mode: str, h: int, w: int) -> float:
+    """Memory of decoding an image of ``mode`` and ``h x w`` pixels, bytes: the decoded
+    pixels (at most 4 bytes a pixel), the float64 grey levels and alpha, and the occupancy
+    probability and masks made from them."""
+    return float(h) * float(w) * (4 + 8 + (8 if "A" in mode or mode == "P" else 0) + 8 + 3)
 
 
 def _grey_alpha(im: object) -> tuple[NDArray[np.float64], NDArray[np.float64] | None]:
@@ -88,12 +104,13 @@ def _grey_alpha(im: object) -> tuple[NDArray[np.float64], NDArray[np.float64] | 
         im = im.convert("RGBA" if "transparency" in im.info else "RGB")
     elif im.mode in ("1", "F", "CMYK", "YCbCr", "HSV", "LAB"):
         im = im.convert("L" if im.mode in ("1", "F") else "RGB")
-    a = np.asarray(im, dtype=np.float64)
+    a = np.asarray(im)  # as decoded (8 bits a channel): no float64 copy of every channel
     if a.ndim == 2:
-        return a, None
+        return a.astype(np.float64), None
     has_alpha = im.mode in ("LA", "RGBA", "La", "RGBa", "PA")
     colour = a[..., :-1] if has_alpha else a
-    return colour.mean(axis=-1), (a[..., -1] if has_alpha else None)
+    grey = colour.mean(axis=-1, dtype=np.float64)  # exact sums of integers, as before
+    return grey, (a[..., -1].astype(np.float64) if has_alpha else None)
 
 
 def occupancy_probability(grey: NDArray[np.float64], negate: bool) -> NDArray[np.float64]:

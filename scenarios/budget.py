@@ -17,10 +17,12 @@
 :func:`check_budget` refuses the scenario with :class:`ScenarioError` (exit 2) when the
 memory or one kind of work is over its limit, naming the key to change, the estimate and the
 limit. It is called by the runner before it builds the graph and again, with the planned
-path's length, before the drive. A check is made once per scenario: when a check that asks
-for at least as much (snapshots, a drive, a path at least as long) has already passed for
-the same :class:`Scenario` object, its estimate is returned without estimating again (the
-command line, the graph, the plan and the run each ask before their own work).
+path's length, before smoothing (and the drive). Smoothing, events and the clearance field
+of a raster map are counted by :mod:`scenarios.budget_parts`. A check is made once per
+scenario: when a check that asks for at least as much (snapshots, a drive, a path at least
+as long) has already passed for the same :class:`Scenario` object, its estimate is
+returned without estimating again (the command line, the graph, the plan and the run each
+ask before their own work).
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ import weakref
 from dataclasses import dataclass, field
 
 from antpath.planner.problem import BYTES_PER_NODE, MAX_MEMORY_BYTES
+from antpath.scenarios import budget_parts
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario
 
@@ -66,11 +69,16 @@ class Estimate:
         Bytes per part (``grid``, ``iterations``, ``path buffers``, ``snapshots``,
         ``drive record``).
     threat_pairs, ant_steps, physics_steps : float
-        Work counts (see the module docstring).
+        Work counts (see the module docstring), of all the plans together.
+    smooth_points : float
+        Check points and reference samples of smoothing the path once
+        (:mod:`scenarios.budget_parts`).
+    plans : float
+        How many times the plan and its smoothing are computed (1 + events).
     drive_s : float
         Simulated seconds the drive may last (its time limit); 0 without a drive.
     path_m : float
-        Path length the drive estimate assumes, m.
+        Path length the smoothing and drive estimates assume, m.
     """
 
     nx: float
@@ -82,6 +90,8 @@ class Estimate:
     physics_steps: float = 0.0
     drive_s: float = 0.0
     path_m: float = 0.0
+    smooth_points: float = 0.0
+    plans: float = 1.0
 
     @property
     def nodes(self) -> float:
@@ -137,24 +147,24 @@ def estimate(
     n = nx * ny
     b = len(m.threats)
     cap = (p.max_nodes if p.max_nodes > 0 else n) + 1.0
+    length = budget_parts.straight_length(scenario) if path_length is None else float(path_length)
+    points = budget_parts.smooth_points(scenario, length)
+    plans = budget_parts.plans(scenario)
     memory = {
         "grid": n * BYTES_PER_NODE,
         "iterations": float(p.iterations) * BYTES_PER_ITERATION,
         "path buffers": cap * BYTES_PER_PATH_ENTRY,
+        "smoothing": points * budget_parts.BYTES_PER_SMOOTH_POINT,
     }
+    if scenario.occupancy is not None:
+        memory["clearance field"] = budget_parts.clearance_bytes(scenario)
     colony = p.algorithm != "dijkstra"
     if snapshots and colony:
         memory["snapshots"] = min(MAX_SNAPSHOTS, p.iterations) * n * 4.0
     walk = min(cap, 2.0 * (nx + ny))
-    ant_steps = float(p.ants) * float(p.iterations) * walk if colony else 0.0
+    ant_steps = plans * float(p.ants) * float(p.iterations) * walk if colony else 0.0
     drive_s = physics = 0.0
-    length = 0.0
     if simulate:
-        length = (
-            path_length
-            if path_length is not None
-            else math.hypot(m.goal[0] - m.start[0], m.goal[1] - m.start[1])
-        )
         drive_s = c.time_limit_factor * (length / c.cruise_speed + 2.0) + 10.0
         physics = (drive_s + SETTLE_S) * r.physics_rate
         memory["drive record"] = (drive_s + SETTLE_S) * c.control_rate * BYTES_PER_SAMPLE
@@ -163,11 +173,13 @@ def estimate(
         ny=ny,
         threats=b,
         memory=memory,
-        threat_pairs=5.0 * n * b,
+        threat_pairs=plans * (5.0 * n + points) * b,
         ant_steps=ant_steps,
         physics_steps=physics,
         drive_s=drive_s,
         path_m=length,
+        smooth_points=points,
+        plans=plans,
     )
 
 
@@ -178,6 +190,11 @@ def _count(v: float) -> str:
 
 def _gib(v: float) -> str:
     return f"{v / 1024**3:.1f} GiB" if v < 1e6 * 1024**3 else f"{v / 1024**3:.2g} GiB"
+
+
+def _cells(scenario: Scenario) -> str:
+    occ = scenario.occupancy
+    return "" if occ is None else " x ".join(f"{v:,}" for v in occ.blocked.shape)
 
 
 def _grid_advice(scenario: Scenario) -> tuple[str, str]:
@@ -195,20 +212,15 @@ _PASSED: weakref.WeakKeyDictionary[Scenario, dict[tuple[bool, bool, float], Esti
 )
 
 
-def _drive_length(scenario: Scenario, simulate: bool, path_length: float | None) -> float:
-    """The path length a check assumes, m (0 without a drive)."""
-    if not simulate:
-        return 0.0
-    if path_length is not None:
-        return float(path_length)
-    (x0, y0), (x1, y1) = scenario.map.start, scenario.map.goal
-    return math.hypot(x1 - x0, y1 - y0)
+def _path_length(scenario: Scenario, path_length: float | None) -> float:
+    """The path length a check assumes (smoothing, drive), m."""
+    return budget_parts.straight_length(scenario) if path_length is None else float(path_length)
 
 
 def _passed(scenario: Scenario, snapshots: bool, simulate: bool, length: float) -> Estimate | None:
     """The estimate of a passed check of ``scenario`` that asked for at least as much."""
     for (snap, sim, path_m), est in _PASSED.get(scenario, {}).items():
-        if snap >= snapshots and sim >= simulate and (not simulate or path_m >= length):
+        if snap >= snapshots and sim >= simulate and path_m >= length:
             return est
     return None
 
@@ -235,7 +247,7 @@ def check_budget(
     ScenarioError
         Naming the key to change, the estimate and the limit (one line).
     """
-    length = _drive_length(scenario, simulate, path_length)
+    length = _path_length(scenario, path_length)
     known = _passed(scenario, snapshots, simulate, length)
     if known is not None:
         return known
@@ -260,6 +272,7 @@ def _check(
         raise ScenarioError(
             src, "map.threats", f"{est.threats:,} threats; at most {MAX_THREATS:,} are accepted"
         )
+    budget_parts.check_events(scenario)
     if not est.nodes <= MAX_MEMORY_BYTES:  # each node takes bytes: far over any limit
         fit = MAX_MEMORY_BYTES / BYTES_PER_NODE
         raise ScenarioError(
@@ -287,6 +300,16 @@ def _check(
                 f"pheromone snapshots of {nodes} for the recording: run with --no-record, or "
                 + grid_advice,
             ),
+            "smoothing": (
+                "map.goal",
+                f"smoothing a path of {est.path_m:.3g} m takes {est.smooth_points:.3g} points: "
+                "bring map.start and map.goal closer",
+            ),
+            "clearance field": (
+                "map.occupancy",
+                f"the clearance field of the {_cells(scenario)} map cells: crop or downsample "
+                "the map",
+            ),
             "drive record": (
                 "map.goal",
                 f"the drive may last {est.drive_s:.3g} s simulated (path of {est.path_m:.3g} m "
@@ -305,8 +328,11 @@ def _check(
         raise ScenarioError(
             src,
             "map.threats",
-            f"{est.threats:,} threats x {est.nodes:,.0f} nodes x 5 = {est.threat_pairs:.3g} "
-            f"threat evaluations, more than the limit of {MAX_THREAT_PAIRS:.3g}; use fewer "
+            f"{est.threats:,} threats x ({est.nodes:,.0f} nodes x 5 + {est.smooth_points:.3g} "
+            f"smoothing points)"
+            + (f" x {est.plans:.0f} plans (events)" if est.plans > 1 else "")
+            + f" = {est.threat_pairs:.3g} threat evaluations, more than the limit of "
+            f"{MAX_THREAT_PAIRS:.3g}; use fewer "
             "threats" + ("" if scenario.blocked is not None else " or a larger map.grid"),
         )
     if est.ant_steps > MAX_ANT_STEPS:
@@ -314,8 +340,9 @@ def _check(
         raise ScenarioError(
             src,
             "planner.ants",
-            f"{p.ants:,} ants x {p.iterations:,} iterations x ~{walk:,.0f} "
-            f"steps a walk = {est.ant_steps:.3g} ant steps, more than the limit of "
+            f"{p.ants:,} ants x {p.iterations:,} iterations x ~{walk:,.0f} steps a walk"
+            + (f" x {est.plans:.0f} plans (events)" if est.plans > 1 else "")
+            + f" = {est.ant_steps:.3g} ant steps, more than the limit of "
             f"{MAX_ANT_STEPS:.3g}; lower planner.ants or planner.iterations",
         )
     if est.physics_steps > MAX_PHYSICS_STEPS:
@@ -328,4 +355,5 @@ def _check(
             f"of {MAX_PHYSICS_STEPS:.3g}; bring map.start and map.goal closer or raise "
             "controller.cruise_speed",
         )
+    budget_parts.check_smoothing(scenario, est.path_m, est.smooth_points)
     return est

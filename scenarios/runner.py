@@ -13,14 +13,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
-from antpath.planner import (
-    Graph,
-    PlanResult,
-    Reference,
-    Smoothed,
-    SmoothingConfig,
-    smooth,
-)
+from antpath.planner import Graph, PlanResult, Reference, Smoothed, SmoothingConfig, smooth
 from antpath.planner.reference import wrap
 from antpath.scenarios.budget import MAX_SNAPSHOTS, check_budget
 from antpath.scenarios.events import EventConfig
@@ -135,9 +128,10 @@ def smoothing_config(scenario: Scenario) -> SmoothingConfig:
 
 
 def smooth_plan(scenario: Scenario, graph: Graph, plan: PlanResult) -> Smoothed | None:
-    """The smoothed plan (None without a path)."""
+    """The smoothed plan (None without a path); the budget is checked with its length first."""
     if not plan.solved:
         return None
+    check_budget(scenario, path_length=plan.length)
     return smooth(graph, plan.waypoints, smoothing_config(scenario))
 
 
@@ -318,17 +312,18 @@ def run_scenario(
 ) -> RunResult:
     """Plan and (when a path exists) drive the robot along it, headless.
 
-    The budget is checked before planning (the drive estimated from the straight start-goal
-    distance) and again before the drive, from the planned path's length.
+    The budget is checked before planning (the smoothing and the drive estimated from the
+    straight start-goal distance) and again before smoothing, from the planned path's length.
     """
     check_budget(scenario, snapshots=snapshots, simulate=simulate)
     graph, result = plan_scenario(
         scenario, graph=graph, snapshots=snapshots, progress=plan_progress
     )
+    if simulate and result.solved:  # before smoothing, which checks without the drive
+        check_budget(scenario, snapshots=snapshots, simulate=True, path_length=result.length)
     smoothed = smooth_plan(scenario, graph, result)
     drive = sup = None
     if simulate and result.solved:
-        check_budget(scenario, snapshots=snapshots, simulate=True, path_length=result.length)
         if scenario.events:
             from antpath.scenarios.online import Replanner
 

@@ -38,10 +38,15 @@ def test_run_checks_the_budget_once_before_and_once_after_planning(
     assert after["simulate"] and after["path_length"] > 0  # the planned path's own length
 
 
-def test_plan_checks_the_budget_once(tmp_path: Path, estimates: list[dict]) -> None:
+def test_plan_checks_the_budget_before_planning_and_before_smoothing(
+    tmp_path: Path, estimates: list[dict]
+) -> None:
     path = scenario_file(tmp_path)
     assert main(["plan", str(path)]) == 0
-    assert estimates == [{"snapshots": False, "simulate": False, "path_length": None}]
+    assert len(estimates) == 2, estimates
+    before, after = estimates
+    assert before == {"snapshots": False, "simulate": False, "path_length": None}
+    assert not after["simulate"] and after["path_length"] > 0  # smoothing the planned path
 
 
 def test_a_check_asking_for_more_or_another_scenario_is_made(estimates: list[dict]) -> None:

@@ -263,7 +263,10 @@ def test_budget_estimate_worked_by_hand(tmp_path: Path) -> None:
     est = estimate(s, simulate=True)
     assert (est.nx, est.ny, est.threats) == (11, 11, 2)
     assert est.memory["grid"] == 121 * BYTES_PER_NODE
-    assert est.threat_pairs == 5 * 121 * 2
+    # smoothing a 20 sqrt(2) m line: checked every min(G / 4, 5 cm) and sampled every 5 cm
+    points = 2 * 20 * 2**0.5 / 0.05
+    assert est.smooth_points == pytest.approx(points)
+    assert est.threat_pairs == pytest.approx((5 * 121 + points) * 2)
     assert est.ant_steps == 4 * 5 * 44  # ants x iterations x min(122, 2 (11 + 11)) steps
     drive_s = 3.0 * (20 * 2**0.5 / 1.0 + 2.0) + 10.0  # factor (straight line / cruise + 2 s) + 10
     assert est.drive_s == pytest.approx(drive_s)

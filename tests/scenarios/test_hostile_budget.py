@@ -1,0 +1,119 @@
+"""Memory and time: every command goes through the one budget (issue 25, first part).
+
+Each CLI case runs in a child bounded in time and address space (``RLIMIT_AS``, see
+:mod:`hostile`): a refusal is exit 2 with one line naming the key, before any work and with
+nothing written; an accepted case stays within the child's limit.
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from antpath.scenarios.loader import load_scenario
+from hostile import antpath, assert_clean
+from test_bad_input import BASE
+
+
+def scenario_file(tmp: Path, text: str = BASE, name: str = "s.toml") -> Path:
+    (tmp / name).write_text(text)
+    return tmp / name
+
+
+def _square(side: str, grid: str) -> tuple[str, ...]:
+    """Overrides of an 11 x 11 grid ``grid`` apart, from corner to corner, no threats."""
+    return (
+        *("--set", f"map.bounds=[0,0,{side},{side}]", "--set", f"map.grid={grid}"),
+        *("--set", f"map.goal=[{side},{side}]", "--set", "map.threats=[]"),
+    )
+
+
+@pytest.mark.parametrize("command", ["plan", "plot"])
+@pytest.mark.parametrize(("side", "grid"), [("1e9", "1e8"), ("1e6", "1e5")])
+def test_smoothing_a_huge_sparse_grid_is_refused(
+    tmp_path: Path, command: str, side: str, grid: str
+) -> None:
+    # 11 x 11 nodes, but smoothing sampled every 5 cm of a 1.4e9 m path: 24 GB before
+    path = scenario_file(tmp_path)
+    out = ("--out", "out.png") if command == "plot" else ("--json", "out.json")
+    proc = antpath(tmp_path, command, path.name, *_square(side, grid), *out)
+    assert_clean(proc, 2, "map.goal", "smoothing a path of", "limit")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
+
+
+def test_a_long_path_within_the_budget_is_planned_within_the_memory_limit(
+    tmp_path: Path,
+) -> None:
+    # 1.4e5 m corner to corner: 5.7e6 smoothing points, about 0.5 GB measured
+    path = scenario_file(tmp_path)
+    proc = antpath(tmp_path, "plan", path.name, *_square("1e5", "1e4"), "--json", "p.json")
+    assert_clean(proc, 0)
+    assert (tmp_path / "p.json").is_file()
+
+
+@pytest.mark.parametrize("grid", ["1e-3", "1e-7", "1e-12"])
+def test_sub_millimetre_grids_end_cleanly_and_quickly(tmp_path: Path, grid: str) -> None:
+    side = f"{10 * float(grid):g}"
+    path = scenario_file(tmp_path)
+    t0 = time.monotonic()
+    proc = antpath(tmp_path, "plan", path.name, *_square(side, grid))
+    assert_clean(proc, 2, "map.start", "fits nowhere")
+    assert time.monotonic() - t0 < 60.0
+
+
+@pytest.mark.parametrize("mode", ["RGBA", "L"])
+def test_a_large_image_is_refused_before_it_is_decoded(tmp_path: Path, mode: str) -> None:
+    from PIL import Image
+
+    # 8192 x 8192 (inside the pixel limit, a few hundred KB): the decoded pixels and the
+    # clearance field's distance transform would need about 10 GiB
+    shape = (8192, 8192) if mode == "L" else (8192, 8192, 4)
+    a = np.full(shape, 255, dtype=np.uint8)
+    a[4000:4100, 100:8000] = 0 if mode == "L" else (0, 0, 0, 255)
+    Image.fromarray(a, mode).save(tmp_path / "big.png")
+    del a
+    text = BASE.replace("bounds = [0, 0, 20, 20]\n", 'occupancy = "big.png"\nresolution = 0.05\n')
+    text = text.replace("threats = [[9, 9], [15, 5]]", "threats = []")
+    text = text.replace("grid = 2.0", "grid = 4.0").replace("start = [0, 0]", "start = [20, 20]")
+    path = scenario_file(tmp_path, text)
+    t0 = time.monotonic()
+    proc = antpath(tmp_path, "plan", path.name)
+    assert_clean(proc, 2, "map.occupancy", "big.png", "8192 x 8192", "GiB")
+    assert time.monotonic() - t0 < 60.0
+
+
+def _events(n: int, at: float = 1e5) -> str:
+    one = "\n[[events]]\ntime = {t}\nadd_threat = [5, 15]\n"
+    return BASE + "".join(one.format(t=at + i) for i in range(n))
+
+
+@pytest.mark.parametrize("command", ["run", "plot"])
+def test_too_many_events_are_refused_before_any_work(tmp_path: Path, command: str) -> None:
+    # each event re-plans and re-smooths: 300 never-firing events took 50 s, 10,000 hours
+    path = scenario_file(tmp_path, _events(300))
+    out = "out" if command == "run" else "out.png"
+    proc = antpath(tmp_path, command, path.name, "--out", out)
+    assert_clean(proc, 2, "events", "300", "at most 100")
+    assert not (tmp_path / out).exists()
+
+
+def test_events_multiply_the_planning_work(tmp_path: Path) -> None:
+    from antpath.scenarios.budget import estimate
+
+    plain = estimate(load_scenario(scenario_file(tmp_path)))
+    with_events = estimate(load_scenario(scenario_file(tmp_path, _events(3), "e.toml")))
+    assert with_events.plans == 4
+    assert with_events.ant_steps == 4 * plain.ant_steps == 4 * (4 * 5 * 44)
+    assert with_events.threat_pairs == pytest.approx(4 * plain.threat_pairs)
+
+
+def test_the_budget_counts_the_clearance_field_of_a_raster_map() -> None:
+    from antpath.planner.clearance import field_bytes
+    from antpath.scenarios.budget import estimate
+
+    s = load_scenario("warehouse_threats")
+    h, w = s.occupancy.blocked.shape
+    assert estimate(s).memory["clearance field"] == (2 * h + 1) * (2 * w + 1) * 32.0
+    assert field_bytes(h, w) == (2 * h + 1) * (2 * w + 1) * 32.0
