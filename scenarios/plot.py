@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 from matplotlib import patheffects
+from matplotlib.collections import PatchCollection
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
 from matplotlib.patches import Circle
@@ -110,17 +111,16 @@ def draw_map(ax: Any, graph: Any, scenario: Any = None, label_threats: bool = Tr
         _draw_cells(ax, occ.unknown, box, UNKNOWN_COLOUR, "unknown in the map")
         _draw_cells(ax, occ.blocked, box, OCCUPIED_COLOUR, "occupied in the map")
     threats = np.asarray(p.threats).reshape(-1, 2)
-    for i, (tx, ty) in enumerate(threats):
-        ax.add_patch(Circle((tx, ty), p.safety_radius, fill=False, color="tab:red", lw=0.8))
-        if label_threats and len(threats) <= 30:
-            ax.annotate(
-                f"T{i + 1}",
-                (tx, ty),
-                xytext=(4, 4),
-                textcoords="offset points",
-                fontsize=7,
-                path_effects=[_OUTLINE],
-            )
+    circles = [Circle((tx, ty), p.safety_radius) for tx, ty in threats]  # one collection:
+    ax.add_collection(  # 20,000 patches added one by one took 40 s
+        PatchCollection(circles, facecolor="none", edgecolor="tab:red", lw=0.8)
+    )
+    labels = threats if label_threats and len(threats) <= 30 else threats[:0]
+    for i, (tx, ty) in enumerate(labels):
+        ax.annotate(
+            f"T{i + 1}", (tx, ty), xytext=(4, 4), textcoords="offset points", fontsize=7,
+            path_effects=[_OUTLINE],
+        )  # fmt: skip
     if len(threats):
         ax.plot(*threats.T, "o", color="darkred", ms=3.5, label="threat (safety circle)")
     ax.plot(*p.start, "s", color="limegreen", mec="black", ms=7, label="start", zorder=6)

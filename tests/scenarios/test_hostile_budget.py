@@ -117,3 +117,18 @@ def test_the_budget_counts_the_clearance_field_of_a_raster_map() -> None:
     h, w = s.occupancy.blocked.shape
     assert estimate(s).memory["clearance field"] == (2 * h + 1) * (2 * w + 1) * 32.0
     assert field_bytes(h, w) == (2 * h + 1) * (2 * w + 1) * 32.0
+
+
+def test_threat_circles_are_drawn_as_one_collection() -> None:
+    # 20,000 circles added as patches one by one took 40 s of a plot
+    from antpath.scenarios.plot import draw_map
+    from antpath.scenarios.runner import build_scenario_graph
+    from matplotlib.collections import PatchCollection
+    from matplotlib.figure import Figure
+
+    s = load_scenario("paper_table1")
+    ax = Figure().subplots()
+    draw_map(ax, build_scenario_graph(s), s)
+    assert not ax.patches
+    (circles,) = [c for c in ax.collections if isinstance(c, PatchCollection)]
+    assert len(circles.get_paths()) == len(s.map.threats) == 12
