@@ -41,6 +41,7 @@ def cmd_figures(args: argparse.Namespace) -> int:
 
 def cmd_sweep(args: argparse.Namespace) -> int:
     from antpath.scenarios.sweep import JOURNAL, plan_sweep, run_sweep
+    from antpath.scenarios.sweep_exec import ClusterLost
 
     if args.workers is not None and args.scheduler != "local":
         raise ScenarioError("--workers", "", "applies to --scheduler local only")
@@ -85,6 +86,14 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             file=sys.stderr,
         )
         raise
+    except ClusterLost as exc:  # no summary from partial data; the journal resumes it
+        bar.close()
+        print(
+            f"antpath: error: {exc}; finished tasks are kept in {display(args.out / JOURNAL)}: "
+            "run the same command again to resume",
+            file=sys.stderr,
+        )
+        return 1
     finally:
         bar.close()
     print()

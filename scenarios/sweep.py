@@ -20,8 +20,9 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 from antpath.scenarios.io import check_outputs, output_set
 from antpath.scenarios.report import counted
-from antpath.scenarios.sweep_exec import IN_PROCESS, Journal, check_scheduler, execute
+from antpath.scenarios.sweep_exec import IN_PROCESS, check_scheduler, execute
 from antpath.scenarios.sweep_grid import GridAxis, ScenarioSource, Task, build_tasks, parse_grid
+from antpath.scenarios.sweep_journal import Journal
 from antpath.scenarios.sweep_summary import csv_text, markdown, summarize
 from antpath.scenarios.sweep_table import build_table
 from antpath.scenarios.sweep_task import ERROR

@@ -8,30 +8,24 @@ same task function runs everywhere, so the results do not depend on the schedule
 Every finished task is appended to a journal (JSON lines) as soon as its result arrives; a
 sweep started again with the same tasks skips those already journaled, so an interrupted
 sweep resumes where it stopped. A task that raised is journaled with its error (it would raise
-again); a task whose worker was lost is reported but not journaled, so a resume retries it.
+again). When a worker or the scheduler is lost the sweep stops (:class:`ClusterLost`, exit
+1, no summary from partial data); the tasks it did not finish are not journaled, so the same
+command resumes it.
 """
 
 from __future__ import annotations
 
-import json
 import os
 import time
 import warnings
 from collections.abc import Callable, Iterator, Sequence
-from contextlib import contextmanager
-from pathlib import Path
+from contextlib import contextmanager, suppress
 from typing import Any
 
 from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.io import naming
 from antpath.scenarios.sweep_grid import ScenarioSource, Task
-from antpath.scenarios.sweep_task import (
-    describe,
-    empty_result,
-    result_problem,
-    run_batch,
-    run_task,
-)
+from antpath.scenarios.sweep_journal import Journal
+from antpath.scenarios.sweep_task import describe, result_problem, run_batch, run_task
 
 ProgressFn = Callable[[float, float], None]
 #: How ``--scheduler`` names the built-in schedulers.
@@ -41,72 +35,6 @@ BATCHES_PER_WORKER = 16
 #: Most tasks in one Dask task.
 MAX_BATCH = 25
 INSTALL_HINT = "pip install 'antpath[sweep]'"
-
-
-class Journal:
-    """Finished task results, one JSON object per line, appended as they arrive.
-
-    Parameters
-    ----------
-    path : pathlib.Path
-        The journal file (created on the first append).
-    """
-
-    def __init__(self, path: Path) -> None:
-        self.path = Path(path)
-
-    def check(self) -> bool:
-        """True when the journal exists as a regular file, False when it does not exist.
-
-        Raises
-        ------
-        ScenarioError
-            It is a symbolic link (it is appended to, never through a link), a folder, a
-            FIFO or a device.
-        """
-        if self.path.is_symlink():  # appended to: never through a link to another file
-            raise ScenarioError(
-                "--out", "", f"{self.path}: the sweep journal is a symbolic link; remove it "
-                "(the journal is appended to, and never through a link)",
-            )  # fmt: skip
-        if not self.path.is_file():
-            if os.path.lexists(self.path):  # appended to after each task: refused before any
-                raise ScenarioError(
-                    "--out", "", f"{self.path}: the sweep journal is not a regular file; "
-                    "remove it (a folder, FIFO, device or broken link)",
-                )  # fmt: skip
-            return False
-        return True
-
-    def read(self) -> dict[str, dict[str, Any]]:
-        """Results by task key; a line cut short by an interruption, or otherwise not JSON
-        (not even UTF-8: the journal is ASCII), is ignored (:meth:`check` first)."""
-        out: dict[str, dict[str, Any]] = {}
-        if not self.check():
-            return out
-        with self.path.open("rb") as fh:
-            for line in fh:
-                try:
-                    row = json.loads(line)
-                except ValueError:  # JSONDecodeError, UnicodeDecodeError
-                    continue
-                if isinstance(row, dict) and isinstance(row.get("key"), str):
-                    out[row.pop("key")] = row
-        return out
-
-    def append(self, rows: Sequence[tuple[str, dict[str, Any]]]) -> None:
-        """Append ``(key, result)`` pairs and flush them to the file."""
-        if not rows:
-            return
-        text = "".join(json.dumps({"key": k, **r}, allow_nan=False) + "\n" for k, r in rows)
-        flags = os.O_RDWR | os.O_APPEND | os.O_CREAT | getattr(os, "O_NOFOLLOW", 0)
-        with naming(self.path), os.fdopen(os.open(self.path, flags, 0o666), "a+b") as fh:
-            if fh.tell() > 0:  # end a line an interruption cut short, so this one stays whole
-                fh.seek(-1, os.SEEK_END)
-                if fh.read(1) != b"\n":
-                    text = "\n" + text
-            fh.write(text.encode("utf-8"))
-            fh.flush()
 
 
 def check_scheduler(scheduler: str) -> None:
@@ -137,6 +65,26 @@ def _dask() -> Any:
             f"(or run with --scheduler {IN_PROCESS})",
         ) from None
     return distributed
+
+
+@contextmanager
+def _quiet(prefix: str) -> Iterator[None]:
+    """Loggers named ``prefix`` or ``prefix.*`` print nothing below CRITICAL meanwhile."""
+    import logging
+
+    names = [prefix, *(n for n in logging.root.manager.loggerDict if n.startswith(prefix + "."))]
+    saved = {n: logging.getLogger(n).level for n in names}
+    for n in names:
+        logging.getLogger(n).setLevel(logging.CRITICAL)
+    try:
+        yield
+    finally:
+        for n, level in saved.items():
+            logging.getLogger(n).setLevel(level)
+
+
+class ClusterLost(RuntimeError):
+    """The Dask workers or scheduler went away mid-sweep; the journal keeps what finished."""
 
 
 @contextmanager
@@ -195,9 +143,11 @@ def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
                         "the same antpath on every worker",
                     )
             client.run(_warm_up)  # each worker loads (or compiles, once) the kernels now
-            yield client
+            with _quiet("distributed"):  # a lost worker: one line (ClusterLost), no tracebacks
+                yield client
         finally:
-            client.close()
+            with suppress(Exception), _quiet("distributed"):  # a lost scheduler cannot close
+                client.close()
     finally:
         if cluster is not None:
             cluster.close()
@@ -310,12 +260,17 @@ def execute(
     Returns
     -------
     results : dict of str to dict
-        Result by task key (a lost task has ``status = "error"``).
+        Result by task key.
     reused : int
         Tasks taken from the journal.
     wall_s : float
         Wall time from the first task submitted to the last result, s (a cluster's start-up
         and shut-down left out).
+
+    Raises
+    ------
+    ClusterLost
+        A worker or the scheduler was lost (the finished tasks are journaled).
     """
     done = journal.read()
     wanted = {t.key: t.simulate for t in tasks}  # a row unlike a result is run again
@@ -368,13 +323,16 @@ def execute(
                 if fut.status == "finished":
                     rows = list(zip((t.key for t in batch), fut.result(), strict=True))
                     journal.append(rows)
-                else:  # the worker was lost: report it, but let a resume retry the tasks
+                else:  # a worker or the scheduler was lost: no summary from partial data
                     why = describe(fut.exception()) if fut.status == "error" else fut.status
-                    lost = f"task not run: {why}"
-                    rows = [(t.key, empty_result(lost, t.simulate)) for t in batch]
+                    raise ClusterLost(
+                        f"the Dask cluster was lost mid-sweep ({why}); "
+                        f"{len(results) - reused:,} of {len(todo):,} tasks finished"
+                    )
                 results.update(rows)
                 tick()
         finally:
-            client.cancel(list(futures))
+            with suppress(Exception):  # a lost scheduler cannot cancel
+                client.cancel(list(futures))
         wall = time.perf_counter() - t0
     return results, reused, wall
