@@ -18,10 +18,9 @@ from typing import Any
 
 import numpy as np
 from matplotlib import patheffects
-from matplotlib.collections import PatchCollection
+from matplotlib.collections import LineCollection
 from matplotlib.colors import ListedColormap
 from matplotlib.figure import Figure
-from matplotlib.patches import Circle
 from numpy.typing import NDArray
 
 #: Matplotlib resolution of the PNGs, dots per inch.
@@ -111,10 +110,10 @@ def draw_map(ax: Any, graph: Any, scenario: Any = None, label_threats: bool = Tr
         _draw_cells(ax, occ.unknown, box, UNKNOWN_COLOUR, "unknown in the map")
         _draw_cells(ax, occ.blocked, box, OCCUPIED_COLOUR, "occupied in the map")
     threats = np.asarray(p.threats).reshape(-1, 2)
-    circles = [Circle((tx, ty), p.safety_radius) for tx, ty in threats]  # one collection:
-    ax.add_collection(  # 20,000 patches added one by one took 40 s
-        PatchCollection(circles, facecolor="none", edgecolor="tab:red", lw=0.8)
-    )
+    turn = np.linspace(0.0, 2.0 * np.pi, 65)  # safety circles as one collection of 64-gons:
+    ring = p.safety_radius * np.stack((np.cos(turn), np.sin(turn)), axis=1)  # 20,000 patches
+    circles = LineCollection(threats[:, None, :] + ring[None], colors="tab:red", lw=0.8)
+    ax.add_collection(circles, autolim=False)  # added one by one took 40 s
     labels = threats if label_threats and len(threats) <= 30 else threats[:0]
     for i, (tx, ty) in enumerate(labels):
         ax.annotate(

@@ -123,12 +123,16 @@ def test_threat_circles_are_drawn_as_one_collection() -> None:
     # 20,000 circles added as patches one by one took 40 s of a plot
     from antpath.scenarios.plot import draw_map
     from antpath.scenarios.runner import build_scenario_graph
-    from matplotlib.collections import PatchCollection
+    from matplotlib.collections import LineCollection
     from matplotlib.figure import Figure
 
     s = load_scenario("paper_table1")
     ax = Figure().subplots()
     draw_map(ax, build_scenario_graph(s), s)
     assert not ax.patches
-    (circles,) = [c for c in ax.collections if isinstance(c, PatchCollection)]
-    assert len(circles.get_paths()) == len(s.map.threats) == 12
+    (circles,) = [c for c in ax.collections if isinstance(c, LineCollection)]
+    rings = circles.get_segments()
+    assert len(rings) == len(s.map.threats) == 12
+    for ring, centre in zip(rings, s.map.threats, strict=True):  # the safety circle
+        r = np.hypot(*(ring - np.asarray(centre)).T)
+        np.testing.assert_allclose(r, s.map.safety_radius)
