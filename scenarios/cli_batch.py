@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 
 from antpath.scenarios.cli_common import check_folder, display, inputs_of
 from antpath.scenarios.errors import EXIT_NO_PATH, ScenarioError
@@ -40,6 +41,7 @@ def cmd_figures(args: argparse.Namespace) -> int:
 
 
 def cmd_sweep(args: argparse.Namespace) -> int:
+    t0 = time.perf_counter()  # tasks/s is over the command's wall time, set-up included
     from antpath.scenarios.sweep import JOURNAL, plan_sweep, run_sweep
 
     if args.workers is not None and args.scheduler != "local":
@@ -89,9 +91,11 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         bar.close()
     print()
     print(res.summary)
-    rate = f", {res.ran / res.wall_s:.1f} tasks/s" if res.ran and res.wall_s > 0 else ""
+    wall = time.perf_counter() - t0
+    rate = f", {res.ran / wall:.2f} tasks/s" if res.ran else ""
     print(
-        f"{counted(n, 'task')}: {res.ran:,} run now in {res.wall_s:.1f} s{rate}, "
+        f"{counted(n, 'task')}: {res.ran:,} run now in {wall:.1f} s ({res.wall_s:.1f} s of "
+        f"tasks){rate}, "
         f"{res.reused:,} from the journal, {res.failed:,} failed"
         + (" (see the error column)" if res.failed else "")
     )

@@ -28,6 +28,7 @@ from antpath.scenarios.sweep_grid import ScenarioSource, Task
 from antpath.scenarios.sweep_task import (
     describe,
     empty_result,
+    load_task_kernels,
     result_problem,
     run_batch,
     run_task,
@@ -140,8 +141,12 @@ def _dask() -> Any:
 
 
 @contextmanager
-def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
-    """A connected :class:`distributed.Client` (and its local cluster), closed on exit.
+def dask_client(
+    scheduler: str, workers: int | None = None, *, simulate: bool = True
+) -> Iterator[Any]:
+    """A connected :class:`distributed.Client` (and its local cluster), closed on exit, whose
+    workers have loaded the kernels (:class:`~antpath.scenarios.sweep_workers.KernelLoader`;
+    ``simulate``: the controller and simulator kernels too) before it is yielded.
 
     Raises
     ------
@@ -194,19 +199,17 @@ def dask_client(scheduler: str, workers: int | None = None) -> Iterator[Any]:
                         f"worker {worker} runs antpath {theirs}, this machine {here}: install "
                         "the same antpath on every worker",
                     )
-            client.run(_warm_up)  # each worker loads (or compiles, once) the kernels now
+            from antpath.scenarios.sweep_workers import KernelLoader
+
+            # each worker loads (or compiles, once) the kernels now, and any worker that
+            # joins later before its first task: no task's compute_s includes it
+            client.register_plugin(KernelLoader(simulate))
             yield client
         finally:
             client.close()
     finally:
         if cluster is not None:
             cluster.close()
-
-
-def _warm_up() -> None:
-    from antpath.planner.warmup import warm_up
-
-    warm_up()
 
 
 #: Seconds a ``tcp://`` scheduler has to accept the connection and send its handshake.
@@ -314,8 +317,8 @@ def execute(
     reused : int
         Tasks taken from the journal.
     wall_s : float
-        Wall time from the first task submitted to the last result, s (a cluster's start-up
-        and shut-down left out).
+        Wall time from the first task submitted to the last result, s (a cluster's start-up,
+        the workers' kernel loading and the shut-down left out).
     """
     done = journal.read()
     wanted = {t.key: t.simulate for t in tasks}  # a row unlike a result is run again
@@ -337,8 +340,10 @@ def execute(
     if not todo:
         begin()
         return results, reused, 0.0
+    simulate = any(t.simulate for t in todo)
     if scheduler == IN_PROCESS:
         begin()
+        load_task_kernels(simulate)  # before the first task, as on a Dask worker
         t0 = time.perf_counter()
         for t in todo:
             r = run_task(sources[t.scenario], t)
@@ -346,7 +351,7 @@ def execute(
             results[t.key] = r
             tick()
         return results, reused, time.perf_counter() - t0
-    with dask_client(scheduler, workers) as client:
+    with dask_client(scheduler, workers, simulate=simulate) as client:
         begin()
         distributed = _dask()
         n_workers = max(1, len(client.scheduler_info(n_workers=-1)["workers"]))

@@ -192,3 +192,30 @@ def run_task(source: ScenarioSource, task: Task) -> dict[str, Any]:
 def run_batch(source: ScenarioSource, tasks: list[Task]) -> list[dict[str, Any]]:
     """:func:`run_task` over several tasks of one scenario (one Dask task, less overhead)."""
     return [run_task(source, t) for t in tasks]
+
+
+def load_task_kernels(simulate: bool) -> float:
+    """Load (or, on a version's first use, compile) every kernel a task may call, so that no
+    task's ``compute_s`` includes it: the set-up step of a sweep (in this process, or on each
+    Dask worker through :class:`~antpath.scenarios.sweep_workers.KernelLoader`).
+
+    Parameters
+    ----------
+    simulate : bool
+        The tasks also drive their plans: load the controller and simulator kernels too.
+
+    Returns
+    -------
+    float
+        Wall time spent, s (tens of seconds when compiling, about a second from the cache).
+    """
+    t0 = time.perf_counter()
+    if simulate:
+        from antpath.scenarios.warmup import warm_up
+
+        warm_up()
+    else:
+        from antpath.planner.warmup import warm_up as warm_up_planner
+
+        warm_up_planner()
+    return time.perf_counter() - t0

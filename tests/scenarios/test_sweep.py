@@ -319,3 +319,29 @@ def test_a_one_task_sweep_says_task_setting_and_seed_in_the_singular(
     out = capsys.readouterr().out
     assert "1 task: 1 setting x 1 seed, on in-process" in out
     assert "\n1 task: 1 run now in " in out and "0 from the journal, 0 failed" in out
+
+
+def test_the_sweep_reports_tasks_per_second_over_the_commands_wall_time(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import re
+    import time
+
+    import antpath.scenarios.sweep as sweep_module
+
+    real = sweep_module.run_sweep
+
+    def slow_set_up(*args, **kwargs):  # a cluster start-up before the tasks, 0.5 s
+        time.sleep(0.5)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(sweep_module, "run_sweep", slow_set_up)
+    args = ["sweep", "paper_table1", "--seeds", "2", "--set", "planner.iterations=2"]
+    args += ["--scheduler", "in-process", "--no-figures", "--out", str(tmp_path)]
+    assert main(args) == 0
+    out = capsys.readouterr().out
+    m = re.search(r"2 run now in ([\d.]+) s \(([\d.]+) s of tasks\), ([\d.]+) tasks/s", out)
+    assert m is not None, out
+    wall, tasks, rate = map(float, m.groups())
+    assert wall >= tasks + 0.5 - 0.1  # printed to 0.1 s
+    assert rate == pytest.approx(2 / wall, rel=0.1, abs=0.01)

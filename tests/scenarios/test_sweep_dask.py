@@ -27,6 +27,7 @@ TINY = ("planner.iterations=6", "planner.ants=4")
 GRID = ["map.start=[0, 0],[12, 20]", "cost.weight=0.5,0.99"]
 
 
+@pytest.mark.slow
 def test_local_cluster_of_two_workers_gives_the_in_process_table(tmp_path: Path) -> None:
     sweep = plan_sweep(["paper_table1"], GRID, 2, fixed=TINY, simulate=True)
     here = run_sweep(sweep, tmp_path / "here", figures=False)
@@ -36,6 +37,25 @@ def test_local_cluster_of_two_workers_gives_the_in_process_table(tmp_path: Path)
     assert comparable(there.table).equals(comparable(here.table))
     solved = [r for r in there.table.to_pylist() if r["status"] == "solved"]
     assert len(solved) == 4 and all(r["track_reached_goal"] for r in solved)
+
+
+@pytest.mark.slow
+def test_workers_load_the_kernels_in_a_set_up_step_before_any_task() -> None:
+    from antpath.scenarios.sweep_exec import LOCAL, dask_client
+    from antpath.scenarios.sweep_workers import loaded_seconds
+
+    def _kernels_loaded() -> tuple[bool, bool]:  # in a worker (pickled by value)
+        import sys
+
+        from antpath.planner import warmup
+
+        return bool(warmup._LOADED), "antpath.scenarios.closed_loop" in sys.modules
+
+    with dask_client(LOCAL, 2, simulate=True) as client:
+        seconds = client.run(loaded_seconds)  # no task submitted yet
+        loaded = client.run(_kernels_loaded)
+    assert len(seconds) == 2 and all(s is not None and s > 0 for s in seconds.values())
+    assert sorted(loaded.values()) == [(True, True), (True, True)]
 
 
 def _free_port() -> int:
@@ -91,6 +111,7 @@ def dask_scheduler(tmp_path: Path) -> Iterator[str]:
             log.close()
 
 
+@pytest.mark.slow
 def test_sweep_through_a_running_dask_scheduler(
     tmp_path: Path, dask_scheduler: str, capsys: pytest.CaptureFixture[str]
 ) -> None:
