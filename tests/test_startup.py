@@ -97,6 +97,7 @@ print(json.dumps({
 """
 
 
+@pytest.mark.slow
 def test_numbas_scipy_imports_are_deferred_not_disabled() -> None:
     # numba's BLAS probe answers as with scipy imported; np.dot and np.correlate compiled
     # afterwards import scipy.linalg themselves and give numpy's results

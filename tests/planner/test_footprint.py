@@ -80,6 +80,7 @@ def _door_problem(door: float, grid: float = 0.05) -> Problem:
                    footprint=FP, clearance=field)  # fmt: skip
 
 
+@pytest.mark.slow
 def test_a_door_narrower_than_the_robot_is_no_path_with_the_reason() -> None:
     cfg = PlannerConfig(algorithm="dijkstra")
     res = plan(_door_problem(0.3), cfg, np.random.default_rng(0))

@@ -84,6 +84,7 @@ def test_a_sweep_journal_link_is_refused_and_never_appended_through(tmp_path: Pa
     assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["results.journal.jsonl"]
 
 
+@pytest.mark.slow
 def test_sweep_summary_links_are_replaced(tmp_path: Path) -> None:
     scenario_file(tmp_path)
     names = ["summary.md", "summary.csv", "results.parquet", "sweep_cost.weight.png"]

@@ -55,6 +55,7 @@ def loopback_server(reply: bytes | None) -> Iterator[int]:
         server.close()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("reply", "needle"),
     [
@@ -90,6 +91,7 @@ def test_workers_are_bounded_by_the_machine(tmp_path: Path) -> None:
     assert_clean(proc, 2, "--workers", "cores of this machine")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("column", "value"),
     [("cost", "abc"), ("cost", 2**70), ("host", {}), ("gap", -1.0), ("status", "great")],

@@ -150,6 +150,7 @@ sys.exit(main())
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("when", ["after-commit", "teardown"])
 def test_a_signal_after_every_output_is_written_says_so_or_finishes(
     tmp_path: Path, when: str
