@@ -292,7 +292,7 @@ def _notice() -> None:
     _NOTICE_SHOWN = True
     folder = cache_dir()
     where = (
-        f"into {folder} (about 30 s, once per version)"
+        f"into {folder} (about a minute on 2 cores, once per version)"
         if folder is not None
         else "in memory: no writable cache folder, so every run compiles (set NUMBA_CACHE_DIR)"
     )

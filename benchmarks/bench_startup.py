@@ -1,4 +1,4 @@
-"""Start-up figures of the ``antpath`` command with a warm kernel cache, against their targets.
+"""Start-up figures of the ``antpath`` command, warm and from an empty kernel cache.
 
 Each command runs ``--repeat`` times in a fresh process; printed are the median and the best
 wall time, the median CPU time (user + system: what the command costs without waiting for a
@@ -8,10 +8,18 @@ row compares the
 ``time_s`` one ``antpath plan`` reports (read from its ``--json``) with a warm in-process plan
 of the same scenario and seed (the median over ``--repeat`` plans after a first one).
 
-Targets (issue 8): ``antpath --help`` and ``antpath list`` <= 0.3 s, ``antpath plan
-paper_table1`` <= 1.0 s of wall time, CLI plan ``time_s`` <= 2x the warm in-process plan.
+With ``--fresh`` it first times the first use of an installation: ``antpath plan
+paper_table1`` and ``antpath run paper_table1`` each in an empty kernel cache of its own
+(``NUMBA_CACHE_DIR`` a new temporary folder, so the compile is included), then ``antpath run``
+after that ``antpath plan`` (the planner kernels cached, the rest compiled). Each takes tens of
+seconds of CPU; the folders are removed afterwards.
 
-    python benchmarks/bench_startup.py [--repeat N]
+Targets (issue 22): fresh ``antpath plan paper_table1`` <= 15 s and ``antpath run
+paper_table1`` <= 25 s of wall time, compile included; warm ``antpath --help`` <= 0.1 s and
+``antpath plan paper_table1`` <= 0.4 s; ``antpath list`` <= 0.3 s (issue 8); CLI plan
+``time_s`` <= 2x the warm in-process plan.
+
+    python benchmarks/bench_startup.py [--repeat N] [--fresh]
 """
 
 from __future__ import annotations
@@ -48,6 +56,33 @@ def wall(cmd: list[str], repeat: int) -> tuple[list[float], list[float]]:
         r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
         cpus.append(r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime)
     return walls, cpus
+
+
+def fresh(cli: list[str]) -> None:
+    """Print the wall and CPU times of the first ``plan`` and ``run`` in empty kernel caches."""
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"first use, empty kernel cache; load average {load:.2f}, {os.cpu_count()} CPUs")
+    print(f"{'figure':<44}{'wall s':>8}{'cpu s':>7}{'target s':>9}  verdict")
+    with tempfile.TemporaryDirectory() as tmp:
+        env = {**os.environ, "ANTPATH_QUIET_COMPILE": "1"}
+        rows = (
+            ("antpath plan paper_table1 (empty cache)", "a", ["plan", "paper_table1"], 15.0),
+            ("antpath run paper_table1 (empty cache)", "b", ["run", "paper_table1"], 25.0),
+            ("antpath run paper_table1 (after that plan)", "a", ["run", "paper_table1"], None),
+        )
+        for label, cache, argv, target in rows:
+            env["NUMBA_CACHE_DIR"] = str(Path(tmp) / cache)
+            out = ["--out", str(Path(tmp) / "out")] if argv[0] == "run" else []
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t0 = time.perf_counter()
+            subprocess.run([*cli, *argv, *out], check=True, env=env, stdout=subprocess.DEVNULL)
+            w = time.perf_counter() - t0
+            r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = r1.ru_utime - r0.ru_utime + r1.ru_stime - r0.ru_stime
+            verdict = "" if target is None else ("ok" if w <= target else "OVER")
+            tgt = "-" if target is None else f"{target:.1f}"
+            print(f"{label:<44}{w:>8.1f}{cpu:>7.1f}{tgt:>9}  {verdict}")
+    print()
 
 
 def cli_plan_time_s(repeat: int) -> list[float]:
@@ -92,9 +127,14 @@ def bytecode_cached() -> tuple[int, int]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--repeat", type=int, default=7, help="runs per figure (default 7)")
+    ap.add_argument(
+        "--fresh", action="store_true", help="also time the first plan and run (empty caches)"
+    )
     args = ap.parse_args()
     n = args.repeat
     cli = _antpath()
+    if args.fresh:
+        fresh(cli)
     subprocess.run([*cli, "plan", "paper_table1"], check=True, stdout=subprocess.DEVNULL)  # warm
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     cached, modules = bytecode_cached()
@@ -105,9 +145,9 @@ def main() -> None:
     base = statistics.median(wall([sys.executable, "-c", "pass"], n)[0])
     rows = [("python -c pass (baseline)", wall([sys.executable, "-c", "pass"], n), None)]
     for label, argv, target in (
-        ("antpath --help", ["--help"], 0.3),
+        ("antpath --help", ["--help"], 0.1),
         ("antpath list", ["list"], 0.3),
-        ("antpath plan paper_table1", ["plan", "paper_table1"], 1.0),
+        ("antpath plan paper_table1", ["plan", "paper_table1"], 0.4),
     ):
         rows.append((label, wall([*cli, *argv], n), target))
     print(

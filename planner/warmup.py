@@ -1,10 +1,10 @@
 """Compile (or load from the kernel cache) the planner kernels before any timing starts.
 
 Numba compiles a kernel on its first call in a process, or loads it from the per-user cache
-(:mod:`antpath._numba`): about 30 s once per version, then some tens of milliseconds per
-process. :func:`load_kernels` pays that on a 5 x 5 problem with the caller's configuration, so
-that a plan's ``time_s`` measures the planner only; :func:`warm_up` does it for every
-algorithm (``antpath warmup``).
+(:mod:`antpath._numba`): about a minute on 2 cores once per version, then some tens of
+milliseconds per process. :func:`load_kernels` pays that on a 5 x 5 problem with the caller's
+configuration, so that a plan's ``time_s`` measures the planner only; :func:`warm_up` does it
+for every algorithm (``antpath warmup``).
 """
 
 from __future__ import annotations
@@ -44,7 +44,7 @@ def load_kernels(config: PlannerConfig, snapshots: bool = True) -> float:
     Returns
     -------
     float
-        Wall time spent now, in seconds: about 30 s when the kernels are compiled (first use
+        Wall time spent now, in seconds: most of a minute when the kernels are compiled (first use
         of a version), a few tens of milliseconds when loaded from the cache, 0.0 when this
         process has already loaded them for such a configuration.
     """
@@ -65,7 +65,7 @@ def warm_up() -> float:
     Returns
     -------
     float
-        Wall time in seconds: about 30 s on the first run of a version (numba compiles and
+        Wall time in seconds: about a minute on the first run of a version (numba compiles and
         writes the cache), a fraction of a second afterwards.
     """
     t0 = time.perf_counter()
