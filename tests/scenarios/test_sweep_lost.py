@@ -53,7 +53,7 @@ class _Client:
 
 def _cluster(monkeypatch: pytest.MonkeyPatch, finish: float) -> None:
     @contextmanager
-    def client(scheduler: str, workers: int | None = None):
+    def client(scheduler: str, workers: int | None = None, *, simulate: bool = True):
         yield _Client(finish)
 
     monkeypatch.setattr(sweep_exec, "dask_client", client)
