@@ -31,6 +31,9 @@ def safe_text(text: str) -> str:
 API_SOURCES = ("load_scenario", "overrides", "seed")
 #: Characters of a value shown in a message before it is clipped (see :func:`shown`).
 SHOWN_HEAD = 20
+#: Characters of a key shown in a message before it is clipped (a 3 MB unknown key of a
+#: scenario file was echoed whole).
+KEY_HEAD = 60
 
 
 def _digits(value: int) -> int:
@@ -107,7 +110,10 @@ class ScenarioError(ValueError):
         self.message = message
         self.value = value
         self.against = tuple(against)
-        where = f"{source}: {key}" if key else source
+        shown_key = (
+            key if len(key) <= 2 * KEY_HEAD else f"{key[:KEY_HEAD]}... ({len(key):,} characters)"
+        )
+        where = f"{source}: {shown_key}" if key else source
         super().__init__(safe_text(f"{where}: {message}"))
 
 

@@ -21,7 +21,7 @@ import re
 import tempfile
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -64,6 +64,10 @@ TABLES: dict[str, type] = {
 #: Arrays of tables (``[[events]]``) and the dataclass each entry binds to.
 ARRAYS: dict[str, type] = {"events": EventConfig}
 TOP_LEVEL = ("name", "description", "seed", *TABLES, *ARRAYS)
+#: Every dotted key of the tables (``cost.weight``), suggested for a key in the wrong place.
+TABLE_KEYS = tuple(
+    f"{table}.{f.name}" for table, cls in TABLES.items() for f in fields(cls) if f.init
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -360,7 +364,7 @@ def scenario_from_text(
 def _validated(data: dict[str, Any], path: Path, files: Mapping[str, bytes] | None) -> Scenario:
     """The scenario of parsed (and overridden) TOML ``data`` (see :func:`scenario_from_text`)."""
     src = safe_text(str(path))
-    check_keys(data, TOP_LEVEL, "", src)
+    check_keys(data, TOP_LEVEL, "", src, TABLE_KEYS)
     if "map" not in data:
         raise ScenarioError(
             src, "map", "missing [map] table (grid, start, goal, bounds or occupancy)"
@@ -372,7 +376,7 @@ def _validated(data: dict[str, Any], path: Path, files: Mapping[str, bytes] | No
     seed_v = convert(data.get("seed", 0), int, "seed", src)
     if not 0 <= seed_v < 2**63:
         raise ScenarioError(src, "seed", f"must be an integer in [0, 2**63), got {shown(seed_v)}")
-    tables = {k: bind(cls, data.get(k, {}), f"{k}.", src) for k, cls in TABLES.items()}
+    tables = {k: bind(cls, data.get(k, {}), f"{k}.", src, TABLE_KEYS) for k, cls in TABLES.items()}
     m: MapConfig = tables["map"]
     occ, lattice, map_path = None, None, None
     if m.occupancy is not None and files is not None:

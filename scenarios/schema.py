@@ -21,23 +21,54 @@ from antpath.scenarios.report import counted
 T = TypeVar("T")
 
 
-def suggest(key: str, allowed: typing.Iterable[str]) -> str:
-    """A ``" (did you mean 'x'?)"`` hint for a misspelt key, or an empty string."""
+#: Longest key a near miss is looked for (longer ones are no misspelling).
+SUGGEST_CHARS = 100
+
+
+def suggest(key: str, allowed: typing.Iterable[str], elsewhere: typing.Iterable[str] = ()) -> str:
+    """A ``" (did you mean 'x'?)"`` hint for a misspelt or misplaced key, or an empty string.
+
+    Parameters
+    ----------
+    key : str
+        The unknown key (without its table's prefix).
+    allowed : iterable of str
+        The keys allowed where ``key`` was found.
+    elsewhere : iterable of str
+        Dotted keys of other tables (``cost.weight``): a key that is one of them without its
+        table (``weight``) is pointed there before any near miss of ``allowed``.
+    """
+    if len(key) > SUGGEST_CHARS:
+        return ""
+    elsewhere = list(elsewhere)
+    moved = [k for k in elsewhere if k.rsplit(".", 1)[-1] == key]
+    if moved:
+        return f" (did you mean '{moved[0]}'?)"
     close = difflib.get_close_matches(key, list(allowed), n=1, cutoff=0.6)
-    return f" (did you mean '{close[0]}'?)" if close else ""
+    if close:
+        return f" (did you mean '{close[0]}'?)"
+    leaves = {k.rsplit(".", 1)[-1]: k for k in elsewhere}
+    close = difflib.get_close_matches(key, list(leaves), n=1, cutoff=0.8)
+    return f" (did you mean '{leaves[close[0]]}'?)" if close else ""
 
 
 def check_keys(
-    table: dict[str, Any], allowed: typing.Iterable[str], prefix: str, source: str
+    table: dict[str, Any],
+    allowed: typing.Iterable[str],
+    prefix: str,
+    source: str,
+    elsewhere: typing.Iterable[str] = (),
 ) -> None:
-    """Reject keys of ``table`` not in ``allowed``."""
+    """Reject keys of ``table`` not in ``allowed``; ``elsewhere`` are the dotted keys of
+    other tables, suggested for a key put in the wrong table (see :func:`suggest`)."""
     allowed = list(allowed)
+    others = [k for k in elsewhere if not k.startswith(prefix)] if prefix else list(elsewhere)
     for key in table:
         if key not in allowed:
             raise ScenarioError(
                 source,
                 f"{prefix}{key}",
-                f"unknown key{suggest(key, allowed)}; allowed keys: {', '.join(allowed)}",
+                f"unknown key{suggest(key, allowed, others)}; allowed keys: {', '.join(allowed)}",
             )
 
 
@@ -122,7 +153,9 @@ def convert(value: Any, tp: Any, key: str, source: str) -> Any:
     raise TypeError(f"unsupported annotation {tp!r} for {key}")
 
 
-def bind(cls: type[T], table: Any, prefix: str, source: str) -> T:
+def bind(
+    cls: type[T], table: Any, prefix: str, source: str, elsewhere: typing.Iterable[str] = ()
+) -> T:
     """Build dataclass ``cls`` from a TOML table.
 
     Parameters
@@ -135,6 +168,8 @@ def bind(cls: type[T], table: Any, prefix: str, source: str) -> T:
         Dotted table name with its trailing dot, e.g. ``"planner."``.
     source : str
         File name for messages.
+    elsewhere : iterable of str
+        Dotted keys of the other tables, suggested for a key put in the wrong table.
 
     Raises
     ------
@@ -145,7 +180,7 @@ def bind(cls: type[T], table: Any, prefix: str, source: str) -> T:
         raise ScenarioError(source, prefix.rstrip("."), f"must be a table, got {table!r}")
     hints = typing.get_type_hints(cls)
     names = [f.name for f in dataclasses.fields(cls) if f.init]  # type: ignore[arg-type]
-    check_keys(table, names, prefix, source)
+    check_keys(table, names, prefix, source, elsewhere)
     kwargs = {k: convert(v, hints[k], f"{prefix}{k}", source) for k, v in table.items()}
     try:
         return cls(**kwargs)

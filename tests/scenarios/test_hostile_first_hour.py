@@ -1,0 +1,41 @@
+"""A new user's first hour (issue 25, "The first hour"): messages that point the way.
+
+A key in the wrong table is pointed to the right one, a huge key is clipped, and the other
+notes of that list; the CLI cases run in a bounded child (see :mod:`hostile`).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.loader import load_scenario
+from hostile import antpath, assert_clean, scenario_file
+from test_bad_input import BASE
+
+
+@pytest.mark.parametrize(
+    ("override", "hint"),
+    [
+        ("weight=0.9", "did you mean 'cost.weight'?"),
+        ("planner.weight=0.9", "did you mean 'cost.weight'?"),
+        ("mass=20", "did you mean 'robot.mass'?"),
+    ],
+)
+def test_a_key_in_the_wrong_table_is_pointed_to_its_own(
+    tmp_path: Path, override: str, hint: str
+) -> None:
+    with pytest.raises(ScenarioError, match="unknown key") as err:
+        load_scenario(scenario_file(tmp_path), [override])
+    assert hint in str(err.value)
+
+
+@pytest.mark.parametrize("where", ["top", "table"])
+def test_a_huge_unknown_key_is_clipped(tmp_path: Path, where: str) -> None:
+    key = "b" * 3_000_000  # 3 MB of key in a scenario file (4 MiB allowed): echoed whole
+    text = f"{key} = 1\n{BASE}" if where == "top" else BASE.replace("[cost]", f"[cost]\n{key} = 1")
+    scenario_file(tmp_path, text)
+    proc = antpath(tmp_path, "plan", "s.toml")
+    assert_clean(proc, 2, "s.toml", "unknown key", "characters)")
+    assert len(proc.stderr) < 1000 and "bbbbbbbbbb..." in proc.stderr
