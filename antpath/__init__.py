@@ -30,6 +30,12 @@ if TYPE_CHECKING:  # pragma: no cover
 __all__ = ["__version__", "load_scenario", "plan", "run"]
 
 
+def __dir__() -> list[str]:
+    """The public API (``__all__``), as ``dir(antpath)`` and tab completion show it (not the
+    typing names this module imports)."""
+    return sorted(__all__)
+
+
 def __getattr__(name: str) -> Any:
     # Lazy: `import antpath` (and so `antpath --help`) stays free of numpy, numba and pymunk.
     if name in ("load_scenario", "plan", "run"):

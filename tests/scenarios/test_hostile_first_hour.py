@@ -39,3 +39,9 @@ def test_a_huge_unknown_key_is_clipped(tmp_path: Path, where: str) -> None:
     proc = antpath(tmp_path, "plan", "s.toml")
     assert_clean(proc, 2, "s.toml", "unknown key", "characters)")
     assert len(proc.stderr) < 1000 and "bbbbbbbbbb..." in proc.stderr
+
+
+def test_dir_of_the_package_lists_its_api_not_its_imports() -> None:
+    import antpath
+
+    assert dir(antpath) == ["__version__", "load_scenario", "plan", "run"]
