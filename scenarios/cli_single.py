@@ -30,6 +30,7 @@ from antpath.scenarios.errors import (
 )
 from antpath.scenarios.io import check_outputs, write_json
 from antpath.scenarios.progress import Progress
+from antpath.scenarios.report import counted
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -50,6 +51,13 @@ def cmd_plan(args: argparse.Namespace) -> int:
             check_outputs([("--json", args.json, True)], inputs_of(scenario))
         graph = build_scenario_graph(scenario)  # budget and start/goal checks, before output
         load_kernels(scenario, snapshots=False)  # a plan without a recording keeps none
+    if scenario.events:
+        n = counted(len(scenario.events), "event")
+        print(
+            f"note: {safe_text(str(scenario.source))}: events: {n}; events apply in"
+            " `antpath run` only, this is the plan on the map at time 0",
+            file=sys.stderr,
+        )
     bar = Progress("planning")
     graph, result = plan_scenario(scenario, graph=graph, progress=bar)
     bar.close()

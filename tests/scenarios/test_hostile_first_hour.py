@@ -45,3 +45,12 @@ def test_dir_of_the_package_lists_its_api_not_its_imports() -> None:
     import antpath
 
     assert dir(antpath) == ["__version__", "load_scenario", "plan", "run"]
+
+
+def test_plan_says_once_that_events_apply_in_run_only(tmp_path: Path) -> None:
+    event = "\n[[events]]\ntime = 2.0\nadd_threat = [5, 15]\n"
+    scenario_file(tmp_path, BASE + event + event.replace("2.0", "4.0"))
+    proc = antpath(tmp_path, "plan", "s.toml")
+    assert_clean(proc, 0, "s.toml: events: 2 events", "apply in `antpath run` only")
+    assert len(proc.stderr.splitlines()) == 1
+    assert "solved" in proc.stdout
