@@ -60,7 +60,7 @@ def parse_map(text: str, source: str = "<map>", max_cells: int | None = None) ->
         raise MapFormatError(
             f"{source}: the header declares {height:,} x {width:,} = {height * width:,} cells, "
             f"more than the {max_cells:,} the planner can hold (each cell is a grid node); "
-            "crop or downsample the map"
+            "crop or downsample the map, or give map.resolution and a coarser map.grid"
         )
     if height * (width + 1) > len(text) - pos + 1:
         raise MapFormatError(

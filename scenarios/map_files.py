@@ -101,7 +101,7 @@ def read_occupancy(
         raise ScenarioError(src, "map.topic", "only with a ROS 2 bag as map.occupancy")
     else:
         try:
-            occ = load_occupancy(map_path, max_cells=max_nodes(), root=root)
+            occ = load_occupancy(map_path, max_cells=_max_cells(m), root=root)
         except (MapFormatError, ValueError) as exc:
             raise ScenarioError(src, "map.occupancy", safe_text(str(exc))) from None
     if occ.kind == "ros":
@@ -126,6 +126,15 @@ def read_occupancy(
     except ConfigError as exc:
         raise ScenarioError(src, exc.field, exc.message) from None
     return occ, lattice
+
+
+def _max_cells(m: MapConfig) -> int:
+    """Most cells of a Moving AI map: one node a cell without ``map.resolution``, else as many
+    as an image may have (its nodes, at a coarser ``map.grid``, and its clearance field are
+    counted by the budget)."""
+    from antpath.planner.imagemap import MAX_PIXELS
+
+    return max_nodes() if m.resolution is None else MAX_PIXELS
 
 
 def _check_span(occ: OccupancyMap, m: MapConfig, src: str, name: str) -> None:

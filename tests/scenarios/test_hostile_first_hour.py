@@ -54,3 +54,31 @@ def test_plan_says_once_that_events_apply_in_run_only(tmp_path: Path) -> None:
     assert_clean(proc, 0, "s.toml: events: 2 events", "apply in `antpath run` only")
     assert len(proc.stderr.splitlines()) == 1
     assert "solved" in proc.stdout
+
+
+@pytest.mark.slow
+def test_a_large_map_file_with_a_resolution_is_planned_like_the_same_image(
+    tmp_path: Path,
+) -> None:
+    import json
+
+    import numpy as np
+    from PIL import Image
+
+    # 2,200 x 2,200 cells, over the one-node-a-cell limit (4.8 M), at 0.05 m on a 1 m grid:
+    # 110 x 110 nodes. The .map was refused from its header; the same PNG was accepted.
+    n = 2200
+    free = np.ones((n, n), dtype=bool)
+    free[n // 2, 100 : n - 100] = False  # a wall across the middle, open at both ends
+    rows = ["".join(".@"[int(not f)] for f in row) for row in free]
+    (tmp_path / "m.map").write_text(f"type octile\nheight {n}\nwidth {n}\nmap\n" + "\n".join(rows))
+    Image.fromarray(np.where(free, 255, 0).astype(np.uint8), "L").save(tmp_path / "m.png")
+    costs = []
+    for name in ("m.map", "m.png"):
+        text = f'[map]\noccupancy = "{name}"\nresolution = 0.05\ngrid = 1.0\n'
+        text += "start = [2, 2]\ngoal = [100, 100]\n[planner]\nants = 4\niterations = 5\n"
+        scenario_file(tmp_path, text, "big.toml")
+        proc = antpath(tmp_path, "plan", "big.toml", "--json", f"{name}.json")
+        assert_clean(proc, 0)
+        costs.append(json.loads((tmp_path / f"{name}.json").read_text())["plan"]["cost"])
+    assert costs[0] == costs[1]
