@@ -62,22 +62,19 @@ def parse_map(text: str, source: str = "<map>", max_cells: int | None = None) ->
             f"more than the {max_cells:,} the planner can hold (each cell is a grid node); "
             "crop or downsample the map, or give map.resolution and a coarser map.grid"
         )
-    if height * (width + 1) > len(text) - pos + 1:
-        raise MapFormatError(
-            f"{source}: header says height {height:,}, width {width:,}, but the file holds "
-            f"only {len(text) - pos:,} characters after the header"
-        )
-    rows = [ln.rstrip("\r\n") for ln in text[pos:].splitlines()]
+    rows = [ln.rstrip("\r\n") for ln in text[pos:].splitlines()]  # at most the file's size
     while rows and not rows[-1].strip():
         rows.pop()
     if len(rows) != height:
-        raise MapFormatError(f"{source}: header says height {height}, found {len(rows)} rows")
-    blocked = np.empty((height, width), dtype=bool)
-    for k, row in enumerate(rows):
+        found = f"{len(rows):,} row" + ("" if len(rows) == 1 else "s")
+        raise MapFormatError(f"{source}: header says height {height:,}, found {found}")
+    for k, row in enumerate(rows):  # every row checked before the mask is allocated
         if len(row) != width:
             raise MapFormatError(
-                f"{source}: line {i + 1 + k}: expected {width} characters, found {len(row)}"
+                f"{source}: line {i + 1 + k}: expected {width:,} characters, found {len(row):,}"
             )
+    blocked = np.empty((height, width), dtype=bool)
+    for k, row in enumerate(rows):
         if not _TERRAIN.issuperset(row):
             col, ch = next((c, ch) for c, ch in enumerate(row, start=1) if ch not in _TERRAIN)
             raise MapFormatError(

@@ -82,3 +82,19 @@ def test_a_large_map_file_with_a_resolution_is_planned_like_the_same_image(
         assert_clean(proc, 0)
         costs.append(json.loads((tmp_path / f"{name}.json").read_text())["plan"]["cost"])
     assert costs[0] == costs[1]
+
+
+@pytest.mark.parametrize(
+    ("grid", "needle"),
+    [
+        (".....\n.....\n.....\n", "header says height 4, found 3 rows"),  # was '18 characters'
+        (".....\n.....\n.....\n...\n", "line 8: expected 5 characters, found 3"),  # '22 char.'
+        (".....\r\n.....\r\n.....\r\n", "header says height 4, found 3 rows"),
+    ],
+)
+def test_a_map_file_short_of_rows_counts_rows(grid: str, needle: str) -> None:
+    from antpath.planner import MapFormatError
+    from antpath.planner.movingai import parse_map
+
+    with pytest.raises(MapFormatError, match=needle):
+        parse_map(f"type octile\nheight 4\nwidth 5\nmap\n{grid}", "m.map", max_cells=10**6)

@@ -57,7 +57,7 @@ def _make_map(tmp: Path, kind: str) -> str:
         ("link-loop", "loop of symbolic links"),
         ("oversized", "more than the limit"),
         ("huge-header", "10,000,000,000,000 cells"),
-        ("header-beyond-rows", "holds only"),
+        ("header-beyond-rows", "found 1 row"),
         ("too-many-cells", "crop or downsample"),
     ],
 )
