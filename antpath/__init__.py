@@ -20,11 +20,14 @@ The top-level API, for scripts and notebooks::
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
-
 __version__ = "0.2.0"
 
+#: ``typing.TYPE_CHECKING`` without importing ``typing`` (and ``re``, ``enum``): the console
+#: script imports this package before its signal handlers are in place.
+TYPE_CHECKING = False
 if TYPE_CHECKING:  # pragma: no cover
+    from typing import Any
+
     from antpath.api import load_scenario, plan, run
 
 __all__ = ["__version__", "load_scenario", "plan", "run"]

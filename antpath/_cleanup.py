@@ -26,12 +26,7 @@ import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-#: Exit code and word of each handled signal (128 + the signal number).
-SIGNALS: dict[str, tuple[int, str]] = {
-    "SIGINT": (130, "interrupted"),
-    "SIGTERM": (143, "terminated"),
-    "SIGHUP": (129, "hung up"),
-}
+from antpath._exits import SIGNALS
 
 _TEMPS: set[str] = set()
 #: Folders this process created (outermost first): removed again, when still empty, at the end

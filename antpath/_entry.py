@@ -2,12 +2,40 @@
 
 from __future__ import annotations
 
+import _signal  # the C module: already loaded, unlike `signal` (enum) and `threading`
 import os
 import sys
 
+from antpath._exits import SIGNALS
+
+#: Signals handled before :mod:`antpath._cleanup` is imported: number -> (exit code, line).
+_EARLY = {
+    getattr(_signal, name): (code, f"\nantpath: {word} ({name}); no partial output left\n")
+    for name, (code, word) in SIGNALS.items()
+    if hasattr(_signal, name)
+}
+
+
+def _early_signal(signum: int, frame: object) -> None:
+    """A signal while the real handlers are being imported: nothing is written yet, so say
+    so in the same line :mod:`antpath._cleanup` would and exit with 128 + ``signum``."""
+    code, line = _EARLY[signum]
+    try:
+        os.write(2, line.encode())
+    except OSError:
+        pass
+    os._exit(code)
+
 
 def main() -> int:
-    """Install the signal handlers before any heavy import, then run the command."""
+    """Install the signal handlers before any heavy import, then run the command.
+
+    The builtin ``_signal`` module (loaded with the interpreter) takes the signals first:
+    importing ``signal`` and ``threading`` for the real handlers takes tens of milliseconds on
+    a loaded machine, and a Ctrl-C then was a ``KeyboardInterrupt`` traceback.
+    """
+    for signum in _EARLY:
+        _signal.signal(signum, _early_signal)
     from antpath import _cleanup, _startup
 
     _cleanup.install_signal_handlers()

@@ -267,3 +267,38 @@ def test_json_ready_turns_numpy_scalars_into_python_numbers() -> None:
     assert out == {"n": 2, "x": 0.5, "inf": None}
     assert type(out["n"]) is int and type(out["x"]) is float
     assert json.loads(json.dumps(out, allow_nan=False)) == out
+
+
+# A signal while the entry point imports its real handlers (``signal`` and ``threading``
+# took tens of milliseconds on a loaded machine: bench_signals.py saw KeyboardInterrupt
+# tracebacks there). The child signals itself as that import begins.
+_EARLY_CHILD = """
+import os, sys
+
+sig = int(sys.argv[1])
+
+
+class SignalOnImport:
+    def find_spec(self, name, path=None, target=None):
+        if name == "antpath._cleanup":
+            os.kill(os.getpid(), sig)
+        return None
+
+
+sys.meta_path.insert(0, SignalOnImport())
+sys.argv = ["antpath", "plan", "s.toml"]
+from antpath._entry import main
+sys.exit(main())
+"""
+
+
+@pytest.mark.parametrize(
+    ("sig", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143), (signal.SIGHUP, 129)]
+)
+def test_a_signal_before_the_handlers_are_imported_is_one_line(
+    tmp_path: Path, sig, code: int
+) -> None:
+    scenario_file(tmp_path)
+    proc = child(tmp_path, _EARLY_CHILD, str(int(sig)))
+    assert_clean(proc, code, f"({signal.Signals(sig).name}); no partial output left")
+    assert proc.stdout == ""
