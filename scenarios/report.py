@@ -29,7 +29,11 @@ def _f(x: float | None, fmt: str) -> str:
 
 
 def plan_rows(plans: Sequence[PlanResult]) -> str:
-    """Table of plans: algorithm, cost, length, threat cost, optimum, gap, arrival, time."""
+    """Table of plans: algorithm, cost, length, threat cost, optimum, gap, arrival, time.
+
+    Each column names its unit: ``cost_eq1`` and ``optimum_eq1`` are Eq. 1's mix of the two
+    (``k * threat + (1 - k) * length``), ``threat_m^-3`` the threat integral of Eq. 4-5.
+    """
     rows = [
         (
             p.algorithm,
@@ -48,10 +52,10 @@ def plan_rows(plans: Sequence[PlanResult]) -> str:
     header = (
         "algorithm",
         "status",
-        "cost",
+        "cost_eq1",  # Eq. 1: k * threat (m^-3) + (1 - k) * length (m)
         "length_m",
-        "threat",
-        "optimum",
+        "threat_m^-3",  # the integral of sum 1 / d^4 along the path
+        "optimum_eq1",
         "gap_%",
         "arrival_%",
         "best_iter",
@@ -107,7 +111,8 @@ def tracking_rows(metrics: dict[str, Any]) -> str:
 
 
 def event_rows(events: Sequence[dict[str, Any]]) -> str:
-    """Table of the run's events (the run JSON's ``events`` entries)."""
+    """Table of the run's events (the run JSON's ``events`` entries); cost and optimum are
+    Eq. 1 of the route from the re-plan point to the goal."""
 
     def pct(x: float | None) -> str:
         return _f(None if x is None else 100 * (x if abs(x) > 1e-9 else 0.0), ".2f")
@@ -129,6 +134,7 @@ def event_rows(events: Sequence[dict[str, Any]]) -> str:
         )
         for i, e in enumerate(events)
     ]
-    header = ("event", "kind", "time_s", "detected_s", "compute_ms", "iters", "cost", "optimum",
+    header = ("event", "kind", "time_s", "detected_s", "compute_ms", "iters",
+              "cost_eq1_from_replan", "optimum_eq1_from_replan",  # the route left to drive
               "gap_%", "cold_gap_%", "extra_m", "clearance_m")  # fmt: skip
     return table(rows, header)

@@ -18,12 +18,18 @@ from typing import Any
 import numpy as np
 from antpath.scenarios.sweep_task import ERROR
 
-#: Figures summarised: column, label, scale to the unit shown, unit.
+#: Figures summarised: column, label, scale to the unit shown, unit. ``Eq. 1`` is the
+#: paper's mix ``k * threat (m^-3) + (1 - k) * length (m)``.
 FIGURES = (
     ("gap", "gap", 100.0, "%"),
     ("arrival_rate", "arrival", 100.0, "%"),
+    ("cost", "cost", 1.0, "Eq. 1"),
+    ("length", "length", 1.0, "m"),
+    ("threat_cost", "threat", 1.0, "m^-3"),
     ("track_rms_m", "tracking RMS", 1000.0, "mm"),
 )
+#: Each unit as a CSV column's suffix says it.
+CSV_UNITS = {"%": "pct", "Eq. 1": "eq1", "m": "m", "m^-3": "per_m3", "mm": "mm"}
 #: Figures whose worst value is the lowest.
 HIGHER_IS_BETTER = ("arrival_rate",)
 
@@ -141,11 +147,16 @@ def markdown(summaries: Sequence[SettingSummary], keys: Sequence[str]) -> str:
     lines.append("")
     for scenario, (top, ties) in best(summaries).items():
         g = top.figures["gap"]
+        figures = f"solved {top.solved}/{top.tasks}, median gap {_cell(g, 2)} %"
+        if ties and ties + 1 == sum(s.scenario == scenario for s in summaries):
+            lines.append(  # a gap of 0 everywhere ranks nothing: say so, name no setting
+                f"no best setting for {scenario}: all {ties + 1} tie ({figures}); the gap is "
+                "to each setting's own optimum, and Eq. 1 costs of other settings are not "
+                "compared"
+            )
+            continue
         tie = f" (tied with {ties} other setting{'s' * (ties > 1)})" if ties else ""
-        lines.append(
-            f"best for {scenario}: {top.label()}{tie}: solved {top.solved}/{top.tasks}, "
-            f"median gap {_cell(g, 2)} %"
-        )
+        lines.append(f"best for {scenario}: {top.label()}{tie}: {figures}")
         if "track_rms_m" in top.figures:
             mine = [s for s in summaries if s.scenario == scenario]
             t = min(mine, key=lambda s: _nan_last(s.figures["track_rms_m"].median))
@@ -167,7 +178,8 @@ def csv_text(summaries: Sequence[SettingSummary], keys: Sequence[str]) -> str:
     figs = [f for f in FIGURES if summaries and f[0] in summaries[0].figures]
     head = ["scenario", *keys, "tasks", "solved", "failed"]
     for col, _, _, unit in figs:
-        head += [f"{col}_{q}_{unit.replace('%', 'pct')}" for q in ("q25", "median", "q75", "worst")]
+        stem = col.removesuffix("_m") if unit != "m" else col  # track_rms (mm), not _m_..._mm
+        head += [f"{stem}_{q}_{CSV_UNITS[unit]}" for q in ("q25", "median", "q75", "worst")]
     w.writerow([*head, "compute_s_median"])
     for s in summaries:
         row: list[Any] = [s.scenario, *(v for _, v in s.settings), s.tasks, s.solved, s.failed]

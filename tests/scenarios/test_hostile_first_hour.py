@@ -98,3 +98,52 @@ def test_a_map_file_short_of_rows_counts_rows(grid: str, needle: str) -> None:
 
     with pytest.raises(MapFormatError, match=needle):
         parse_map(f"type octile\nheight 4\nwidth 5\nmap\n{grid}", "m.map", max_cells=10**6)
+
+
+def _sweep_rows(weights: tuple[float, ...], gap: float = 0.0) -> list[dict]:
+    """Sweep table rows of one scenario over ``cost.weight``, two seeds each, all solved."""
+    return [
+        {"scenario": "t", "cost.weight": w, "seed": seed, "status": "solved", "compute_s": 0.1,
+         "gap": gap * i, "arrival_rate": 1.0, "cost": 30 * (1 - w), "length": 30.0 + seed,
+         "threat_cost": 0.07, "track_rms_m": 4e-4}
+        for i, w in enumerate(weights)
+        for seed in (1, 2)
+    ]  # fmt: skip
+
+
+def test_a_sweep_where_every_setting_ties_names_no_best_setting() -> None:
+    from antpath.scenarios.sweep_summary import markdown, summarize
+
+    # each weight has its own optimum (gap 0 everywhere): 0.3 was called the best of three
+    tied = markdown(summarize(_sweep_rows((0.3, 0.5, 0.9)), ["cost.weight"]), ["cost.weight"])
+    assert "no best setting for t: all 3 tie" in tied and "best for t" not in tied
+    ranked = markdown(summarize(_sweep_rows((0.3, 0.5), 0.01), ["cost.weight"]), ["cost.weight"])
+    assert "best for t: cost.weight=0.3: solved 2/2" in ranked
+
+
+def test_sweep_summary_columns_and_figure_name_their_units() -> None:
+    from antpath.scenarios.sweep_figures import plot_key
+    from antpath.scenarios.sweep_summary import csv_text, summarize
+
+    rows = _sweep_rows((0.3, 0.9))
+    head = csv_text(summarize(rows, ["cost.weight"]), ["cost.weight"]).splitlines()[0].split(",")
+    assert "track_rms_median_mm" in head and "track_rms_m_median_mm" not in head
+    assert {"cost_median_eq1", "length_median_m", "threat_cost_median_per_m3"} <= set(head)
+    labels = [ax.get_ylabel() for ax in plot_key(rows, "cost.weight", []).axes]
+    for label in ("cost (Eq. 1)", "length (m)", "threat (m^-3)", "tracking RMS (mm)"):
+        assert label in labels, labels
+
+
+def test_plan_and_event_tables_name_their_units() -> None:
+    from antpath.scenarios.report import event_rows, plan_rows
+
+    from antpath import load_scenario as load
+    from antpath import plan
+
+    head = plan_rows([plan(load("paper_table1", ["planner.iterations=2"]))]).splitlines()[0]
+    assert head.split()[2:6] == ["cost_eq1", "length_m", "threat_m^-3", "optimum_eq1"]
+    event = {"kind": "add_threat", "time_s": 1.0, "detected_s": 1.0, "compute_s": 0.01,
+             "iterations": 3, "cost": 2.0, "optimal_cost": 2.0, "gap": 0.0, "cold_gap": 0.0,
+             "extra_distance_m": 0.1, "min_clearance_m": 1.0}  # fmt: skip
+    head = event_rows([event]).splitlines()[0].split()
+    assert head[6:8] == ["cost_eq1_from_replan", "optimum_eq1_from_replan"]
