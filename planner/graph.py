@@ -100,7 +100,7 @@ class Graph:
         if len(p.threats):
             d = np.hypot(*(p.threats - xy).T)
             i = int(np.argmin(d))
-            where = f"threat {i + 1} at ({p.threats[i, 0]:g}, {p.threats[i, 1]:g})"
+            where = f"map.threats[{i}] at ({p.threats[i, 0]:g}, {p.threats[i, 1]:g})"
             if d[i] < p.safety_radius:
                 return (
                     f"is {_below(d[i], p.safety_radius)} m from {where}, inside "

@@ -183,7 +183,7 @@ def parse_events(
                 )
             if j in removed:
                 raise ScenarioError(
-                    source, f"{key}.remove_threat", f"threat {j} is already removed by "
+                    source, f"{key}.remove_threat", f"map.threats[{j}] is already removed by "
                     f"events[{removed[j]}]"
                 )  # fmt: skip
             removed[j] = i

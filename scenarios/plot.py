@@ -117,7 +117,7 @@ def draw_map(ax: Any, graph: Any, scenario: Any = None, label_threats: bool = Tr
     labels = threats if label_threats and len(threats) <= 30 else threats[:0]
     for i, (tx, ty) in enumerate(labels):
         ax.annotate(
-            f"T{i + 1}", (tx, ty), xytext=(4, 4), textcoords="offset points", fontsize=7,
+            f"T{i}", (tx, ty), xytext=(4, 4), textcoords="offset points", fontsize=7,
             path_effects=[_OUTLINE],
         )  # fmt: skip
     if len(threats):

@@ -149,7 +149,7 @@ def log_world(rec: rr.RecordingStream, scenario: Any, graph: Any, plan: Any) -> 
                 threats,
                 radii=float(m.threat_radius),
                 colors=[220, 40, 40],
-                labels=[f"T{i + 1}" for i in range(len(threats))],
+                labels=[f"T{i}" for i in range(len(threats))],
                 show_labels=True,
                 draw_order=ORDER["threats"],
             ),

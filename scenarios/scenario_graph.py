@@ -35,7 +35,7 @@ def _check_threats_off_ends(scenario: Scenario, problem: planner.Problem) -> Non
             raise ScenarioError(
                 str(scenario.source),
                 key,
-                f"threat {i + 1} at ({problem.threats[i, 0]:g}, {problem.threats[i, 1]:g}) lies "
+                f"map.threats[{i}] at ({problem.threats[i, 0]:g}, {problem.threats[i, 1]:g}) lies "
                 f"on the {name} node ({x:g}, {y:g}); move the threat or map.{name}",
                 file_value(scenario, key),
                 _given(scenario, [f"map.{name}"]),

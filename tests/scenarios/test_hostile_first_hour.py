@@ -147,3 +147,19 @@ def test_plan_and_event_tables_name_their_units() -> None:
              "extra_distance_m": 0.1, "min_clearance_m": 1.0}  # fmt: skip
     head = event_rows([event]).splitlines()[0].split()
     assert head[6:8] == ["cost_eq1_from_replan", "optimum_eq1_from_replan"]
+
+
+def test_threats_are_numbered_from_0_as_their_keys_everywhere(tmp_path: Path) -> None:
+    from antpath.scenarios.plot import draw_map
+    from antpath.scenarios.runner import build_scenario_graph
+    from matplotlib.figure import Figure
+
+    # the key said map.threats[1], the message 'threat 2', the plot 'T2'
+    with pytest.raises(ScenarioError) as err:
+        build_scenario_graph(load_scenario(scenario_file(tmp_path), ["map.goal=[16, 6]"]))
+    assert "map.threats[1] at (15, 5)" in str(err.value) and "threat 2" not in str(err.value)
+    s = load_scenario("paper_table1")
+    ax = Figure().subplots()
+    draw_map(ax, build_scenario_graph(s), s)
+    labels = [t.get_text() for t in ax.texts if t.get_text().startswith("T")]
+    assert labels == [f"T{i}" for i in range(len(s.map.threats))]

@@ -236,7 +236,8 @@ def test_threat_on_the_start_with_zero_safety_radius_names_the_threat(tmp_path: 
     path = scenario_file(tmp_path)
     args = ["--set", "map.threats=[[5, 5], [0, 0]]", "--set", "map.safety_radius=0"]
     args += ["--set", "map.threat_radius=0", "--set", "planner.r_critical=0"]
-    assert_clean(antpath(tmp_path, "plan", path.name, *args), 2, "map.threats[1]", "threat 2")
+    proc = antpath(tmp_path, "plan", path.name, *args)
+    assert_clean(proc, 2, "map.threats[1]", "map.threats[1] at")
 
 
 def test_a_path_never_falls_back_to_a_bundledscenario_file(tmp_path: Path) -> None:

@@ -114,17 +114,18 @@ def test_run_names_set_in_a_child_process(tmp_path: Path) -> None:
         (  # checked when the graph is built, after loading: the file's start quoted
             "map.safety_radius=13",
             "--set: map.safety_radius: conflicts with {path}: map.start = [0, 0]: the start node "
-            "(0, 0) is 12.7 m from threat 1 at (9, 9), inside map.safety_radius = 13 m",
+            "(0, 0) is 12.7 m from map.threats[0] at (9, 9), inside map.safety_radius = 13 m",
         ),
         (  # the start from --set, within R of the file's threat (eta = 1 / eps < R)
             "map.start=[10, 10]",
             "--set: map.start: conflicts with {path}: map.threats[0] = [9, 9], "
             "planner.r_critical = 4.0 (the default): the start node (10, 10) has heuristic eta "
-            "= 3.99 < planner.r_critical = 4 (nearest is threat 1 at (9, 9), 1.41 m away)",
+            "= 3.99 < planner.r_critical = 4 (nearest is map.threats[0] at (9, 9), 1.41 m away)",
         ),
         (  # the file's start, on a threat from --set
             "map.threats=[[0, 0]]",
-            "--set: map.threats[0]: conflicts with {path}: map.start = [0, 0]: threat 1 at (0, 0) "
+            "--set: map.threats[0]: conflicts with {path}: map.start = [0, 0]: "
+            "map.threats[0] at (0, 0) "
             "lies on the start node (0, 0)",
         ),
         (  # the file's start, within the R given by --set
@@ -165,7 +166,7 @@ def test_an_unusable_start_names_its_source(tmp_path: Path, capsys) -> None:
         err = capsys.readouterr().err.strip()
         assert err == (
             f"antpath: error: {path}: map.start: the start node (10, 10) has heuristic eta = "
-            "3.99 < planner.r_critical = 4 (nearest is threat 1 at (9, 9), 1.41 m away)"
+            "3.99 < planner.r_critical = 4 (nearest is map.threats[0] at (9, 9), 1.41 m away)"
         )
     # both inputs from --set: --set alone is named
     path = scenario_file(tmp_path)
