@@ -21,6 +21,31 @@ BYTES_PER_NODE = 8 * (8 * 8 + 8 * 4 + 8) + 64
 MAX_MEMORY_BYTES = 4 * 1024**3
 
 
+class OutsideNodes(ConfigError):
+    """A start or goal outside the nodes' extent (more than ``G / 2`` beyond it).
+
+    Parameters
+    ----------
+    field : str
+        ``map.start`` or ``map.goal``.
+    point : tuple of float
+        The position, metres.
+    nodes : tuple of float
+        ``(xmin, xmax, ymin, ymax)`` of the nodes, metres.
+    """
+
+    def __init__(
+        self, field: str, point: tuple[float, float], nodes: tuple[float, float, float, float]
+    ) -> None:
+        x0, x1, y0, y1 = nodes
+        super().__init__(
+            field,
+            f"({point[0]:g}, {point[1]:g}) lies outside the map [{x0:g}, {x1:g}] x "
+            f"[{y0:g}, {y1:g}] m",
+        )
+        self.point, self.nodes = point, nodes
+
+
 def max_nodes() -> int:
     """Most grid nodes whose planner state fits :data:`MAX_MEMORY_BYTES`."""
     return MAX_MEMORY_BYTES // BYTES_PER_NODE
@@ -125,11 +150,7 @@ class Problem:
             ymax = ymin + (ny - 1) * grid
             tol = 0.5 * grid
             if not (xmin - tol <= x <= xmax + tol and ymin - tol <= y <= ymax + tol):
-                raise ConfigError(
-                    f"map.{name}",
-                    f"({x:g}, {y:g}) lies outside the map "
-                    f"[{xmin:g}, {xmax:g}] x [{ymin:g}, {ymax:g}] m",
-                )
+                raise OutsideNodes(f"map.{name}", (x, y), (xmin, xmax, ymin, ymax))
             object.__setattr__(self, name, (x, y))
         blocked.setflags(write=False)
         threats.setflags(write=False)

@@ -31,10 +31,17 @@ from antpath.planner import ConfigError, PlannerConfig, Problem
 from antpath.planner.clearance import ClearanceField, clearance_field, walls_only
 from antpath.planner.footprint import Footprint
 from antpath.planner.occupancy import OccupancyMap, map_cells
+from antpath.planner.problem import OutsideNodes
 from antpath.scenarios.catalog import DATA_DIR, bundled
 from antpath.scenarios.errors import ScenarioError, from_override, safe_text, shown, written
 from antpath.scenarios.events import EventConfig, ReplanConfig, check_start_clear, parse_events
-from antpath.scenarios.map_files import SHIPPED_ROOT, check_divides, materialise, read_occupancy
+from antpath.scenarios.map_files import (
+    SHIPPED_ROOT,
+    check_divides,
+    materialise,
+    outside_map,
+    read_occupancy,
+)
 from antpath.scenarios.map_table import CostConfig, MapConfig
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.scenarios.toml_text import (
@@ -161,7 +168,10 @@ class Scenario:
             return Problem.from_bounds(m.bounds, m.grid, **kwargs)
         except ConfigError as exc:
             value = _value_at(self, exc.field)
-            raise ScenarioError(str(self.source), exc.field, exc.message, value) from None
+            message = exc.message
+            if isinstance(exc, OutsideNodes) and self.map_extent is not None:
+                message = outside_map(exc, self.map_extent, str(m.occupancy))
+            raise ScenarioError(str(self.source), exc.field, message, value) from None
 
 
 def _value_at(root: Any, key: str) -> str | None:

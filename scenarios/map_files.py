@@ -13,7 +13,7 @@ from pathlib import Path
 
 from antpath.planner import ConfigError, MapFormatError
 from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
-from antpath.planner.problem import max_nodes
+from antpath.planner.problem import OutsideNodes, max_nodes
 from antpath.scenarios.errors import ScenarioError, safe_text
 from antpath.scenarios.map_table import MapConfig
 
@@ -157,3 +157,17 @@ def _check_span(occ: OccupancyMap, m: MapConfig, src: str, name: str) -> None:
             f"{' from the origin' if any(origin) else ''} reach {reach:.3g} m, beyond the "
             f"+-{MAX_COORDINATE:g} m a map may span; give the resolution in metres per cell",
         )
+
+
+def outside_map(
+    exc: OutsideNodes, extent: tuple[float, float, float, float], occupancy: str
+) -> str:
+    """The message of a start or goal outside a map file's nodes: both that extent and the
+    map's own (the nodes are the centres of the whole ``map.grid`` squares inside the map)."""
+    (x, y), (nx0, nx1, ny0, ny1) = exc.point, exc.nodes
+    x0, y0, x1, y1 = extent
+    return (
+        f"({x:g}, {y:g}) lies outside the map: {safe_text(occupancy)} spans [{x0:g}, {x1:g}] x "
+        f"[{y0:g}, {y1:g}] m, its nodes (the centres of whole map.grid squares inside it) "
+        f"[{nx0:g}, {nx1:g}] x [{ny0:g}, {ny1:g}] m"
+    )

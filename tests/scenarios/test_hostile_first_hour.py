@@ -163,3 +163,20 @@ def test_threats_are_numbered_from_0_as_their_keys_everywhere(tmp_path: Path) ->
     draw_map(ax, build_scenario_graph(s), s)
     labels = [t.get_text() for t in ax.texts if t.get_text().startswith("T")]
     assert labels == [f"T{i}" for i in range(len(s.map.threats))]
+
+
+def test_a_start_outside_a_map_files_nodes_names_both_extents(tmp_path: Path) -> None:
+    import numpy as np
+    from PIL import Image
+
+    # 103 x 103 px at 0.05 m: the map spans 5.15 m, its 1 m squares' centres 0.5 to 4.5 m.
+    # A start at x = 5.1 m lies on the map, beyond its nodes: the message gave the nodes'
+    # extent as "the map" ([0.5, 4.5]), which the user's own map contradicts.
+    Image.fromarray(np.full((103, 103), 255, dtype=np.uint8), "L").save(tmp_path / "m.png")
+    text = '[map]\noccupancy = "m.png"\nresolution = 0.05\ngrid = 1.0\n'
+    scenario_file(tmp_path, text + "start = [5.1, 2]\ngoal = [1, 1]\n")
+    with pytest.raises(ScenarioError, match="map.start") as err:
+        load_scenario(tmp_path / "s.toml").problem()
+    message = str(err.value)
+    assert "m.png spans [0, 5.15] x [0, 5.15] m" in message, message
+    assert "its nodes" in message and "[0.5, 4.5] x [0.5, 4.5] m" in message, message
