@@ -21,7 +21,7 @@ import re
 import tempfile
 import tomllib
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -31,10 +31,17 @@ from antpath.planner import ConfigError, PlannerConfig, Problem
 from antpath.planner.clearance import ClearanceField, clearance_field, walls_only
 from antpath.planner.footprint import Footprint
 from antpath.planner.occupancy import OccupancyMap, map_cells
+from antpath.planner.problem import OutsideNodes
 from antpath.scenarios.catalog import DATA_DIR, bundled
 from antpath.scenarios.errors import ScenarioError, from_override, safe_text, shown, written
 from antpath.scenarios.events import EventConfig, ReplanConfig, check_start_clear, parse_events
-from antpath.scenarios.map_files import SHIPPED_ROOT, check_divides, materialise, read_occupancy
+from antpath.scenarios.map_files import (
+    SHIPPED_ROOT,
+    check_divides,
+    materialise,
+    outside_map,
+    read_occupancy,
+)
 from antpath.scenarios.map_table import CostConfig, MapConfig
 from antpath.scenarios.schema import bind, check_keys, convert, suggest
 from antpath.scenarios.toml_text import (
@@ -64,6 +71,10 @@ TABLES: dict[str, type] = {
 #: Arrays of tables (``[[events]]``) and the dataclass each entry binds to.
 ARRAYS: dict[str, type] = {"events": EventConfig}
 TOP_LEVEL = ("name", "description", "seed", *TABLES, *ARRAYS)
+#: Every dotted key of the tables (``cost.weight``), suggested for a key in the wrong place.
+TABLE_KEYS = tuple(
+    f"{table}.{f.name}" for table, cls in TABLES.items() for f in fields(cls) if f.init
+)
 
 
 @dataclass(frozen=True, eq=False)
@@ -157,7 +168,10 @@ class Scenario:
             return Problem.from_bounds(m.bounds, m.grid, **kwargs)
         except ConfigError as exc:
             value = _value_at(self, exc.field)
-            raise ScenarioError(str(self.source), exc.field, exc.message, value) from None
+            message = exc.message
+            if isinstance(exc, OutsideNodes) and self.map_extent is not None:
+                message = outside_map(exc, self.map_extent, str(m.occupancy))
+            raise ScenarioError(str(self.source), exc.field, message, value) from None
 
 
 def _value_at(root: Any, key: str) -> str | None:
@@ -360,7 +374,7 @@ def scenario_from_text(
 def _validated(data: dict[str, Any], path: Path, files: Mapping[str, bytes] | None) -> Scenario:
     """The scenario of parsed (and overridden) TOML ``data`` (see :func:`scenario_from_text`)."""
     src = safe_text(str(path))
-    check_keys(data, TOP_LEVEL, "", src)
+    check_keys(data, TOP_LEVEL, "", src, TABLE_KEYS)
     if "map" not in data:
         raise ScenarioError(
             src, "map", "missing [map] table (grid, start, goal, bounds or occupancy)"
@@ -372,7 +386,7 @@ def _validated(data: dict[str, Any], path: Path, files: Mapping[str, bytes] | No
     seed_v = convert(data.get("seed", 0), int, "seed", src)
     if not 0 <= seed_v < 2**63:
         raise ScenarioError(src, "seed", f"must be an integer in [0, 2**63), got {shown(seed_v)}")
-    tables = {k: bind(cls, data.get(k, {}), f"{k}.", src) for k, cls in TABLES.items()}
+    tables = {k: bind(cls, data.get(k, {}), f"{k}.", src, TABLE_KEYS) for k, cls in TABLES.items()}
     m: MapConfig = tables["map"]
     occ, lattice, map_path = None, None, None
     if m.occupancy is not None and files is not None:

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from antpath.planner import ConfigError, MapFormatError
 from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
-from antpath.planner.problem import max_nodes
+from antpath.planner.problem import OutsideNodes, max_nodes
 from antpath.scenarios.errors import ScenarioError, safe_text
 from antpath.scenarios.map_table import MapConfig
 
@@ -101,7 +101,7 @@ def read_occupancy(
         raise ScenarioError(src, "map.topic", "only with a ROS 2 bag as map.occupancy")
     else:
         try:
-            occ = load_occupancy(map_path, max_cells=max_nodes(), root=root)
+            occ = load_occupancy(map_path, max_cells=_max_cells(m), root=root)
         except (MapFormatError, ValueError) as exc:
             raise ScenarioError(src, "map.occupancy", safe_text(str(exc))) from None
     if occ.kind == "ros":
@@ -128,6 +128,15 @@ def read_occupancy(
     return occ, lattice
 
 
+def _max_cells(m: MapConfig) -> int:
+    """Most cells of a Moving AI map: one node a cell without ``map.resolution``, else as many
+    as an image may have (its nodes, at a coarser ``map.grid``, and its clearance field are
+    counted by the budget)."""
+    from antpath.planner.imagemap import MAX_PIXELS
+
+    return max_nodes() if m.resolution is None else MAX_PIXELS
+
+
 def _check_span(occ: OccupancyMap, m: MapConfig, src: str, name: str) -> None:
     """Refuse a map whose cells at their resolution (and origin) reach beyond +-1e9 m, the
     coordinates a scenario accepts (``resolution = 1e300`` overflowed the size message)."""
@@ -148,3 +157,17 @@ def _check_span(occ: OccupancyMap, m: MapConfig, src: str, name: str) -> None:
             f"{' from the origin' if any(origin) else ''} reach {reach:.3g} m, beyond the "
             f"+-{MAX_COORDINATE:g} m a map may span; give the resolution in metres per cell",
         )
+
+
+def outside_map(
+    exc: OutsideNodes, extent: tuple[float, float, float, float], occupancy: str
+) -> str:
+    """The message of a start or goal outside a map file's nodes: both that extent and the
+    map's own (the nodes are the centres of the whole ``map.grid`` squares inside the map)."""
+    (x, y), (nx0, nx1, ny0, ny1) = exc.point, exc.nodes
+    x0, y0, x1, y1 = extent
+    return (
+        f"({x:g}, {y:g}) lies outside the map: {safe_text(occupancy)} spans [{x0:g}, {x1:g}] x "
+        f"[{y0:g}, {y1:g}] m, its nodes (the centres of whole map.grid squares inside it) "
+        f"[{nx0:g}, {nx1:g}] x [{ny0:g}, {ny1:g}] m"
+    )
