@@ -169,14 +169,14 @@ def test_a_start_outside_a_map_files_nodes_names_both_extents(tmp_path: Path) ->
     import numpy as np
     from PIL import Image
 
-    # 103 x 103 px at 0.05 m: the map spans 5.15 m, its 1 m squares' centres 0.5 to 4.5 m.
-    # A start at x = 5.1 m lies on the map, beyond its nodes: the message gave the nodes'
-    # extent as "the map" ([0.5, 4.5]), which the user's own map contradicts.
+    # 103 x 103 px at 0.05 m (cell centres from the origin): the map spans 5.15 m, its 1 m
+    # squares' centres 0.475 to 4.475 m. A start at x = 5.1 m lies on the map, beyond its
+    # nodes: the message gave the nodes' extent as "the map", which the user's map contradicts.
     Image.fromarray(np.full((103, 103), 255, dtype=np.uint8), "L").save(tmp_path / "m.png")
     text = '[map]\noccupancy = "m.png"\nresolution = 0.05\ngrid = 1.0\n'
     scenario_file(tmp_path, text + "start = [5.1, 2]\ngoal = [1, 1]\n")
-    with pytest.raises(ScenarioError, match="map.start") as err:
+    with pytest.raises(ScenarioError, match=r"map\.start") as err:
         load_scenario(tmp_path / "s.toml").problem()
     message = str(err.value)
-    assert "m.png spans [0, 5.15] x [0, 5.15] m" in message, message
-    assert "its nodes" in message and "[0.5, 4.5] x [0.5, 4.5] m" in message, message
+    assert "m.png spans [-0.025, 5.125] x [-0.025, 5.125] m" in message, message
+    assert "its nodes" in message and "[0.475, 4.475] x [0.475, 4.475] m" in message, message
