@@ -13,8 +13,8 @@ from antpath.planner.colony import run_colony
 from antpath.planner.config import PlannerConfig
 from antpath.planner.cost import path_cost
 from antpath.planner.dijkstra import EXACT_UNREACHABLE, ExactResult, solve_exact
-from antpath.planner.footprint import unreachable_reason
 from antpath.planner.graph import Graph, build_graph
+from antpath.planner.passage import unreachable_reason
 from antpath.planner.problem import Problem
 from antpath.planner.result import NO_PATH, SOLVED, History, Pheromone, PlanResult
 

@@ -33,6 +33,10 @@ from numpy.typing import ArrayLike, NDArray
 #: Largest window half-width, in cells, of the exact fallback (beyond it the lower bound is
 #: kept: conservative by at most ``res / sqrt(2)``).
 MAX_EXACT_CELLS = 24
+#: Points per pass of a look-up (:meth:`ClearanceField.check`, :meth:`~ClearanceField.distance`):
+#: each point is decided alone, so passes of this many give the same values as one pass while
+#: the temporaries stay a few MB (a pass over 4.8 M edge samples held about 0.5 GB).
+LOOKUP_CHUNK = 1 << 16
 
 
 #: Bytes per half-cell lattice point while the field is computed: the float32 result and the
@@ -300,6 +304,10 @@ class ClearanceField:
         that bound is exact (a half-cell lattice point, or no raster), in one pass."""
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
         need_a = np.broadcast_to(np.asarray(need, dtype=np.float64), (len(pts),))
+        if len(pts) > LOOKUP_CHUNK:
+            parts = [self.check(pts[i : i + LOOKUP_CHUNK], need_a[i : i + LOOKUP_CHUNK])
+                     for i in range(0, len(pts), LOOKUP_CHUNK)]  # fmt: skip
+            return tuple(np.concatenate(col) for col in zip(*parts, strict=True))  # type: ignore[return-value]
         walls = self._walls(pts)
         ok = walls >= need_a
         if self.lattice is None:
@@ -315,6 +323,9 @@ class ClearanceField:
     def distance(self, points: ArrayLike, reach: float) -> NDArray[np.float64]:
         """The clearance at each point, exact up to ``reach`` (m; beyond it ``>= reach``)."""
         pts = np.asarray(points, dtype=np.float64).reshape(-1, 2)
+        if len(pts) > LOOKUP_CHUNK:
+            return np.concatenate([self.distance(pts[i : i + LOOKUP_CHUNK], reach)
+                                   for i in range(0, len(pts), LOOKUP_CHUNK)])  # fmt: skip
         d = self._walls(pts)
         if self.lattice is None:
             return d

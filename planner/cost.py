@@ -126,6 +126,41 @@ def edge_cost(length: ArrayLike, threat: ArrayLike, weight: float) -> NDArray[np
     return threat_term + length_term
 
 
+def edge_cost_table(
+    length: NDArray[np.float64],
+    threat: NDArray[np.float64],
+    weight: float,
+    usable: NDArray[np.bool_],
+    rows: int = 1 << 15,
+) -> NDArray[np.float64]:
+    """:func:`edge_cost` of a graph's edge tables, ``inf`` where ``usable`` is False.
+
+    The same values as ``np.where(usable, edge_cost(length, threat, weight), np.inf)``, bit
+    for bit, computed ``rows`` rows at a time into the one output array (no table-sized
+    temporaries: three of them were 0.3 GB for 1.6 M nodes).
+
+    Parameters
+    ----------
+    length, threat : numpy.ndarray, shape (n, 8)
+        Edge lengths (m) and threat integrals (m^-3).
+    weight : float
+        The coefficient ``k`` of Eq. 1.
+    usable : numpy.ndarray of bool, shape (n, 8)
+        The usable edges.
+    rows : int
+        Rows per pass.
+
+    Returns
+    -------
+    numpy.ndarray of float64, shape (n, 8)
+    """
+    out = np.empty(length.shape, dtype=np.float64)
+    for i in range(0, len(out), rows):
+        sl = slice(i, i + rows)
+        out[sl] = np.where(usable[sl], edge_cost(length[sl], threat[sl], weight), np.inf)
+    return out
+
+
 def path_cost(
     waypoints: ArrayLike, threats: ArrayLike, weight: float
 ) -> tuple[float, float, float]:

@@ -22,7 +22,6 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 from antpath.planner.clearance import ClearanceField
@@ -33,6 +32,8 @@ from numpy.typing import NDArray
 AXES = np.array([(1, 0), (1, 1), (0, 1), (-1, 1)], dtype=np.float64)
 #: Lateral excess of the disc cover over the half-width, as a fraction of ``max(L, W)``.
 COVER_TOL = 0.01
+#: Segments per pass of :func:`edges_clear` (its temporaries: a few MB a pass).
+EDGE_CHUNK = 1 << 14
 
 
 @dataclass(frozen=True)
@@ -171,21 +172,33 @@ def _runs_to_wide(
     step: tuple[int, int],
 ) -> NDArray[np.bool_]:
     """For each node: moving by ``step = (dc, dr)`` over narrow nodes, is the first node that
-    is not narrow a wide one? (Pointer jumping: each round doubles the run followed.)"""
+    is not narrow a wide one? (A node that is not narrow: whether it is wide itself.)
+
+    Pointer jumping over the narrow nodes alone (each round doubles the run followed), the
+    ends of the runs being two terminals, "wide" and "not wide or off the map".
+    """
     ny, nx = shape
     n = ny * nx
-    ids = np.arange(n, dtype=np.int64)
-    c, r = ids % nx + step[0], ids // nx + step[1]
+    idx = np.flatnonzero(narrow)
+    m = len(idx)
+    out = wide & ~narrow
+    if not m:
+        return out
+    c, r = idx % nx + step[0], idx // nx + step[1]
     inside = (c >= 0) & (c < nx) & (r >= 0) & (r < ny)
     nxt = np.where(inside, c + r * nx, n)  # n: off the map, neither narrow nor wide
-    ptr = np.append(np.where(narrow, nxt, ids), n)
+    pos = np.full(n + 1, -1, dtype=np.int64)
+    pos[idx] = np.arange(m)
+    at = pos[nxt]
+    end_wide = np.append(out, False)[nxt]  # the run ends at nxt when it is not narrow
+    ptr = np.append(np.where(at >= 0, at, m + end_wide), (m, m + 1))  # terminals m, m + 1
     for _ in range(max(ny, nx).bit_length() + 1):
         jumped = ptr[ptr]
         if np.array_equal(jumped, ptr):
             break
         ptr = jumped
-    end = ptr[:n]
-    return np.append(wide, False)[end] & ~np.append(narrow, False)[end]
+    out[idx] = ptr[:m] == m + 1
+    return out
 
 
 def node_rules(
@@ -266,6 +279,23 @@ def edges_clear(
     if n < 1 or abs(span / step - n) > 1e-9:
         n = max(1, math.ceil(length / step))
     axis = bool(np.all(np.min(np.abs(d), axis=1) == 0.0))
+    for i in range(0, len(a), EDGE_CHUNK):  # each segment alone: the same as in one pass
+        sl = slice(i, i + EDGE_CHUNK)
+        ok[sl] = _edges_clear_part(field, need, a[sl], d[sl], n, length, axis)
+    return ok
+
+
+def _edges_clear_part(
+    field: ClearanceField,
+    need: float,
+    a: NDArray[np.float64],
+    d: NDArray[np.float64],
+    n: int,
+    length: float,
+    axis: bool,
+) -> NDArray[np.bool_]:
+    """:func:`edges_clear` of segments ``a -> a + d`` sampled ``n + 1`` times (their common
+    ``length``, m; ``axis``: all axis-aligned)."""
     t = np.arange(n + 1) / n
     pts = (a[None, :, :] + t[:, None, None] * d[None, :, :]).reshape(-1, 2)
     hit, lb, on = field.check(pts, need)
@@ -332,69 +362,3 @@ def closest_pose(
         if d < best:
             at, best = int(i), d
     return at, max(best, 0.0)
-
-
-def widest_passage(
-    clearance: NDArray[np.float32],
-    free: NDArray[np.bool_],
-    shape: tuple[int, int],
-    start: int,
-    goal: int,
-) -> float | None:
-    """Clearance (m) of the best bottleneck between two nodes, or None when they are not
-    joined even for a point robot.
-
-    The largest ``c`` such that ``start`` and ``goal`` are joined through 8-connected
-    ``free`` nodes of clearance at least ``c`` (bisection on connected components; the edges'
-    own rules are not applied, so it is an upper estimate): a passage about ``2 c`` wide.
-    """
-    from scipy import ndimage
-
-    grid = free.reshape(shape)
-    eight = np.ones((3, 3), dtype=bool)
-
-    def joined(c: float) -> bool:
-        mask = grid & (clearance.reshape(shape) >= c)
-        if not (mask.flat[start] and mask.flat[goal]):
-            return False
-        labels, _ = ndimage.label(mask, structure=eight)
-        return bool(labels.flat[start] == labels.flat[goal])
-
-    if not joined(0.0):
-        return None
-    lo, hi = 0.0, float(min(clearance[start], clearance[goal]))
-    if joined(hi):
-        return hi
-    for _ in range(20):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if joined(mid) else (lo, mid)
-        if hi - lo < 1e-3:
-            break
-    return lo
-
-
-def unreachable_reason(graph: Any, plain: str) -> str:
-    """Why no route joins start and goal when the body is in the graph: the robot does not fit
-    (with the widest passage on the way) where a point robot would pass; else ``plain``."""
-    p, body = graph.problem, graph.body
-    fp = p.footprint
-    if body is None or fp is None:
-        return plain
-    free = ~p.blocked.reshape(-1)
-    c = widest_passage(body.clearance, free, (p.ny, p.nx), graph.start, graph.goal)
-    if c is None:
-        return plain
-    out = (
-        f"the robot does not fit through: driving straight it needs passages at least "
-        f"{2 * fp.inscribed:.2f} m wide (robot.width {fp.width:g} m + 2 x robot.clearance "
-        f"{fp.margin:g} m) and {2 * fp.turning:.2f} m to turn in place, and the widest passage "
-        f"between start and goal is about {2 * c:.2f} m"
-    )
-    if c >= fp.inscribed:
-        out += (
-            f" (wide enough, but no route of grid nodes runs straight through it at map.grid = "
-            f"{p.grid:g} m: a finer grid may find one)"
-        )
-    if len(p.threats):
-        out += "; the threats (map.safety_radius, planner.r_critical) may cut routes too"
-    return out

@@ -18,7 +18,7 @@ import itertools
 from dataclasses import dataclass
 
 import numpy as np
-from antpath.planner.cost import edge_cost, node_threat
+from antpath.planner.cost import edge_cost_table, node_threat
 from antpath.planner.directions import DIRECTIONS, OPPOSITE
 from antpath.planner.errors import ConfigError
 from antpath.planner.footprint import BodyRules, edges_clear, node_rules
@@ -171,12 +171,14 @@ def apply_body(
     usable: NDArray[np.bool_],
     nbr: NDArray[np.int32],
     arrays: tuple[NDArray[np.float64], ...],
+    xy: NDArray[np.float64] | None = None,
 ) -> BodyRules:
-    """Restrict a point robot's usable nodes and edges to where the body fits, in place."""
+    """Restrict a point robot's usable nodes and edges to where the body fits, in place
+    (``xy``: the nodes' positions, m, when the caller has them already)."""
     fp, field = p.footprint, p.field()
     assert fp is not None
-    ids = np.arange(p.n, dtype=np.int64)
-    xy = p.node_xy(ids)
+    if xy is None:
+        xy = p.node_xy(np.arange(p.n, dtype=np.int64))
     rules = node_rules(field, fp, xy, p.grid, (p.ny, p.nx))
     usable &= rules.usable
     for k in range(4):
@@ -273,8 +275,10 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
         nbr[src, k], nbr[dst, kr] = dst, src
         length[src, k], length[dst, kr] = seg_len, seg_len
         threat[src, k], threat[dst, kr] = seg_threat, seg_threat
-    body = apply_body(p, usable, nbr, (length, threat)) if p.footprint is not None else None
-    cost = np.where(nbr >= 0, edge_cost(length, threat, p.weight), np.inf)
+    del ids, col, row, eta, c2, r2, ok, src, dst, keep, a, b, seg_threat, clearance, seg_len
+    body = apply_body(p, usable, nbr, (length, threat), xy) if p.footprint is not None else None
+    del xy
+    cost = edge_cost_table(length, threat, p.weight, nbr >= 0)
 
     g = Graph(
         problem=p,
