@@ -200,6 +200,65 @@ def apply_body(
     return rules
 
 
+def _point_edges(
+    p: Problem, usable: NDArray[np.bool_], xy: NDArray[np.float64]
+) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64]]:
+    """The point robot's edge tables ``nbr``, ``length``, ``threat`` (see :class:`Graph`).
+
+    Direction by direction, on 2-D slices of the lattice (the edges of one direction join a
+    block of nodes to the same block shifted by one step): an edge joins usable nodes, does
+    not cut the corner of a blocked cell, has a finite threat integral and, with a safety
+    radius, keeps it from every threat. Lengths are ``hypot`` of the node coordinates'
+    differences, as :meth:`Problem.node_xy` gives them; the threat kernel runs on the kept
+    edges in node order (without threats their integral is 0, their clearance infinite).
+    """
+    nx, ny, n = p.nx, p.ny, p.n
+    nbr = np.full((n, 8), -1, dtype=np.int32)
+    length = np.full((n, 8), np.inf)
+    threat = np.full((n, 8), np.inf)
+    nbr3, len3, thr3 = (a.reshape(ny, nx, 8) for a in (nbr, length, threat))
+    free = usable.reshape(ny, nx)
+    blocked = p.blocked
+    ids = np.arange(n, dtype=np.int32).reshape(ny, nx)
+    xs = p.xmin + np.arange(nx, dtype=np.int64) * p.grid  # as node_xy computes them
+    ys = p.ymin + np.arange(ny, dtype=np.int64) * p.grid
+    threats = np.ascontiguousarray(p.threats, dtype=np.float64).reshape(-1, 2)
+    for k in range(4):  # E, NE, N, NW; the reverse directions mirror them
+        dc, dr = (int(v) for v in DIRECTIONS[k])
+        c0, c1 = max(0, -dc), nx - max(0, dc)  # source columns; rows 0 .. ny - dr
+        if c1 <= c0 or ny - dr <= 0:
+            continue
+        src = (slice(0, ny - dr), slice(c0, c1))
+        dst = (slice(dr, ny), slice(c0 + dc, c1 + dc))
+        keep = free[src] & free[dst]
+        if dc != 0 and dr != 0:  # no corner cutting past a blocked cell
+            keep &= ~blocked[src[0], dst[1]] & ~blocked[dst[0], src[1]]
+        seg_threat = np.zeros(keep.shape)
+        if len(threats):
+            a, b = ids[src][keep], ids[dst][keep]
+            a, b = xy[a.astype(np.int64)], xy[b.astype(np.int64)]
+            small = len(a) * len(threats) < SERIAL_PAIRS
+            st, clearance = (edge_geometry_serial if small else edge_geometry)(a, b, threats)
+            # a segment through a threat point has an infinite threat integral: never usable
+            # (this also keeps 0 * inf out of the cost when the weight is 0)
+            clear = np.isfinite(st)
+            if p.safety_radius > 0.0:
+                clear &= clearance >= p.safety_radius
+            seg_threat[keep] = st
+            keep[keep] = clear
+        dx = xs[c0 + dc : c1 + dc] - xs[c0:c1]
+        dy = ys[dr:ny] - ys[0 : ny - dr]
+        seg_len = np.hypot(dx[None, :], dy[:, None])
+        kr = int(OPPOSITE[k])
+        nbr3[(*src, k)] = np.where(keep, ids[dst], -1)
+        nbr3[(*dst, kr)] = np.where(keep, ids[src], -1)
+        for table, value in ((len3, seg_len), (thr3, seg_threat)):
+            v = np.where(keep, value, np.inf)
+            table[(*src, k)] = v
+            table[(*dst, kr)] = v
+    return nbr, length, threat
+
+
 def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = True) -> Graph:
     """Build the usable graph of a problem.
 
@@ -226,10 +285,7 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
     if not np.isfinite(r_critical) or r_critical < 0:
         raise ConfigError("planner.r_critical", f"must be a finite number >= 0, got {r_critical!r}")
     p = problem
-    nx, ny, n = p.nx, p.ny, p.n
-    ids = np.arange(n, dtype=np.int64)
-    col, row = ids % nx, ids // nx
-    xy = p.node_xy(ids)
+    xy = p.node_xy(np.arange(p.n, dtype=np.int64))
     eps = node_threat(xy, p.threats)
     with np.errstate(divide="ignore"):
         eta = np.where(eps > 0.0, 1.0 / eps, np.inf)
@@ -238,44 +294,8 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
         for tx, ty in p.threats:
             usable &= np.hypot(xy[:, 0] - tx, xy[:, 1] - ty) >= p.safety_radius
 
-    nbr = np.full((n, 8), -1, dtype=np.int32)
-    length = np.full((n, 8), np.inf)
-    threat = np.full((n, 8), np.inf)
-    blocked = p.blocked
-    threats = np.ascontiguousarray(p.threats, dtype=np.float64).reshape(-1, 2)
-    for k in range(4):  # E, NE, N, NW; the reverse directions mirror them
-        dc, dr = DIRECTIONS[k]
-        c2, r2 = col + dc, row + dr
-        ok = usable & (c2 >= 0) & (c2 < nx) & (r2 >= 0) & (r2 < ny)
-        src = ids[ok]
-        dst = (c2 + r2 * nx)[ok]
-        keep = usable[dst]
-        if dc != 0 and dr != 0:  # no corner cutting past a blocked cell
-            cs, rs = col[src], row[src]
-            keep &= ~blocked[rs, cs + dc] & ~blocked[rs + dr, cs]
-        src, dst = src[keep], dst[keep]
-        a, b = xy[src], xy[dst]
-        small = len(src) * max(len(threats), 1) < SERIAL_PAIRS
-        seg_threat, clearance = (edge_geometry_serial if small else edge_geometry)(a, b, threats)
-        # a segment through a threat point has an infinite threat integral: never usable
-        # (this also keeps 0 * inf out of the cost when the weight is 0)
-        clear = np.isfinite(seg_threat)
-        if len(threats) and p.safety_radius > 0.0:
-            clear &= clearance >= p.safety_radius
-        if not clear.all():
-            src, dst, a, b, seg_threat = (
-                src[clear],
-                dst[clear],
-                a[clear],
-                b[clear],
-                seg_threat[clear],
-            )
-        seg_len = np.hypot(*(b - a).T) if len(src) else np.zeros(0)
-        kr = OPPOSITE[k]
-        nbr[src, k], nbr[dst, kr] = dst, src
-        length[src, k], length[dst, kr] = seg_len, seg_len
-        threat[src, k], threat[dst, kr] = seg_threat, seg_threat
-    del ids, col, row, eta, c2, r2, ok, src, dst, keep, a, b, seg_threat, clearance, seg_len
+    nbr, length, threat = _point_edges(p, usable, xy)
+    del eta
     body = apply_body(p, usable, nbr, (length, threat), xy) if p.footprint is not None else None
     del xy
     cost = edge_cost_table(length, threat, p.weight, nbr >= 0)
