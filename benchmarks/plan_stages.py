@@ -8,9 +8,13 @@ included), the resident set size after it and the highest one sampled during it 
 robot's graph, the body's rules (``planner.graph.apply_body``) and the edge weights
 (``planner.cost.edge_cost``) by timing those calls where the graph builds them.
 
+With ``--run`` it instead runs ``antpath run SCENARIO --no-record`` in this process and
+prints, at the first physics step of the drive, the seconds since the process started (wall
+and CPU) and the RSS so far, then exits (the drive itself is not waited for).
+
 Run it in a fresh process per measurement (it is the child of ``bench_scaling.py``)::
 
-    python benchmarks/plan_stages.py SCENARIO [--set KEY=VALUE ...]
+    python benchmarks/plan_stages.py SCENARIO [--set KEY=VALUE ...] [--run]
 """
 
 from __future__ import annotations
@@ -153,11 +157,38 @@ def measure(scenario: str, overrides: list[str]) -> dict:
     }
 
 
+def to_first_step(scenario: str, overrides: list[str]) -> None:
+    """``antpath run scenario --no-record``, stopped at its first physics step (module doc)."""
+    import os
+    import tempfile
+
+    from antpath.scenarios.cli import main as cli_main
+    from antpath.sim import Simulator
+
+    sampler = Sampler()
+
+    def first(self, *args, **kwargs):
+        out = {"first_step_wall_s": time.perf_counter() - T_START, "first_step_cpu_s": _cpu(),
+               "peak_rss_mb": max(sampler.peak, sampler.now()) / MB}  # fmt: skip
+        print(json.dumps(out), flush=True)
+        os._exit(0)
+
+    Simulator.run_kernel = first  # type: ignore[method-assign]
+    with tempfile.TemporaryDirectory() as tmp:
+        sets = [a for kv in overrides for a in ("--set", kv)]
+        code = cli_main(["run", scenario, "--no-record", "--out", tmp, *sets])
+    print(json.dumps({"exit": code, "first_step_wall_s": None}))
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("scenario")
     ap.add_argument("--set", dest="overrides", action="append", default=[])
+    ap.add_argument("--run", action="store_true", help="time antpath run to its first step")
     args = ap.parse_args()
+    if args.run:
+        to_first_step(args.scenario, args.overrides)
+        return 0
     print(json.dumps(measure(args.scenario, args.overrides)))
     return 0
 
