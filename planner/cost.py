@@ -128,7 +128,7 @@ def edge_cost(length: ArrayLike, threat: ArrayLike, weight: float) -> NDArray[np
 
 def edge_cost_table(
     length: NDArray[np.float64],
-    threat: NDArray[np.float64],
+    threat: NDArray[np.float64] | None,
     weight: float,
     usable: NDArray[np.bool_],
     rows: int = 1 << 15,
@@ -142,7 +142,8 @@ def edge_cost_table(
     Parameters
     ----------
     length, threat : numpy.ndarray, shape (n, 8)
-        Edge lengths (m) and threat integrals (m^-3).
+        Edge lengths (m) and threat integrals (m^-3); ``threat`` None: 0 on every usable
+        edge (a map without threats).
     weight : float
         The coefficient ``k`` of Eq. 1.
     usable : numpy.ndarray of bool, shape (n, 8)
@@ -157,7 +158,8 @@ def edge_cost_table(
     out = np.empty(length.shape, dtype=np.float64)
     for i in range(0, len(out), rows):
         sl = slice(i, i + rows)
-        out[sl] = np.where(usable[sl], edge_cost(length[sl], threat[sl], weight), np.inf)
+        t = np.zeros(length[sl].shape) if threat is None else threat[sl]
+        out[sl] = np.where(usable[sl], edge_cost(length[sl], t, weight), np.inf)
     return out
 
 

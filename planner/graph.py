@@ -59,9 +59,12 @@ class Graph:
     nbr : numpy.ndarray of int32, shape (n, 8)
         Neighbour node across each direction of :data:`DIRECTIONS`, -1 when the edge is not
         usable.
-    length, threat, cost : numpy.ndarray, shape (n, 8)
-        Edge length (m), exact threat integral (m^-3) and Eq. 1 cost; ``inf`` where there is
-        no usable edge.
+    length, cost : numpy.ndarray, shape (n, 8)
+        Edge length (m) and Eq. 1 cost; ``inf`` where there is no usable edge.
+    threat_table : numpy.ndarray, shape (n, 8), or None
+        Exact threat integral of each edge (m^-3), ``inf`` where there is no usable edge; None
+        on a map without threats, where it is 0 on every usable edge (:attr:`threat` gives
+        the table either way; a 1.6 M-node graph saves 100 MB).
     start, goal : int
         Node numbers of the start and the goal.
     body : BodyRules or None
@@ -74,11 +77,21 @@ class Graph:
     usable: NDArray[np.bool_]
     nbr: NDArray[np.int32]
     length: NDArray[np.float64]
-    threat: NDArray[np.float64]
+    threat_table: NDArray[np.float64] | None
     cost: NDArray[np.float64]
     start: int
     goal: int
     body: BodyRules | None = None
+
+    @property
+    def threat(self) -> NDArray[np.float64]:
+        """Exact threat integral of each edge (m^-3), shape (n, 8), ``inf`` where there is no
+        usable edge (read-only; made anew on each call on a map without threats)."""
+        if self.threat_table is not None:
+            return self.threat_table
+        out = np.where(self.nbr >= 0, 0.0, np.inf)
+        out.setflags(write=False)
+        return out
 
     @property
     def n(self) -> int:
@@ -202,8 +215,9 @@ def apply_body(
 
 def _point_edges(
     p: Problem, usable: NDArray[np.bool_], xy: NDArray[np.float64]
-) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64]]:
-    """The point robot's edge tables ``nbr``, ``length``, ``threat`` (see :class:`Graph`).
+) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64] | None]:
+    """The point robot's edge tables ``nbr``, ``length``, ``threat`` (see :class:`Graph`;
+    ``threat`` None without threats).
 
     Direction by direction, on 2-D slices of the lattice (the edges of one direction join a
     block of nodes to the same block shifted by one step): an edge joins usable nodes, does
@@ -215,14 +229,15 @@ def _point_edges(
     nx, ny, n = p.nx, p.ny, p.n
     nbr = np.full((n, 8), -1, dtype=np.int32)
     length = np.full((n, 8), np.inf)
-    threat = np.full((n, 8), np.inf)
-    nbr3, len3, thr3 = (a.reshape(ny, nx, 8) for a in (nbr, length, threat))
+    threats = np.ascontiguousarray(p.threats, dtype=np.float64).reshape(-1, 2)
+    threat = np.full((n, 8), np.inf) if len(threats) else None
+    nbr3, len3 = nbr.reshape(ny, nx, 8), length.reshape(ny, nx, 8)
+    tables = [len3] if threat is None else [len3, threat.reshape(ny, nx, 8)]
     free = usable.reshape(ny, nx)
     blocked = p.blocked
     ids = np.arange(n, dtype=np.int32).reshape(ny, nx)
     xs = p.xmin + np.arange(nx, dtype=np.int64) * p.grid  # as node_xy computes them
     ys = p.ymin + np.arange(ny, dtype=np.int64) * p.grid
-    threats = np.ascontiguousarray(p.threats, dtype=np.float64).reshape(-1, 2)
     for k in range(4):  # E, NE, N, NW; the reverse directions mirror them
         dc, dr = (int(v) for v in DIRECTIONS[k])
         c0, c1 = max(0, -dc), nx - max(0, dc)  # source columns; rows 0 .. ny - dr
@@ -252,7 +267,7 @@ def _point_edges(
         kr = int(OPPOSITE[k])
         nbr3[(*src, k)] = np.where(keep, ids[dst], -1)
         nbr3[(*dst, kr)] = np.where(keep, ids[src], -1)
-        for table, value in ((len3, seg_len), (thr3, seg_threat)):
+        for table, value in zip(tables, (seg_len, seg_threat), strict=False):
             v = np.where(keep, value, np.inf)
             table[(*src, k)] = v
             table[(*dst, kr)] = v
@@ -296,7 +311,8 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
 
     nbr, length, threat = _point_edges(p, usable, xy)
     del eta
-    body = apply_body(p, usable, nbr, (length, threat), xy) if p.footprint is not None else None
+    tables = (length,) if threat is None else (length, threat)
+    body = apply_body(p, usable, nbr, tables, xy) if p.footprint is not None else None
     del xy
     cost = edge_cost_table(length, threat, p.weight, nbr >= 0)
 
@@ -307,7 +323,7 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
         usable=usable,
         nbr=nbr,
         length=length,
-        threat=threat,
+        threat_table=threat,
         cost=cost,
         start=p.node_of(p.start),
         goal=p.node_of(p.goal),
@@ -320,6 +336,6 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
             raise ConfigError(f"map.{name}", f"the {name} node ({x:g}, {y:g}) {issue}")
     if check_ends and g.start == g.goal:
         raise ConfigError("map.goal", "start and goal snap to the same grid node")
-    for arr in (eps, usable, nbr, length, threat, cost):
+    for arr in (eps, usable, nbr, length, cost, *(() if threat is None else (threat,))):
         arr.setflags(write=False)
     return g

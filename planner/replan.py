@@ -49,9 +49,8 @@ def _frozen(
         cost = np.where(nbr >= 0, edge_cost(length, threat, p.weight), np.inf)
     for arr in (eps, usable, nbr, length, threat, cost):
         arr.setflags(write=False)
-    return replace(
-        graph, problem=p, eps=eps, usable=usable, nbr=nbr, length=length, threat=threat, cost=cost
-    )
+    return replace(graph, problem=p, eps=eps, usable=usable, nbr=nbr, length=length,
+                   threat_table=threat, cost=cost)  # fmt: skip
 
 
 def _drop_edges(

@@ -84,3 +84,26 @@ def test_edge_cost_table_is_the_elementwise_cost(weight) -> None:
     got = edge_cost_table(length, threat, weight, usable, rows=37)
     assert got.dtype == np.float64
     np.testing.assert_array_equal(got, want)
+    zero = np.where(usable, 0.0, np.inf)  # a map without threats: no table
+    np.testing.assert_array_equal(
+        edge_cost_table(length, None, weight, usable, rows=37),
+        np.where(usable, edge_cost(length, zero, weight), np.inf),
+    )
+
+
+def test_a_map_without_threats_keeps_no_threat_table() -> None:
+    from antpath.planner import Problem, build_graph
+
+    blocked = np.zeros((6, 9), dtype=bool)
+    blocked[2:4, 4] = True
+    kw = {"start": (0.0, 0.0), "goal": (8.0, 5.0), "weight": 0.5}
+    g = build_graph(Problem(xmin=0.0, ymin=0.0, grid=1.0, blocked=blocked,
+                            threats=np.zeros((0, 2)), **kw))  # fmt: skip
+    assert g.threat_table is None
+    np.testing.assert_array_equal(g.threat, np.where(g.nbr >= 0, 0.0, np.inf))
+    assert not g.threat.flags.writeable
+    # the same graph with a threat far away keeps its table, finite on the same edges
+    far = build_graph(Problem(xmin=0.0, ymin=0.0, grid=1.0, blocked=blocked,
+                              threats=np.array([[500.0, 500.0]]), **kw))  # fmt: skip
+    assert far.threat_table is not None
+    np.testing.assert_array_equal(np.isfinite(far.threat), g.nbr >= 0)
