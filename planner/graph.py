@@ -18,7 +18,7 @@ import itertools
 from dataclasses import dataclass
 
 import numpy as np
-from antpath.planner.cost import edge_cost, node_threat
+from antpath.planner.cost import edge_cost_table, node_threat
 from antpath.planner.directions import DIRECTIONS, OPPOSITE
 from antpath.planner.errors import ConfigError
 from antpath.planner.footprint import BodyRules, edges_clear, node_rules
@@ -59,9 +59,12 @@ class Graph:
     nbr : numpy.ndarray of int32, shape (n, 8)
         Neighbour node across each direction of :data:`DIRECTIONS`, -1 when the edge is not
         usable.
-    length, threat, cost : numpy.ndarray, shape (n, 8)
-        Edge length (m), exact threat integral (m^-3) and Eq. 1 cost; ``inf`` where there is
-        no usable edge.
+    length, cost : numpy.ndarray, shape (n, 8)
+        Edge length (m) and Eq. 1 cost; ``inf`` where there is no usable edge.
+    threat_table : numpy.ndarray, shape (n, 8), or None
+        Exact threat integral of each edge (m^-3), ``inf`` where there is no usable edge; None
+        on a map without threats, where it is 0 on every usable edge (:attr:`threat` gives
+        the table either way; a 1.6 M-node graph saves 100 MB).
     start, goal : int
         Node numbers of the start and the goal.
     body : BodyRules or None
@@ -74,11 +77,21 @@ class Graph:
     usable: NDArray[np.bool_]
     nbr: NDArray[np.int32]
     length: NDArray[np.float64]
-    threat: NDArray[np.float64]
+    threat_table: NDArray[np.float64] | None
     cost: NDArray[np.float64]
     start: int
     goal: int
     body: BodyRules | None = None
+
+    @property
+    def threat(self) -> NDArray[np.float64]:
+        """Exact threat integral of each edge (m^-3), shape (n, 8), ``inf`` where there is no
+        usable edge (read-only; made anew on each call on a map without threats)."""
+        if self.threat_table is not None:
+            return self.threat_table
+        out = np.where(self.nbr >= 0, 0.0, np.inf)
+        out.setflags(write=False)
+        return out
 
     @property
     def n(self) -> int:
@@ -171,12 +184,14 @@ def apply_body(
     usable: NDArray[np.bool_],
     nbr: NDArray[np.int32],
     arrays: tuple[NDArray[np.float64], ...],
+    xy: NDArray[np.float64] | None = None,
 ) -> BodyRules:
-    """Restrict a point robot's usable nodes and edges to where the body fits, in place."""
+    """Restrict a point robot's usable nodes and edges to where the body fits, in place
+    (``xy``: the nodes' positions, m, when the caller has them already)."""
     fp, field = p.footprint, p.field()
     assert fp is not None
-    ids = np.arange(p.n, dtype=np.int64)
-    xy = p.node_xy(ids)
+    if xy is None:
+        xy = p.node_xy(np.arange(p.n, dtype=np.int64))
     rules = node_rules(field, fp, xy, p.grid, (p.ny, p.nx))
     usable &= rules.usable
     for k in range(4):
@@ -196,6 +211,67 @@ def apply_body(
             arr[drop, k] = np.inf
             arr[back, kr] = np.inf
     return rules
+
+
+def _point_edges(
+    p: Problem, usable: NDArray[np.bool_], xy: NDArray[np.float64]
+) -> tuple[NDArray[np.int32], NDArray[np.float64], NDArray[np.float64] | None]:
+    """The point robot's edge tables ``nbr``, ``length``, ``threat`` (see :class:`Graph`;
+    ``threat`` None without threats).
+
+    Direction by direction, on 2-D slices of the lattice (the edges of one direction join a
+    block of nodes to the same block shifted by one step): an edge joins usable nodes, does
+    not cut the corner of a blocked cell, has a finite threat integral and, with a safety
+    radius, keeps it from every threat. Lengths are ``hypot`` of the node coordinates'
+    differences, as :meth:`Problem.node_xy` gives them; the threat kernel runs on the kept
+    edges in node order (without threats their integral is 0, their clearance infinite).
+    """
+    nx, ny, n = p.nx, p.ny, p.n
+    nbr = np.full((n, 8), -1, dtype=np.int32)
+    length = np.full((n, 8), np.inf)
+    threats = np.ascontiguousarray(p.threats, dtype=np.float64).reshape(-1, 2)
+    threat = np.full((n, 8), np.inf) if len(threats) else None
+    nbr3, len3 = nbr.reshape(ny, nx, 8), length.reshape(ny, nx, 8)
+    tables = [len3] if threat is None else [len3, threat.reshape(ny, nx, 8)]
+    free = usable.reshape(ny, nx)
+    blocked = p.blocked
+    ids = np.arange(n, dtype=np.int32).reshape(ny, nx)
+    xs = p.xmin + np.arange(nx, dtype=np.int64) * p.grid  # as node_xy computes them
+    ys = p.ymin + np.arange(ny, dtype=np.int64) * p.grid
+    for k in range(4):  # E, NE, N, NW; the reverse directions mirror them
+        dc, dr = (int(v) for v in DIRECTIONS[k])
+        c0, c1 = max(0, -dc), nx - max(0, dc)  # source columns; rows 0 .. ny - dr
+        if c1 <= c0 or ny - dr <= 0:
+            continue
+        src = (slice(0, ny - dr), slice(c0, c1))
+        dst = (slice(dr, ny), slice(c0 + dc, c1 + dc))
+        keep = free[src] & free[dst]
+        if dc != 0 and dr != 0:  # no corner cutting past a blocked cell
+            keep &= ~blocked[src[0], dst[1]] & ~blocked[dst[0], src[1]]
+        seg_threat = np.zeros(keep.shape)
+        if len(threats):
+            a, b = ids[src][keep], ids[dst][keep]
+            a, b = xy[a.astype(np.int64)], xy[b.astype(np.int64)]
+            small = len(a) * len(threats) < SERIAL_PAIRS
+            st, clearance = (edge_geometry_serial if small else edge_geometry)(a, b, threats)
+            # a segment through a threat point has an infinite threat integral: never usable
+            # (this also keeps 0 * inf out of the cost when the weight is 0)
+            clear = np.isfinite(st)
+            if p.safety_radius > 0.0:
+                clear &= clearance >= p.safety_radius
+            seg_threat[keep] = st
+            keep[keep] = clear
+        dx = xs[c0 + dc : c1 + dc] - xs[c0:c1]
+        dy = ys[dr:ny] - ys[0 : ny - dr]
+        seg_len = np.hypot(dx[None, :], dy[:, None])
+        kr = int(OPPOSITE[k])
+        nbr3[(*src, k)] = np.where(keep, ids[dst], -1)
+        nbr3[(*dst, kr)] = np.where(keep, ids[src], -1)
+        for table, value in zip(tables, (seg_len, seg_threat), strict=False):
+            v = np.where(keep, value, np.inf)
+            table[(*src, k)] = v
+            table[(*dst, kr)] = v
+    return nbr, length, threat
 
 
 def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = True) -> Graph:
@@ -224,10 +300,7 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
     if not np.isfinite(r_critical) or r_critical < 0:
         raise ConfigError("planner.r_critical", f"must be a finite number >= 0, got {r_critical!r}")
     p = problem
-    nx, ny, n = p.nx, p.ny, p.n
-    ids = np.arange(n, dtype=np.int64)
-    col, row = ids % nx, ids // nx
-    xy = p.node_xy(ids)
+    xy = p.node_xy(np.arange(p.n, dtype=np.int64))
     eps = node_threat(xy, p.threats)
     with np.errstate(divide="ignore"):
         eta = np.where(eps > 0.0, 1.0 / eps, np.inf)
@@ -236,45 +309,12 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
         for tx, ty in p.threats:
             usable &= np.hypot(xy[:, 0] - tx, xy[:, 1] - ty) >= p.safety_radius
 
-    nbr = np.full((n, 8), -1, dtype=np.int32)
-    length = np.full((n, 8), np.inf)
-    threat = np.full((n, 8), np.inf)
-    blocked = p.blocked
-    threats = np.ascontiguousarray(p.threats, dtype=np.float64).reshape(-1, 2)
-    for k in range(4):  # E, NE, N, NW; the reverse directions mirror them
-        dc, dr = DIRECTIONS[k]
-        c2, r2 = col + dc, row + dr
-        ok = usable & (c2 >= 0) & (c2 < nx) & (r2 >= 0) & (r2 < ny)
-        src = ids[ok]
-        dst = (c2 + r2 * nx)[ok]
-        keep = usable[dst]
-        if dc != 0 and dr != 0:  # no corner cutting past a blocked cell
-            cs, rs = col[src], row[src]
-            keep &= ~blocked[rs, cs + dc] & ~blocked[rs + dr, cs]
-        src, dst = src[keep], dst[keep]
-        a, b = xy[src], xy[dst]
-        small = len(src) * max(len(threats), 1) < SERIAL_PAIRS
-        seg_threat, clearance = (edge_geometry_serial if small else edge_geometry)(a, b, threats)
-        # a segment through a threat point has an infinite threat integral: never usable
-        # (this also keeps 0 * inf out of the cost when the weight is 0)
-        clear = np.isfinite(seg_threat)
-        if len(threats) and p.safety_radius > 0.0:
-            clear &= clearance >= p.safety_radius
-        if not clear.all():
-            src, dst, a, b, seg_threat = (
-                src[clear],
-                dst[clear],
-                a[clear],
-                b[clear],
-                seg_threat[clear],
-            )
-        seg_len = np.hypot(*(b - a).T) if len(src) else np.zeros(0)
-        kr = OPPOSITE[k]
-        nbr[src, k], nbr[dst, kr] = dst, src
-        length[src, k], length[dst, kr] = seg_len, seg_len
-        threat[src, k], threat[dst, kr] = seg_threat, seg_threat
-    body = apply_body(p, usable, nbr, (length, threat)) if p.footprint is not None else None
-    cost = np.where(nbr >= 0, edge_cost(length, threat, p.weight), np.inf)
+    nbr, length, threat = _point_edges(p, usable, xy)
+    del eta
+    tables = (length,) if threat is None else (length, threat)
+    body = apply_body(p, usable, nbr, tables, xy) if p.footprint is not None else None
+    del xy
+    cost = edge_cost_table(length, threat, p.weight, nbr >= 0)
 
     g = Graph(
         problem=p,
@@ -283,7 +323,7 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
         usable=usable,
         nbr=nbr,
         length=length,
-        threat=threat,
+        threat_table=threat,
         cost=cost,
         start=p.node_of(p.start),
         goal=p.node_of(p.goal),
@@ -296,6 +336,6 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
             raise ConfigError(f"map.{name}", f"the {name} node ({x:g}, {y:g}) {issue}")
     if check_ends and g.start == g.goal:
         raise ConfigError("map.goal", "start and goal snap to the same grid node")
-    for arr in (eps, usable, nbr, length, threat, cost):
+    for arr in (eps, usable, nbr, length, cost, *(() if threat is None else (threat,))):
         arr.setflags(write=False)
     return g
