@@ -113,6 +113,8 @@ _import_numba()
 import numba  # noqa: E402
 from numba.core import caching, event  # noqa: E402
 
+from antpath import _plain_calls  # noqa: E402 - imports numba
+
 #: ``numba.prange``, for kernel modules (so that numba is always imported through here).
 prange = numba.prange
 
@@ -348,6 +350,8 @@ class AntpathCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheL
             return None
         return super().from_function(py_func, py_file)
 
+
+_plain_calls.install()  # one compile per kernel and argument types (see that module)
 
 if AntpathCacheLocator not in caching.CacheImpl._locator_classes:
     caching.CacheImpl._locator_classes.insert(0, AntpathCacheLocator)
