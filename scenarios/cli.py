@@ -8,28 +8,33 @@ input (one line naming file and key), 3 no path found, 4 a regression check fail
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 # Only light modules at the top: `antpath --help` and `antpath list` must not pay for numpy,
-# numba, pymunk, python-control or rerun; each command imports what it needs when it runs.
-from antpath.scenarios.cli_batch import cmd_baseline, cmd_figures, cmd_sweep
-from antpath.scenarios.cli_common import display, load_kernels
+# numba, pymunk, python-control or rerun; each command imports what it needs when it runs,
+# and its module (cli_single, cli_batch, cli_track) when it is chosen (some 30 ms of --help).
 from antpath.scenarios.cli_parser import EPILOG, build_parser
-from antpath.scenarios.cli_single import cmd_plan, cmd_plot, cmd_run, cmd_tune
-from antpath.scenarios.cli_track import cmd_track
 from antpath.scenarios.errors import EXIT_BAD_INPUT, ScenarioError, from_override, safe_text
 
 from antpath import _cleanup  # standard library only
 
 __all__ = ["COMMANDS", "EPILOG", "main"]
 
-#: The parser and the kernel loader under their old names (tests and tools call them).
+#: The parser under its old name (tests and tools call it).
 _parser = build_parser
-_load_kernels = load_kernels
+
+
+def _load_kernels(*args: Any, **kwargs: Any) -> None:
+    """:func:`antpath.scenarios.cli_common.load_kernels` (its old name, for tests and tools)."""
+    from antpath.scenarios.cli_common import load_kernels
+
+    load_kernels(*args, **kwargs)
 
 
 def _cmd_list(args: argparse.Namespace) -> int:
@@ -51,23 +56,35 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
 
 def _write_failure(exc: OSError) -> str:
     """The one line for a failed write: the file (:func:`scenarios.io.naming`) and why."""
+    from antpath.scenarios.cli_common import display
+
     if exc.filename is not None and exc.strerror is not None:
         where = display(Path(exc.filename))
         return safe_text(f"cannot write {where}: {exc.strerror} (errno {exc.errno})")
     return f"cannot write output: {safe_text(str(exc))}"
 
 
+def _in(module: str, name: str) -> Any:
+    """The command ``name`` of ``antpath.scenarios.<module>``, imported when it runs."""
+
+    def command(args: argparse.Namespace) -> int:
+        return getattr(importlib.import_module(f"antpath.scenarios.{module}"), name)(args)
+
+    command.__name__ = name
+    return command
+
+
 COMMANDS = {
     "list": _cmd_list,
     "warmup": _cmd_warmup,
-    "plan": cmd_plan,
-    "run": cmd_run,
-    "tune": cmd_tune,
-    "plot": cmd_plot,
-    "track": cmd_track,
-    "figures": cmd_figures,
-    "baseline": cmd_baseline,
-    "sweep": cmd_sweep,
+    "plan": _in("cli_single", "cmd_plan"),
+    "run": _in("cli_single", "cmd_run"),
+    "tune": _in("cli_single", "cmd_tune"),
+    "plot": _in("cli_single", "cmd_plot"),
+    "track": _in("cli_track", "cmd_track"),
+    "figures": _in("cli_batch", "cmd_figures"),
+    "baseline": _in("cli_batch", "cmd_baseline"),
+    "sweep": _in("cli_batch", "cmd_sweep"),
 }
 
 
