@@ -10,6 +10,8 @@ for every algorithm (``antpath warmup``).
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
+from contextlib import nullcontext
 from dataclasses import replace
 
 import numpy as np
@@ -29,7 +31,12 @@ def _tiny_problem() -> Problem:
     )  # fmt: skip
 
 
-def load_kernels(config: PlannerConfig, snapshots: bool = True) -> float:
+def load_kernels(
+    config: PlannerConfig,
+    snapshots: bool = True,
+    parallel: bool = True,
+    meanwhile: Callable[[], object] | None = None,
+) -> float:
     """Load (or compile) every kernel a plan with ``config`` calls, once per process.
 
     Parameters
@@ -40,6 +47,12 @@ def load_kernels(config: PlannerConfig, snapshots: bool = True) -> float:
     snapshots : bool
         Also load the kernel of pheromone snapshots (a second plan of the 5 x 5 problem, with
         ``snapshot_every=1``); a plan keeping none, as ``antpath plan``'s, never calls it.
+    parallel : bool
+        On a first use, compile the colony's kernels in a second process meanwhile
+        (:mod:`antpath._compile_jobs`; only when the cache has none of them yet).
+    meanwhile : callable, optional
+        More kernels to compile (e.g. the closed loop's) when that second process started:
+        called before the warm-up plan, so that their compile overlaps the other process's.
 
     Returns
     -------
@@ -51,10 +64,16 @@ def load_kernels(config: PlannerConfig, snapshots: bool = True) -> float:
     key = replace(config, ants=2, iterations=2, r_critical=0.0)
     if (key, True) in _LOADED or (key, snapshots) in _LOADED:
         return 0.0
+    from antpath import _compile_jobs
+
     t0 = time.perf_counter()
-    plan(_tiny_problem(), key, np.random.default_rng(0))
-    if snapshots:
-        plan(_tiny_problem(), key, np.random.default_rng(0), snapshot_every=1)
+    jobs = _compile_jobs.compiling_colony(key, snapshots) if parallel else nullcontext(False)
+    with jobs as started:
+        if started and meanwhile is not None:
+            meanwhile()
+        plan(_tiny_problem(), key, np.random.default_rng(0))
+        if snapshots:
+            plan(_tiny_problem(), key, np.random.default_rng(0), snapshot_every=1)
     _LOADED.add((key, snapshots))
     return time.perf_counter() - t0
 

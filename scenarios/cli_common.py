@@ -74,17 +74,18 @@ def rerun_command() -> str:
     return display(beside) if beside.exists() else "rerun"
 
 
-def load_kernels(scenario: Scenario, snapshots: bool = True) -> None:
+def load_kernels(scenario: Scenario, snapshots: bool = True, drive: bool = False) -> None:
     """Load (or compile) the planner kernels before the plan's timer starts; say if compiled.
 
-    ``snapshots``: also the kernel of pheromone snapshots (see :func:`runner.load_kernels`).
+    ``snapshots``: also the kernel of pheromone snapshots; ``drive``: on a first use also the
+    closed loop's (see :func:`runner.load_kernels`).
     """
     from antpath.scenarios import runner
 
     from antpath import _numba
 
     before = _numba.compiles()
-    seconds = runner.load_kernels(scenario, snapshots)
+    seconds = runner.load_kernels(scenario, snapshots, drive)
     if _numba.compiles() > before:
         print(
             f"antpath: kernels compiled in {seconds:.1f} s (once per version; not in time_ms)",

@@ -86,7 +86,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     check_outputs(targets.checked(), inputs_of(scenario))
     targets.check_bag(inputs_of(scenario))
     graph = build_scenario_graph(scenario)  # start/goal checks before any output exists
-    load_kernels(scenario)
+    load_kernels(scenario, drive=True)
     plan_bar, drive_bar = Progress("planning"), Progress("driving")
     try:
         run = run_scenario(

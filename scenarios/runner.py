@@ -54,7 +54,7 @@ def snapshot_interval(iterations: int, most: int = MAX_SNAPSHOTS) -> int:
     return max(1, -(-iterations // most))
 
 
-def load_kernels(scenario: Scenario, snapshots: bool = True) -> float:
+def load_kernels(scenario: Scenario, snapshots: bool = True, drive: bool = False) -> float:
     """Load (or, on a version's first use, compile) the kernels this scenario's plan calls.
 
     :func:`plan_scenario` calls it before planning, so a plan's ``time_s`` never includes
@@ -66,6 +66,10 @@ def load_kernels(scenario: Scenario, snapshots: bool = True) -> float:
         Its ``planner`` table selects the kernels.
     snapshots : bool
         Also those of a plan keeping pheromone snapshots (for a recording).
+    drive : bool
+        On a first use (the colony's kernels compiling in a second process, see
+        :mod:`antpath._compile_jobs`), also compile the closed loop's kernels meanwhile (a
+        drive along three waypoints); otherwise the drive loads them when it starts.
 
     Returns
     -------
@@ -74,7 +78,12 @@ def load_kernels(scenario: Scenario, snapshots: bool = True) -> float:
     """
     from antpath.planner.warmup import load_kernels as load
 
-    return load(scenario.planner, snapshots)
+    def closed_loop() -> None:
+        from antpath.scenarios.closed_loop import drive as drive_path
+
+        drive_path(scenario, np.array([[0.0, 0.0], [2.0, 2.0], [4.0, 2.0]]), rngs(0)[1])
+
+    return load(scenario.planner, snapshots, meanwhile=closed_loop if drive else None)
 
 
 def plan_scenario(
