@@ -188,13 +188,15 @@ def test_load_kernels_runs_once_per_configuration() -> None:
 def test_a_kernel_compile_is_reported_apart_from_time_ms(monkeypatch, capsys) -> None:
     from antpath import _numba
 
-    def compiling(scenario, snapshots):
+    def compiling(scenario, snapshots, drive=False):
         monkeypatch.setattr(_numba, "_COMPILES", _numba.compiles() + 1)
         return 17.5
 
     monkeypatch.setattr(runner, "load_kernels", compiling)
     cli._load_kernels(antpath.load_scenario("paper_table1"))
     assert "kernels compiled in 17.5 s" in capsys.readouterr().err
-    monkeypatch.setattr(runner, "load_kernels", lambda scenario, snapshots: 1.7)  # slow, no compile
+    monkeypatch.setattr(
+        runner, "load_kernels", lambda scenario, snapshots, drive=False: 1.7
+    )  # slow, no compile
     cli._load_kernels(antpath.load_scenario("paper_table1"))
     assert capsys.readouterr() == ("", "")
