@@ -11,9 +11,11 @@ Printed, in one run on one machine:
   weights, kernel load, the plan, the smoothing), the whole process's wall and CPU seconds
   and peak RSS, CPU microseconds per node (start-up imports and the kernel load, fixed
   costs, left out) and its growth against the smallest floor (1.0: linear; the fixed part of
-  the rest, e.g. importing scipy for the field, makes small floors dearer per node);
+  the rest, e.g. importing scipy for the field, makes small floors dearer per node), and the
+  budget's estimate of the command's memory (``scenarios.budget.estimate``; it must stay above
+  the RSS, else a command it accepts could outgrow the limit);
 * per size, with ``aco-gf``: the colony's time, iterations, ant steps, its gap to the exact
-  optimum, the process's wall, CPU and peak RSS;
+  optimum, the process's wall, CPU and peak RSS and the budget's estimate;
 * the end-to-end commands as a user runs them: ``antpath plan`` (both algorithms) on the
   1.7 M floor and ``antpath run`` to its first physics step, each against its target (ratio
   > 1: not met), and the 4 M floor against 2.5 x the 1.7 M figures and 1.3 GB;
@@ -50,6 +52,8 @@ STAGES = sys.executable, str(ROOT / "benchmarks" / "plan_stages.py")
 EXACT_S, ACO_S, RSS_MB, RUN_S = 2.0, 6.0, 600.0, 8.0
 BIG_FACTOR, BIG_RSS_MB = 2.5, 1300.0
 GAP_MEDIAN, GAP_WORST = 0.01, 0.03
+#: The last stderr line of the latest child (printed when it fails).
+LAST_ERROR = [""]
 RES = 0.03
 SHOWN = ("import", "load scenario + map", "clearance field", "load kernels",
          "plan (exact + colony)", "smoothing")  # fmt: skip
@@ -60,9 +64,12 @@ def child(cmd: list[str]) -> tuple[str, float, float, float, int]:
     import time
 
     t0 = time.perf_counter()
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
-    out = proc.stdout.read() if proc.stdout else ""
-    _, status, ru = os.wait4(proc.pid, 0)
+    with tempfile.TemporaryFile("w+") as err:
+        proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=err, text=True)
+        out = proc.stdout.read() if proc.stdout else ""
+        _, status, ru = os.wait4(proc.pid, 0)
+        err.seek(0)
+        LAST_ERROR[0] = (err.read().strip().splitlines() or [""])[-1][:400]
     proc.returncode = os.waitstatus_to_exitcode(status)
     wall = time.perf_counter() - t0
     return out, wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0, proc.returncode
@@ -73,7 +80,8 @@ def stages(scen: Path, algo: str, run: bool = False) -> dict:
                                        *(["--run"] if run else [])])  # fmt: skip
     lines = [ln for ln in out.splitlines() if ln.startswith("{")]
     if code != 0 or not lines:
-        raise RuntimeError(f"{scen.name} {algo}: exit {code}")
+        print(f"{scen.name} {algo}: exit {code}: {LAST_ERROR[0]}", file=sys.stderr)
+        return None
     d = json.loads(lines[-1])
     d.update(proc_wall_s=wall, proc_cpu_s=cpu, proc_rss_mb=rss)
     return d
@@ -114,19 +122,22 @@ def main() -> int:
         folder = Path(tmp)
         scens = [(f"{c / 1e6:g} M", floor(folder, c, args.seed)) for c in sizes]
         scens.append(("warehouse", warehouse(folder)))
-        for label, scen in scens:
-            rows.append((label, stages(scen, "dijkstra")))
-            if not args.quick:
-                aco.append((label, stages(scen, "aco-gf")))
+        for label, scen in scens:  # a failed child is reported on stderr and left out
+            if (d := stages(scen, "dijkstra")) is not None:
+                rows.append((label, d))
+            if not args.quick and (d := stages(scen, "aco-gf")) is not None:
+                aco.append((label, d))
         big = next((s for lab, s in scens if lab == "1.7 M"), None)
         ends = {}
         if big is not None:
             for algo in ("dijkstra", "aco-gf"):
                 ends[algo] = antpath(["plan", str(big), "--set", f"planner.algorithm={algo}"])
-            ends["run"] = stages(big, "dijkstra", run=True)
+            if (d := stages(big, "dijkstra", run=True)) is not None:
+                ends["run"] = d
         gaps = []
         for s in range(args.seed, args.seed + (0 if args.quick else args.gap_seeds)):
-            gaps.append(stages(floor(folder, 1.7e6, s), "aco-gf")["gap"])
+            if (d := stages(floor(folder, 1.7e6, s), "aco-gf")) is not None:
+                gaps.append(d["gap"])
     load1 = os.getloadavg()
     _print(rows, aco, ends, gaps, base, load0, load1)
     return 0
@@ -140,7 +151,7 @@ def _line(name: str, wall: float, cpu: float, target: float, rss: float | None =
 
 def _exact_table(rows: list) -> None:
     head = ["floor", "nodes", "import", "load", "field", "point", "body", "weights", "kernels",
-            "plan", "smooth", "wall", "CPU", "RSS MB", "us/node", "growth"]  # fmt: skip
+            "plan", "smooth", "wall", "CPU", "RSS MB", "est MB", "us/node", "growth"]  # fmt: skip
     print("\nexact solver (planner.algorithm = dijkstra), stage CPU s (graph split: wall s):")
     print("  ".join(f"{h:>8}" for h in head))
     first = None
@@ -154,18 +165,20 @@ def _exact_table(rows: list) -> None:
         vals += [st[s]["cpu_s"] for s in SHOWN[3:]]
         cells = [label, f"{d['nodes']:,}"] + [f"{v:.2f}" for v in vals]
         cells += [f"{d['proc_wall_s']:.2f}", f"{d['proc_cpu_s']:.2f}", f"{d['proc_rss_mb']:.0f}"]
-        cells += [f"{per:.2f}", f"{per / first:.2f}"]
+        cells += [f"{d['estimate_mb']:.0f}", f"{per:.2f}", f"{per / first:.2f}"]
         print("  ".join(f"{c:>8}" for c in cells))
 
 
 def _aco_table(aco: list) -> None:
     print("\naco-gf (defaults):")
-    head = ("floor", "colony s", "iters", "best it", "ant steps", "gap %", "wall", "CPU", "RSS MB")
+    head = ("floor", "colony s", "iters", "best it", "ant steps", "gap %", "wall", "CPU", "RSS MB",
+            "est MB")  # fmt: skip
     print("  ".join(f"{h:>10}" for h in head))
     for label, d in aco:
         cells = [label, f"{d['time_s']:.2f}", d["iterations"], d["best_iteration"],
                  f"{d['ant_steps']:,}", f"{100 * d['gap']:.3f}", f"{d['proc_wall_s']:.2f}",
-                 f"{d['proc_cpu_s']:.2f}", f"{d['proc_rss_mb']:.0f}"]  # fmt: skip
+                 f"{d['proc_cpu_s']:.2f}", f"{d['proc_rss_mb']:.0f}",
+                 f"{d['estimate_mb']:.0f}"]  # fmt: skip
         print("  ".join(f"{c!s:>10}" for c in cells))
 
 
@@ -181,9 +194,10 @@ def _print(rows, aco, ends, gaps, base, load0, load1) -> None:
         print(_line("antpath plan, 1.7 M floor, dijkstra", w, c, EXACT_S, r))
         w, c, r, _ = ends["aco-gf"]
         print(_line("antpath plan, 1.7 M floor, aco-gf", w, c, ACO_S, r))
-        d = ends["run"]
-        w, c = d["first_step_wall_s"], d["first_step_cpu_s"]
-        print(_line("antpath run to the first physics step, 1.7 M floor", w, c, RUN_S))
+        if "run" in ends:
+            d = ends["run"]
+            w, c = d["first_step_wall_s"], d["first_step_cpu_s"]
+            print(_line("antpath run to the first physics step, 1.7 M floor", w, c, RUN_S))
     by = dict(rows)
     if "1.7 M" in by and "4 M" in by:
         a, b = by["1.7 M"], by["4 M"]

@@ -133,8 +133,11 @@ def measure(scenario: str, overrides: list[str]) -> dict:
     split = {"point graph": g["wall_s"] - body - weights, "body rules": body,
              "edge weights": weights}  # fmt: skip
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    from antpath.scenarios.budget import estimate
+
     return {
         "nodes": graph.problem.n,
+        "estimate_mb": estimate(sc).total_bytes / MB,
         "nx": graph.problem.nx,
         "ny": graph.problem.ny,
         "algorithm": sc.planner.algorithm,

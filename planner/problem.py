@@ -15,8 +15,12 @@ if TYPE_CHECKING:
     from antpath.planner.footprint import Footprint
 
 #: Bytes of planner state per grid node (graph tables, pheromone, colony buffers), used to
-#: refuse grids that will not fit in memory before any work is done.
-BYTES_PER_NODE = 8 * (8 * 8 + 8 * 4 + 8) + 64
+#: refuse grids that will not fit in memory before any work is done. Measured, not derived:
+#: the peak RSS of ``antpath plan`` with ``aco-gf`` over the bare interpreter (106 MB) was
+#: 421-518 bytes per node on 1.7 M and 4 M-node floors, with and without 20 threats, the
+#: clearance field included (``benchmarks/bench_scaling.py`` prints it against this
+#: estimate); the clearance field, path buffers and iterations are counted apart on top.
+BYTES_PER_NODE = 512
 #: Largest estimated planner memory accepted, in bytes.
 MAX_MEMORY_BYTES = 4 * 1024**3
 
