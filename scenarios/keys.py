@@ -1,8 +1,8 @@
 """The scenario-key reference, generated from the configuration dataclasses' docstrings.
 
-The README's "Scenario keys" section is this module's output (a test keeps them equal), so a
-key is documented exactly where it is defined. Regenerate it with
-``python -m antpath.scenarios.keys --write README.md``.
+The "Scenario keys" section of ``docs/scenarios.md`` is this module's output (a test keeps them
+equal), so a key is documented exactly where it is defined. Regenerate it with
+``python -m antpath.scenarios.keys --write docs/scenarios.md``.
 """
 
 from __future__ import annotations
@@ -88,7 +88,7 @@ _BLOCK = re.compile(r"<!-- keys:begin -->\n.*?<!-- keys:end -->", re.S)
 
 
 def readme_with_reference(text: str) -> str:
-    """``text`` (the README) with its keys block replaced by :func:`reference_markdown`."""
+    """``text`` (``docs/scenarios.md``) with its keys block replaced by the generated table."""
     block = "<!-- keys:begin -->\n" + reference_markdown() + "<!-- keys:end -->"
     return _BLOCK.sub(lambda _: block, text)
 
@@ -98,7 +98,7 @@ if __name__ == "__main__":
     from pathlib import Path
 
     if sys.argv[1:2] == ["--write"]:
-        readme = Path(sys.argv[2] if len(sys.argv) > 2 else "README.md")
+        readme = Path(sys.argv[2] if len(sys.argv) > 2 else "docs/scenarios.md")
         readme.write_text(readme_with_reference(readme.read_text()))
     else:
         print(reference_markdown(), end="")

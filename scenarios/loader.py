@@ -3,7 +3,7 @@
 A scenario has top-level keys ``name``, ``description``, ``seed`` and the tables ``[map]``,
 ``[cost]``, ``[planner]``, ``[robot]``, ``[controller]``, ``[faults]``, ``[sensing]`` and
 ``[replan]``, and the array ``[[events]]`` (:mod:`scenarios.events`); every key is
-documented in the README. Bundled scenarios live in ``scenarios/data`` and can be named
+documented in docs/scenarios.md. Bundled scenarios live in ``scenarios/data`` and can be named
 without their path or suffix.
 
 The ``[map]`` and ``[cost]`` tables are :mod:`scenarios.map_table`, the text checks before

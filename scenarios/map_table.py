@@ -40,7 +40,7 @@ class MapConfig:
         Map file, relative to the scenario file: a Moving AI ``.map``, a ROS map_server
         ``.yaml`` (with its PGM / PNG image), a ``.png`` / ``.pgm`` image (needs
         ``resolution``), or a ROS 2 bag (folder, ``.mcap`` or ``.db3``) with a
-        `nav_msgs/OccupancyGrid` on `topic`. See "Your own maps" in the README.
+        `nav_msgs/OccupancyGrid` on `topic`. See "Your own maps" in docs/scenarios.md.
     origin : tuple of float or None
         With a `.map` or an image: coordinates of the centre of map cell (col 0, bottom row),
         metres; none means (0, 0). A ROS YAML gives its own origin.

@@ -2,7 +2,7 @@
 
 A failure names the scenario and the metric with the baseline value, the new value and the
 tolerance. If the change is intended, run ``antpath baseline --update`` and commit the diff of
-``tests/baselines/`` (see the README, "Regression baselines").
+``tests/baselines/`` (see docs/development.md, "Regression baselines").
 """
 
 from __future__ import annotations

@@ -99,11 +99,12 @@ def test_no_path_exits_3(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> 
     assert not out.exists() or not any(out.iterdir())
 
 
-def test_readme_documents_every_key() -> None:
+def test_the_docs_document_every_key() -> None:
     assert undocumented() == []
-    readme = (ROOT / "README.md").read_text()
-    assert readme_with_reference(readme) == readme, (
-        "run: python -m antpath.scenarios.keys --write README.md"
+    page = (ROOT / "docs" / "scenarios.md").read_text()
+    assert "<!-- keys:begin -->" in page
+    assert readme_with_reference(page) == page, (
+        "run: python -m antpath.scenarios.keys --write docs/scenarios.md"
     )
 
 
