@@ -30,7 +30,7 @@ import numpy as np
 from antpath.planner.graph import Graph
 from antpath.planner.grid_steps import DC as _DC
 from antpath.planner.grid_steps import DR as _DR
-from antpath.planner.window_reroute import _heap_pop, _heap_push
+from antpath.planner.window_reroute import heap_pop, heap_push
 from numpy.typing import NDArray
 
 from antpath._numba import njit
@@ -125,7 +125,7 @@ def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
     for k in range(8):
         step[k] = grid * (_SQRT2 if _DC[k] != 0 and _DR[k] != 0 else 1.0)
     while size > 0:
-        d, v, size = _heap_pop(hk, hv, size)
+        d, v, size = heap_pop(hk, hv, size)
         if done[v] or d > dist[v]:
             continue
         done[v] = True
@@ -165,7 +165,7 @@ def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
                     hv2[:size] = hv[:size]
                     hk = hk2
                     hv = hv2
-                size = _heap_push(hk, hv, size, nd, u)
+                size = heap_push(hk, hv, size, nd, u)
     return dist
 
 

@@ -58,7 +58,7 @@ def new_memo(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.n
 
 
 @njit(cache=True, inline="always")
-def _heap_push(hk, hv, size, key, val):  # pragma: no cover - compiled
+def heap_push(hk, hv, size, key, val):  # pragma: no cover - compiled
     """Push ``(key, val)`` onto the binary min-heap ``hk[:size]``, ``hv[:size]``; new size.
 
     Sift-up moves the hole, not the entry (the same final order as swapping, fewer stores).
@@ -77,7 +77,7 @@ def _heap_push(hk, hv, size, key, val):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _heap_pop(hk, hv, size):  # pragma: no cover - compiled
+def heap_pop(hk, hv, size):  # pragma: no cover - compiled
     """Pop the smallest ``(key, val)`` of the heap; returns ``(key, val, new size)``.
 
     Sift-down moves the hole, not the last entry (the same final order as swapping).
@@ -182,12 +182,12 @@ def _reroute(
     par[src] = -1
     dc0 = dst % nx
     dr0 = dst // nx
-    size = _heap_push(hk, hv, 0, octile(src % nx - dc0, src // nx - dr0, lbt), src)
+    size = heap_push(hk, hv, 0, octile(src % nx - dc0, src // nx - dr0, lbt), src)
     found = False
     ec0 = ec1 = src % nx  # the box of the expanded nodes
     er0 = er1 = src // nx
     while size > 0:
-        key, v, size = _heap_pop(hk, hv, size)
+        key, v, size = heap_pop(hk, hv, size)
         if key >= old * (1.0 - 1e-12):
             break  # no route through the rest can be accepted (strictly cheaper by 1e-12)
         vc = v % nx  # the only divisions of an expansion: neighbours step from (vc, vr)
@@ -220,7 +220,7 @@ def _reroute(
                 dist[w] = nd
                 par[w] = v
                 pdk[w] = k
-                size = _heap_push(hk, hv, size, nd + octile(c - dc0, r - dr0, lbt), w)
+                size = heap_push(hk, hv, size, nd + octile(c - dc0, r - dr0, lbt), w)
     ns = 0
     new_len = 0.0
     improved = found and dist[dst] < old * (1.0 - 1e-12)

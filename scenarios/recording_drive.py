@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 import rerun as rr
-from antpath.scenarios.recording_layers import ORDER, _scalars
+from antpath.scenarios.recording_layers import ORDER, log_scalars
 from numpy.typing import NDArray
 
 #: Most points of the robot trail and most trail updates in a recording.
@@ -110,20 +110,20 @@ def log_drive(rec: rr.RecordingStream, scenario: Any, drive: Any) -> None:
         )
     cte = _field(tr, "cross_track")
     if cte is not None:
-        _scalars(rec, "plots/cross_track_error", col, cte, ["cross-track error (m)"])
+        log_scalars(rec, "plots/cross_track_error", col, cte, ["cross-track error (m)"])
     dev = _field(tr, "plan_deviation")
     if dev is not None:
-        _scalars(rec, "plots/plan_deviation", col, dev, ["distance from the grid plan (m)"])
+        log_scalars(rec, "plots/plan_deviation", col, dev, ["distance from the grid plan (m)"])
     v = _field(tr, "v")
     if v is not None:
-        _scalars(rec, "plots/speed", col, v, ["v (m/s)"])
+        log_scalars(rec, "plots/speed", col, v, ["v (m/s)"])
     ws = _pairs(tr, "wheel_left", "wheel_right")
     if ws is not None:
         names = ["left (rad/s)", "right (rad/s)"]
         sp = _pairs(tr, "setpoint_left", "setpoint_right")
         if sp is not None:
             ws, names = np.c_[ws, sp], [*names, "left set-point", "right set-point"]
-        _scalars(rec, "plots/wheel_speed", col, ws, names)
+        log_scalars(rec, "plots/wheel_speed", col, ws, names)
     tq = _pairs(tr, "torque_left", "torque_right")
     if tq is not None:
-        _scalars(rec, "plots/motor_torque", col, tq, ["left (N m)", "right (N m)"])
+        log_scalars(rec, "plots/motor_torque", col, tq, ["left (N m)", "right (N m)"])

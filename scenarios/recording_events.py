@@ -17,7 +17,12 @@ from typing import Any
 
 import numpy as np
 import rerun as rr
-from antpath.scenarios.recording_layers import _circle, _depth_format, _place, quantise_pheromone
+from antpath.scenarios.recording_layers import (
+    circle_points,
+    depth_format,
+    node_image_transform,
+    quantise_pheromone,
+)
 
 #: Entities of this layer (merged into ``scenarios.recording.ENTITIES``).
 EVENT_ENTITIES: dict[str, str] = {
@@ -51,7 +56,7 @@ def log_events(rec: rr.RecordingStream, replanner: Any, first_reference: np.ndar
         strips: list[np.ndarray] = []
         if ev.add_threat is not None:
             c = np.asarray(ev.add_threat, dtype=float)
-            strips = [_circle(c, m.threat_radius), _circle(c, m.safety_radius)]
+            strips = [circle_points(c, m.threat_radius), circle_points(c, m.safety_radius)]
         elif ev.block is not None:
             for x0, y0, x1, y1 in replanner.block_boxes(ev.block):
                 strips.append(np.array([[x0, y0], [x1, y0], [x1, y1], [x0, y1], [x0, y0]]))
@@ -84,9 +89,9 @@ def log_events(rec: rr.RecordingStream, replanner: Any, first_reference: np.ndar
         rec.log(
             "world/events/pheromone",
             rr.DepthImage.from_fields(
-                format=_depth_format(levels), colormap="viridis", depth_range=[0.0, 255.0]
+                format=depth_format(levels), colormap="viridis", depth_range=[0.0, 255.0]
             ),
-            _place(p.grid, p.xmin, p.ymin, f),
+            node_image_transform(p.grid, p.xmin, p.ymin, f),
             static=True,
         )
         rec.send_columns(

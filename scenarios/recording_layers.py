@@ -39,7 +39,7 @@ BLOCKED_RGBA = (200, 200, 210, 255)
 FIELD_DECADES = 6.0
 
 
-def _place(grid: float, xmin: float, ymin: float, factor: int = 1) -> rr.Transform3D:
+def node_image_transform(grid: float, xmin: float, ymin: float, factor: int = 1) -> rr.Transform3D:
     """Transform putting pixel (c, r) of a ``factor``-downsampled node image on its nodes."""
     step = grid * factor
     return rr.Transform3D(
@@ -47,7 +47,8 @@ def _place(grid: float, xmin: float, ymin: float, factor: int = 1) -> rr.Transfo
     )
 
 
-def _circle(center: NDArray[np.float64], radius: float, n: int = 48) -> NDArray[np.float64]:
+def circle_points(center: NDArray[np.float64], radius: float, n: int = 48) -> NDArray[np.float64]:
+    """The closed circle of ``radius`` (m) round ``center`` (m): ``n + 1`` points, (n + 1, 2)."""
     a = np.linspace(0.0, 2.0 * np.pi, n + 1)
     return np.c_[center[0] + radius * np.cos(a), center[1] + radius * np.sin(a)]
 
@@ -129,7 +130,8 @@ def quantise_pheromone(
     return levels.astype(np.uint8), f, tau_max
 
 
-def _depth_format(img: NDArray[Any]) -> rr.components.ImageFormat:
+def depth_format(img: NDArray[Any]) -> rr.components.ImageFormat:
+    """rerun's image format of a one-channel ``img`` (uint8 kept as U8, anything else F32)."""
     dtype = "U8" if img.dtype == np.uint8 else "F32"
     return rr.components.ImageFormat(
         width=img.shape[-1], height=img.shape[-2], channel_datatype=dtype
@@ -158,7 +160,7 @@ def log_world(rec: rr.RecordingStream, scenario: Any, graph: Any, plan: Any) -> 
         rec.log(
             "world/safety",
             rr.LineStrips2D(
-                [_circle(t, float(p.safety_radius)) for t in threats],
+                [circle_points(t, float(p.safety_radius)) for t in threats],
                 radii=0.04,
                 colors=[255, 150, 60],
                 draw_order=ORDER["safety"],
@@ -171,7 +173,7 @@ def log_world(rec: rr.RecordingStream, scenario: Any, graph: Any, plan: Any) -> 
             rr.DepthImage(
                 img, colormap="inferno", depth_range=[lo, hi], draw_order=ORDER["threat_field"]
             ),
-            _place(p.grid, p.xmin, p.ymin),
+            node_image_transform(p.grid, p.xmin, p.ymin),
             static=True,
         )
     blocked = getattr(scenario, "blocked", None)
@@ -181,7 +183,7 @@ def log_world(rec: rr.RecordingStream, scenario: Any, graph: Any, plan: Any) -> 
         rec.log(
             "world/occupancy",
             rr.Image(rgba, draw_order=ORDER["occupancy"]),
-            _place(p.grid, p.xmin, p.ymin),
+            node_image_transform(p.grid, p.xmin, p.ymin),
             static=True,
         )
     for name, node, color in (
@@ -232,13 +234,14 @@ def log_reference(rec: rr.RecordingStream, smoothed: Any) -> None:
     )
 
 
-def _scalars(
+def log_scalars(
     rec: rr.RecordingStream,
     entity: str,
     index: rr.TimeColumn,
     values: NDArray[np.float64],
     names: Sequence[str],
 ) -> None:
+    """Log ``values`` (rows on ``index``, one column per name) as named series at ``entity``."""
     rec.log(entity, rr.SeriesLines(names=list(names)), static=True)
     rec.send_columns(entity, indexes=[index], columns=rr.Scalars.columns(scalars=values))
 
@@ -255,7 +258,7 @@ def log_colony(rec: rr.RecordingStream, graph: Any, plan: Any, max_pheromone_byt
         it = np.arange(1, len(y) + 1)
         ok = np.isfinite(y)
         if ok.any():
-            _scalars(
+            log_scalars(
                 rec,
                 f"plots/aco/{name}",
                 rr.TimeColumn("iteration", sequence=it[ok]),
@@ -269,12 +272,12 @@ def log_colony(rec: rr.RecordingStream, graph: Any, plan: Any, max_pheromone_byt
         rec.log(
             "world/aco/pheromone",
             rr.DepthImage.from_fields(
-                format=_depth_format(levels),
+                format=depth_format(levels),
                 colormap="viridis",
                 depth_range=[0.0, 255.0],
                 draw_order=ORDER["pheromone"],
             ),
-            _place(p.grid, p.xmin, p.ymin, f),
+            node_image_transform(p.grid, p.xmin, p.ymin, f),
             rr.AnyValues(block=f),
             static=True,
         )
