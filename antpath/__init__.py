@@ -20,7 +20,7 @@ The top-level API, for scripts and notebooks::
 
 from __future__ import annotations
 
-__version__ = "0.2.0"
+from antpath._version import __version__
 
 #: ``typing.TYPE_CHECKING`` without importing ``typing`` (and ``re``, ``enum``): the console
 #: script imports this package before its signal handlers are in place.

@@ -153,7 +153,7 @@ def source_key() -> str:
         The package version and the first 12 hex digits of a sha256 over the names and
         bytes of every ``*.py`` file of the antpath packages.
     """
-    from antpath import __version__
+    from antpath._version import __version__
 
     h = hashlib.sha256()
     for folder in _source_dirs():
@@ -218,7 +218,7 @@ def kernel_key() -> str:
         The package version and the first 12 hex digits of a sha256 over the folder names,
         file names and bytes of the kernel sources.
     """
-    from antpath import __version__
+    from antpath._version import __version__
 
     h = hashlib.sha256()
     for src in kernel_sources():

@@ -64,7 +64,7 @@ def _add_scenario_args(p: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    from antpath import __version__
+    from antpath._version import __version__
 
     ap = argparse.ArgumentParser(
         prog="antpath",
