@@ -7,14 +7,7 @@ from dataclasses import dataclass
 
 from antpath.controller.errors import ConfigError
 
-
-def _check(field: str, value: float, lo: float, hi: float, *, lo_open: bool = False) -> None:
-    """Raise :class:`ConfigError` unless ``lo (<)<= value <= hi`` and finite."""
-    ok = math.isfinite(value) and (value > lo if lo_open else value >= lo) and value <= hi
-    if not ok:
-        left = "(" if lo_open else "["
-        raise ConfigError(field, f"must be in {left}{lo:g}, {hi:g}], got {value!r}")
-
+from antpath.errors import check_range
 
 #: Values of ``controller.corners``.
 CORNERS = ("smooth", "stop-turn")
@@ -92,32 +85,32 @@ class ControllerConfig:
     curvature_preview: float = 0.05  # [s]
 
     def __post_init__(self) -> None:
-        _check("controller.cruise_speed", self.cruise_speed, 0.0, 5.0, lo_open=True)
-        _check("controller.control_rate", self.control_rate, 5.0, 1000.0)
-        _check("controller.lookahead_time", self.lookahead_time, 0.0, 10.0)
-        _check("controller.lookahead_min", self.lookahead_min, 0.0, 20.0, lo_open=True)
-        _check("controller.lookahead_max", self.lookahead_max, self.lookahead_min, 20.0)
-        _check("controller.min_turn_radius", self.min_turn_radius, 0.0, 100.0)
-        _check("controller.corner_angle", self.corner_angle, 0.0, math.pi, lo_open=True)
-        _check("controller.accel", self.accel, 0.0, 20.0, lo_open=True)
-        _check("controller.decel", self.decel, 0.0, 20.0, lo_open=True)
-        _check("controller.creep_speed", self.creep_speed, 0.0, 1.0, lo_open=True)
-        _check("controller.goal_tolerance", self.goal_tolerance, 0.0, 1.0, lo_open=True)
-        _check("controller.max_yaw_rate", self.max_yaw_rate, 0.0, 20.0, lo_open=True)
-        _check("controller.yaw_accel", self.yaw_accel, 0.0, 100.0, lo_open=True)
-        _check("controller.heading_tolerance", self.heading_tolerance, 0.0, 0.5, lo_open=True)
-        _check("controller.wheel_phase_margin", self.wheel_phase_margin, 30.0, 85.0)
-        _check("controller.wheel_kp", self.wheel_kp, 0.0, 1e3)
-        _check("controller.wheel_ki", self.wheel_ki, 0.0, 1e5)
+        check_range("controller.cruise_speed", self.cruise_speed, 0.0, 5.0, lo_open=True)
+        check_range("controller.control_rate", self.control_rate, 5.0, 1000.0)
+        check_range("controller.lookahead_time", self.lookahead_time, 0.0, 10.0)
+        check_range("controller.lookahead_min", self.lookahead_min, 0.0, 20.0, lo_open=True)
+        check_range("controller.lookahead_max", self.lookahead_max, self.lookahead_min, 20.0)
+        check_range("controller.min_turn_radius", self.min_turn_radius, 0.0, 100.0)
+        check_range("controller.corner_angle", self.corner_angle, 0.0, math.pi, lo_open=True)
+        check_range("controller.accel", self.accel, 0.0, 20.0, lo_open=True)
+        check_range("controller.decel", self.decel, 0.0, 20.0, lo_open=True)
+        check_range("controller.creep_speed", self.creep_speed, 0.0, 1.0, lo_open=True)
+        check_range("controller.goal_tolerance", self.goal_tolerance, 0.0, 1.0, lo_open=True)
+        check_range("controller.max_yaw_rate", self.max_yaw_rate, 0.0, 20.0, lo_open=True)
+        check_range("controller.yaw_accel", self.yaw_accel, 0.0, 100.0, lo_open=True)
+        check_range("controller.heading_tolerance", self.heading_tolerance, 0.0, 0.5, lo_open=True)
+        check_range("controller.wheel_phase_margin", self.wheel_phase_margin, 30.0, 85.0)
+        check_range("controller.wheel_kp", self.wheel_kp, 0.0, 1e3)
+        check_range("controller.wheel_ki", self.wheel_ki, 0.0, 1e5)
         if (self.wheel_kp == 0.0) != (self.wheel_ki == 0.0):
             raise ConfigError("controller.wheel_kp", "give both wheel_kp and wheel_ki, or neither")
-        _check("controller.time_limit_factor", self.time_limit_factor, 1.0, 100.0)
+        check_range("controller.time_limit_factor", self.time_limit_factor, 1.0, 100.0)
         if self.corners not in CORNERS:
             raise ConfigError(
                 "controller.corners",
                 f"must be one of {', '.join(map(repr, CORNERS))}, got {self.corners!r}",
             )
-        _check("controller.curvature_preview", self.curvature_preview, 0.0, 1.0)
+        check_range("controller.curvature_preview", self.curvature_preview, 0.0, 1.0)
 
     def lookahead(self, speed: float) -> float:
         """Lookahead distance in metres at ``speed`` (m/s)."""

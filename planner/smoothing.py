@@ -32,6 +32,8 @@ from antpath.planner.graph import Graph
 from antpath.planner.reference import Reference, wrap
 from numpy.typing import ArrayLike, NDArray
 
+from antpath.errors import check_range
+
 #: Consecutive failed shortcut candidates after which the search from a vertex stops.
 PATIENCE = 8
 #: Corners turning more than this (rad) are kept sharp (a clothoid pair needs ever more room).
@@ -66,14 +68,10 @@ class SmoothingConfig:
     shortcut: bool = True
 
     def __post_init__(self) -> None:
-        for name, lo in (("min_turn_radius", 0.0), ("footprint_radius", 0.0)):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v >= lo):
-                raise ValueError(f"smoothing {name} must be a finite number >= {lo}, got {v!r}")
+        for name in ("min_turn_radius", "footprint_radius"):
+            check_range(f"smoothing.{name}", getattr(self, name), 0.0, math.inf)
         for name in ("spacing", "min_radius"):
-            v = getattr(self, name)
-            if not (math.isfinite(v) and v > 0.0):
-                raise ValueError(f"smoothing {name} must be a finite number > 0, got {v!r}")
+            check_range(f"smoothing.{name}", getattr(self, name), 0.0, math.inf, lo_open=True)
 
 
 @dataclass(frozen=True, eq=False)

@@ -2,22 +2,9 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-from antpath.sim.errors import ConfigError
-
-
-def _check(
-    field: str, value: float, lo: float, hi: float, *, lo_open: bool = False, zero_ok: bool = False
-) -> None:
-    """Raise :class:`ConfigError` unless ``lo (<)<= value <= hi`` and finite (``zero_ok``: the
-    message says 0 is allowed too)."""
-    ok = math.isfinite(value) and (value > lo if lo_open else value >= lo) and value <= hi
-    if not ok:
-        left = "(" if lo_open else "["
-        zero = "0 or " if zero_ok else ""
-        raise ConfigError(field, f"must be {zero}in {left}{lo:g}, {hi:g}], got {value!r}")
+from antpath.errors import check_range
 
 
 @dataclass(frozen=True)
@@ -85,22 +72,22 @@ class RobotConfig:
     def __post_init__(self) -> None:
         # plausible ranges of a mobile robot: near-zero values made pymunk, numpy or the
         # motor design fail deep inside a run (5e-324 kg, a 1e-300 m wheel)
-        _check("robot.mass", self.mass, 0.1, 1000.0)
+        check_range("robot.mass", self.mass, 0.1, 1000.0)
         if self.inertia != 0.0:
-            _check("robot.inertia", self.inertia, 1e-4, 1000.0, zero_ok=True)
-        _check("robot.length", self.length, 0.05, 5.0)
-        _check("robot.width", self.width, 0.05, 5.0)
-        _check("robot.track", self.track, 0.05, 5.0)
-        _check("robot.wheel_radius", self.wheel_radius, 0.01, 1.0)
-        _check("robot.wheel_inertia", self.wheel_inertia, 1e-6, 10.0)
-        _check("robot.top_speed", self.top_speed, 0.05, 20.0)
-        _check("robot.stall_torque", self.stall_torque, 1e-3, 1000.0)
-        _check("robot.torque_limit", self.torque_limit, 1e-3, self.stall_torque)
-        _check("robot.motor_lag", self.motor_lag, 1e-4, 1.0)
-        _check("robot.mu", self.mu, 0.01, 3.0)
-        _check("robot.rolling_resistance", self.rolling_resistance, 0.0, 0.5)
-        _check("robot.physics_rate", self.physics_rate, 60.0, 2000.0)
-        _check("robot.clearance", self.clearance, 0.0, 1.0)
+            check_range("robot.inertia", self.inertia, 1e-4, 1000.0, zero_ok=True)
+        check_range("robot.length", self.length, 0.05, 5.0)
+        check_range("robot.width", self.width, 0.05, 5.0)
+        check_range("robot.track", self.track, 0.05, 5.0)
+        check_range("robot.wheel_radius", self.wheel_radius, 0.01, 1.0)
+        check_range("robot.wheel_inertia", self.wheel_inertia, 1e-6, 10.0)
+        check_range("robot.top_speed", self.top_speed, 0.05, 20.0)
+        check_range("robot.stall_torque", self.stall_torque, 1e-3, 1000.0)
+        check_range("robot.torque_limit", self.torque_limit, 1e-3, self.stall_torque)
+        check_range("robot.motor_lag", self.motor_lag, 1e-4, 1.0)
+        check_range("robot.mu", self.mu, 0.01, 3.0)
+        check_range("robot.rolling_resistance", self.rolling_resistance, 0.0, 0.5)
+        check_range("robot.physics_rate", self.physics_rate, 60.0, 2000.0)
+        check_range("robot.clearance", self.clearance, 0.0, 1.0)
 
     @property
     def moment(self) -> float:
@@ -153,14 +140,14 @@ class FaultConfig:
     push_duration: float = 0.0  # [s]
 
     def __post_init__(self) -> None:
-        _check("faults.position_noise", self.position_noise, 0.0, 1.0)
-        _check("faults.heading_noise", self.heading_noise, 0.0, 0.5)
-        _check("faults.grip_scale", self.grip_scale, 0.0, 1.0, lo_open=True)
-        _check("faults.torque_scale", self.torque_scale, 0.0, 1.0, lo_open=True)
-        _check("faults.push_time", self.push_time, -1.0, 1e6)
+        check_range("faults.position_noise", self.position_noise, 0.0, 1.0)
+        check_range("faults.heading_noise", self.heading_noise, 0.0, 0.5)
+        check_range("faults.grip_scale", self.grip_scale, 0.0, 1.0, lo_open=True)
+        check_range("faults.torque_scale", self.torque_scale, 0.0, 1.0, lo_open=True)
+        check_range("faults.push_time", self.push_time, -1.0, 1e6)
         for v in self.push_force:
-            _check("faults.push_force", v, -1000.0, 1000.0)
-        _check("faults.push_duration", self.push_duration, 0.0, 10.0)
+            check_range("faults.push_force", v, -1000.0, 1000.0)
+        check_range("faults.push_duration", self.push_duration, 0.0, 10.0)
 
     @property
     def push_active(self) -> bool:

@@ -27,16 +27,13 @@ from dataclasses import dataclass
 import numpy as np
 from antpath.sim.errors import ConfigError
 
+from antpath.errors import check_range
+
 #: Profile -> (rate Hz (0: every control tick), position noise m, heading noise rad, latency s).
 PROFILES: dict[str, tuple[float, float, float, float]] = {
     "ideal": (0.0, 0.0, 0.0, 0.0),
     "realistic": (50.0, 0.01, math.radians(0.5), 0.1),
 }
-
-
-def _check(field: str, value: float | None, lo: float, hi: float) -> None:
-    if value is not None and not (math.isfinite(value) and lo <= value <= hi):
-        raise ConfigError(field, f"must be in [{lo:g}, {hi:g}], got {value!r}")
 
 
 @dataclass(frozen=True)
@@ -75,10 +72,10 @@ class SensingConfig:
                 f"must be one of {', '.join(map(repr, PROFILES))}, got {self.profile!r}",
             )
         if self.rate is not None and self.rate != 0.0:
-            _check("sensing.rate", self.rate, 1.0, 1000.0)
-        _check("sensing.position_noise", self.position_noise, 0.0, 1.0)
-        _check("sensing.heading_noise", self.heading_noise, 0.0, 0.5)
-        _check("sensing.latency", self.latency, 0.0, 2.0)
+            check_range("sensing.rate", self.rate, 1.0, 1000.0)
+        check_range("sensing.position_noise", self.position_noise, 0.0, 1.0)
+        check_range("sensing.heading_noise", self.heading_noise, 0.0, 0.5)
+        check_range("sensing.latency", self.latency, 0.0, 2.0)
 
     def values(self) -> tuple[float, float, float, float]:
         """``(rate, position_noise, heading_noise, latency)`` with the profile filled in."""

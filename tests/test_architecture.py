@@ -102,3 +102,30 @@ def test_only_the_runner_creates_generators(tmp_path: Path) -> None:
     bad = tmp_path / "x.py"
     bad.write_text("import numpy as np\nrng = np.random.default_rng(3)\n")
     assert _seeding_calls(bad) == {"default_rng"}  # the check can fail
+
+
+def test_one_range_check_serves_every_config() -> None:
+    """The configs share antpath.errors.check_range (controller and sim had a copy each)."""
+    import math
+
+    from antpath.controller.config import ControllerConfig
+    from antpath.errors import ConfigError
+    from antpath.planner.smoothing import SmoothingConfig
+    from antpath.sim.config import RobotConfig
+
+    copies = [
+        f"{path.relative_to(ROOT)}:{node.lineno}"
+        for package in ("planner", "controller", "sim")
+        for path in sorted((ROOT / package).rglob("*.py"))
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+        if isinstance(node, ast.FunctionDef) and node.name == "_check"
+    ]
+    assert copies == []
+    for build, key in (
+        (lambda: ControllerConfig(cruise_speed=math.nan), "controller.cruise_speed"),
+        (lambda: RobotConfig(mass=math.inf), "robot.mass"),
+        (lambda: SmoothingConfig(spacing=0.0), "smoothing.spacing"),
+    ):
+        with pytest.raises(ConfigError, match=r"must be .*in [\[(]") as err:
+            build()
+        assert err.value.field == key
