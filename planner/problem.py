@@ -62,6 +62,21 @@ def _finite(name: str, value: float) -> float:
     return v
 
 
+def check_weight(value: float) -> float:
+    """``cost.weight`` (``k`` of Eq. 1), checked: finite and in [0, 1]; the scenario's
+    ``[cost]`` table and :class:`Problem` both use this one rule.
+
+    Raises
+    ------
+    ConfigError
+        For ``cost.weight``, naming the allowed range.
+    """
+    weight = _finite("cost.weight", value)
+    if not 0.0 <= weight <= 1.0:
+        raise ConfigError("cost.weight", f"must be in [0, 1], got {value!r}")
+    return weight
+
+
 def _grid(value: float) -> float:
     """The node spacing, checked: finite and > 0 metres."""
     g = _finite("map.grid", value)
@@ -129,9 +144,7 @@ class Problem:
 
     def __post_init__(self) -> None:
         grid = _grid(self.grid)
-        weight = _finite("cost.weight", self.weight)
-        if not 0.0 <= weight <= 1.0:
-            raise ConfigError("cost.weight", f"must be in [0, 1], got {self.weight!r}")
+        weight = check_weight(self.weight)
         safety = _finite("map.safety_radius", self.safety_radius)
         if safety < 0.0:
             raise ConfigError("map.safety_radius", f"must be >= 0 metres, got {safety!r}")

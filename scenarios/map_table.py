@@ -9,6 +9,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from antpath.planner import ConfigError
+from antpath.planner.problem import check_weight
 
 #: ``map.unknown`` values: how map cells of unknown occupancy are planned.
 UNKNOWN = ("blocked", "free")
@@ -139,5 +140,4 @@ class CostConfig:
     weight: float = 0.5
 
     def __post_init__(self) -> None:
-        if not 0.0 <= self.weight <= 1.0:
-            raise ConfigError("cost.weight", f"must be in [0, 1], got {self.weight!r}")
+        check_weight(self.weight)

@@ -39,6 +39,10 @@ def test_one_except_catches_each_package(make, field: str) -> None:
 
 
 def test_the_errors_module_imports_nothing() -> None:
-    code = "import sys, antpath.errors; print(sorted(m for m in sys.modules if 'antpath.' in m))"
+    # beyond what the package root itself imports (its version module)
+    code = (
+        "import sys, antpath; root = set(sys.modules); import antpath.errors; "
+        "print(sorted(m for m in set(sys.modules) - root if 'antpath' in m))"
+    )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "['antpath.errors']"
