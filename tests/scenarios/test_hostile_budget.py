@@ -53,14 +53,26 @@ def test_a_long_path_within_the_budget_is_planned_within_the_memory_limit(
     assert (tmp_path / "p.json").is_file()
 
 
-@pytest.mark.parametrize("grid", ["1e-3", "1e-7", "1e-12"])
-def test_sub_millimetre_grids_end_cleanly_and_quickly(tmp_path: Path, grid: str) -> None:
+@pytest.mark.parametrize(
+    ("command", "grid"),
+    [
+        *(("plan", g) for g in ("1e-3", "1e-4", "2e-5", "1e-7", "1e-12")),
+        *(("run", g) for g in ("1e-4", "2e-5")),
+    ],
+)
+def test_sub_millimetre_grids_end_cleanly_and_quickly(
+    tmp_path: Path, command: str, grid: str
+) -> None:
+    # 11 x 11 nodes 'grid' apart: 68 s at 1e-3, over 120 s at 1e-4 and 2e-5, a 49.8 TiB pad at
+    # 1e-7, a traceback at 1e-12 (issue 25); now the body's refusal, measured 0.5-0.8 s (plan)
     side = f"{10 * float(grid):g}"
     path = scenario_file(tmp_path)
     t0 = time.monotonic()
-    proc = antpath(tmp_path, "plan", path.name, *_square(side, grid))
-    assert_clean(proc, 2, "map.start", "fits nowhere")
-    assert time.monotonic() - t0 < 60.0
+    out = ("--json", "p.json") if command == "plan" else ("--out", "o")
+    proc = antpath(tmp_path, command, path.name, *_square(side, grid), *out)
+    assert_clean(proc, 2, "s.toml", "map.start", "fits nowhere", "needs 0.37 m")
+    assert time.monotonic() - t0 < 20.0  # a child's start-up included, on a loaded machine
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
 
 
 @pytest.mark.parametrize("mode", ["RGBA", "L"])
