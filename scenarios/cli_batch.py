@@ -53,16 +53,23 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             "--workers", "", f"must be from 1 to {cores} (the cores of this machine), got "
             f"{args.workers:,}",
         )  # fmt: skip
-    sweep = plan_sweep(
-        args.scenarios,
-        args.grid,
-        args.seeds,
-        algorithms=args.algorithms,
-        simulate=args.run,
-        first_seed=args.first_seed,
-        scheduler=args.scheduler,
-        fixed=args.overrides,
-    )
+    checked = Progress("validating")  # 0.6 ms a combination: 10 minutes for a million
+    try:
+        sweep = plan_sweep(
+            args.scenarios,
+            args.grid,
+            args.seeds,
+            algorithms=args.algorithms,
+            simulate=args.run,
+            first_seed=args.first_seed,
+            scheduler=args.scheduler,
+            fixed=args.overrides,
+            progress=checked,
+        )
+    except BaseException:
+        checked.close(finished=False)  # the error goes on a line of its own
+        raise
+    checked.close()
     check_folder(args.out, "--out")
     n = len(sweep.tasks)
     bar = Progress("sweep")

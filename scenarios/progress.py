@@ -44,10 +44,11 @@ class Progress:
         self.stream.flush()
         self._shown = True
 
-    def close(self) -> None:
+    def close(self, finished: bool = True) -> None:
         """Finish the line (only if something was drawn), showing 100 % for work that ended
-        early (a robot reaching its goal before its time limit)."""
-        if self._shown and not self._done:
+        early (a robot reaching its goal before its time limit); ``finished`` False (the work
+        failed) leaves the bar where it stood."""
+        if self._shown and not self._done and finished:
             self._last = 0.0
             self(1.0, 1.0)
         if self._shown:

@@ -92,12 +92,20 @@ def plan_sweep(
     first_seed: int = 0,
     scheduler: str = IN_PROCESS,
     fixed: Sequence[str] = (),
+    progress: ProgressFn | None = None,
 ) -> Sweep:
-    """Validate the command line and list the tasks (raises ``ScenarioError``, runs nothing)."""
+    """Validate the command line and list the tasks (raises ``ScenarioError``, runs nothing);
+    ``progress(validated, combinations)`` is called after each combination's validation."""
     check_scheduler(scheduler)
     axes = parse_grid(grid, algorithms)
     sources, tasks = build_tasks(
-        scenarios, axes, seeds, first_seed=first_seed, simulate=simulate, fixed=fixed
+        scenarios,
+        axes,
+        seeds,
+        first_seed=first_seed,
+        simulate=simulate,
+        fixed=fixed,
+        progress=progress,
     )
     return Sweep(axes, sources, tuple(tasks), simulate)
 

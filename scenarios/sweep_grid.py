@@ -14,7 +14,7 @@ import itertools
 import json
 import math
 import tomllib
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -290,6 +290,7 @@ def build_tasks(
     first_seed: int = 0,
     simulate: bool = False,
     fixed: Sequence[str] = (),
+    progress: Callable[[float, float], None] | None = None,
 ) -> tuple[dict[str, ScenarioSource], list[Task]]:
     """Validate every combination through the loader and list the tasks.
 
@@ -307,6 +308,9 @@ def build_tasks(
         Drive the robot as well as plan.
     fixed : sequence of str
         ``key=value`` overrides of every task (``--set``), applied before the grid's.
+    progress : callable, optional
+        ``progress(validated, combinations)``: combinations (of every scenario) validated so
+        far, after each one (about 0.6 ms each: 10 minutes for a million).
 
     Returns
     -------
@@ -340,6 +344,7 @@ def build_tasks(
     combos = combinations(axes)
     sources: dict[str, ScenarioSource] = {}
     tasks: list[Task] = []
+    total, done = len(scenarios) * len(combos), 0
     for name in scenarios:
         path = resolve(name)
         base = _validate(path, (), (), fixed)  # the scenario itself, before any grid value
@@ -348,6 +353,9 @@ def build_tasks(
             occ = _validate(path, axes, combo, fixed).map.occupancy
             if occ is not None:
                 occupancies.append(occ)
+            done += 1
+            if progress is not None:
+                progress(done, total)
         source = read_source(base.name, path, occupancies)
         if source.name in sources:
             raise ScenarioError(name, "name", f"two scenarios are named {source.name!r}")

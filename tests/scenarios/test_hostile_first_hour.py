@@ -180,3 +180,64 @@ def test_a_start_outside_a_map_files_nodes_names_both_extents(tmp_path: Path) ->
     message = str(err.value)
     assert "m.png spans [-0.025, 5.125] x [-0.025, 5.125] m" in message, message
     assert "its nodes" in message and "[0.475, 4.475] x [0.475, 4.475] m" in message, message
+
+
+def test_a_sweep_reports_the_validation_of_each_combination(tmp_path: Path) -> None:
+    from antpath.scenarios.sweep import plan_sweep
+
+    # 10^6 combinations validated for about 40 minutes with no progress bar (issue 25)
+    path = scenario_file(tmp_path)
+    calls: list[tuple[float, float]] = []
+    grid = ["cost.weight=0.1,0.5,0.9", "planner.ants=2,3"]
+    sweep = plan_sweep([str(path)], grid, 2, progress=lambda d, t: calls.append((d, t)))
+    assert calls == [(k, 6) for k in range(1, 7)] and len(sweep.tasks) == 12
+
+
+def test_a_sweep_draws_its_validation_on_a_terminal_and_ends_the_line(tmp_path: Path) -> None:
+    import os
+    import pty
+    import subprocess
+    import sys
+
+    from hostile import _env, _limits
+
+    scenario_file(tmp_path)
+    master, slave = pty.openpty()
+    args = ("sweep", "s.toml", "--grid", "planner.ants=2,3,0", "--scheduler", "in-process")
+    proc = subprocess.run(
+        [sys.executable, "-m", "antpath", *args, "--out", "o"],
+        cwd=tmp_path, stdout=subprocess.PIPE, stderr=slave, stdin=subprocess.DEVNULL,
+        timeout=120, preexec_fn=_limits(), env=_env(), check=False,
+    )  # fmt: skip
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            chunk = os.read(master, 65536)
+        except OSError:  # EIO: the child's side is closed
+            break
+        if not chunk:
+            break
+        chunks.append(chunk)
+    os.close(master)
+    err = b"".join(chunks).decode()
+    assert proc.returncode == 2, err
+    assert "Traceback" not in err and "validating" in err and "100.0%" not in err
+    # the bar's line is ended before the error: the error starts a line of its own
+    assert "\nantpath: error: --grid: planner.ants" in err.replace("\r\n", "\n"), err
+    assert not (tmp_path / "o").exists()
+
+
+def test_annotations_of_a_table_are_resolved_once(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import typing
+
+    # resolving the dataclasses' string annotations was 60 % of validating a scenario
+    path = scenario_file(tmp_path)
+    load_scenario(path)
+    calls = []
+    real = typing.get_type_hints
+    monkeypatch.setattr(typing, "get_type_hints", lambda *a, **k: calls.append(a) or real(*a, **k))
+    load_scenario(path, ["cost.weight=0.9"])
+    assert calls == []
