@@ -1,0 +1,190 @@
+"""Fuzz every numeric scenario key (issue 25, "Done when"): no traceback, no crash, no hang.
+
+Every key whose type is a number (int, float, optional or inside a fixed list of numbers),
+enumerated from the configuration dataclasses as the README's key table is, gets each of
+0, the smallest subnormal, 1e300, -1, inf, nan and 2**63 through ``--set`` (the ``[[events]]``
+keys through a scenario file). The cases of one test run one after another in a single child
+process bounded in time and address space (``RLIMIT_AS``, see :mod:`hostile`), through the
+command's own entry point ``antpath.scenarios.cli.main``: each must end with an exit code of
+the command (bad input 2, no path 3, for ``run`` also not reached 5 or contact 6), at most 3
+lines on stderr and no traceback; the child itself must write nothing to stderr.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import subprocess
+import sys
+import tomllib
+import types
+import typing
+from pathlib import Path
+
+import pytest
+from antpath.scenarios.loader import ARRAYS, TABLES
+from hostile import TIMEOUT, _env, _limits
+from test_bad_input import BASE
+
+#: The values each numeric key gets, as TOML.
+VALUES = ("0", "5e-324", "1e300", "-1", "inf", "nan", str(2**63))
+#: Exit codes a case may end with: success, bad input, no path; a drive may also miss the goal
+#: or touch a wall (5, 6) when a value is accepted that makes the robot too slow or too weak.
+CODES = {"plan": {0, 2, 3}, "run": {0, 2, 3, 5, 6}}
+#: The other keys of the event a ``[[events]]`` key is fuzzed in (one action an event).
+EVENT_BASE: dict[str, dict[str, typing.Any]] = {
+    "time": {"add_threat": [5, 5]},
+    "add_threat": {"time": 1},
+    "remove_threat": {"time": 1},
+    "detect_range": {"time": 1, "add_threat": [5, 5]},
+    "block": {"time": 1},
+}
+#: Lists of numbers that have no value in BASE nor a default: a value of the right length.
+LIST_BASE = {"map.origin": [0, 0], "events.add_threat": [5, 5], "events.block": [4, 4, 6, 6]}
+
+_CHILD = """
+import contextlib, io, json, sys, time, traceback
+from pathlib import Path
+from antpath.scenarios.cli import main
+
+for argv, files in json.loads(Path(sys.argv[1]).read_text()):
+    for name, text in files.items():
+        Path(name).write_text(text)
+    err, out = io.StringIO(), io.StringIO()
+    t0 = time.perf_counter()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+        try:
+            code = main(argv)
+        except SystemExit as exc:
+            code = exc.code if isinstance(exc.code, int) else repr(exc.code)
+        except BaseException:
+            code = "traceback"
+            traceback.print_exc(file=err)
+    print(json.dumps([argv, code, err.getvalue(), time.perf_counter() - t0]), flush=True)
+"""
+
+
+def _numeric(tp: typing.Any) -> int:
+    """How many numbers a value of annotation ``tp`` holds before its first list (0: none)."""
+    origin = typing.get_origin(tp)
+    if origin in (typing.Union, types.UnionType):
+        return max(_numeric(a) for a in typing.get_args(tp) if a is not type(None))
+    if tp in (int, float):
+        return 1
+    if origin is tuple:
+        return 1 if all(_numeric(a) for a in typing.get_args(tp) if a is not Ellipsis) else 0
+    return 0
+
+
+def numeric_keys(tables: dict[str, type]) -> dict[str, typing.Any]:
+    """Every numeric key of ``tables`` (dotted) and its base value: None for a scalar, else the
+    list whose first number the fuzzed value replaces."""
+    base = tomllib.loads(BASE)
+    keys: dict[str, typing.Any] = {}
+    for table, cls in tables.items():
+        hints = typing.get_type_hints(cls)
+        for f in dataclasses.fields(cls):
+            if not f.init or not _numeric(hints[f.name]):
+                continue
+            key = f"{table}.{f.name}"
+            if typing.get_origin(hints[f.name]) is tuple or (
+                typing.get_origin(hints[f.name]) in (typing.Union, types.UnionType)
+                and any(typing.get_origin(a) is tuple for a in typing.get_args(hints[f.name]))
+            ):
+                given = base.get(table, {}).get(f.name, f.default)
+                keys[key] = list(given) if isinstance(given, tuple | list) else LIST_BASE[key]
+            else:
+                keys[key] = None
+    return keys
+
+
+def _toml(value: typing.Any, first: str) -> str:
+    """``value`` as TOML with its first number replaced by the TOML text ``first``."""
+    done = False
+
+    def text(v: typing.Any) -> str:
+        nonlocal done
+        if isinstance(v, list):
+            return "[" + ", ".join(text(x) for x in v) + "]"
+        if done:
+            return json.dumps(v)
+        done = True
+        return first
+
+    return text(value)
+
+
+def cases(command: str, tables: tuple[str, ...]) -> list[tuple[list[str], dict[str, str]]]:
+    """(argv, files to write first) of every numeric key of ``tables`` and every value."""
+    extra = ["--no-record", "--out", "o"] if command == "run" else []
+    out = []
+    chosen = {t: c for t, c in TABLES.items() if t in tables}
+    keys = {"seed": None, **numeric_keys(chosen)} if "seed" in tables else numeric_keys(chosen)
+    for key, base in keys.items():
+        for v in VALUES:
+            value = v if base is None else _toml(base, v)
+            out.append(([command, "s.toml", "--set", f"{key}={value}", *extra], {"s.toml": BASE}))
+    if "events" in tables:
+        for key, base in numeric_keys(ARRAYS).items():
+            name = key.split(".", 1)[1]
+            for v in VALUES:
+                entry = {k: json.dumps(x) for k, x in EVENT_BASE[name].items()}  # TOML too
+                entry[name] = v if base is None else _toml(base, v)
+                lines = [f"{k} = {x}" for k, x in entry.items()]
+                text = BASE + "\n[[events]]\n" + "\n".join(lines) + "\n"
+                out.append(([command, "e.toml", *extra], {"e.toml": text}))
+    return out
+
+
+def fuzz(tmp_path: Path, command: str, tables: tuple[str, ...], timeout: float) -> int:
+    """Run the cases in one bounded child; assert each ended cleanly. Returns the count."""
+    todo = cases(command, tables)
+    (tmp_path / "cases.json").write_text(json.dumps(todo))
+    try:
+        proc = subprocess.run(
+            [sys.executable, "-c", _CHILD, "cases.json"],
+            cwd=tmp_path, capture_output=True, text=True, timeout=timeout,
+            preexec_fn=_limits(), env=_env(), check=False,
+        )  # fmt: skip
+        stdout, stderr, code = proc.stdout, proc.stderr, proc.returncode
+    except subprocess.TimeoutExpired as exc:
+        stdout = exc.stdout.decode() if isinstance(exc.stdout, bytes) else exc.stdout or ""
+        stderr, code = "timed out", None
+    done = [json.loads(line) for line in stdout.splitlines()]
+    if len(done) < len(todo) or code != 0:
+        pytest.fail(f"the child ended ({code}, {stderr[-1500:]}) in case {todo[len(done)][0]}")
+    assert stderr == ""
+    bad = [
+        (argv[1:4], code, err[-400:])
+        for argv, code, err, _ in done
+        if code not in CODES[command] or "Traceback" in err or len(err.strip().splitlines()) > 3
+    ]
+    assert not bad, bad
+    return len(done)
+
+
+ALL = ("seed", *TABLES, "events")
+
+
+def test_every_numeric_key_with_plan(tmp_path: Path) -> None:
+    # 588 cases in a few seconds: most are refused before any work, the rest plan BASE
+    assert fuzz(tmp_path, "plan", ALL, TIMEOUT) >= 7 * 80
+
+
+def test_the_robot_s_keys_with_run(tmp_path: Path) -> None:
+    assert fuzz(tmp_path, "run", ("robot",), TIMEOUT) >= 7 * 15
+
+
+@pytest.mark.slow
+def test_every_numeric_key_with_run(tmp_path: Path) -> None:
+    assert fuzz(tmp_path, "run", ALL, 5 * TIMEOUT) >= 7 * 80
+
+
+def test_every_numeric_key_is_fuzzed() -> None:
+    keys = {"seed", *numeric_keys(TABLES), *numeric_keys(ARRAYS)}
+    # a new numeric key joins by itself; these are a sample the enumeration must find
+    for key in ("map.grid", "map.start", "map.threats", "planner.ants", "robot.mass",
+                "sensing.latency", "faults.push_force", "events.time", "events.block"):  # fmt: skip
+        assert key in keys
+    assert {k.split(".", 1)[1] for k in numeric_keys(ARRAYS)} <= set(EVENT_BASE)
+    assert "map.occupancy" not in keys and "controller.corners" not in keys
