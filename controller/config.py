@@ -110,7 +110,10 @@ class ControllerConfig:
         _check("controller.wheel_kp", self.wheel_kp, 0.0, 1e3)
         _check("controller.wheel_ki", self.wheel_ki, 0.0, 1e5)
         if (self.wheel_kp == 0.0) != (self.wheel_ki == 0.0):
-            raise ConfigError("controller.wheel_kp", "give both wheel_kp and wheel_ki, or neither")
+            raise ConfigError(  # both dotted: an override of either is named
+                "controller.wheel_kp",
+                "give both controller.wheel_kp and controller.wheel_ki, or neither",
+            )
         _check("controller.time_limit_factor", self.time_limit_factor, 1.0, 100.0)
         if self.corners not in CORNERS:
             raise ConfigError(

@@ -212,8 +212,8 @@ class PlannerConfig:
                 "planner.gf_tau_ratio", f"must be in (0, 1], got {self.gf_tau_ratio!r}"
             )
         if not 0.0 < self.tau_min <= self.tau0 <= self.tau_max:
-            raise ConfigError(
-                "planner.tau0",
-                f"need 0 < tau_min <= tau0 <= tau_max, got tau_min={self.tau_min!r}, "
-                f"tau0={self.tau0!r}, tau_max={self.tau_max!r}",
+            raise ConfigError(  # the keys dotted: an override of any of them is named
+                "planner.tau_min" if not self.tau_min > 0.0 else "planner.tau0",
+                f"need 0 < planner.tau_min <= planner.tau0 <= planner.tau_max, got "
+                f"tau_min={self.tau_min!r}, tau0={self.tau0!r}, tau_max={self.tau_max!r}",
             )

@@ -136,8 +136,9 @@ def cases(command: str, tables: tuple[str, ...]) -> list[tuple[list[str], dict[s
     return out
 
 
-def fuzz(tmp_path: Path, command: str, tables: tuple[str, ...], timeout: float) -> int:
-    """Run the cases in one bounded child; assert each ended cleanly. Returns the count."""
+def fuzz(tmp_path: Path, command: str, tables: tuple[str, ...], timeout: float) -> list:
+    """Run the cases in one bounded child; assert each ended cleanly. Returns the cases'
+    ``[argv, exit code, stderr, seconds]``."""
     todo = cases(command, tables)
     (tmp_path / "cases.json").write_text(json.dumps(todo))
     try:
@@ -160,7 +161,7 @@ def fuzz(tmp_path: Path, command: str, tables: tuple[str, ...], timeout: float) 
         if code not in CODES[command] or "Traceback" in err or len(err.strip().splitlines()) > 3
     ]
     assert not bad, bad
-    return len(done)
+    return done
 
 
 ALL = ("seed", *TABLES, "events")
@@ -168,16 +169,26 @@ ALL = ("seed", *TABLES, "events")
 
 def test_every_numeric_key_with_plan(tmp_path: Path) -> None:
     # 588 cases in a few seconds: most are refused before any work, the rest plan BASE
-    assert fuzz(tmp_path, "plan", ALL, TIMEOUT) >= 7 * 80
+    done = fuzz(tmp_path, "plan", ALL, TIMEOUT)
+    assert len(done) >= 7 * 80
+    # BASE is valid: a refusal of a --set case is the override's, and says so (a check across
+    # keys named 's.toml: planner.tau0' for --set planner.tau_min=0, and 'controller.wheel_kp'
+    # for --set controller.wheel_ki=5e-324)
+    misnamed = [
+        (argv[3], err)
+        for argv, code, err, _ in done
+        if "--set" in argv and code == 2 and not err.startswith("antpath: error: --set: ")
+    ]
+    assert not misnamed, misnamed
 
 
 def test_the_robot_s_keys_with_run(tmp_path: Path) -> None:
-    assert fuzz(tmp_path, "run", ("robot",), TIMEOUT) >= 7 * 15
+    assert len(fuzz(tmp_path, "run", ("robot",), TIMEOUT)) >= 7 * 15
 
 
 @pytest.mark.slow
 def test_every_numeric_key_with_run(tmp_path: Path) -> None:
-    assert fuzz(tmp_path, "run", ALL, 5 * TIMEOUT) >= 7 * 80
+    assert len(fuzz(tmp_path, "run", ALL, 5 * TIMEOUT)) >= 7 * 80
 
 
 def test_every_numeric_key_is_fuzzed() -> None:
