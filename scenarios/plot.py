@@ -281,8 +281,15 @@ def _bad_run(path: Path, msg: str) -> Exception:
 TRACKED = ("rms_m", "final_error_m")
 
 
+#: Largest tracking error a run JSON may give, m (as the trajectory CSV's coordinates).
+MAX_TRACKED_M = 1e9
+
+
 def _number_or_none(v: Any) -> bool:
-    return v is None or (isinstance(v, int | float) and not isinstance(v, bool))
+    """True for null or a distance in [0, ``MAX_TRACKED_M``] m (the title shows it in mm)."""
+    if v is None:
+        return True
+    return isinstance(v, int | float) and not isinstance(v, bool) and 0 <= v <= MAX_TRACKED_M
 
 
 def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.float64]]:
@@ -340,7 +347,11 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
     if tracking is not None and not (
         isinstance(tracking, dict) and all(_number_or_none(tracking.get(k)) for k in TRACKED)
     ):
-        raise _bad_run(path, f"not the JSON of 'antpath run' (tracking: {', '.join(TRACKED)})")
+        raise _bad_run(
+            path,
+            f"not the JSON of 'antpath run' (tracking: {', '.join(TRACKED)} must be null or "
+            f"metres in [0, {MAX_TRACKED_M:g}])",
+        )
     if not isinstance(rel, str):
         raise _bad_run(path, "names no trajectory_csv (written before run exported it); rerun")
     own = f"{scenario.name}_trajectory.csv"

@@ -70,6 +70,30 @@ def test_plot_run_with_huge_coordinates_is_one_line(tmp_path: Path, a_run: Path)
     assert_clean(proc, 2, "t_trajectory.csv", "line 3", "not finite or beyond")
 
 
+@pytest.mark.parametrize(
+    ("key", "value"),
+    [
+        ("rms_m", -1.0),
+        ("final_error_m", float("nan")),
+        ("rms_m", float("inf")),
+        ("final_error_m", 1e300),
+    ],
+)
+def test_plot_run_with_an_impossible_tracking_figure_is_one_line(
+    tmp_path: Path, a_run: Path, key: str, value: float
+) -> None:
+    # drawn in the title as 'cross-track RMS -1000.00 mm', 'final error nan mm', 'inf mm'
+    data = json.loads((a_run / "r" / "t.json").read_text())
+    data["tracking"][key] = value
+    (tmp_path / "r").mkdir()
+    scenario_file(tmp_path)
+    (tmp_path / "r" / "t.json").write_text(json.dumps(data))
+    (tmp_path / "r" / "t_trajectory.csv").write_text((a_run / "r" / "t_trajectory.csv").read_text())
+    proc = antpath(tmp_path, "plot", "s.toml", "--run", "r/t.json", "--out", "p.png")
+    assert_clean(proc, 2, "r/t.json", "rms_m, final_error_m must be null or metres in [0, 1e+09]")
+    assert not (tmp_path / "p.png").exists()
+
+
 @pytest.mark.slow
 def test_plot_run_of_millions_of_rows_is_thinned_not_refused(tmp_path: Path, a_run: Path) -> None:
     n = 1_600_000  # about 75 MB of CSV: beyond the 64 MiB whole-file read that refused it

@@ -7,13 +7,17 @@ keys through a scenario file). The cases of one test run one after another in a 
 process bounded in time and address space (``RLIMIT_AS``, see :mod:`hostile`), through the
 command's own entry point ``antpath.scenarios.cli.main``: each must end with an exit code of
 the command (bad input 2, no path 3, for ``run`` also not reached 5 or contact 6), at most 3
-lines on stderr and no traceback; the child itself must write nothing to stderr.
+lines on stderr and no traceback; the child itself must write nothing to stderr. The same
+for ``plot --run`` with a damaged run JSON (every block, every value it reads) or trajectory
+CSV.
 """
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import json
+import math
 import subprocess
 import sys
 import tomllib
@@ -137,9 +141,16 @@ def cases(command: str, tables: tuple[str, ...]) -> list[tuple[list[str], dict[s
 
 
 def fuzz(tmp_path: Path, command: str, tables: tuple[str, ...], timeout: float) -> list:
-    """Run the cases in one bounded child; assert each ended cleanly. Returns the cases'
-    ``[argv, exit code, stderr, seconds]``."""
-    todo = cases(command, tables)
+    """Run the cases of ``command`` on ``tables`` in one bounded child (see :func:`run_cases`)."""
+    return run_cases(tmp_path, cases(command, tables), CODES[command], timeout)
+
+
+def run_cases(
+    tmp_path: Path, todo: list, codes: set[int], timeout: float
+) -> list[tuple[list[str], typing.Any, str, float]]:
+    """Run ``todo`` ((argv, files to write first) each) in one bounded child in ``tmp_path``;
+    assert each ended with one of ``codes``, at most 3 stderr lines and no traceback.
+    Returns the cases' ``[argv, exit code, stderr, seconds]``."""
     (tmp_path / "cases.json").write_text(json.dumps(todo))
     try:
         proc = subprocess.run(
@@ -158,7 +169,7 @@ def fuzz(tmp_path: Path, command: str, tables: tuple[str, ...], timeout: float) 
     bad = [
         (argv[1:4], code, err[-400:])
         for argv, code, err, _ in done
-        if code not in CODES[command] or "Traceback" in err or len(err.strip().splitlines()) > 3
+        if code not in codes or "Traceback" in err or len(err.strip().splitlines()) > 3
     ]
     assert not bad, bad
     return done
@@ -199,3 +210,65 @@ def test_every_numeric_key_is_fuzzed() -> None:
         assert key in keys
     assert {k.split(".", 1)[1] for k in numeric_keys(ARRAYS)} <= set(EVENT_BASE)
     assert "map.occupancy" not in keys and "controller.corners" not in keys
+
+
+# ---- plot --run: a damaged run JSON or trajectory CSV --------------------------------
+
+#: What a damaged JSON value or CSV cell becomes (JSON; NaN and Infinity as Python writes them).
+JUNK = (0, 5e-324, 1e300, -1, math.inf, math.nan, 2**63, "abc", None, {}, [], True)
+#: Where in the run JSON: every block, and every value ``plot --run`` reads.
+JSON_PATHS = (
+    (), ("scenario",), ("files",), ("tracking",), ("plan",), ("grid",),
+    ("scenario", "name"), ("scenario", "seed"), ("scenario", "settings_sha256"),
+    ("files", "trajectory_csv"), ("tracking", "rms_m"), ("tracking", "final_error_m"),
+    ("tracking", "reached_goal"), ("plan", "waypoints"), ("plan", "waypoints", 0),
+    ("plan", "waypoints", 0, 0),
+)  # fmt: skip
+
+
+def _damaged(data: typing.Any, where: tuple, value: typing.Any) -> typing.Any:
+    """A copy of JSON ``data`` with the value at path ``where`` replaced by ``value``."""
+    if not where:
+        return value
+    out = copy.deepcopy(data)
+    node = out
+    for step in where[:-1]:
+        node = node[step]
+    node[where[-1]] = value
+    return out
+
+
+@pytest.mark.slow
+def test_plot_run_of_a_damaged_run_json_or_csv(tmp_path: Path) -> None:
+    from hostile import antpath, assert_clean, scenario_file
+
+    scenario_file(tmp_path)
+    assert_clean(antpath(tmp_path, "run", "s.toml", "--no-record", "--out", "r"), 0)
+    data = json.loads((tmp_path / "r" / "t.json").read_text())
+    rows = (tmp_path / "r" / "t_trajectory.csv").read_text().splitlines()
+    argv = ["plot", "s.toml", "--run", "r/t.json", "--out", "p.png"]
+    todo = [
+        (argv, {"r/t.json": json.dumps(_damaged(data, where, v))})
+        for where in JSON_PATHS
+        for v in JUNK
+    ]
+    own = {"r/t.json": json.dumps(data)}
+    for v in JUNK:  # a cell of the second row, the whole second row, every row after it
+        cell = json.dumps(v) if not isinstance(v, str) else v
+        second = rows[1].split(",")
+        for changed in ([second[0], cell, *second[2:]], [cell] * len(second)):
+            csv = "\n".join([rows[0], ",".join(changed), *rows[2:]]) + "\n"
+            todo.append((argv, {**own, "r/t_trajectory.csv": csv}))
+    todo += [(argv, {**own, "r/t_trajectory.csv": text}) for text in ("", rows[0] + "\n", "\n")]
+    # 219 cases: a refusal is quick, an accepted one draws the figure (about 1 s)
+    done = run_cases(tmp_path, todo, {0, 2}, 5 * TIMEOUT)
+    assert sum(code == 2 for _, code, _, _ in done) > len(done) // 2
+    # a tracking figure the title shows is a distance: -1, inf, nan, 1e300 were drawn as
+    # 'cross-track RMS -1000.00 mm', 'inf mm', 'nan mm'
+    for key in ("rms_m", "final_error_m"):
+        for v in (-1, math.inf, math.nan, 1e300, 2**63, "abc", {}, [], True):
+            code, err = next(
+                (c, e) for (_, f), (_, c, e, _) in zip(todo, done, strict=True)
+                if f["r/t.json"] == json.dumps(_damaged(data, ("tracking", key), v))
+            )  # fmt: skip
+            assert code == 2 and "must be null or metres in [0, 1e+09]" in err, (key, v, err)
