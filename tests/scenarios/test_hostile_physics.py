@@ -1,15 +1,16 @@
 """Hostile numbers: near-zero physics, robots that cannot reach their cruise speed, map
 resolutions beyond any coordinate. Each is one line naming the key and what is allowed,
-exit 2, before any work (see hostile.py).
+exit 2, before any work (see hostile.py). A post that hits the robot is a failure, exit 6.
 """
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 
 import pytest
 from hostile import antpath, assert_clean, map_scenario, scenario_file
-from test_bad_input import MAP_TEXT
+from test_bad_input import BASE, MAP_TEXT
 
 
 @pytest.mark.parametrize(
@@ -63,3 +64,21 @@ def test_a_huge_map_resolution_is_one_line(tmp_path: Path, kind: str) -> None:
     proc = antpath(tmp_path, "plan", path.name, *args)
     key = "map.occupancy" if kind == "yaml" else "map.resolution"
     assert_clean(proc, 2, key, "beyond the +-1e+09 m")
+
+
+@pytest.mark.parametrize(
+    "event",
+    [
+        "time = 2.5\nadd_threat = [0, 2]\n",  # on the robot as it passes (0, 2)
+        "time = 0.5\nadd_threat = [0, 4]\ndetect_range = 0.01\n",  # on its path, seen at 1 cm
+    ],
+    ids=["dropped-on-the-robot", "missed-at-1-cm"],
+)
+def test_a_post_that_hits_the_robot_is_a_failure(tmp_path: Path, event: str) -> None:
+    # both ended with exit 0 and nothing on stderr (issue 25, Contacts)
+    path = scenario_file(tmp_path, BASE + "\n[[events]]\n" + event)
+    proc = antpath(tmp_path, "run", path.name, "--no-record", "--out", "out")
+    assert_clean(proc, 6, "contact: the robot touched a threat post at t = ")
+    tracking = json.loads((tmp_path / "out" / "t.json").read_text())["tracking"]
+    assert tracking["status"] == "contact" and tracking["contacts"] >= 1
+    assert tracking["contact_list"][0]["what"] == "post"
