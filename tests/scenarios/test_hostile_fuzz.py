@@ -9,7 +9,7 @@ command's own entry point ``antpath.scenarios.cli.main``: each must end with an 
 the command (bad input 2, no path 3, for ``run`` also not reached 5 or contact 6), at most 3
 lines on stderr and no traceback; the child itself must write nothing to stderr. The same
 for ``plot --run`` with a damaged run JSON (every block, every value it reads) or trajectory
-CSV.
+CSV, and for ``antpath baseline`` with every value of a baseline file damaged.
 """
 
 from __future__ import annotations
@@ -146,15 +146,15 @@ def fuzz(tmp_path: Path, command: str, tables: tuple[str, ...], timeout: float) 
 
 
 def run_cases(
-    tmp_path: Path, todo: list, codes: set[int], timeout: float
+    tmp_path: Path, todo: list, codes: set[int], timeout: float, setup: str = ""
 ) -> list[tuple[list[str], typing.Any, str, float]]:
-    """Run ``todo`` ((argv, files to write first) each) in one bounded child in ``tmp_path``;
-    assert each ended with one of ``codes``, at most 3 stderr lines and no traceback.
-    Returns the cases' ``[argv, exit code, stderr, seconds]``."""
+    """Run ``todo`` ((argv, files to write first) each) in one bounded child in ``tmp_path``,
+    after the Python source ``setup``; assert each ended with one of ``codes``, at most 3
+    stderr lines and no traceback. Returns the cases' ``[argv, exit code, stderr, seconds]``."""
     (tmp_path / "cases.json").write_text(json.dumps(todo))
     try:
         proc = subprocess.run(
-            [sys.executable, "-c", _CHILD, "cases.json"],
+            [sys.executable, "-c", setup + _CHILD, "cases.json"],
             cwd=tmp_path, capture_output=True, text=True, timeout=timeout,
             preexec_fn=_limits(), env=_env(), check=False,
         )  # fmt: skip
@@ -272,3 +272,50 @@ def test_plot_run_of_a_damaged_run_json_or_csv(tmp_path: Path) -> None:
                 if f["r/t.json"] == json.dumps(_damaged(data, ("tracking", key), v))
             )  # fmt: skip
             assert code == 2 and "must be null or metres in [0, 1e+09]" in err, (key, v, err)
+
+
+# ---- antpath baseline: a damaged baseline file ----------------------------------------
+
+#: The baseline command with its folder in the child's cwd and the run measured only once
+#: (what is fuzzed is the file: it is read and checked before every run).
+_BASELINE_SETUP = """
+import copy
+from pathlib import Path
+from antpath.scenarios import baseline
+folder = Path("baselines").resolve()
+baseline.baselines_dir = lambda: folder
+measured = {}
+def measure(scenario, real=baseline.measure):
+    if "m" not in measured:
+        measured["m"] = real(scenario)
+    return copy.deepcopy(measured["m"])
+baseline.measure = measure
+"""
+
+
+def _leaves(data: typing.Any, where: tuple = ()) -> list[tuple]:
+    """Paths of every value of JSON ``data``, blocks included (a list: its first item)."""
+    out = [where]
+    if isinstance(data, dict):
+        for k, v in data.items():
+            out += _leaves(v, (*where, k))
+    elif isinstance(data, list) and data:
+        out += _leaves(data[0], (*where, 0))
+    return out
+
+
+def test_baseline_of_a_damaged_file(tmp_path: Path) -> None:
+    from antpath.scenarios.baseline import baselines_dir
+
+    name = "paper_table1-seed1.json"
+    good = json.loads((baselines_dir() / name).read_text())
+    (tmp_path / "baselines").mkdir()
+    todo = [
+        (["baseline", "paper_table1"], {f"baselines/{name}": json.dumps(_damaged(good, w, v))})
+        for w in _leaves(good)
+        for v in JUNK
+    ]
+    todo.append((["baseline", "paper_table1"], {f"baselines/{name}": json.dumps(good)}))
+    # 349 cases in about 9 s, one run of paper_table1; a regression is exit 4
+    done = run_cases(tmp_path, todo, {0, 2, 4}, 5 * TIMEOUT, setup=_BASELINE_SETUP)
+    assert done[-1][1] == 0  # the file itself passes
