@@ -80,8 +80,9 @@ def result_problem(row: Any, simulate: bool) -> str | None:
     """What makes ``row`` (a journaled result) unlike one :func:`run_task` returns, or None.
 
     Every column of the task's kind is present with its type (or null), ``status`` is one of
-    :data:`STATUSES` and figures that cannot be negative (gap, lengths, times) are not: a
-    journal edited by hand or damaged is input like any other, never reused unchecked.
+    :data:`STATUSES`, figures that cannot be negative (gap, lengths, times) are not, fractions
+    (arrival rate, walked fraction) are at most 1 and a solved task has its cost and length:
+    a journal edited by hand or damaged is input like any other, never reused unchecked.
     """
     if not isinstance(row, dict):
         return "not an object"
@@ -94,11 +95,17 @@ def result_problem(row: Any, simulate: bool) -> str | None:
             return f"{col}: not a {kind} value"
         if col in _UNSIGNED and v is not None and v < 0:
             return f"{col}: negative"
+        if col in _FRACTIONS and v is not None and v > 1:
+            return f"{col}: above 1 (a fraction)"
     if row["status"] not in STATUSES:
         return f"status: not one of {', '.join(STATUSES)}"
+    if row["status"] == "solved" and (row["cost"] is None or row["length"] is None):
+        return "cost, length: missing for a solved task"
     return None
 
 
+#: Columns that are fractions, in [0, 1].
+_FRACTIONS = frozenset({"arrival_rate", "walked_fraction"})
 #: Columns that are never negative.
 _UNSIGNED = frozenset(
     {"cost", "length", "threat_cost", "optimal_cost", "gap", "arrival_rate", "path_nodes",

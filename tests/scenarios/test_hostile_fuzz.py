@@ -64,7 +64,8 @@ for argv, files in json.loads(Path(sys.argv[1]).read_text()):
         except BaseException:
             code = "traceback"
             traceback.print_exc(file=err)
-    print(json.dumps([argv, code, err.getvalue(), time.perf_counter() - t0]), flush=True)
+    last = out.getvalue().strip().splitlines()[-8:]
+    print(json.dumps([argv, code, err.getvalue(), time.perf_counter() - t0, last]), flush=True)
 """
 
 
@@ -147,10 +148,11 @@ def fuzz(tmp_path: Path, command: str, tables: tuple[str, ...], timeout: float) 
 
 def run_cases(
     tmp_path: Path, todo: list, codes: set[int], timeout: float, setup: str = ""
-) -> list[tuple[list[str], typing.Any, str, float]]:
+) -> list[tuple[list[str], typing.Any, str, float, list[str]]]:
     """Run ``todo`` ((argv, files to write first) each) in one bounded child in ``tmp_path``,
     after the Python source ``setup``; assert each ended with one of ``codes``, at most 3
-    stderr lines and no traceback. Returns the cases' ``[argv, exit code, stderr, seconds]``."""
+    stderr lines and no traceback. Returns the cases' ``[argv, exit code, stderr, seconds,
+    [last 8 lines of stdout]]``."""
     (tmp_path / "cases.json").write_text(json.dumps(todo))
     try:
         proc = subprocess.run(
@@ -168,7 +170,7 @@ def run_cases(
     assert stderr == ""
     bad = [
         (argv[1:4], code, err[-400:])
-        for argv, code, err, _ in done
+        for argv, code, err, *_ in done
         if code not in codes or "Traceback" in err or len(err.strip().splitlines()) > 3
     ]
     assert not bad, bad
@@ -187,7 +189,7 @@ def test_every_numeric_key_with_plan(tmp_path: Path) -> None:
     # for --set controller.wheel_ki=5e-324)
     misnamed = [
         (argv[3], err)
-        for argv, code, err, _ in done
+        for argv, code, err, *_ in done
         if "--set" in argv and code == 2 and not err.startswith("antpath: error: --set: ")
     ]
     assert not misnamed, misnamed
@@ -262,13 +264,13 @@ def test_plot_run_of_a_damaged_run_json_or_csv(tmp_path: Path) -> None:
     todo += [(argv, {**own, "r/t_trajectory.csv": text}) for text in ("", rows[0] + "\n", "\n")]
     # 219 cases: a refusal is quick, an accepted one draws the figure (about 1 s)
     done = run_cases(tmp_path, todo, {0, 2}, 5 * TIMEOUT)
-    assert sum(code == 2 for _, code, _, _ in done) > len(done) // 2
+    assert sum(code == 2 for _, code, *_ in done) > len(done) // 2
     # a tracking figure the title shows is a distance: -1, inf, nan, 1e300 were drawn as
     # 'cross-track RMS -1000.00 mm', 'inf mm', 'nan mm'
     for key in ("rms_m", "final_error_m"):
         for v in (-1, math.inf, math.nan, 1e300, 2**63, "abc", {}, [], True):
             code, err = next(
-                (c, e) for (_, f), (_, c, e, _) in zip(todo, done, strict=True)
+                (c, e) for (_, f), (_, c, e, *_) in zip(todo, done, strict=True)
                 if f["r/t.json"] == json.dumps(_damaged(data, ("tracking", key), v))
             )  # fmt: skip
             assert code == 2 and "must be null or metres in [0, 1e+09]" in err, (key, v, err)
@@ -319,3 +321,45 @@ def test_baseline_of_a_damaged_file(tmp_path: Path) -> None:
     # 349 cases in about 9 s, one run of paper_table1; a regression is exit 4
     done = run_cases(tmp_path, todo, {0, 2, 4}, 5 * TIMEOUT, setup=_BASELINE_SETUP)
     assert done[-1][1] == 0  # the file itself passes
+
+
+# ---- antpath sweep: a damaged journal -------------------------------------------------
+
+
+def test_sweep_resumed_from_a_damaged_journal(tmp_path: Path) -> None:
+    from hostile import antpath, assert_clean, scenario_file
+
+    scenario_file(tmp_path)
+    argv = ["sweep", "s.toml", "--grid", "cost.weight=0.1,0.5", "--seeds", "1"]
+    argv += ["--set", "planner.iterations=2", "--scheduler", "in-process", "--out", "o"]
+    argv += ["--no-figures"]
+    assert_clean(antpath(tmp_path, *argv), 0)
+    name = "o/results.journal.jsonl"
+    first, *rest = (tmp_path / name).read_text().splitlines()
+    row = json.loads(first)
+    lines = [json.dumps(_damaged(row, (k,), v)) for k in row for v in JUNK]
+    lines += [json.dumps(v) for v in JUNK] + [first[: len(first) // 2], "\0" * 10, "{", first]
+    todo = [(argv, {name: "\n".join([line, *rest]) + "\n"}) for line in lines]
+    # 232 cases in a few seconds: a row that is not a result is run again, never reused
+    done = run_cases(tmp_path, todo, {0}, TIMEOUT)
+    assert not [err for _, _, err, *_ in done if err]  # the sweep says nothing on stderr
+    ran = {line: "\n".join(last) for line, (*_, last) in zip(lines, done, strict=True)}
+    reused = {
+        k: [v for v in JUNK if "0 run now in " in ran[json.dumps(_damaged(row, (k,), v))]]
+        for k in row
+    }
+    # what a task can give: 0 and nulls for most figures, a tiny or huge cost, a -1 iteration;
+    # a solved row without its cost or length and a fraction above 1 were reused
+    figure, fraction = (0, 5e-324, 1e300), (0, 5e-324, None)
+    expected = {"key": (), "status": (), "best_iteration": (0, -1, None)}
+    for keys, values in (
+        (("error", "message", "host"), ("abc", None)),
+        (("cost", "length"), figure),
+        (("threat_cost", "optimal_cost", "gap", "plan_s", "compute_s", "cpu_s"), (*figure, None)),
+        (("arrival_rate", "walked_fraction"), fraction),
+        (("path_nodes", "ant_steps"), (0, None)),
+    ):
+        expected.update({k: values for k in keys})
+    assert {k: tuple(v) for k, v in reused.items()} == expected
+    assert ": 1 run now in " in ran["{"] and ": 1 run now in " in ran["\0" * 10]
+    assert "0 run now in " in ran[first] and "2 from the journal" in ran[first]
