@@ -241,3 +241,13 @@ def test_annotations_of_a_table_are_resolved_once(
     monkeypatch.setattr(typing, "get_type_hints", lambda *a, **k: calls.append(a) or real(*a, **k))
     load_scenario(path, ["cost.weight=0.9"])
     assert calls == []
+
+
+def test_a_final_error_of_metres_is_printed_in_metres() -> None:
+    from antpath.scenarios.report import tracking_rows
+
+    # a 7.8 m final error printed as '7843.624 mm' (issue 25); millimetres stay millimetres
+    rows = {r.split()[0] + " " + r.split()[1]: r.split()[-2:] for r in tracking_rows(
+        {"final_error_m": 7.843624, "rms_m": 5.96e-4, "max_m": 1.0}).splitlines()[2:]}  # fmt: skip
+    assert rows["final position"] == ["7.844", "m"]
+    assert rows["cross-track RMS"] == ["0.596", "mm"] and rows["cross-track max"] == ["1.000", "m"]
