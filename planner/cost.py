@@ -25,6 +25,8 @@ from numpy.typing import ArrayLike, NDArray
 #: Below this perpendicular distance, relative to the distance along the line, a threat is
 #: treated as lying on the segment's line and the 1/s^4 limit of the integral is used.
 ON_LINE = 1e-7
+#: Elements of each temporary array of :func:`segment_threat` (threats x segments per block).
+THREAT_BLOCK = 1 << 16
 
 
 def node_threat(points: ArrayLike, threats: ArrayLike) -> NDArray[np.float64]:
@@ -78,8 +80,14 @@ def segment_threat(p0: ArrayLike, p1: ArrayLike, threats: ArrayLike) -> NDArray[
     uy = d[..., 1] / safe_len
     out = np.zeros(length.shape, dtype=np.float64)
     t = np.asarray(threats, dtype=np.float64).reshape(-1, 2)
+    # threats in blocks, one row of each array a threat: the arithmetic of each element is that
+    # of one threat at a time, and the rows are added in threat order (add.accumulate), so the
+    # sum is the same bit for bit; a Python loop over 20,000 threats took 0.2-0.5 s a call
+    block = max(1, THREAT_BLOCK // max(out.size, 1))
+    shape = (-1,) + (1,) * out.ndim
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        for tx, ty in t:
+        for i in range(0, len(t), block):
+            tx, ty = t[i : i + block, 0].reshape(shape), t[i : i + block, 1].reshape(shape)
             rx = a0[..., 0] - tx
             ry = a0[..., 1] - ty
             s0 = rx * ux + ry * uy  # along-line coordinate of p0 from the foot point [m]
@@ -97,7 +105,8 @@ def segment_threat(p0: ArrayLike, p1: ArrayLike, threats: ArrayLike) -> NDArray[
             crosses = on_line & (s0 <= 0.0) & (s1 >= 0.0)
             limit = np.sign(s1) / (3.0 * np.abs(s0) ** 3) - np.sign(s1) / (3.0 * np.abs(s1) ** 3)
             val = np.where(on_line, np.where(crosses, np.inf, np.abs(limit)), closed)
-            out += np.where(length > 0.0, val, 0.0)
+            rows = np.concatenate((out[None], np.where(length > 0.0, val, 0.0)))
+            out = np.asarray(np.add.accumulate(rows, axis=0)[-1])
     return out
 
 

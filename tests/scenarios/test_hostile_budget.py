@@ -148,3 +148,31 @@ def test_threat_circles_are_drawn_as_one_collection() -> None:
     for ring, centre in zip(rings, s.map.threats, strict=True):  # the safety circle
         r = np.hypot(*(ring - np.asarray(centre)).T)
         np.testing.assert_allclose(r, s.map.safety_radius)
+
+
+def _segment_threat_one_by_one(p0, p1, threats) -> np.ndarray:
+    """Eq. 5's segment integral summed one threat at a time (the reference)."""
+    from antpath.planner.cost import segment_threat
+
+    out = np.zeros(np.broadcast_shapes(np.shape(p0)[:-1], np.shape(p1)[:-1]))
+    for t in np.asarray(threats, dtype=float).reshape(-1, 2):
+        out = out + segment_threat(p0, p1, t[None])
+    return out
+
+
+def test_threat_integrals_of_20000_threats_are_the_same_and_fast() -> None:
+    from antpath.planner.cost import segment_threat
+
+    # each smoothing step integrated Eq. 5 in a Python loop over the threats: 20,000 threats
+    # on a 51 x 51 graph planned in 205 s, 1.29 s a call of 30 segments (issue 25)
+    rng = np.random.default_rng(7)
+    threats = rng.uniform(25, 975, (20_000, 2))
+    p0, p1 = rng.uniform(0, 1000, (30, 2)), rng.uniform(0, 1000, (30, 2))
+    p0[0], p1[1], p1[2] = threats[0], p0[1], 2 * threats[5] - p0[2]  # from, empty, through
+    t0 = time.process_time()
+    fast, one = segment_threat(p0, p1, threats), segment_threat(p0[3], p1[3], threats)
+    assert time.process_time() - t0 < 0.6  # CPU s: 0.1 measured, 1.9 before
+    slow = _segment_threat_one_by_one(p0, p1, threats[:3000])
+    assert segment_threat(p0, p1, threats[:3000]).tobytes() == slow.tobytes()  # bit for bit
+    assert fast[0] == fast[2] == np.inf and fast[1] == 0.0 and np.all(np.isfinite(fast[3:]))
+    assert np.shape(one) == () and one == fast[3]
