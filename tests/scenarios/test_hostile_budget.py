@@ -53,14 +53,26 @@ def test_a_long_path_within_the_budget_is_planned_within_the_memory_limit(
     assert (tmp_path / "p.json").is_file()
 
 
-@pytest.mark.parametrize("grid", ["1e-3", "1e-7", "1e-12"])
-def test_sub_millimetre_grids_end_cleanly_and_quickly(tmp_path: Path, grid: str) -> None:
+@pytest.mark.parametrize(
+    ("command", "grid"),
+    [
+        *(("plan", g) for g in ("1e-3", "1e-4", "2e-5", "1e-7", "1e-12")),
+        *(("run", g) for g in ("1e-4", "2e-5")),
+    ],
+)
+def test_sub_millimetre_grids_end_cleanly_and_quickly(
+    tmp_path: Path, command: str, grid: str
+) -> None:
+    # 11 x 11 nodes 'grid' apart: 68 s at 1e-3, over 120 s at 1e-4 and 2e-5, a 49.8 TiB pad at
+    # 1e-7, a traceback at 1e-12 (issue 25); now the body's refusal, measured 0.5-0.8 s (plan)
     side = f"{10 * float(grid):g}"
     path = scenario_file(tmp_path)
     t0 = time.monotonic()
-    proc = antpath(tmp_path, "plan", path.name, *_square(side, grid))
-    assert_clean(proc, 2, "map.start", "fits nowhere")
-    assert time.monotonic() - t0 < 60.0
+    out = ("--json", "p.json") if command == "plan" else ("--out", "o")
+    proc = antpath(tmp_path, command, path.name, *_square(side, grid), *out)
+    assert_clean(proc, 2, "s.toml", "map.start", "fits nowhere", "needs 0.37 m")
+    assert time.monotonic() - t0 < 20.0  # a child's start-up included, on a loaded machine
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.toml"]
 
 
 @pytest.mark.parametrize("mode", ["RGBA", "L"])
@@ -136,3 +148,30 @@ def test_threat_circles_are_drawn_as_one_collection() -> None:
     for ring, centre in zip(rings, s.map.threats, strict=True):  # the safety circle
         r = np.hypot(*(ring - np.asarray(centre)).T)
         np.testing.assert_allclose(r, s.map.safety_radius)
+
+
+def _segment_threat_one_by_one(p0, p1, threats) -> np.ndarray:
+    """Eq. 5's segment integral summed one threat at a time (the reference)."""
+    from antpath.planner.cost import segment_threat
+
+    out = np.zeros(np.broadcast_shapes(np.shape(p0)[:-1], np.shape(p1)[:-1]))
+    for t in np.asarray(threats, dtype=float).reshape(-1, 2):
+        out = out + segment_threat(p0, p1, t[None])
+    return out
+
+
+def test_threat_integrals_of_20000_threats_are_the_same_bit_for_bit() -> None:
+    from antpath.planner.cost import segment_threat
+
+    # each smoothing step integrated Eq. 5 in a Python loop over the threats: 20,000 threats
+    # on a 51 x 51 graph planned in 205 s, 1.29 s a call of 30 segments (issue 25)
+    rng = np.random.default_rng(7)
+    threats = rng.uniform(25, 975, (20_000, 2))
+    p0, p1 = rng.uniform(0, 1000, (30, 2)), rng.uniform(0, 1000, (30, 2))
+    p0[0], p1[1], p1[2] = threats[0], p0[1], 2 * threats[5] - p0[2]  # from, empty, through
+    # (its speed is a benchmark's: benchmarks/bench_threats.py, not a timed test)
+    fast, one = segment_threat(p0, p1, threats), segment_threat(p0[3], p1[3], threats)
+    slow = _segment_threat_one_by_one(p0, p1, threats[:3000])
+    assert segment_threat(p0, p1, threats[:3000]).tobytes() == slow.tobytes()  # bit for bit
+    assert fast[0] == fast[2] == np.inf and fast[1] == 0.0 and np.all(np.isfinite(fast[3:]))
+    assert np.shape(one) == () and one == fast[3]
