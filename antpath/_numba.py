@@ -362,13 +362,19 @@ _DAMAGE_SHOWN = False
 
 
 def _remove_damaged(cache_file: Any) -> None:
-    """Remove one function's cache files (index, data, numba's leftover temporary files)."""
+    """Remove one function's cache files (index, data, numba's leftover temporary files); a
+    folder found under one of their names (inside antpath's own cache folder) goes too."""
+    import shutil
+
     index = Path(cache_file._index_path)
     stem = index.name.removesuffix(".nbi")
     for path in index.parent.glob(f"{glob.escape(stem)}.*"):
         if path.suffix in (".nbi", ".nbc") or ".tmp." in path.name:
             try:
-                path.unlink()
+                if path.is_dir() and not path.is_symlink():
+                    shutil.rmtree(path)
+                else:
+                    path.unlink()
             except OSError:
                 pass
 

@@ -363,3 +363,85 @@ def test_sweep_resumed_from_a_damaged_journal(tmp_path: Path) -> None:
     assert {k: tuple(v) for k, v in reused.items()} == expected
     assert ": 1 run now in " in ran["{"] and ": 1 run now in " in ran["\0" * 10]
     assert "0 run now in " in ran[first] and "2 from the journal" in ran[first]
+
+
+# ---- damaged kernel caches -------------------------------------------------------------
+
+#: Ways a crash, a full disk, another program or a hand edit leaves a kernel's cache files.
+CACHE_DAMAGE = (
+    "nbc-empty", "nbc-1-byte", "nbc-40-bytes", "nbc-half", "nbc-random", "nbc-other-pickle",
+    "nbc-folder", "nbi-empty", "nbi-half", "nbi-random", "nbi-other-pickle", "nbi-folder",
+    "nbi-gone", "nbc-gone", "both-random",
+)  # fmt: skip
+
+
+def _damage(path: Path, how: str) -> None:
+    import os
+    import pickle
+    import shutil
+
+    data = path.read_bytes()
+    if how == "empty":
+        path.write_bytes(b"")
+    elif how == "1-byte":
+        path.write_bytes(data[:1])
+    elif how == "40-bytes":
+        path.write_bytes(data[:40])
+    elif how == "half":
+        path.write_bytes(data[: len(data) // 2])
+    elif how == "random":
+        path.write_bytes(os.urandom(max(64, len(data))))
+    elif how == "other-pickle":
+        path.write_bytes(pickle.dumps({"not": "a kernel"}))
+    elif how == "folder":
+        path.unlink()
+        path.mkdir()
+        (path / "x").write_text("x")
+    elif how == "gone":
+        path.unlink()
+    else:  # pragma: no cover - a new kind without its damage
+        shutil.rmtree(path)
+        raise AssertionError(how)
+
+
+_PROBE_KERNEL = """
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location("antpath._probe_kernel", sys.argv[1])
+module = sys.modules[spec.name] = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(module)
+print(module.twice(21.0))
+"""
+_PROBE_SOURCE = (
+    "from antpath._numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2 * x\n"
+)
+
+
+def _probe(tmp: Path, cache: Path) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-c", _PROBE_KERNEL, str(tmp / "probe.py")],
+        cwd=tmp, capture_output=True, text=True, timeout=TIMEOUT, preexec_fn=_limits(),
+        env=_env() | {"NUMBA_CACHE_DIR": str(cache)}, check=False,
+    )  # fmt: skip
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("damage", CACHE_DAMAGE)
+def test_a_kernel_cache_damaged_in_any_way_is_compiled_again(tmp_path: Path, damage: str) -> None:
+    """Every damage: the kernel still answers, at most a line on stderr, no traceback, and the
+    run after it finds the cache whole (loaded, silent) with no temporary file left."""
+    (tmp_path / "probe.py").write_text(_PROBE_SOURCE)
+    cache = tmp_path / "cache"
+    first = _probe(tmp_path, cache)
+    assert first.returncode == 0 and first.stdout.strip() == "42.0", first.stderr[-2000:]
+    (nbi,) = cache.rglob("*.nbi")
+    (nbc,) = cache.rglob("*.nbc")
+    which, how = damage.split("-", 1)
+    for path in {"nbi": [nbi], "nbc": [nbc], "both": [nbi, nbc]}[which]:
+        _damage(path, how)
+    again = _probe(tmp_path, cache)
+    assert again.returncode == 0 and again.stdout.strip() == "42.0", again.stderr[-2000:]
+    assert "Traceback" not in again.stderr and len(again.stderr.strip().splitlines()) <= 1
+    third = _probe(tmp_path, cache)
+    assert third.returncode == 0 and third.stdout.strip() == "42.0", third.stderr[-2000:]
+    assert third.stderr == "", third.stderr
+    assert not [p for p in cache.rglob("*") if ".tmp." in p.name]
