@@ -15,8 +15,9 @@ import argparse
 import time
 
 import numpy as np
-from antpath.planner import PlannerConfig, plan
 from cases import map_case, table1
+
+from antpath.planner import PlannerConfig, plan
 
 VARIANTS: list[tuple[str, dict]] = [
     ("default", {}),

@@ -76,12 +76,11 @@ def main() -> int:
     ap.add_argument("--no-run", action="store_true", help="skip the end-to-end antpath runs")
     args = ap.parse_args()
 
+    import antpath
     from antpath.planner import build_graph, smooth
     from antpath.planner.dijkstra import solve_exact
     from antpath.planner.footprint import closest_pose
     from antpath.scenarios.runner import load_kernels, smoothing_config
-
-    import antpath
 
     with tempfile.TemporaryDirectory() as tmp:
         scen_path = _write_map(Path(tmp), args.resolution)

@@ -13,8 +13,9 @@ import argparse
 import time
 
 import numpy as np
-from antpath.planner import colony, plan
 from cases import map_case
+
+from antpath.planner import colony, plan
 
 HELD_OUT = [
     ("den520d.map", 20, 11, 0),

@@ -34,6 +34,7 @@ import zlib
 from pathlib import Path
 
 import numpy as np
+
 from antpath.planner import PlannerConfig, Problem, build_graph, load_map, plan, solve_exact
 from antpath.planner.graph import Graph
 from antpath.planner.warmup import warm_up

@@ -18,9 +18,10 @@ import dataclasses
 import time
 
 import numpy as np
+from cases import MAPS, Case, map_case, table1
+
 from antpath.planner import PlannerConfig, Problem, build_graph, plan
 from antpath.planner.colony import run_colony
-from cases import MAPS, Case, map_case, table1
 
 COLONIES = ("aco-gf", "paper", "ant-system")
 

@@ -29,10 +29,11 @@ import time
 from pathlib import Path
 
 import numpy as np
-from antpath.planner import PlannerConfig, plan
-from antpath.planner.warmup import warm_up
 from bench_longqueries import long_queries
 from synthetic_maps import generate, to_movingai
+
+from antpath.planner import PlannerConfig, plan
+from antpath.planner.warmup import warm_up
 
 SEEDS = 3
 MAP_DIR = Path(__file__).resolve().parents[1] / "scenarios/data/maps"

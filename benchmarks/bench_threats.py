@@ -16,6 +16,7 @@ import statistics
 import time
 
 import numpy as np
+
 from antpath.planner.cost import segment_threat
 
 

@@ -6,7 +6,6 @@ import math
 from dataclasses import dataclass
 
 from antpath.controller.errors import ConfigError
-
 from antpath.errors import check_range
 
 #: Values of ``controller.corners``.

@@ -23,6 +23,7 @@ from typing import Any
 
 import control as ct
 import numpy as np
+
 from antpath.controller.pid import PIGains
 
 #: Settling band of the step-response figures (python-control's default).

@@ -33,9 +33,10 @@ from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
-from antpath.controller.pursuit import turn_angles
 from numpy.typing import ArrayLike, NDArray
 from scipy.spatial import cKDTree
+
+from antpath.controller.pursuit import turn_angles
 
 #: Smallest heading change (rad) that makes a vertex a corner.
 CORNER_EPS = 1e-6

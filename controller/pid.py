@@ -16,10 +16,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from antpath.controller.errors import ConfigError
 from numpy.typing import NDArray
 
 from antpath._numba import njit
+from antpath.controller.errors import ConfigError
 
 # Layout of the PI buffer.
 C_KP, C_KI, C_TS, C_UMIN, C_UMAX, C_SP_L, C_SP_R, C_I_L, C_I_R = range(9)

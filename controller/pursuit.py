@@ -26,12 +26,12 @@ from dataclasses import dataclass
 from typing import NamedTuple, Protocol
 
 import numpy as np
-from antpath.controller import _pursuit_kernels as _k
-from antpath.controller._pursuit_kernels import curvature
-from antpath.controller.config import ControllerConfig
 from numpy.typing import NDArray
 
 from antpath._polyline import distinct_points
+from antpath.controller import _pursuit_kernels as _k
+from antpath.controller._pursuit_kernels import curvature
+from antpath.controller.config import ControllerConfig
 
 __all__ = [
     "Command",

@@ -9,6 +9,7 @@ from dataclasses import replace
 from typing import Any
 
 import numpy as np
+
 from antpath.planner.colony import run_colony
 from antpath.planner.config import PlannerConfig
 from antpath.planner.cost import path_cost

@@ -34,6 +34,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.planner import colony_kernel as ck
 from antpath.planner import window_reroute as ls
 from antpath.planner.config import PlannerConfig
@@ -44,7 +46,6 @@ from antpath.planner.polish import final_pass
 from antpath.planner.result import History, Pheromone, PheromoneSnapshots
 from antpath.planner.warm_start import final_pheromone, initial_state, stalled, steps_stall
 from antpath.planner.weights import weight_tables
-from numpy.typing import NDArray
 
 #: Path nodes per window of the ``aco-gf`` window re-routing (see ``docs/planner.md``).
 WINDOW = 64

@@ -18,12 +18,12 @@ one 64-bit seed: results do not depend on how the iterations are split into chun
 from __future__ import annotations
 
 import numpy as np
+
+from antpath._numba import njit
 from antpath.planner.ant_walk import walk_ants as _walk_ants
 from antpath.planner.local_search import edge_sum as _edge_sum
 from antpath.planner.local_search import local_search as _local_search
 from antpath.planner.window_reroute import window_search as _window_search
-
-from antpath._numba import njit
 
 #: Indices into the float state vector ``fstate``.
 F_SCALE, F_TMIN, F_TMAX, F_BEST, F_LAST_IN, F_BASE = 0, 1, 2, 3, 4, 5

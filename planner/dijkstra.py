@@ -29,10 +29,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from antpath.planner.graph import Graph
 from numpy.typing import NDArray
 
 from antpath._numba import njit
+from antpath.planner.graph import Graph
 
 #: ``ExactResult.status`` values.
 EXACT_SOLVED = "solved"

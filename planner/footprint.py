@@ -24,9 +24,10 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.planner.clearance import ClearanceField
 from antpath.planner.errors import ConfigError
-from numpy.typing import NDArray
 
 #: The four axes (E, NE, N, NW) as unit-cell offsets; an edge in direction k lies on axis k % 4.
 AXES = np.array([(1, 0), (1, 1), (0, 1), (-1, 1)], dtype=np.float64)

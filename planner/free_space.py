@@ -25,10 +25,11 @@ import itertools
 import math
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.planner.cost import node_threat, point_segment_distance
 from antpath.planner.footprint import edges_clear
 from antpath.planner.graph import Graph
-from numpy.typing import NDArray
 
 #: Largest spacing of the points checked along a path, m (finer on a fine grid or raster).
 MAX_CHECK_SPACING = 0.05

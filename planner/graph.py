@@ -18,13 +18,14 @@ import itertools
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.planner.cost import edge_cost_table, node_threat
 from antpath.planner.directions import DIRECTIONS, OPPOSITE
 from antpath.planner.errors import ConfigError
 from antpath.planner.footprint import BodyRules, edges_clear, node_rules
 from antpath.planner.graph_kernels import edge_geometry, edge_geometry_serial
 from antpath.planner.problem import Problem
-from numpy.typing import NDArray
 
 #: Below this many (edge, threat) pairs per direction the edge geometry runs on one thread
 #: (same results bit for bit): waking the thread pool costs more than such work, tens of

@@ -9,9 +9,9 @@ threat: a 512 x 512 map with 30 threats builds in well under a second.
 from __future__ import annotations
 
 import numpy as np
-from antpath.planner.cost import ON_LINE  # the same on-line test as segment_threat
 
 from antpath._numba import njit, prange
+from antpath.planner.cost import ON_LINE  # the same on-line test as segment_threat
 
 
 @njit(cache=True, inline="always", error_model="numpy")

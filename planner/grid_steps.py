@@ -3,10 +3,10 @@
 from __future__ import annotations
 
 import numpy as np
-from antpath.planner.directions import DIRECTIONS
 from numpy.typing import NDArray
 
 from antpath._numba import njit
+from antpath.planner.directions import DIRECTIONS
 
 #: Column and row offset of each direction of :data:`planner.directions.DIRECTIONS`.
 DC = np.ascontiguousarray(DIRECTIONS[:, 0])

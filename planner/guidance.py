@@ -27,13 +27,13 @@ import weakref
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
+
+from antpath._numba import njit
 from antpath.planner.graph import Graph
 from antpath.planner.grid_steps import DC as _DC
 from antpath.planner.grid_steps import DR as _DR
 from antpath.planner.window_reroute import heap_pop, heap_push
-from numpy.typing import NDArray
-
-from antpath._numba import njit
 
 _SQRT2 = np.sqrt(2.0)
 

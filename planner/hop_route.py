@@ -22,11 +22,11 @@ argument, so the read-back also checks it and gives up on a repeated node.
 from __future__ import annotations
 
 import numpy as np
+
+from antpath._numba import njit
 from antpath.planner.grid_steps import DC as _DC
 from antpath.planner.grid_steps import DR as _DR
 from antpath.planner.grid_steps import octile
-
-from antpath._numba import njit
 
 
 @njit(cache=True)

@@ -15,13 +15,13 @@ import warnings
 from pathlib import Path
 
 import numpy as np
+from numpy.typing import NDArray
+
+from antpath.inputs import InputError, read_input
 from antpath.planner.clearance import field_bytes
 from antpath.planner.errors import MapFormatError
 from antpath.planner.occupancy import OccupancyMap
 from antpath.planner.problem import MAX_MEMORY_BYTES
-from numpy.typing import NDArray
-
-from antpath.inputs import InputError, read_input
 
 #: Largest image accepted, in pixels (checked from the header, before decoding).
 MAX_PIXELS = 64 * 1024**2

@@ -10,9 +10,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from antpath.planner.errors import MapFormatError
 
 from antpath.inputs import MAX_MAP_BYTES, InputError, read_text_input
+from antpath.planner.errors import MapFormatError
 
 #: The header, line by line, in this order (Sturtevant 2012): each line's key and what is
 #: expected of it, as the error message says it.

@@ -24,11 +24,11 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
-from antpath.planner.errors import ConfigError, MapFormatError
-from antpath.planner.problem import _check_memory
 from numpy.typing import NDArray
 
 from antpath.inputs import InputError, read_input
+from antpath.planner.errors import ConfigError, MapFormatError
+from antpath.planner.problem import _check_memory
 
 #: File suffixes by format.
 FORMATS = {".map": "movingai", ".yaml": "ros", ".yml": "ros", ".png": "image", ".pgm": "image"}

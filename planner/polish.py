@@ -20,13 +20,13 @@ it uses no exact solver. The literal ``paper`` mode and ``ant-system`` do not re
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
+
+from antpath._numba import njit
 from antpath.planner.local_search import dir_to as _dir_to
 from antpath.planner.local_search import edge_sum as _edge_sum
 from antpath.planner.window_reroute import heap_entries, new_memo
 from antpath.planner.window_reroute import window_search as _window_search
-from numpy.typing import NDArray
-
-from antpath._numba import njit
 
 
 @njit(cache=True)

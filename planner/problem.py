@@ -7,8 +7,9 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 import numpy as np
-from antpath.planner.errors import ConfigError
 from numpy.typing import NDArray
+
+from antpath.planner.errors import ConfigError
 
 if TYPE_CHECKING:
     from antpath.planner.clearance import ClearanceField

@@ -24,13 +24,14 @@ import math
 from dataclasses import replace
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
 from antpath.planner.cost import edge_cost, point_segment_distance
 from antpath.planner.free_space import FreeSpace
 from antpath.planner.graph import DIRECTIONS, OPPOSITE, Graph, build_graph
 from antpath.planner.graph_kernels import add_threat_inplace
 from antpath.planner.problem import Problem
 from antpath.planner.result import Pheromone
-from numpy.typing import ArrayLike, NDArray
 
 
 def _frozen(

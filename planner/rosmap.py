@@ -28,12 +28,12 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from antpath.planner.errors import MapFormatError
-from antpath.planner.imagemap import occupancy_probability, read_grey
-from antpath.planner.occupancy import OccupancyMap
 from numpy.typing import NDArray
 
 from antpath.inputs import InputError, read_input, rebased
+from antpath.planner.errors import MapFormatError
+from antpath.planner.imagemap import occupancy_probability, read_grey
+from antpath.planner.occupancy import OccupancyMap
 
 #: Largest YAML file read, bytes.
 MAX_YAML_BYTES = 1024**2

@@ -25,14 +25,14 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from antpath.errors import check_range
 from antpath.planner.clothoid import clothoid_pair, unit_tangent_length
 from antpath.planner.cost import edge_cost, path_cost, segment_threat
 from antpath.planner.free_space import FreeSpace
 from antpath.planner.graph import Graph
 from antpath.planner.reference import Reference, wrap
-from numpy.typing import ArrayLike, NDArray
-
-from antpath.errors import check_range
 
 #: Consecutive failed shortcut candidates after which the search from a vertex stops.
 PATIENCE = 8

@@ -9,10 +9,11 @@ from __future__ import annotations
 from functools import partial
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.planner import colony_kernel as ck
 from antpath.planner.graph import Graph
 from antpath.planner.result import Pheromone
-from numpy.typing import NDArray
 
 #: Relative improvement over ``stall`` iterations below which a colony with ``stall > 0``
 #: stops (rounding-level improvements of a converged colony do not keep it running).

@@ -15,6 +15,7 @@ from contextlib import nullcontext
 from dataclasses import replace
 
 import numpy as np
+
 from antpath.planner.api import plan
 from antpath.planner.config import ALGORITHMS, PlannerConfig
 from antpath.planner.problem import Problem

@@ -8,11 +8,12 @@ the compiled kernels are in :mod:`planner.weight_kernels`, the walk that reads t
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.planner import weight_kernels as wk
 from antpath.planner.config import PlannerConfig
 from antpath.planner.graph import Graph
 from antpath.planner.guidance import goal_distance, per_graph
-from numpy.typing import NDArray
 
 __all__ = ["edge_weights", "weight_tables"]
 

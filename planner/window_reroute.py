@@ -22,13 +22,13 @@ nodes a re-route may not use), which may differ from the earlier search's.
 from __future__ import annotations
 
 import numpy as np
+
+from antpath._numba import njit
 from antpath.planner.grid_steps import DC as _DC
 from antpath.planner.grid_steps import DR as _DR
 from antpath.planner.grid_steps import octile
 from antpath.planner.hop_route import hop_route
 from antpath.planner.local_search import edge_sum
-
-from antpath._numba import njit
 
 #: log2 of the side (cells) of the blocks of the re-route memo's first-walk record.
 MEMO_SHIFT = 3

@@ -8,10 +8,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.planner.occupancy import OccupancyMap
 from antpath.scenarios.bag_open import connections, messages, open_bag
 from antpath.scenarios.errors import ScenarioError, safe_text
-from numpy.typing import NDArray
 
 MAP_TYPE = "nav_msgs/msg/OccupancyGrid"
 

@@ -17,8 +17,9 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
-from antpath.scenarios import bag_messages as bm
 from numpy.typing import ArrayLike, NDArray
+
+from antpath.scenarios import bag_messages as bm
 
 #: The varying fields: (name, dtype).
 FIELDS = (("sec", "<i4"), ("nanosec", "<u4"), ("x", "<f8"), ("y", "<f8"), ("qz", "<f8"),

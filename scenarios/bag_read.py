@@ -16,6 +16,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.scenarios.bag_map import GridMap, read_grid
 from antpath.scenarios.bag_messages import NS
 from antpath.scenarios.bag_open import (
@@ -28,7 +30,6 @@ from antpath.scenarios.bag_open import (
 )
 from antpath.scenarios.bag_packed import PackedStream
 from antpath.scenarios.errors import ScenarioError, safe_text
-from numpy.typing import NDArray
 
 #: Message types a pose topic may have.
 POSE_TYPES = (

@@ -24,6 +24,8 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.controller.config import ControllerConfig
 from antpath.controller.metrics import (
     TrackingMetrics,
@@ -33,7 +35,6 @@ from antpath.controller.metrics import (
 )
 from antpath.scenarios.bag_read import RecordedRun
 from antpath.scenarios.bag_write import CRUISE_KEY, CRUISE_SAMPLES_KEY, GOAL_KEY, LOOKAHEAD_KEY
-from numpy.typing import NDArray
 
 #: Distance (m) from the path's end within which a pose counts as at the goal (Nav2's default
 #: ``xy_goal_tolerance``), for bags that do not name the goal stamp.

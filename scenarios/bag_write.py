@@ -29,9 +29,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.scenarios import bag_messages as bm
 from antpath.scenarios.bag_packed import PackedStream
-from numpy.typing import NDArray
 
 #: Storage formats of ``--bag-storage`` (rosbags' plugin names).
 STORAGES = ("mcap", "sqlite3")

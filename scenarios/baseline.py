@@ -55,13 +55,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
+from antpath import scenarios
 from antpath.scenarios.baseline_schema import describe, layout_error
 from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_REGRESSION, ScenarioError, shown
 from antpath.scenarios.io import write_json
 from antpath.scenarios.loader import Scenario, bundled, load_scenario
 from antpath.scenarios.report import table
-
-from antpath import scenarios
 
 #: Tracking figure -> (relative tolerance, absolute floor in the figure's unit); see above.
 TOLERANCES: dict[str, tuple[float, float]] = {

@@ -16,13 +16,13 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from antpath import _cleanup  # standard library only
+
 # Only light modules at the top: `antpath --help` and `antpath list` must not pay for numpy,
 # numba, pymunk, python-control or rerun; each command imports what it needs when it runs,
 # and its module (cli_single, cli_batch, cli_track) when it is chosen (some 30 ms of --help).
 from antpath.scenarios.cli_parser import EPILOG, build_parser
 from antpath.scenarios.errors import EXIT_BAD_INPUT, ScenarioError, from_override, safe_text
-
-from antpath import _cleanup  # standard library only
 
 __all__ = ["COMMANDS", "EPILOG", "main"]
 

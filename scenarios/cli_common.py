@@ -80,9 +80,8 @@ def load_kernels(scenario: Scenario, snapshots: bool = True, drive: bool = False
     ``snapshots``: also the kernel of pheromone snapshots; ``drive``: on a first use also the
     closed loop's (see :func:`runner.load_kernels`).
     """
-    from antpath.scenarios import runner
-
     from antpath import _numba
+    from antpath.scenarios import runner
 
     before = _numba.compiles()
     seconds = runner.load_kernels(scenario, snapshots, drive)

@@ -48,9 +48,10 @@ def write_track_csv(path: Path, rec: Any, cross: Any) -> None:
 def track_figure(rec: Any, result: Any, title: str) -> Any:
     """The map (occupied black, unknown grey), every path and the poses, metric axes."""
     import numpy as np
-    from antpath.scenarios.plot import DRIVEN_COLOUR, REFERENCE_COLOUR
     from matplotlib.colors import ListedColormap
     from matplotlib.figure import Figure
+
+    from antpath.scenarios.plot import DRIVEN_COLOUR, REFERENCE_COLOUR
 
     fig = Figure(figsize=(8.0, 7.0), layout="constrained")
     ax = fig.subplots()

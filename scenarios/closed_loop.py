@@ -23,6 +23,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
 from antpath.controller.compensation import LatencyCompensator
 from antpath.controller.config import ControllerConfig
 from antpath.controller.design import MotorModel, design_pi
@@ -38,7 +40,6 @@ from antpath.scenarios.loader import Scenario
 from antpath.scenarios.supervisor import Supervisor
 from antpath.sim import Contact, RobotConfig, Simulator, WorldGeometry, world_geometry
 from antpath.sim.sensing import PoseSensor
-from numpy.typing import ArrayLike, NDArray
 
 ProgressFn = Callable[[float, float], None]
 

@@ -7,11 +7,11 @@ A module of its own so that the kernel's cache depends on its callees alone
 from __future__ import annotations
 
 import numpy as np
-from antpath.controller.pid import pi_step
-from antpath.sim.drive import encoder, wheel_forces
 from numpy.typing import NDArray
 
 from antpath._numba import njit
+from antpath.controller.pid import pi_step
+from antpath.sim.drive import encoder, wheel_forces
 
 
 @njit(cache=True)

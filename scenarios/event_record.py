@@ -8,9 +8,10 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.planner import Graph, PlanResult
 from antpath.scenarios.events import EventConfig
-from numpy.typing import NDArray
 
 
 @dataclass

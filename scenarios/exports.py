@@ -13,10 +13,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from antpath.scenarios.io import atomic_path
 from numpy.typing import NDArray
 
 from antpath.inputs import input_lines
+from antpath.scenarios.io import atomic_path
 
 #: Header of the waypoints file.
 WAYPOINT_COLUMNS = ("index", "x_m", "y_m", "node")

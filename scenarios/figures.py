@@ -24,9 +24,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from antpath.scenarios.report import counted
 from matplotlib.figure import Figure
 from numpy.typing import NDArray
+
+from antpath.scenarios.report import counted
 
 ProgressFn = Callable[[float, float], None]
 
@@ -306,10 +307,9 @@ def write_figures(
         (:data:`FIGURE_FILES`). They appear together, once all are drawn
         (:func:`scenarios.io.output_set`): a failure leaves none of them.
     """
+    from antpath import _cleanup
     from antpath.scenarios.io import output_set
     from antpath.scenarios.loader import Scenario, load_scenario, with_planner
-
-    from antpath import _cleanup
 
     if not 1 <= seeds <= MAX_SEEDS:
         raise ValueError(f"seeds must be from 1 to {MAX_SEEDS:,}, got {seeds!r}")

@@ -35,11 +35,10 @@ from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
-from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.io_folders import discard_folder, place_folder, temporary_folder
-
 from antpath import _cleanup
 from antpath.inputs import InputError, read_input, read_text_input
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.io_folders import discard_folder, place_folder, temporary_folder
 
 __all__ = [
     "InputError",

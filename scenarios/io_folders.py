@@ -15,9 +15,8 @@ import shutil
 import tempfile
 from pathlib import Path
 
-from antpath.scenarios.errors import ScenarioError
-
 from antpath import _cleanup
+from antpath.scenarios.errors import ScenarioError
 
 
 def check_folder_output(path: Path, option: str, marker: str) -> None:

@@ -26,7 +26,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.controller.config import ControllerConfig
+from antpath.inputs import MAX_SCENARIO_BYTES, InputError, read_text_input
 from antpath.planner import ConfigError, PlannerConfig, Problem
 from antpath.planner.clearance import ClearanceField, clearance_field, walls_only
 from antpath.planner.footprint import Footprint
@@ -53,9 +56,6 @@ from antpath.scenarios.toml_text import (
 )
 from antpath.sim.config import FaultConfig, RobotConfig
 from antpath.sim.sensing import SensingConfig
-from numpy.typing import NDArray
-
-from antpath.inputs import MAX_SCENARIO_BYTES, InputError, read_text_input
 
 #: Scenario tables and the dataclass each binds to.
 TABLES: dict[str, type] = {

@@ -11,13 +11,12 @@ import math
 from collections.abc import Mapping
 from pathlib import Path
 
+from antpath.inputs import rebased
 from antpath.planner import ConfigError, MapFormatError
 from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
 from antpath.planner.problem import OutsideNodes, max_nodes
 from antpath.scenarios.errors import ScenarioError, safe_text
 from antpath.scenarios.map_table import MapConfig
-
-from antpath.inputs import rebased
 
 
 def check_divides(bounds: tuple[float, float, float, float], grid: float, src: str) -> None:

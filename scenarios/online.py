@@ -34,6 +34,8 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.planner import Graph, PlanResult, Reference, plan
 from antpath.planner.cost import point_segment_distance
 from antpath.planner.free_space import FreeSpace
@@ -54,7 +56,6 @@ from antpath.scenarios.events import EventConfig, detection_distance
 from antpath.scenarios.loader import Scenario
 from antpath.scenarios.safe_stop import Pinned, brake_reference, stop_reference, unpin
 from antpath.scenarios.supervisor import Swap
-from numpy.typing import NDArray
 
 #: Length of the straight stub a re-planned reference starts with, in turn radii
 #: (``controller.min_turn_radius``): room to round the turn onto the new plan.

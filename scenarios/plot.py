@@ -314,11 +314,10 @@ def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.floa
     ScenarioError
         ``--run``: unreadable, of another scenario or seed, or without a trajectory CSV.
     """
+    from antpath.inputs import InputError, read_input
     from antpath.scenarios.errors import ScenarioError, shown
     from antpath.scenarios.exports import read_csv_columns
     from antpath.scenarios.run_outputs import SETTINGS_KEY, settings_digest
-
-    from antpath.inputs import InputError, read_input
 
     try:
         data = json.loads(read_input(path, what="run result"))

@@ -26,14 +26,14 @@ from typing import Any
 
 import rerun as rr
 import rerun.blueprint as rrb
+from rerun.error_utils import catch_and_log_exceptions
+
+from antpath import _cleanup
 from antpath.scenarios.io import atomic_path
 from antpath.scenarios.recording_drive import log_drive
 from antpath.scenarios.recording_events import EVENT_ENTITIES, log_events
 from antpath.scenarios.recording_layers import log_colony, log_reference, log_world
 from antpath.scenarios.recording_read import read_recording_summary
-from rerun.error_utils import catch_and_log_exceptions
-
-from antpath import _cleanup
 
 __all__ = [
     "ENTITIES",

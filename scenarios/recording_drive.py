@@ -10,8 +10,9 @@ from typing import Any
 
 import numpy as np
 import rerun as rr
-from antpath.scenarios.recording_layers import ORDER, log_scalars
 from numpy.typing import NDArray
+
+from antpath.scenarios.recording_layers import ORDER, log_scalars
 
 #: Most points of the robot trail and most trail updates in a recording.
 TRAIL_POINTS, TRAIL_UPDATES = 2000, 400

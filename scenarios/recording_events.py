@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 import rerun as rr
+
 from antpath.scenarios.recording_layers import (
     circle_points,
     depth_format,

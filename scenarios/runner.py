@@ -13,15 +13,15 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
+
+from antpath import planner
 from antpath.planner import Graph, PlanResult, Reference, Smoothed, SmoothingConfig, smooth
 from antpath.planner.reference import wrap
 from antpath.scenarios.budget import MAX_SNAPSHOTS, check_budget
 from antpath.scenarios.events import EventConfig
 from antpath.scenarios.loader import Scenario
 from antpath.scenarios.scenario_graph import build_scenario_graph
-from numpy.typing import NDArray
-
-from antpath import planner
 
 ProgressFn = Callable[[float, float], None]
 

@@ -19,12 +19,13 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import NDArray
+
 from antpath.planner import Graph, Reference
 from antpath.planner.replan import link_leaves
 from antpath.scenarios.event_record import EventRecord, box_distance
 from antpath.scenarios.loader import Scenario
 from antpath.scenarios.supervisor import Swap
-from numpy.typing import NDArray
 
 #: Spacing (m) of the samples along a reference when looking for the exclusion zone.
 STOP_STEP = 0.05

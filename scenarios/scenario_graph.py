@@ -9,12 +9,12 @@ writes them, so that a ``--set`` of one of them is said to conflict with the fil
 from __future__ import annotations
 
 import numpy as np
+
+from antpath import planner
 from antpath.planner import ConfigError, Graph, build_graph
 from antpath.scenarios.budget import check_budget
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import Scenario, file_value
-
-from antpath import planner
 
 
 def _check_threats_off_ends(scenario: Scenario, problem: planner.Problem) -> None:

@@ -10,8 +10,9 @@ from __future__ import annotations
 from typing import Any, NamedTuple, Protocol
 
 import numpy as np
-from antpath.controller.pursuit import ReferencePath
 from numpy.typing import NDArray
+
+from antpath.controller.pursuit import ReferencePath
 
 
 class Swap(NamedTuple):

@@ -18,6 +18,8 @@ from pathlib import Path
 
 import pyarrow as pa
 import pyarrow.parquet as pq
+
+from antpath import _cleanup
 from antpath.scenarios.io import check_outputs, output_set
 from antpath.scenarios.report import counted
 from antpath.scenarios.sweep_exec import IN_PROCESS, check_scheduler, execute
@@ -26,8 +28,6 @@ from antpath.scenarios.sweep_journal import Journal
 from antpath.scenarios.sweep_summary import csv_text, markdown, summarize
 from antpath.scenarios.sweep_table import build_table
 from antpath.scenarios.sweep_task import ERROR
-
-from antpath import _cleanup
 
 ProgressFn = Callable[[float, float], None]
 #: File names in the output folder.

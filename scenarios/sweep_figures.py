@@ -15,9 +15,10 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.figure import Figure
+
 from antpath.scenarios.io import OutputSet, atomic_path
 from antpath.scenarios.sweep_summary import FIGURES
-from matplotlib.figure import Figure
 
 #: Most series in one panel before the other swept keys are pooled.
 MAX_SERIES = 8

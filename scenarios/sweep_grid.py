@@ -19,10 +19,6 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.loader import Scenario, load_scenario, resolve, scenario_from_text
-from antpath.scenarios.toml_text import read_toml
-
 from antpath.inputs import (
     MAX_MAP_BYTES,
     MAX_SCENARIO_BYTES,
@@ -30,6 +26,9 @@ from antpath.inputs import (
     read_input,
     read_text_input,
 )
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.loader import Scenario, load_scenario, resolve, scenario_from_text
+from antpath.scenarios.toml_text import read_toml
 
 #: Scenario keys a grid may not sweep: the seed is swept by ``--seeds``.
 RESERVED = ("seed",)

@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
+
 from antpath.scenarios.sweep_task import ERROR
 
 #: Figures summarised: column, label, scale to the unit shown, unit. ``Eq. 1`` is the

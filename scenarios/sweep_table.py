@@ -15,6 +15,7 @@ from typing import Any
 
 import pyarrow as pa
 import pyarrow.parquet as pq
+
 from antpath.scenarios.io import atomic_path
 from antpath.scenarios.sweep_grid import GridAxis, Task
 from antpath.scenarios.sweep_task import PLAN_COLUMNS, TIMING_COLUMNS, TRACK_COLUMNS

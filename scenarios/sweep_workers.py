@@ -14,8 +14,9 @@ from __future__ import annotations
 
 from typing import Any
 
-from antpath.scenarios.sweep_task import load_task_kernels
 from distributed import WorkerPlugin
+
+from antpath.scenarios.sweep_task import load_task_kernels
 
 #: The plugin's name on the cluster: registering it again replaces it.
 NAME = "antpath-kernels"

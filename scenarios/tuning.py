@@ -19,6 +19,7 @@ import warnings
 from typing import Any
 
 import numpy as np
+
 from antpath.controller.design import predict, step_figures
 from antpath.controller.pid import WheelPI
 from antpath.scenarios.closed_loop import motor_model, wheel_gains

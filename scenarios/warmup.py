@@ -12,6 +12,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
+
 from antpath.planner.warmup import warm_up as warm_up_planner
 from antpath.scenarios.loader import load_scenario
 

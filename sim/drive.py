@@ -24,10 +24,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from antpath.sim.config import FaultConfig, RobotConfig
 from numpy.typing import NDArray
 
 from antpath._numba import njit
+from antpath.sim.config import FaultConfig, RobotConfig
 
 G = 9.81  # [m/s^2]
 V_SMOOTH = 0.01  # [m/s] speed scale that smooths rolling resistance through zero

@@ -25,9 +25,9 @@ from collections import deque
 from dataclasses import dataclass
 
 import numpy as np
-from antpath.sim.errors import ConfigError
 
 from antpath.errors import check_range
+from antpath.sim.errors import ConfigError
 
 #: Profile -> (rate Hz (0: every control tick), position noise m, heading noise rad, latency s).
 PROFILES: dict[str, tuple[float, float, float, float]] = {

@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import pymunk
+from numpy.typing import NDArray
+
 from antpath.sim.config import FaultConfig, RobotConfig
 from antpath.sim.drive import (
     S_ENERGY,
@@ -26,7 +28,6 @@ from antpath.sim.drive import (
     encoder,
 )
 from antpath.sim.world import BOX, POST, ROBOT, WALL, WorldGeometry, add_static
-from numpy.typing import NDArray
 
 try:  # the C functions behind pymunk's Body and Space (same library, fewer layers)
     from pymunk._chipmunk import lib as _cp

@@ -109,10 +109,9 @@ def test_one_range_check_serves_every_config() -> None:
     import math
 
     from antpath.controller.config import ControllerConfig
+    from antpath.errors import ConfigError
     from antpath.planner.smoothing import SmoothingConfig
     from antpath.sim.config import RobotConfig
-
-    from antpath.errors import ConfigError
 
     copies = [
         f"{path.relative_to(ROOT)}:{node.lineno}"

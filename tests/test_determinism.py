@@ -14,6 +14,7 @@ import sys
 
 import numpy as np
 import pytest
+
 from antpath.scenarios.loader import load_scenario
 from antpath.scenarios.runner import plan_scenario
 
@@ -26,6 +27,7 @@ def fingerprint(name: str, overrides: list[str], seed: int | None = None) -> dic
     import hashlib
 
     import numpy as np
+
     from antpath.scenarios.loader import load_scenario
     from antpath.scenarios.runner import run_scenario
 

@@ -6,14 +6,14 @@ import subprocess
 import sys
 
 import pytest
+
 from antpath.controller import ConfigError as ControllerConfigError
 from antpath.controller import ControllerConfig
+from antpath.errors import ConfigError
 from antpath.planner import ConfigError as PlannerConfigError
 from antpath.planner import PlannerConfig
 from antpath.sim import ConfigError as SimConfigError
 from antpath.sim import RobotConfig
-
-from antpath.errors import ConfigError
 
 
 def test_every_package_re_exports_the_one_class() -> None:

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from antpath.planner.occupancy import load_occupancy
 
 BENCH = Path(__file__).resolve().parents[1] / "benchmarks"

@@ -28,12 +28,13 @@ from typing import Any
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
 from antpath.planner import ALGORITHMS, ConfigError, PlannerConfig, Problem, build_graph, plan
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import TABLES, load_scenario
 from antpath.scenarios.runner import build_scenario_graph
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
 
 settings.register_profile(
     "antpath-property",

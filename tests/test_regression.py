@@ -12,10 +12,10 @@ import json
 from pathlib import Path
 
 import pytest
-from antpath.scenarios import baseline as bl
-from antpath.scenarios.loader import bundled, load_scenario
 
 from antpath import scenarios
+from antpath.scenarios import baseline as bl
+from antpath.scenarios.loader import bundled, load_scenario
 
 BASELINES = Path(__file__).parent / "baselines"
 FILES = sorted(BASELINES.glob("*.json"))

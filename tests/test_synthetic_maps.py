@@ -8,8 +8,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from antpath.planner import load_map
 from scipy import ndimage
+
+from antpath.planner import load_map
 
 _SPEC = importlib.util.spec_from_file_location(
     "synthetic_maps", Path(__file__).resolve().parents[1] / "benchmarks" / "synthetic_maps.py"

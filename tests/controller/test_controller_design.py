@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from antpath.controller.design import MotorModel, design_pi, pi_tf, predict, step_figures
 from antpath.controller.pid import C_I_L, C_SP_L, C_SP_R, PIGains, pi_step
 

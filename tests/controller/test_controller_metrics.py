@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from antpath.controller.metrics import (
     corner_points,
     cross_track,

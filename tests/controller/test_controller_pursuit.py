@@ -6,6 +6,9 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
 from antpath.controller.config import ControllerConfig
 from antpath.controller.errors import ConfigError
 from antpath.controller.pursuit import (
@@ -18,8 +21,6 @@ from antpath.controller.pursuit import (
     wheel_setpoints,
 )
 from antpath.planner.reference import Reference
-from hypothesis import given, settings
-from hypothesis import strategies as st
 
 finite = st.floats(-50, 50, allow_nan=False)
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from antpath.planner import clearance as clearance_mod
 from antpath.planner import footprint as footprint_mod
 from antpath.planner.clearance import clearance_field

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from antpath.planner.clearance import clearance_field, lattice_seeds, walls_only
 
 RES = 0.05

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from antpath.planner import ConfigError, PlannerConfig, Problem, build_graph, plan
 from antpath.planner.clearance import clearance_field
 from antpath.planner.footprint import Footprint, closest_pose, node_rules

@@ -6,6 +6,8 @@ import math
 
 import numpy as np
 import pytest
+from scipy.integrate import quad
+
 from antpath.planner import (
     ConfigError,
     Problem,
@@ -18,7 +20,6 @@ from antpath.planner import (
 )
 from antpath.planner import cost as cost_mod
 from antpath.planner.graph import OPPOSITE
-from scipy.integrate import quad
 
 NO_THREATS = np.zeros((0, 2))
 

@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from antpath.planner import Problem, build_graph, solve_exact
 from antpath.planner.dijkstra import (
     EXACT_TOO_FEW_NODES,

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from antpath.planner import PlannerConfig, Problem, build_graph, load_map, plan, solve_exact
 from antpath.planner.guidance import goal_distance
 

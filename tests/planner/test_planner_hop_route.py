@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+
 from antpath.planner import Problem, build_graph
 from antpath.planner.dijkstra import solve_exact
 from antpath.planner.grid_steps import edge_bits

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from antpath.planner import PlannerConfig, Problem, build_graph, local_search, window_reroute
 from antpath.planner.colony import run_colony
 from antpath.planner.grid_steps import edge_bits

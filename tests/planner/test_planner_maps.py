@@ -8,11 +8,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
+from antpath.inputs import InputError, read_input
 from antpath.planner.errors import ConfigError, MapFormatError
 from antpath.planner.occupancy import OccupancyMap, downsample_any, load_occupancy, node_grid
 from antpath.planner.rosmap import classify
-
-from antpath.inputs import InputError, read_input
 
 # 3 x 2 image, first row = top: black, white, 205 grey / white, black, white
 PIXELS = [[0, 255, 205], [255, 0, 255]]

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
+
 from antpath.planner.errors import MapFormatError
 from antpath.planner.movingai import load_map, parse_map
 

@@ -7,6 +7,7 @@ import math
 
 import numpy as np
 import pytest
+
 from antpath.planner import NO_PATH, SOLVED, PlannerConfig, Problem, build_graph, path_cost, plan
 from antpath.planner.colony import explorers
 

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from antpath.planner import ConfigError, PlannerConfig, plan
 
 BENCH = Path(__file__).resolve().parents[2] / "benchmarks"

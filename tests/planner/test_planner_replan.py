@@ -7,6 +7,7 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+
 from antpath.planner import PlannerConfig, Problem, build_graph, load_map, plan
 from antpath.planner.replan import (
     add_threats,

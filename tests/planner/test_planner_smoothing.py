@@ -13,13 +13,14 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from scipy.special import fresnel
+
 from antpath.planner import Problem, build_graph, path_cost, solve_exact
 from antpath.planner.clothoid import RAMP_TURN, clothoid_pair, unit_length, unit_tangent_length
 from antpath.planner.reference import Reference
 from antpath.planner.smoothing import SmoothingConfig, simplify, smooth
-from hypothesis import HealthCheck, given, settings
-from hypothesis import strategies as st
-from scipy.special import fresnel
 
 
 def fresnel_tangent_length(theta: float) -> float:

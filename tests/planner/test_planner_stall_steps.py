@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from antpath.planner import ConfigError, PlannerConfig, Problem, build_graph, plan
 from antpath.planner.warm_start import STALL_RTOL, steps_stall
 

@@ -5,8 +5,9 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from antpath.scenarios import bag_messages as bm
 from rosbags.rosbag2 import StoragePlugin, Writer
+
+from antpath.scenarios import bag_messages as bm
 
 RATE = 60.0  # [Hz] of the pose tracks made here
 

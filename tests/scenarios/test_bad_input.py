@@ -10,6 +10,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
+
 from antpath.scenarios.cli import main
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import load_scenario

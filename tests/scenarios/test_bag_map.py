@@ -6,13 +6,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from rosbags.rosbag2 import Writer
+
 from antpath.scenarios import bag_messages as bm
 from antpath.scenarios.bag_write import map_cells
 from antpath.scenarios.catalog import DATA_DIR
 from antpath.scenarios.cli import main
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import load_scenario
-from rosbags.rosbag2 import Writer
 
 WAREHOUSE = DATA_DIR / "warehouse_threats.toml"
 

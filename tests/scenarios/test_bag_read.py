@@ -7,8 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from antpath.scenarios.cli import main
 from bags import straight_track, write_bag
+
+from antpath.scenarios.cli import main
 
 LINE = np.array([[0.0, 0.0], [10.0, 0.0]])
 

@@ -8,11 +8,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hostile import no_temp_files, scenario_file
+from rosbags.rosbag2 import Reader
+
 from antpath.scenarios import bag_messages as bm
 from antpath.scenarios.bag_track import TRACK_KEYS
 from antpath.scenarios.cli import main
-from hostile import no_temp_files, scenario_file
-from rosbags.rosbag2 import Reader
 
 
 def _run(tmp_path: Path, *extra: str) -> tuple[Path, dict]:

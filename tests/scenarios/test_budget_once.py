@@ -6,11 +6,12 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from hostile import scenario_file
+from test_bad_input import BASE
+
 from antpath.scenarios import budget
 from antpath.scenarios.cli import main
 from antpath.scenarios.loader import load_scenario
-from hostile import scenario_file
-from test_bad_input import BASE
 
 
 @pytest.fixture

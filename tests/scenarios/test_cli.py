@@ -8,6 +8,7 @@ import textwrap
 from pathlib import Path
 
 import pytest
+
 from antpath.scenarios.cli import main
 from antpath.scenarios.keys import readme_with_reference, undocumented
 from antpath.scenarios.loader import bundled, load_scenario

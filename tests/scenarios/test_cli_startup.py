@@ -11,10 +11,10 @@ import subprocess
 import sys
 
 import pytest
-from antpath.scenarios import cli, runner
-from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, EXIT_REGRESSION
 
 import antpath
+from antpath.scenarios import cli, runner
+from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, EXIT_REGRESSION
 
 HEAVY = ("numba", "pymunk", "control", "scipy", "matplotlib", "rerun", "pandas", "pyarrow")
 

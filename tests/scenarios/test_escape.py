@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from antpath.scenarios.cli import main
 from antpath.scenarios.loader import DATA_DIR, load_scenario
 

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+
 from antpath.scenarios.figures import CONVERGENCE, plot_convergence, plot_tracking, write_figures
 
 PNG = b"\x89PNG\r\n\x1a\n"

@@ -7,10 +7,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from PIL import Image
+
 from antpath.scenarios.cli import main
 from antpath.scenarios.closed_loop import scenario_geometry
 from antpath.scenarios.loader import load_scenario
-from PIL import Image
 
 RES = 0.05
 

@@ -12,9 +12,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from antpath.scenarios.loader import load_scenario
 from hostile import antpath, assert_clean
 from test_bad_input import BASE
+
+from antpath.scenarios.loader import load_scenario
 
 
 def scenario_file(tmp: Path, text: str = BASE, name: str = "s.toml") -> Path:
@@ -133,10 +134,11 @@ def test_the_budget_counts_the_clearance_field_of_a_raster_map() -> None:
 
 def test_threat_circles_are_drawn_as_one_collection() -> None:
     # 20,000 circles added as patches one by one took 40 s of a plot
-    from antpath.scenarios.plot import draw_map
-    from antpath.scenarios.runner import build_scenario_graph
     from matplotlib.collections import LineCollection
     from matplotlib.figure import Figure
+
+    from antpath.scenarios.plot import draw_map
+    from antpath.scenarios.runner import build_scenario_graph
 
     s = load_scenario("paper_table1")
     ax = Figure().subplots()

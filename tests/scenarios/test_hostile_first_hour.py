@@ -9,10 +9,11 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.loader import load_scenario
 from hostile import antpath, assert_clean, scenario_file
 from test_bad_input import BASE
+
+from antpath.scenarios.errors import ScenarioError
+from antpath.scenarios.loader import load_scenario
 
 
 @pytest.mark.parametrize(
@@ -135,10 +136,9 @@ def test_sweep_summary_columns_and_figure_name_their_units() -> None:
 
 
 def test_plan_and_event_tables_name_their_units() -> None:
-    from antpath.scenarios.report import event_rows, plan_rows
-
     from antpath import load_scenario as load
     from antpath import plan
+    from antpath.scenarios.report import event_rows, plan_rows
 
     head = plan_rows([plan(load("paper_table1", ["planner.iterations=2"]))]).splitlines()[0]
     assert head.split()[2:6] == ["cost_eq1", "length_m", "threat_m^-3", "optimum_eq1"]
@@ -150,9 +150,10 @@ def test_plan_and_event_tables_name_their_units() -> None:
 
 
 def test_threats_are_numbered_from_0_as_their_keys_everywhere(tmp_path: Path) -> None:
+    from matplotlib.figure import Figure
+
     from antpath.scenarios.plot import draw_map
     from antpath.scenarios.runner import build_scenario_graph
-    from matplotlib.figure import Figure
 
     # the key said map.threats[1], the message 'threat 2', the plot 'T2'
     with pytest.raises(ScenarioError) as err:

@@ -26,9 +26,10 @@ import typing
 from pathlib import Path
 
 import pytest
-from antpath.scenarios.loader import ARRAYS, TABLES
 from hostile import TIMEOUT, _env, _limits
 from test_bad_input import BASE
+
+from antpath.scenarios.loader import ARRAYS, TABLES
 
 #: The values each numeric key gets, as TOML.
 VALUES = ("0", "5e-324", "1e300", "-1", "inf", "nan", str(2**63))

@@ -9,8 +9,6 @@ import os
 from pathlib import Path
 
 import pytest
-from antpath.scenarios.loader import load_scenario
-from antpath.scenarios.runner import run_scenario
 from hostile import (
     antpath,
     assert_clean,
@@ -21,6 +19,8 @@ from hostile import (
 from test_bad_input import BASE
 
 from antpath.inputs import InputError, read_input
+from antpath.scenarios.loader import load_scenario
+from antpath.scenarios.runner import run_scenario
 
 # ---- bounded reads ---------------------------------------------------------------------
 
@@ -276,10 +276,9 @@ def test_budget_estimate_worked_by_hand(tmp_path: Path) -> None:
 
 
 def test_the_api_checks_the_budget_and_the_drive_from_the_planned_length(tmp_path: Path) -> None:
+    import antpath
     from antpath.scenarios.budget import check_budget
     from antpath.scenarios.errors import ScenarioError
-
-    import antpath
 
     s = antpath.load_scenario(scenario_file(tmp_path), ["planner.ants=1000000000"])
     with pytest.raises(ScenarioError, match="ant steps"):

@@ -90,9 +90,8 @@ def test_file_size_limit_while_recording_keeps_the_old_recording(tmp_path: Path)
 
 
 def test_a_stalled_rerun_writer_is_abandoned(tmp_path: Path) -> None:
-    from antpath.scenarios.recording import RecordingError, _run_with_stall_limit
-
     from antpath import _cleanup
+    from antpath.scenarios.recording import RecordingError, _run_with_stall_limit
 
     release = threading.Event()
     start = time.monotonic()
@@ -261,6 +260,7 @@ print("after the section")
 
 def test_json_ready_turns_numpy_scalars_into_python_numbers() -> None:
     import numpy as np
+
     from antpath.scenarios.io import json_ready
 
     out = json_ready({"n": np.int64(2), "x": np.float64(0.5), "inf": np.float64("inf")})

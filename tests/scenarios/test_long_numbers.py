@@ -10,12 +10,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import pytest
-from antpath.scenarios.cli import main
-from antpath.scenarios.errors import ScenarioError, shown
 from hostile import scenario_file
 from test_bad_input import BASE
 
 import antpath
+from antpath.scenarios.cli import main
+from antpath.scenarios.errors import ScenarioError, shown
 
 HUGE = "9" * 5000
 CLIPPED = "99999999999999999999... (5,000 digits)"

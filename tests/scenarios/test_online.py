@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from antpath.planner import Reference
 from antpath.scenarios.cli import main
 from antpath.scenarios.errors import ScenarioError

@@ -11,10 +11,10 @@ import socket
 from pathlib import Path
 
 import pytest
-from antpath.scenarios.cli import main
 from hostile import child, scenario_file
 
 from antpath import _cleanup
+from antpath.scenarios.cli import main
 
 #: The files of one run of hostile.py's scenario (:class:`scenarios.run_outputs.RunOutputs`).
 RUN_SET = {"t.rrd", "t.json", "t_waypoints.csv", "t_trajectory.csv", "t_reference.csv"}

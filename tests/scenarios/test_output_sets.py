@@ -13,8 +13,9 @@ import stat
 from pathlib import Path
 
 import pytest
-from antpath.scenarios.cli import main
 from hostile import no_temp_files, scenario_file
+
+from antpath.scenarios.cli import main
 
 OUTPUTS = ("t.json", "t.rrd", "t_waypoints.csv", "t_trajectory.csv", "t_reference.csv")
 

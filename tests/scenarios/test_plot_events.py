@@ -6,13 +6,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from matplotlib.colors import same_color
+from matplotlib.patches import Rectangle
+
 from antpath.scenarios.cli import main
 from antpath.scenarios.loader import load_scenario, with_planner
 from antpath.scenarios.plot import plot_plan
 from antpath.scenarios.plot_events import EVENT_COLOUR, LABELS
 from antpath.scenarios.runner import plan_scenario
-from matplotlib.colors import same_color
-from matplotlib.patches import Rectangle
 
 QUICK = ["planner.iterations=5"]
 

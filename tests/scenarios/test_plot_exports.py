@@ -10,6 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from antpath.scenarios.cli import main
 from antpath.scenarios.figures import fig1_runs
 from antpath.scenarios.lattice import grid_report

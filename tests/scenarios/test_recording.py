@@ -8,6 +8,8 @@ from types import SimpleNamespace
 
 import numpy as np
 import pytest
+
+from antpath import planner
 from antpath.planner import History, PheromoneSnapshots, PlanResult, build_graph, load_map
 from antpath.scenarios import closed_loop, runner
 from antpath.scenarios import recording as recording
@@ -15,8 +17,6 @@ from antpath.scenarios.loader import load_scenario
 from antpath.scenarios.recording import ENTITIES, read_recording_summary, write_recording
 from antpath.scenarios.recording_events import EVENT_ENTITIES
 from antpath.scenarios.recording_layers import quantise_pheromone, threat_field_image
-
-from antpath import planner
 
 SIM_ENTITIES = {e for e in ENTITIES if "robot" in e or (e.startswith("plots/") and "aco" not in e)}
 

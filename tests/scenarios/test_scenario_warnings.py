@@ -11,12 +11,13 @@ import math
 from pathlib import Path
 
 import pytest
+from test_bad_input import BASE
+
 from antpath.scenarios.catalog import bundled
 from antpath.scenarios.cli import main
 from antpath.scenarios.lattice import far_threats, grid_report
 from antpath.scenarios.loader import load_scenario
 from antpath.scenarios.runner import never_fired
-from test_bad_input import BASE
 
 
 def test_far_threats_worked_by_hand() -> None:

@@ -9,6 +9,7 @@ from pathlib import Path
 import numpy as np
 import pyarrow.parquet as pq
 import pytest
+
 from antpath.scenarios.cli import main
 from antpath.scenarios.errors import ScenarioError
 from antpath.scenarios.loader import DATA_DIR
@@ -121,9 +122,8 @@ def test_rows_are_what_antpath_plan_computes_and_failures_are_recorded(tmp_path:
         assert r["status"] == "error" and "map.start" in r["error"] and r["cost"] is None
     assert all(r["status"] == "solved" and r["error"] is None for r in good)
     # a row is exactly `antpath plan` with the same overrides and seed
-    from antpath.scenarios.loader import load_scenario
-
     from antpath import plan
+    from antpath.scenarios.loader import load_scenario
 
     r = good[4]
     sc = load_scenario("paper_table1", [*TINY, "planner.gf_gamma=6"], seed=r["seed"])

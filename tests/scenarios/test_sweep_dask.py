@@ -16,6 +16,7 @@ from subprocess import STDOUT
 
 import pyarrow.parquet as pq
 import pytest
+
 from antpath.scenarios.cli import main
 from antpath.scenarios.sweep import RESULTS, plan_sweep, run_sweep
 from antpath.scenarios.sweep_table import comparable

@@ -11,6 +11,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
+
 from antpath.scenarios import sweep_exec
 from antpath.scenarios.cli import main
 from antpath.scenarios.sweep import JOURNAL, RESULTS, SUMMARY_MD

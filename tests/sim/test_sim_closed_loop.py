@@ -8,6 +8,7 @@ import sys
 
 import numpy as np
 import pytest
+
 from antpath.scenarios.closed_loop import drive
 from antpath.scenarios.loader import load_scenario
 from antpath.scenarios.tuning import format_tune, tune_report

@@ -6,6 +6,10 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from hypothesis.extra.numpy import arrays
+
 from antpath.sim import (
     ConfigError,
     FaultConfig,
@@ -15,9 +19,6 @@ from antpath.sim import (
     world_geometry,
 )
 from antpath.sim.drive import drive_buffer, wheel_forces
-from hypothesis import given, settings
-from hypothesis import strategies as st
-from hypothesis.extra.numpy import arrays
 
 
 def open_world() -> object:

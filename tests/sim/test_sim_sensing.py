@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from antpath.controller.compensation import LatencyCompensator
 from antpath.controller.pursuit import Pose
 from antpath.sim.errors import ConfigError

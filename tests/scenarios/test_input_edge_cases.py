@@ -1,4 +1,5 @@
-"""Defects a fresh-eyes pass over the README and hostile inputs found (one test each).
+"""Edge cases of inputs and standard streams: names, map YAML, headers, journals, run JSON
+for ``plot --run``, output sets, overrides, far threats, closed stdout and stderr.
 
 Each case failed on the code before its fix: a traceback, a message that contradicts itself
 or a valid input refused.
@@ -11,12 +12,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from antpath.scenarios.cli import main
-from antpath.scenarios.errors import ScenarioError
 from hostile import map_scenario, scenario_file
 from test_bad_input import BASE
 
 import antpath
+from antpath.scenarios.cli import main
+from antpath.scenarios.errors import ScenarioError
 
 
 def _one_line(capsys) -> str:
