@@ -42,7 +42,7 @@ def main() -> int:
     # rerun's Rust log lines (e.g. three for one failed write) would bury the one-line error
     # antpath prints itself after checking the file; RUST_LOG set by the user still wins
     os.environ.setdefault("RUST_LOG", "off")
-    from antpath.scenarios.cli import main as cli_main
+    from antpath.scenarios.cli.main import main as cli_main
 
     _startup.state.update(console=True, exit_now=False)
     code = cli_main()

@@ -142,6 +142,30 @@ def _source_dirs() -> list[Path]:
     return dirs
 
 
+def _module_files() -> dict[str, Path]:
+    """Every antpath module's dotted name and file: the root package's own files and each
+    subpackage's, its own subpackages included (``scenarios/loop/``, ...), data folders not."""
+    out: dict[str, Path] = {}
+    for folder in _source_dirs():
+        if folder.name == "antpath":  # the root package: its own files (the others below)
+            out.update({f"antpath.{src.stem}": src for src in sorted(folder.glob("*.py"))})
+            continue
+        for src in sorted(folder.rglob("*.py")):
+            rel = src.relative_to(folder).with_suffix("").parts
+            if "data" in rel[:-1]:
+                continue
+            out["antpath." + ".".join((folder.name, *rel))] = src
+    return out
+
+
+def _label(src: Path) -> str:
+    """A source file's name in the hashes: its path from its package's folder."""
+    for folder in _source_dirs():
+        if folder.name != "antpath" and src.is_relative_to(folder):
+            return f"{folder.name}/{src.relative_to(folder).as_posix()}"
+    return f"antpath/{src.name}"
+
+
 def source_key() -> str:
     """``<version>-<hash>``: the version of this installation's code, every source counted
     (a sweep's results are reused only by the same code; the kernel cache uses
@@ -156,10 +180,9 @@ def source_key() -> str:
     from antpath._version import __version__
 
     h = hashlib.sha256()
-    for folder in _source_dirs():
-        for src in sorted(folder.glob("*.py")):
-            h.update(f"{folder.name}/{src.name}".encode())
-            h.update(src.read_bytes())
+    for src in _module_files().values():
+        h.update(_label(src).encode())
+        h.update(src.read_bytes())
     return f"{__version__}-{h.hexdigest()[:12]}"
 
 
@@ -188,17 +211,9 @@ def kernel_sources() -> tuple[Path, ...]:
         Every antpath module that imports ``njit`` from :mod:`antpath._numba`, with the
         antpath modules it imports upper-case names (constants) from, sorted.
     """
-    files: dict[str, Path] = {}
-    for folder in _source_dirs():
-        for src in folder.glob("*.py"):
-            files[f"{folder.name}/{src.stem}"] = src
-    by_module = {}
-    for key, src in files.items():
-        pkg, stem = key.split("/")
-        name = f"antpath.{stem}" if pkg == "antpath" else f"antpath.{pkg}.{stem}"
-        by_module[name] = src
+    by_module = _module_files()
     out: set[Path] = set()
-    for src in files.values():
+    for src in by_module.values():
         imports = _antpath_imports(src.read_text(encoding="utf-8", errors="replace"))
         if not any(m == "antpath._numba" and "njit" in names for m, names in imports):
             continue
@@ -222,7 +237,7 @@ def kernel_key() -> str:
 
     h = hashlib.sha256()
     for src in kernel_sources():
-        h.update(f"{src.parent.name}/{src.name}".encode())
+        h.update(_label(src).encode())
         h.update(src.read_bytes())
     return f"{__version__}-{h.hexdigest()[:12]}"
 
@@ -345,7 +360,9 @@ class AntpathCacheLocator(caching._SourceFileBackedLocatorMixin, caching._CacheL
         locators would write beside the sources.
         """
         module = getattr(py_func, "__module__", "") or ""
-        ours = module.startswith("antpath.") or Path(py_file).resolve().parent in _source_dirs()
+        folder = Path(py_file).resolve().parent
+        inside = any(folder.is_relative_to(d) for d in _source_dirs())
+        ours = module.startswith("antpath.") or inside
         if not ours or cache_dir() is None:
             return None
         return super().from_function(py_func, py_file)

@@ -68,7 +68,7 @@ def exit_now(code: int) -> None:
     ----------
     code : int
         The exit code; 141 instead when standard output cannot be flushed because its reader
-        has gone (as ``antpath.scenarios.cli.main`` answers a broken pipe).
+        has gone (as ``antpath.scenarios.cli.main.main`` answers a broken pipe).
     """
     atexit._run_exitfuncs()
     try:

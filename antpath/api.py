@@ -1,6 +1,6 @@
 """The Python API: load a scenario, plan it, run it - the same results the CLI prints.
 
-Each function is a thin, typed entry to :mod:`antpath.scenarios.runner` (the composition
+Each function is a thin, typed entry to :mod:`antpath.scenarios.loop.runner` (the composition
 root), so a script gets exactly what ``antpath plan`` and ``antpath run`` compute for the same
 scenario, overrides and seed.
 """
@@ -13,8 +13,8 @@ from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # pragma: no cover
     from antpath.planner import PlanResult
-    from antpath.scenarios.loader import Scenario
-    from antpath.scenarios.runner import RunResult
+    from antpath.scenarios.config.loader import Scenario
+    from antpath.scenarios.loop.runner import RunResult
 
 
 def load_scenario(
@@ -43,7 +43,7 @@ def load_scenario(
     antpath.scenarios.ScenarioError
         For anything invalid, naming the file and the key (a ``ValueError``).
     """
-    from antpath.scenarios.loader import load_scenario as _load
+    from antpath.scenarios.config.loader import load_scenario as _load
 
     if not isinstance(overrides, str | bytes) and isinstance(overrides, Iterable):
         overrides = tuple(overrides)  # anything else is refused by the loader, by name
@@ -63,9 +63,9 @@ def _scenario(scenario: Scenario | str | Path) -> Scenario:
     import os
 
     from antpath.errors import ConfigError
+    from antpath.scenarios.config.loader import Scenario
+    from antpath.scenarios.config.toml_text import check_name
     from antpath.scenarios.errors import ScenarioError, shown
-    from antpath.scenarios.loader import Scenario
-    from antpath.scenarios.toml_text import check_name
 
     if isinstance(scenario, str | os.PathLike):
         return load_scenario(scenario)
@@ -101,7 +101,7 @@ def plan(scenario: Scenario | str | Path) -> PlanResult:
         ``status`` (``"solved"`` or ``"no_path"``), ``waypoints`` (N x 2, metres), ``cost``,
         ``length`` (m), ``optimal_cost`` (the exact solver's), ``history`` and more.
     """
-    from antpath.scenarios.runner import plan_scenario
+    from antpath.scenarios.loop.runner import plan_scenario
 
     _, result = plan_scenario(_scenario(scenario))
     return result
@@ -110,7 +110,7 @@ def plan(scenario: Scenario | str | Path) -> PlanResult:
 def run(scenario: Scenario | str | Path, *, simulate: bool = True) -> RunResult:
     """Plan, smooth and drive the simulated robot along the plan, headless, as ``antpath run``.
 
-    Nothing is written to disk; use :func:`antpath.scenarios.recording.write_recording` or
+    Nothing is written to disk; use :func:`antpath.scenarios.outputs.recording.write_recording` or
     ``RunResult.to_dict()`` for outputs.
 
     Parameters
@@ -130,7 +130,7 @@ def run(scenario: Scenario | str | Path, *, simulate: bool = True) -> RunResult:
     """
     from antpath.errors import ConfigError
     from antpath.scenarios.errors import shown
-    from antpath.scenarios.runner import run_scenario
+    from antpath.scenarios.loop.runner import run_scenario
 
     if not isinstance(simulate, bool):
         raise ConfigError("simulate", f"must be True or False, got {shown(simulate)}")

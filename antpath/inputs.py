@@ -160,7 +160,7 @@ def rebased(root: str | Path, name: str | Path) -> Path:
     """Where the absolute path ``name`` lies when the folder ``root`` stands for ``/``.
 
     Files shipped to a machine that does not share this one's (a sweep's remote worker, see
-    :func:`scenarios.map_files.materialise`) are written there below a temporary folder; an
+    :func:`scenarios.config.map_files.materialise`) are written there below a temporary folder; an
     absolute path a scenario or a map YAML names is then read below it. ``name`` is
     normalised first (``/a/../b`` is ``/b``), so the result never leaves ``root``.
     """

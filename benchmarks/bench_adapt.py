@@ -25,7 +25,7 @@ sys.path.insert(0, str(ROOT))
 from antpath.planner import build_graph, plan  # noqa: E402
 from antpath.planner.cost import point_segment_distance  # noqa: E402
 from antpath.planner.warmup import warm_up  # noqa: E402
-from antpath.scenarios.loader import load_scenario  # noqa: E402
+from antpath.scenarios.config.loader import load_scenario  # noqa: E402
 
 
 def trial(name: str, weight: float | None, seed: int) -> dict[str, float]:

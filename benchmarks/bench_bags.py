@@ -29,8 +29,8 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from antpath.scenarios.bag_read import read_recorded  # noqa: E402
-from antpath.scenarios.bag_track import measure  # noqa: E402
+from antpath.scenarios.bags.read import read_recorded  # noqa: E402
+from antpath.scenarios.bags.track import measure  # noqa: E402
 
 CRUISE = 0.0943  # [m/s]: 56.6 m in about 600 s
 SETTINGS = ["--set", f"controller.cruise_speed={CRUISE}"]
@@ -67,7 +67,7 @@ def main() -> None:
             reads.append(time.perf_counter() - t0)
         base = []
         from antpath.controller.metrics import tracking_metrics
-        from antpath.scenarios.exports import read_csv_columns
+        from antpath.scenarios.outputs.exports import read_csv_columns
 
         cols = read_csv_columns(out / "b" / "paper_table1_trajectory.csv", ("t_s", "x_m", "y_m"))
         ref = read_csv_columns(out / "b" / "paper_table1_reference.csv", ("x_m", "y_m"))

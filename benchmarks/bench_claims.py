@@ -27,8 +27,8 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from antpath.planner import smooth  # noqa: E402
-from antpath.scenarios.loader import load_scenario  # noqa: E402
-from antpath.scenarios.runner import drive_plan, plan_scenario, smoothing_config  # noqa: E402
+from antpath.scenarios.config.loader import load_scenario  # noqa: E402
+from antpath.scenarios.loop.runner import drive_plan, plan_scenario, smoothing_config  # noqa: E402
 
 PLANNERS = [
     ("aco-gf", ["planner.algorithm=aco-gf"]),

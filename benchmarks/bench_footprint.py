@@ -80,7 +80,7 @@ def main() -> int:
     from antpath.planner import build_graph, smooth
     from antpath.planner.dijkstra import solve_exact
     from antpath.planner.footprint import closest_pose
-    from antpath.scenarios.runner import load_kernels, smoothing_config
+    from antpath.scenarios.loop.runner import load_kernels, smoothing_config
 
     with tempfile.TemporaryDirectory() as tmp:
         scen_path = _write_map(Path(tmp), args.resolution)

@@ -35,8 +35,8 @@ sys.path.insert(0, str(ROOT))
 
 from antpath.planner import build_graph, plan  # noqa: E402
 from antpath.planner.warmup import warm_up  # noqa: E402
-from antpath.scenarios.loader import Scenario, load_scenario  # noqa: E402
-from antpath.scenarios.runner import run_scenario  # noqa: E402
+from antpath.scenarios.config.loader import Scenario, load_scenario  # noqa: E402
+from antpath.scenarios.loop.runner import run_scenario  # noqa: E402
 
 SCENARIOS = ("paper_table1_new_threat", "paper_table1_late_threat", "random64_threat_sequence",
              "berlin_threat_sequence", "corridor_blocked")  # fmt: skip

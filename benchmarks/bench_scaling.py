@@ -12,7 +12,8 @@ Printed, in one run on one machine:
   and peak RSS, CPU microseconds per node (start-up imports and the kernel load, fixed
   costs, left out) and its growth against the smallest floor (1.0: linear; the fixed part of
   the rest, e.g. importing scipy for the field, makes small floors dearer per node), and the
-  budget's estimate of the planner's memory (``scenarios.budget.estimate``; the RSS also holds
+  budget's estimate of the planner's memory (``scenarios.config.budget.estimate``; the RSS also
+  holds
   the interpreter, numpy, numba and the loaded kernels, about 200 MB, so on small floors it
   is above the estimate; on big ones the estimate must stay above it, else a command the
   budget accepts could outgrow the limit);

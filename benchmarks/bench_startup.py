@@ -39,7 +39,9 @@ from pathlib import Path
 def _antpath() -> list[str]:
     """The installed console script beside this Python, else ``python -m``."""
     script = Path(sys.executable).parent / "antpath"
-    return [str(script)] if script.exists() else [sys.executable, "-m", "antpath.scenarios.cli"]
+    return (
+        [str(script)] if script.exists() else [sys.executable, "-m", "antpath.scenarios.cli.main"]
+    )
 
 
 def wall(cmd: list[str], repeat: int) -> tuple[list[float], list[float]]:

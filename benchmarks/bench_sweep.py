@@ -26,8 +26,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from antpath.scenarios.sweep import plan_sweep, run_sweep  # noqa: E402
-from antpath.scenarios.sweep_table import comparable  # noqa: E402
+from antpath.scenarios.sweep.study import plan_sweep, run_sweep  # noqa: E402
+from antpath.scenarios.sweep.table import comparable  # noqa: E402
 
 GRID = ["cost.weight=0.5,0.9", "planner.gf_gamma=1,3,6,10,20"]
 
@@ -38,7 +38,7 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--rounds", type=int, default=2, help="alternating rounds (default 2)")
     args = ap.parse_args()
-    from antpath.scenarios.warmup import warm_up
+    from antpath.scenarios.loop.warmup import warm_up
 
     warm_up()
     sweep = plan_sweep(["paper_table1"], GRID, args.seeds)

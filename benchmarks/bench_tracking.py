@@ -24,8 +24,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from antpath.scenarios.loader import DATA_DIR, Scenario, bundled, load_scenario
-from antpath.scenarios.runner import RunResult, drive_plan, run_scenario
+from antpath.scenarios.config.loader import DATA_DIR, Scenario, bundled, load_scenario
+from antpath.scenarios.loop.runner import RunResult, drive_plan, run_scenario
 
 MAP_SCENARIOS = {
     # name: (map file, start, goal) on a 1 m grid

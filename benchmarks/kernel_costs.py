@@ -114,7 +114,7 @@ def main() -> None:
     tmp = tempfile.mkdtemp()
     if argv and argv[0] == "run" and "--out" not in argv:
         argv += ["--out", tmp]
-    from antpath.scenarios.cli import main as cli_main
+    from antpath.scenarios.cli.main import main as cli_main
 
     load = os.getloadavg()[0]
     w0, c0 = time.perf_counter(), time.process_time()

@@ -1,6 +1,6 @@
 """Where the wall time, CPU time and memory of ``antpath plan`` go, stage by stage.
 
-Runs the stages of ``antpath plan SCENARIO`` (:func:`antpath.scenarios.cli_single.cmd_plan`)
+Runs the stages of ``antpath plan SCENARIO`` (:func:`antpath.scenarios.cli.single.cmd_plan`)
 in this process, one after the other as the command does, and prints one JSON object: per
 stage its wall and CPU seconds (user + system of the whole process, numba's threads
 included), the resident set size after it and the highest one sampled during it (every
@@ -106,10 +106,10 @@ def measure(scenario: str, overrides: list[str]) -> dict:
     st = Stages()
     with st.stage("import"):
         from antpath.planner import graph as graph_mod
-        from antpath.scenarios.cli_common import load_kernels
-        from antpath.scenarios.loader import load_scenario
-        from antpath.scenarios.report import plan_rows, smoothing_line
-        from antpath.scenarios.runner import build_scenario_graph, plan_scenario, smooth_plan
+        from antpath.scenarios.cli.common import load_kernels
+        from antpath.scenarios.config.loader import load_scenario
+        from antpath.scenarios.loop.runner import build_scenario_graph, plan_scenario, smooth_plan
+        from antpath.scenarios.report.tables import plan_rows, smoothing_line
     inner: dict[str, float] = {}
     _timed_inside(st, graph_mod, "apply_body", "body rules", inner)
     _timed_inside(st, graph_mod, "edge_cost_table", "edge weights", inner)
@@ -133,7 +133,7 @@ def measure(scenario: str, overrides: list[str]) -> dict:
     split = {"point graph": g["wall_s"] - body - weights, "body rules": body,
              "edge weights": weights}  # fmt: skip
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
-    from antpath.scenarios.budget import estimate
+    from antpath.scenarios.config.budget import estimate
 
     return {
         "nodes": graph.problem.n,
@@ -165,7 +165,7 @@ def to_first_step(scenario: str, overrides: list[str]) -> None:
     import os
     import tempfile
 
-    from antpath.scenarios.cli import main as cli_main
+    from antpath.scenarios.cli.main import main as cli_main
     from antpath.sim import Simulator
 
     sampler = Sampler()

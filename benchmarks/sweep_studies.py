@@ -25,10 +25,10 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from antpath.scenarios.cli import main as antpath  # noqa: E402
-from antpath.scenarios.sweep import RESULTS, write_outputs  # noqa: E402
-from antpath.scenarios.sweep_summary import summarize  # noqa: E402
-from antpath.scenarios.sweep_table import read_parquet  # noqa: E402
+from antpath.scenarios.cli.main import main as antpath  # noqa: E402
+from antpath.scenarios.sweep.study import RESULTS, write_outputs  # noqa: E402
+from antpath.scenarios.sweep.summary import summarize  # noqa: E402
+from antpath.scenarios.sweep.table import read_parquet  # noqa: E402
 
 SMALL = ["paper_table1", "arena_threats", "random64_threats"]
 LS = "planner.gf_local_search=true,false"

@@ -105,7 +105,7 @@ class WheelPI:
     """Both wheels' PI as an object: gains, set-points and integrators in one state vector.
 
     The state vector :attr:`buffer` is the documented seam to compiled code: a fused physics
-    kernel (``scenarios.drive_kernel.pi_drive_step``) passes it to :func:`pi_step` on every
+    kernel (``scenarios.loop.drive_kernel.pi_drive_step``) passes it to :func:`pi_step` on every
     physics step, while Python code sets the targets with :meth:`set_setpoints`.
 
     Parameters

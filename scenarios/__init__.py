@@ -9,8 +9,8 @@ from typing import TYPE_CHECKING
 from antpath._lazy import lazy_exports
 
 if TYPE_CHECKING:  # pragma: no cover
+    from antpath.scenarios.config.loader import Scenario, bundled, load_scenario, resolve
     from antpath.scenarios.errors import ScenarioError
-    from antpath.scenarios.loader import Scenario, bundled, load_scenario, resolve
 
 __all__ = [
     "Scenario",
@@ -23,10 +23,10 @@ __all__ = [
 # Each name is imported from its submodule on first use (see antpath._lazy): importing the
 # package loads no numba, pymunk or python-control.
 _WHERE = {
-    "Scenario": "loader",
+    "Scenario": "config.loader",
     "ScenarioError": "errors",
-    "bundled": "loader",
-    "load_scenario": "loader",
-    "resolve": "loader",
+    "bundled": "config.loader",
+    "load_scenario": "config.loader",
+    "resolve": "config.loader",
 }
 __getattr__, __dir__ = lazy_exports(__name__, _WHERE)

@@ -182,3 +182,8 @@ def from_override(
     return ScenarioError(
         label, ", ".join(named), f"conflicts with {exc.source}: {exc.key}{given}: {exc.message}"
     )
+
+
+def counted(n: int, noun: str) -> str:
+    """``n`` and ``noun``, in the plural unless ``n`` is 1: ``1 task``, ``2 tasks``, ``0 tasks``."""
+    return f"{n:,} {noun}" if n == 1 else f"{n:,} {noun}s"

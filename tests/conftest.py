@@ -22,6 +22,6 @@ def kernels() -> float:
         Wall time of the warm-up, s (tens of seconds when it compiled, under a few seconds
         when the kernels came from the cache).
     """
-    from antpath.scenarios.warmup import warm_up
+    from antpath.scenarios.loop.warmup import warm_up
 
     return warm_up()["total"]

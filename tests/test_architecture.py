@@ -129,3 +129,43 @@ def test_one_range_check_serves_every_config() -> None:
         with pytest.raises(ConfigError, match=r"must be .*in [\[(]") as err:
             build()
         assert err.value.field == key
+
+
+#: The subpackages of ``scenarios``, lowest first: each imports only those before it (and the
+#: shared ``scenarios.errors`` and ``scenarios.progress``). ``cli`` wires them all.
+SCENARIO_LAYERS = ("bags", "config", "loop", "outputs", "report", "sweep", "cli")
+
+
+def _scenario_layer_imports(path: Path) -> set[str]:
+    """The ``scenarios`` subpackages a module imports (``antpath.scenarios.<sub>...``)."""
+    out: set[str] = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), filename=str(path))):
+        names = []
+        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
+            names = [node.module]
+        elif isinstance(node, ast.Import):
+            names = [a.name for a in node.names]
+        for name in names:
+            parts = name.split(".")
+            if parts[:2] == ["antpath", "scenarios"] and len(parts) > 2:
+                out.add(parts[2])
+    return out
+
+
+@pytest.mark.parametrize("layer", SCENARIO_LAYERS)
+def test_scenario_subpackages_import_only_lower_layers(layer: str) -> None:
+    allowed = {"errors", "progress", layer, *SCENARIO_LAYERS[: SCENARIO_LAYERS.index(layer)]}
+    folder = ROOT / "scenarios" / layer
+    bad = {
+        f"{path.relative_to(ROOT)} imports scenarios.{sub}"
+        for path in sorted(folder.rglob("*.py"))
+        for sub in _scenario_layer_imports(path) - allowed
+    }
+    assert folder.is_dir() and not bad, sorted(bad)
+
+
+def test_every_scenarios_module_lives_in_a_layer() -> None:
+    top = {p.name for p in (ROOT / "scenarios").glob("*.py")}
+    assert top == {"__init__.py", "errors.py", "progress.py"}
+    subs = {p.name for p in (ROOT / "scenarios").iterdir() if p.is_dir()} - {"data", "__pycache__"}
+    assert subs == set(SCENARIO_LAYERS)

@@ -1,7 +1,7 @@
 """Determinism: same scenario and seed -> same plan and trajectory, in-process and across processes.
 
 Runs use a cheap budget (few colony iterations) and sensor noise on, so both generators of
-:func:`scenarios.runner.rngs` (planner and simulation) are exercised.
+:func:`scenarios.loop.runner.rngs` (planner and simulation) are exercised.
 """
 
 from __future__ import annotations
@@ -15,8 +15,8 @@ import sys
 import numpy as np
 import pytest
 
-from antpath.scenarios.loader import load_scenario
-from antpath.scenarios.runner import plan_scenario
+from antpath.scenarios.config.loader import load_scenario
+from antpath.scenarios.loop.runner import plan_scenario
 
 CHEAP = ["planner.iterations=10"]
 NOISY = [*CHEAP, "faults.position_noise=0.01", "faults.heading_noise=0.01"]
@@ -28,8 +28,8 @@ def fingerprint(name: str, overrides: list[str], seed: int | None = None) -> dic
 
     import numpy as np
 
-    from antpath.scenarios.loader import load_scenario
-    from antpath.scenarios.runner import run_scenario
+    from antpath.scenarios.config.loader import load_scenario
+    from antpath.scenarios.loop.runner import run_scenario
 
     def sha(a: object) -> str:
         a = np.asarray(a)

@@ -134,13 +134,13 @@ def test_kernels_are_cached_in_the_cache_folder_never_beside_the_sources() -> No
 def test_a_kernel_imported_under_a_bare_name_still_caches_in_the_cache_folder(
     tmp_path: Path,
 ) -> None:
-    # `from scenarios.closed_loop import ...` from a clone's root (a mistake the namespace test
+    # `from scenarios.loop.closed_loop import ...` from a clone's root (a mistake the namespace test
     # cannot see inside strings) must not make numba write beside the sources
     import subprocess
     import sys
 
     code = (
-        "from scenarios.drive_kernel import pi_drive_step as k\n"
+        "from scenarios.loop.drive_kernel import pi_drive_step as k\n"
         "print(type(k._cache._impl.locator).__name__)"
     )
     root = Path(antpath.__file__).resolve().parents[1]

@@ -32,9 +32,9 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from antpath.planner import ALGORITHMS, ConfigError, PlannerConfig, Problem, build_graph, plan
+from antpath.scenarios.config.loader import TABLES, load_scenario
 from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.loader import TABLES, load_scenario
-from antpath.scenarios.runner import build_scenario_graph
+from antpath.scenarios.loop.runner import build_scenario_graph
 
 settings.register_profile(
     "antpath-property",

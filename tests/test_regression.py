@@ -14,8 +14,8 @@ from pathlib import Path
 import pytest
 
 from antpath import scenarios
-from antpath.scenarios import baseline as bl
-from antpath.scenarios.loader import bundled, load_scenario
+from antpath.scenarios.config.loader import bundled, load_scenario
+from antpath.scenarios.report import baseline as bl
 
 BASELINES = Path(__file__).parent / "baselines"
 FILES = sorted(BASELINES.glob("*.json"))
@@ -169,7 +169,7 @@ def test_missing_baselines_folder_is_a_clear_error(tmp_path, monkeypatch, capsys
 def test_cli_baseline_exits_4_on_a_regression(old: dict, monkeypatch, capsys) -> None:
     # Through the real command line: a regression must give the documented exit code 4, and
     # the table prints tracking errors in millimetres (as `antpath run` does).
-    from antpath.scenarios.cli import main
+    from antpath.scenarios.cli.main import main
 
     worse = copy.deepcopy(old)
     worse["tracking"]["rms_m"] *= 2

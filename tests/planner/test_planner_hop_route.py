@@ -77,8 +77,8 @@ def test_colony_reaches_the_capped_optimum_of_paper_table1_at_weight_one() -> No
     # planner.max_nodes = 30: the window re-route's cheapest route used to be refused for its
     # node count (gaps 43 %, 0.7 %, 0.8 %, 0.03 %, 22 % on these seeds); the hop-limited
     # fallback finds the capped optimum.
-    from antpath.scenarios.loader import load_scenario
-    from antpath.scenarios.runner import plan_scenario
+    from antpath.scenarios.config.loader import load_scenario
+    from antpath.scenarios.loop.runner import plan_scenario
 
     for seed in range(5):
         sc = load_scenario("paper_table1", ["cost.weight=1.0"], seed=seed)

@@ -21,7 +21,7 @@ from antpath.planner.replan import (
     with_start,
 )
 from antpath.planner.result import Pheromone
-from antpath.scenarios.loader import DATA_DIR
+from antpath.scenarios.config.loader import DATA_DIR
 
 TABLE1 = np.array(
     [[2, 25], [11, 29], [12, 20], [13, 30], [16, 32], [16, 39],

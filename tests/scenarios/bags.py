@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 from rosbags.rosbag2 import StoragePlugin, Writer
 
-from antpath.scenarios import bag_messages as bm
+from antpath.scenarios.bags import messages as bm
 
 RATE = 60.0  # [Hz] of the pose tracks made here
 

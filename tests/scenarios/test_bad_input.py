@@ -11,10 +11,10 @@ from pathlib import Path
 
 import pytest
 
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.loader import load_scenario
 from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.loader import load_scenario
-from antpath.scenarios.runner import build_scenario_graph
+from antpath.scenarios.loop.runner import build_scenario_graph
 
 BASE = textwrap.dedent(
     """

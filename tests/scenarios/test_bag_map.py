@@ -8,12 +8,12 @@ import numpy as np
 import pytest
 from rosbags.rosbag2 import Writer
 
-from antpath.scenarios import bag_messages as bm
-from antpath.scenarios.bag_write import map_cells
-from antpath.scenarios.catalog import DATA_DIR
-from antpath.scenarios.cli import main
+from antpath.scenarios.bags import messages as bm
+from antpath.scenarios.bags.write import map_cells
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.catalog import DATA_DIR
+from antpath.scenarios.config.loader import load_scenario
 from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.loader import load_scenario
 
 WAREHOUSE = DATA_DIR / "warehouse_threats.toml"
 

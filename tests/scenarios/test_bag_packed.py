@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from bags import pose_message
 
-from antpath.scenarios import bag_messages as bm
-from antpath.scenarios.bag_packed import PackedStream
+from antpath.scenarios.bags import messages as bm
+from antpath.scenarios.bags.packed import PackedStream
 
 NS = np.array([0, 1, 999_999_999, 10**9, 16_666_667, 3_600 * 10**9 + 7, 2**40])
 

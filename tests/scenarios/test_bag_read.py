@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from bags import straight_track, write_bag
 
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
 
 LINE = np.array([[0.0, 0.0], [10.0, 0.0]])
 

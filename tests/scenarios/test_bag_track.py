@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 from bags import RATE, straight_track, write_bag
 
-from antpath.scenarios.bag_read import read_recorded
-from antpath.scenarios.bag_track import TrackSettings, measure
-from antpath.scenarios.cli import main
+from antpath.scenarios.bags.read import read_recorded
+from antpath.scenarios.bags.track import TrackSettings, measure
+from antpath.scenarios.cli.main import main
 
 LINE = np.array([[0.0, 0.0], [10.0, 0.0]])
 POSE_TYPES = ["nav_msgs/msg/Odometry", "geometry_msgs/msg/PoseStamped",

@@ -11,9 +11,9 @@ import pytest
 from hostile import no_temp_files, scenario_file
 from rosbags.rosbag2 import Reader
 
-from antpath.scenarios import bag_messages as bm
-from antpath.scenarios.bag_track import TRACK_KEYS
-from antpath.scenarios.cli import main
+from antpath.scenarios.bags import messages as bm
+from antpath.scenarios.bags.track import TRACK_KEYS
+from antpath.scenarios.cli.main import main
 
 
 def _run(tmp_path: Path, *extra: str) -> tuple[Path, dict]:
@@ -101,7 +101,7 @@ def test_a_second_run_replaces_the_bag_and_a_foreign_folder_is_refused(
 def test_a_failed_bag_write_leaves_no_output(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    import antpath.scenarios.bag_write as bag_write
+    import antpath.scenarios.bags.write as bag_write
 
     def full(path, run, storage="mcap"):
         Path(path).mkdir()

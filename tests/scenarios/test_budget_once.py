@@ -9,9 +9,9 @@ import pytest
 from hostile import scenario_file
 from test_bad_input import BASE
 
-from antpath.scenarios import budget
-from antpath.scenarios.cli import main
-from antpath.scenarios.loader import load_scenario
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config import budget
+from antpath.scenarios.config.loader import load_scenario
 
 
 @pytest.fixture

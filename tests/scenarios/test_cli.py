@@ -9,9 +9,9 @@ from pathlib import Path
 
 import pytest
 
-from antpath.scenarios.cli import main
-from antpath.scenarios.keys import readme_with_reference, undocumented
-from antpath.scenarios.loader import bundled, load_scenario
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.keys import readme_with_reference, undocumented
+from antpath.scenarios.config.loader import bundled, load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -105,7 +105,7 @@ def test_the_docs_document_every_key() -> None:
     page = (ROOT / "docs" / "scenarios.md").read_text()
     assert "<!-- keys:begin -->" in page
     assert readme_with_reference(page) == page, (
-        "run: python -m antpath.scenarios.keys --write docs/scenarios.md"
+        "run: python -m antpath.scenarios.config.keys --write docs/scenarios.md"
     )
 
 
@@ -155,7 +155,7 @@ def test_run_without_threats_writes_null_clearance(tmp_path: Path) -> None:
 
 
 def test_tracking_table_prints_undefined_figures_as_a_dash() -> None:
-    from antpath.scenarios.report import tracking_rows
+    from antpath.scenarios.report.tables import tracking_rows
 
     text = tracking_rows(
         {"rms_m": 0.0015, "time_to_goal_s": float("nan"), "min_clearance_m": float("inf")}
@@ -176,7 +176,7 @@ def test_a_bad_seed_option_is_named_as_the_option(capsys: pytest.CaptureFixture[
 def test_run_serialises_its_json_before_writing_any_file(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    from antpath.scenarios.runner import RunResult
+    from antpath.scenarios.loop.runner import RunResult
 
     to_dict = RunResult.to_dict
     monkeypatch.setattr(RunResult, "to_dict", lambda self: to_dict(self) | {"bad": object()})

@@ -13,8 +13,9 @@ import sys
 import pytest
 
 import antpath
-from antpath.scenarios import cli, runner
+from antpath.scenarios.cli import main as cli
 from antpath.scenarios.errors import EXIT_BAD_INPUT, EXIT_NO_PATH, EXIT_REGRESSION
+from antpath.scenarios.loop import runner
 
 HEAVY = ("numba", "pymunk", "control", "scipy", "matplotlib", "rerun", "pandas", "pyarrow")
 
@@ -32,14 +33,14 @@ def _modules_after(code: str) -> dict[str, bool]:
 def test_packages_and_cli_import_nothing_heavy() -> None:
     code = (
         "import antpath, antpath.planner, antpath.sim, antpath.controller, antpath.scenarios\n"
-        "import antpath.scenarios.cli, antpath.errors"
+        "import antpath.scenarios.cli.main, antpath.errors"
     )
     assert not any(_modules_after(code).values())
 
 
 def test_help_and_list_import_nothing_heavy() -> None:
     code = (
-        "import contextlib, io\nfrom antpath.scenarios.cli import main\n"
+        "import contextlib, io\nfrom antpath.scenarios.cli.main import main\n"
         "with contextlib.redirect_stdout(io.StringIO()):\n"
         "    assert main(['list']) == 0\n"
         "    try:\n        main(['--help'])\n    except SystemExit:\n        pass"

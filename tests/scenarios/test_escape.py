@@ -17,8 +17,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from antpath.scenarios.cli import main
-from antpath.scenarios.loader import DATA_DIR, load_scenario
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.loader import DATA_DIR, load_scenario
 
 NEAR = (7.5, 7.5)
 
@@ -220,7 +220,7 @@ def test_a_far_threat_on_a_fine_grid_near_a_wall_is_no_emergency(tmp_path: Path,
 
 
 def test_the_stall_distance_grows_with_noise_but_stays_below_the_leave_distance() -> None:
-    from antpath.scenarios import safe_stop as ss
+    from antpath.scenarios.loop import safe_stop as ss
 
     assert ss.stall_distance(0.0) == ss.STALL_DISTANCE
     assert ss.stall_distance(0.01) == pytest.approx(ss.STALL_DISTANCE + 0.03)

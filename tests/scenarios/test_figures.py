@@ -5,7 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from antpath.scenarios.figures import CONVERGENCE, plot_convergence, plot_tracking, write_figures
+from antpath.scenarios.report.figures import (
+    CONVERGENCE,
+    plot_convergence,
+    plot_tracking,
+    write_figures,
+)
 
 PNG = b"\x89PNG\r\n\x1a\n"
 
@@ -32,7 +37,7 @@ def test_figures_1_and_2_from_small_runs(tmp_path):
 
 
 def test_figure_3_with_the_closed_loop(tmp_path):
-    pytest.importorskip("scenarios.closed_loop")
+    pytest.importorskip("scenarios.loop.closed_loop")
     paths = write_figures(tmp_path, seeds=1, iterations=8, weights=(0.5,), algorithms=("aco-gf",))
     assert [p.name for p in paths][-1] == "fig3_tracking.png"
     assert all(_is_png(p) for p in paths)
@@ -55,7 +60,7 @@ def test_plot_functions_take_results(tmp_path):
 
 def test_figures_without_a_path_say_fig3_is_missing_and_exit_3(tmp_path, capsys):
     # a wall cuts the map: Fig. 3 has no drive to show; it was left out silently (exit 0)
-    from antpath.scenarios.cli import main
+    from antpath.scenarios.cli.main import main
 
     (tmp_path / "wall.map").write_text("type octile\nheight 3\nwidth 5\nmap\n" + "..@..\n" * 3)
     (tmp_path / "wall.toml").write_text(
@@ -71,9 +76,9 @@ def test_figures_without_a_path_say_fig3_is_missing_and_exit_3(tmp_path, capsys)
 
 @pytest.mark.parametrize("seeds", ["0", "1001", "100000000000"])
 def test_figures_seeds_are_bounded(tmp_path, capsys, monkeypatch, seeds):
-    import antpath.scenarios.runner as runner
-    from antpath.scenarios.cli import main
-    from antpath.scenarios.figures import MAX_SEEDS
+    import antpath.scenarios.loop.runner as runner
+    from antpath.scenarios.cli.main import main
+    from antpath.scenarios.report.figures import MAX_SEEDS
 
     def plan(*args, **kwargs):
         raise AssertionError("planned before --seeds was checked")
@@ -89,8 +94,8 @@ def test_figures_seeds_are_bounded(tmp_path, capsys, monkeypatch, seeds):
 
 
 def test_figures_help_states_the_seed_bound(capsys):
-    from antpath.scenarios.cli import main
-    from antpath.scenarios.figures import MAX_SEEDS
+    from antpath.scenarios.cli.main import main
+    from antpath.scenarios.report.figures import MAX_SEEDS
 
     with pytest.raises(SystemExit):
         main(["figures", "--help"])

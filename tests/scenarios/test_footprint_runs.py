@@ -9,9 +9,9 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from antpath.scenarios.cli import main
-from antpath.scenarios.closed_loop import scenario_geometry
-from antpath.scenarios.loader import load_scenario
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.loader import load_scenario
+from antpath.scenarios.loop.closed_loop import scenario_geometry
 
 RES = 0.05
 
@@ -84,7 +84,7 @@ def test_a_contact_is_a_failure_exit_6_with_the_first_contact_named(tmp_path: Pa
     assert first["what"] == "box" and first["t_s"] >= 2.0 and first["y_m"] > 4.5
     assert tr["reason"].startswith("the robot touched a blocked map cell")
     assert tr["min_wall_clearance_m"] == 0.0
-    from antpath.scenarios.recording_read import read_recording_summary
+    from antpath.scenarios.outputs.recording_read import read_recording_summary
 
     assert "world/contacts" in read_recording_summary(out / "floor.rrd")["entities"]
     if tr["final_error_m"] >= 1.0:  # stopped metres short: the table says metres, not mm

@@ -15,7 +15,7 @@ import pytest
 from hostile import antpath, assert_clean
 from test_bad_input import BASE
 
-from antpath.scenarios.loader import load_scenario
+from antpath.scenarios.config.loader import load_scenario
 
 
 def scenario_file(tmp: Path, text: str = BASE, name: str = "s.toml") -> Path:
@@ -113,7 +113,7 @@ def test_too_many_events_are_refused_before_any_work(tmp_path: Path, command: st
 
 
 def test_events_multiply_the_planning_work(tmp_path: Path) -> None:
-    from antpath.scenarios.budget import estimate
+    from antpath.scenarios.config.budget import estimate
 
     plain = estimate(load_scenario(scenario_file(tmp_path)))
     with_events = estimate(load_scenario(scenario_file(tmp_path, _events(3), "e.toml")))
@@ -124,7 +124,7 @@ def test_events_multiply_the_planning_work(tmp_path: Path) -> None:
 
 def test_the_budget_counts_the_clearance_field_of_a_raster_map() -> None:
     from antpath.planner.clearance import field_bytes
-    from antpath.scenarios.budget import estimate
+    from antpath.scenarios.config.budget import estimate
 
     s = load_scenario("warehouse_threats")
     h, w = s.occupancy.blocked.shape
@@ -137,8 +137,8 @@ def test_threat_circles_are_drawn_as_one_collection() -> None:
     from matplotlib.collections import LineCollection
     from matplotlib.figure import Figure
 
-    from antpath.scenarios.plot import draw_map
-    from antpath.scenarios.runner import build_scenario_graph
+    from antpath.scenarios.loop.runner import build_scenario_graph
+    from antpath.scenarios.report.plot import draw_map
 
     s = load_scenario("paper_table1")
     ax = Figure().subplots()

@@ -142,7 +142,7 @@ def test_a_damaged_kernel_cache_is_removed_and_compiled_again(tmp_path: Path, da
 _BASELINE = """
 import json, sys
 from pathlib import Path
-from antpath.scenarios import baseline
+from antpath.scenarios.report import baseline
 good = json.loads((baseline.baselines_dir() / "paper_table1-seed1.json").read_text())
 folder = Path("baselines")
 folder.mkdir()
@@ -155,7 +155,7 @@ elif damage == "top-level-list":
     good = [good]
 (folder / "paper_table1-seed1.json").write_text(json.dumps(good))
 baseline.baselines_dir = lambda: folder
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
 sys.exit(main(["baseline", "paper_table1"]))
 """
 

@@ -12,8 +12,8 @@ import pytest
 from hostile import antpath, assert_clean, scenario_file
 from test_bad_input import BASE
 
+from antpath.scenarios.config.loader import load_scenario
 from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.loader import load_scenario
 
 
 @pytest.mark.parametrize(
@@ -113,7 +113,7 @@ def _sweep_rows(weights: tuple[float, ...], gap: float = 0.0) -> list[dict]:
 
 
 def test_a_sweep_where_every_setting_ties_names_no_best_setting() -> None:
-    from antpath.scenarios.sweep_summary import markdown, summarize
+    from antpath.scenarios.sweep.summary import markdown, summarize
 
     # each weight has its own optimum (gap 0 everywhere): 0.3 was called the best of three
     tied = markdown(summarize(_sweep_rows((0.3, 0.5, 0.9)), ["cost.weight"]), ["cost.weight"])
@@ -123,8 +123,8 @@ def test_a_sweep_where_every_setting_ties_names_no_best_setting() -> None:
 
 
 def test_sweep_summary_columns_and_figure_name_their_units() -> None:
-    from antpath.scenarios.sweep_figures import plot_key
-    from antpath.scenarios.sweep_summary import csv_text, summarize
+    from antpath.scenarios.sweep.figures import plot_key
+    from antpath.scenarios.sweep.summary import csv_text, summarize
 
     rows = _sweep_rows((0.3, 0.9))
     head = csv_text(summarize(rows, ["cost.weight"]), ["cost.weight"]).splitlines()[0].split(",")
@@ -138,7 +138,7 @@ def test_sweep_summary_columns_and_figure_name_their_units() -> None:
 def test_plan_and_event_tables_name_their_units() -> None:
     from antpath import load_scenario as load
     from antpath import plan
-    from antpath.scenarios.report import event_rows, plan_rows
+    from antpath.scenarios.report.tables import event_rows, plan_rows
 
     head = plan_rows([plan(load("paper_table1", ["planner.iterations=2"]))]).splitlines()[0]
     assert head.split()[2:6] == ["cost_eq1", "length_m", "threat_m^-3", "optimum_eq1"]
@@ -152,8 +152,8 @@ def test_plan_and_event_tables_name_their_units() -> None:
 def test_threats_are_numbered_from_0_as_their_keys_everywhere(tmp_path: Path) -> None:
     from matplotlib.figure import Figure
 
-    from antpath.scenarios.plot import draw_map
-    from antpath.scenarios.runner import build_scenario_graph
+    from antpath.scenarios.loop.runner import build_scenario_graph
+    from antpath.scenarios.report.plot import draw_map
 
     # the key said map.threats[1], the message 'threat 2', the plot 'T2'
     with pytest.raises(ScenarioError) as err:
@@ -184,7 +184,7 @@ def test_a_start_outside_a_map_files_nodes_names_both_extents(tmp_path: Path) ->
 
 
 def test_a_sweep_reports_the_validation_of_each_combination(tmp_path: Path) -> None:
-    from antpath.scenarios.sweep import plan_sweep
+    from antpath.scenarios.sweep.study import plan_sweep
 
     # 10^6 combinations validated for about 40 minutes with no progress bar (issue 25)
     path = scenario_file(tmp_path)
@@ -245,7 +245,7 @@ def test_annotations_of_a_table_are_resolved_once(
 
 
 def test_a_final_error_of_metres_is_printed_in_metres() -> None:
-    from antpath.scenarios.report import tracking_rows
+    from antpath.scenarios.report.tables import tracking_rows
 
     # a 7.8 m final error printed as '7843.624 mm' (issue 25); millimetres stay millimetres
     rows = {r.split()[0] + " " + r.split()[1]: r.split()[-2:] for r in tracking_rows(

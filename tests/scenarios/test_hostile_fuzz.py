@@ -5,7 +5,7 @@ enumerated from the configuration dataclasses as the README's key table is, gets
 0, the smallest subnormal, 1e300, -1, inf, nan and 2**63 through ``--set`` (the ``[[events]]``
 keys through a scenario file). The cases of one test run one after another in a single child
 process bounded in time and address space (``RLIMIT_AS``, see :mod:`hostile`), through the
-command's own entry point ``antpath.scenarios.cli.main``: each must end with an exit code of
+command's own entry point ``antpath.scenarios.cli.main.main``: each must end with an exit code of
 the command (bad input 2, no path 3, for ``run`` also not reached 5 or contact 6), at most 3
 lines on stderr and no traceback; the child itself must write nothing to stderr. The same
 for ``plot --run`` with a damaged run JSON (every block, every value it reads) or trajectory
@@ -29,7 +29,7 @@ import pytest
 from hostile import TIMEOUT, _env, _limits
 from test_bad_input import BASE
 
-from antpath.scenarios.loader import ARRAYS, TABLES
+from antpath.scenarios.config.loader import ARRAYS, TABLES
 
 #: The values each numeric key gets, as TOML.
 VALUES = ("0", "5e-324", "1e300", "-1", "inf", "nan", str(2**63))
@@ -50,7 +50,7 @@ LIST_BASE = {"map.origin": [0, 0], "events.add_threat": [5, 5], "events.block": 
 _CHILD = """
 import contextlib, io, json, sys, time, traceback
 from pathlib import Path
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
 
 for argv, files in json.loads(Path(sys.argv[1]).read_text()):
     for name, text in files.items():
@@ -284,7 +284,7 @@ def test_plot_run_of_a_damaged_run_json_or_csv(tmp_path: Path) -> None:
 _BASELINE_SETUP = """
 import copy
 from pathlib import Path
-from antpath.scenarios import baseline
+from antpath.scenarios.report import baseline
 folder = Path("baselines").resolve()
 baseline.baselines_dir = lambda: folder
 measured = {}
@@ -308,7 +308,7 @@ def _leaves(data: typing.Any, where: tuple = ()) -> list[tuple]:
 
 
 def test_baseline_of_a_damaged_file(tmp_path: Path) -> None:
-    from antpath.scenarios.baseline import baselines_dir
+    from antpath.scenarios.report.baseline import baselines_dir
 
     name = "paper_table1-seed1.json"
     good = json.loads((baselines_dir() / name).read_text())

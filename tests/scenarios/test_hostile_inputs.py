@@ -19,8 +19,8 @@ from hostile import (
 from test_bad_input import BASE
 
 from antpath.inputs import InputError, read_input
-from antpath.scenarios.loader import load_scenario
-from antpath.scenarios.runner import run_scenario
+from antpath.scenarios.config.loader import load_scenario
+from antpath.scenarios.loop.runner import run_scenario
 
 # ---- bounded reads ---------------------------------------------------------------------
 
@@ -174,7 +174,7 @@ def test_too_many_threats_are_refused(tmp_path: Path) -> None:
 
 
 def test_budget_counts_snapshots_and_advises_no_record() -> None:
-    from antpath.scenarios.budget import estimate
+    from antpath.scenarios.config.budget import estimate
 
     s = load_scenario("berlin_threats")
     with_snaps = estimate(s, snapshots=True).memory["snapshots"]
@@ -184,8 +184,8 @@ def test_budget_counts_snapshots_and_advises_no_record() -> None:
 
 
 def test_bundled_scenarios_are_within_budget() -> None:
-    from antpath.scenarios.budget import check_budget
-    from antpath.scenarios.loader import bundled
+    from antpath.scenarios.config.budget import check_budget
+    from antpath.scenarios.config.loader import bundled
 
     for path in bundled():
         check_budget(load_scenario(path), snapshots=True, simulate=True)
@@ -258,7 +258,7 @@ def test_no_record_keeps_no_pheromone_snapshots() -> None:
 
 def test_budget_estimate_worked_by_hand(tmp_path: Path) -> None:
     from antpath.planner.problem import BYTES_PER_NODE
-    from antpath.scenarios.budget import BYTES_PER_SAMPLE, estimate
+    from antpath.scenarios.config.budget import BYTES_PER_SAMPLE, estimate
 
     s = load_scenario(scenario_file(tmp_path))  # 20 m square at G = 2: 11 x 11 nodes, 2 threats
     est = estimate(s, simulate=True)
@@ -277,7 +277,7 @@ def test_budget_estimate_worked_by_hand(tmp_path: Path) -> None:
 
 def test_the_api_checks_the_budget_and_the_drive_from_the_planned_length(tmp_path: Path) -> None:
     import antpath
-    from antpath.scenarios.budget import check_budget
+    from antpath.scenarios.config.budget import check_budget
     from antpath.scenarios.errors import ScenarioError
 
     s = antpath.load_scenario(scenario_file(tmp_path), ["planner.ants=1000000000"])

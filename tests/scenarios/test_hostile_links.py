@@ -64,7 +64,7 @@ def test_json_through_a_link_to_a_device_is_written_in_place(tmp_path: Path) -> 
 
 
 def test_nothing_is_ever_renamed_onto_a_fifo(tmp_path: Path) -> None:
-    from antpath.scenarios.io import atomic_path
+    from antpath.scenarios.outputs.files import atomic_path
 
     os.mkfifo(tmp_path / "pipe")
     with pytest.raises(OSError, match="never replaced"), atomic_path(tmp_path / "pipe") as tmp:

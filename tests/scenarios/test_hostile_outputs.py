@@ -91,7 +91,7 @@ def test_file_size_limit_while_recording_keeps_the_old_recording(tmp_path: Path)
 
 def test_a_stalled_rerun_writer_is_abandoned(tmp_path: Path) -> None:
     from antpath import _cleanup
-    from antpath.scenarios.recording import RecordingError, _run_with_stall_limit
+    from antpath.scenarios.outputs.recording import RecordingError, _run_with_stall_limit
 
     release = threading.Event()
     start = time.monotonic()
@@ -104,7 +104,7 @@ def test_a_stalled_rerun_writer_is_abandoned(tmp_path: Path) -> None:
 
 
 def test_a_recording_without_footer_is_refused(tmp_path: Path) -> None:
-    from antpath.scenarios.recording import RecordingError, verify_recording
+    from antpath.scenarios.outputs.recording import RecordingError, verify_recording
 
     bad = tmp_path / "bad.rrd"
     bad.write_bytes(b"RRF2" + b"\0" * 100)
@@ -178,7 +178,7 @@ fired = []
 if point == "recording":  # rerun's thread is logging; the main thread waits on it
     rr.RecordingStream.send_columns = signal_then(rr.RecordingStream.send_columns)
 elif point == "csv":  # the main thread is writing a CSV
-    from antpath.scenarios import exports
+    from antpath.scenarios.outputs import exports
     exports.write_trajectory_csv = signal_then(exports.write_trajectory_csv)
 elif point == "commit":  # the first file of the set is renamed onto its name, not the others
     real_replace = os.replace
@@ -200,7 +200,7 @@ sys.argv = ["antpath", "run", "s.toml", "--out", "out"]
 sys.exit(main())
 """
 
-#: The files of one run (:class:`scenarios.run_outputs.RunOutputs`).
+#: The files of one run (:class:`scenarios.outputs.run_outputs.RunOutputs`).
 RUN_SET = {"t.rrd", "t.json", "t_waypoints.csv", "t_trajectory.csv", "t_reference.csv"}
 
 
@@ -261,7 +261,7 @@ print("after the section")
 def test_json_ready_turns_numpy_scalars_into_python_numbers() -> None:
     import numpy as np
 
-    from antpath.scenarios.io import json_ready
+    from antpath.scenarios.outputs.files import json_ready
 
     out = json_ready({"n": np.int64(2), "x": np.float64(0.5), "inf": np.float64("inf")})
     assert out == {"n": 2, "x": 0.5, "inf": None}

@@ -16,7 +16,7 @@ from hostile import map_scenario, scenario_file
 from test_bad_input import BASE
 
 import antpath
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
 from antpath.scenarios.errors import ScenarioError
 
 
@@ -95,7 +95,7 @@ def test_load_scenario_takes_a_numpy_integer_seed() -> None:
 def test_a_journal_line_that_is_not_utf8_is_ignored(tmp_path: Path) -> None:
     # the journal was read as text: a damaged line that is not UTF-8 (the journal itself
     # is ASCII) raised UnicodeDecodeError with a traceback instead of being skipped
-    from antpath.scenarios.sweep import JOURNAL, plan_sweep, run_sweep
+    from antpath.scenarios.sweep.study import JOURNAL, plan_sweep, run_sweep
 
     sweep = plan_sweep(
         ["paper_table1"], ["cost.weight=0.5"], 1, fixed=("planner.iterations=6", "planner.ants=4")
@@ -170,7 +170,7 @@ def test_plot_run_of_another_scenario_shows_the_run_s_values_as_they_are(
 
 def test_an_output_set_with_a_folder_as_one_target_writes_none_of_them(tmp_path: Path) -> None:
     # os.replace onto the folder failed after the files before it had been renamed
-    from antpath.scenarios.io import output_set
+    from antpath.scenarios.outputs.files import output_set
 
     (tmp_path / "b.txt").mkdir()
     with pytest.raises(IsADirectoryError, match=r"b\.txt"), output_set() as outputs:
@@ -261,8 +261,8 @@ def test_a_map_yaml_pyyaml_cannot_construct_is_one_line_naming_it(
 
 def test_many_far_threats_are_warned_of_in_a_few_lines(tmp_path: Path) -> None:
     # 20,000 threats far outside the map printed 20,000 warning lines
-    from antpath.scenarios.lattice import grid_report
-    from antpath.scenarios.loader import load_scenario
+    from antpath.scenarios.config.lattice import grid_report
+    from antpath.scenarios.config.loader import load_scenario
 
     far = ", ".join(f"[{-100 - i}, -100]" for i in range(500))
     path = scenario_file(tmp_path, BASE.replace("[[9, 9], [15, 5]]", f"[[9, 9], {far}]"))

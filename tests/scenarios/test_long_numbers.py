@@ -14,7 +14,7 @@ from hostile import scenario_file
 from test_bad_input import BASE
 
 import antpath
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
 from antpath.scenarios.errors import ScenarioError, shown
 
 HUGE = "9" * 5000

@@ -11,14 +11,14 @@ import numpy as np
 import pytest
 
 from antpath.planner import Reference
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.events import EventConfig, detection_distance
+from antpath.scenarios.config.loader import load_scenario
 from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.events import EventConfig, detection_distance
-from antpath.scenarios.loader import load_scenario
-from antpath.scenarios.online import tail
-from antpath.scenarios.recording import read_recording_summary
-from antpath.scenarios.recording_events import EVENT_ENTITIES
-from antpath.scenarios.runner import run_scenario
+from antpath.scenarios.loop.online import tail
+from antpath.scenarios.loop.runner import run_scenario
+from antpath.scenarios.outputs.recording import read_recording_summary
+from antpath.scenarios.outputs.recording_events import EVENT_ENTITIES
 
 BASE = textwrap.dedent(
     """

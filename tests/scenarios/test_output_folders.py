@@ -14,9 +14,10 @@ import pytest
 from hostile import child, scenario_file
 
 from antpath import _cleanup
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
 
-#: The files of one run of hostile.py's scenario (:class:`scenarios.run_outputs.RunOutputs`).
+#: The files of one run of hostile.py's scenario
+# (:class:`scenarios.outputs.run_outputs.RunOutputs`).
 RUN_SET = {"t.rrd", "t.json", "t_waypoints.csv", "t_trajectory.csv", "t_reference.csv"}
 
 
@@ -41,7 +42,7 @@ def test_make_folder_removes_only_the_empty_folders_it_made(tmp_path: Path) -> N
 def test_a_failed_run_leaves_no_folder_it_made(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, existed: bool
 ) -> None:
-    import antpath.scenarios.exports as exports
+    import antpath.scenarios.outputs.exports as exports
 
     path = scenario_file(tmp_path)
     out = tmp_path / "new" / "out"
@@ -95,7 +96,7 @@ def test_a_signal_midway_through_figures_leaves_no_folder(tmp_path: Path) -> Non
     scenario_file(tmp_path)
     # midway through drawing the figures
     args = ["figures", "s.toml", "--seeds", "1", "--out", "fg/inner"]
-    proc = child(tmp_path, _SIGNAL_AT, "antpath.scenarios.figures", "_write_all", *args)
+    proc = child(tmp_path, _SIGNAL_AT, "antpath.scenarios.report.figures", "_write_all", *args)
     assert proc.returncode == 128 + signal.SIGINT, proc.stderr[-2000:]
     assert "no partial output left" in proc.stderr
     assert not (tmp_path / "fg").exists()
@@ -109,7 +110,7 @@ def test_a_signal_while_a_sweep_writes_its_outputs_keeps_only_the_journal(
 ) -> None:
     args = ["sweep", "paper_table1", "--grid", "cost.weight=0.5,0.99", "--set"]
     args += ["planner.iterations=2", "--set", "planner.ants=4", "--scheduler", "in-process"]
-    where = ("antpath.scenarios.sweep_figures", "plot_key")
+    where = ("antpath.scenarios.sweep.figures", "plot_key")
     proc = child(tmp_path, _SIGNAL_AT, *where, *args, "--out", "sw3")
     assert proc.returncode == 128 + signal.SIGINT, proc.stderr[-2000:]
     assert {p.name for p in (tmp_path / "sw3").iterdir()} == {"results.journal.jsonl"}
@@ -124,7 +125,7 @@ def test_a_signal_while_a_sweep_writes_its_outputs_keeps_only_the_journal(
 _LATE_CHILD = """
 import os, signal, sys, time
 from antpath._entry import main
-from antpath.scenarios import io
+from antpath.scenarios.outputs import files as io
 
 when = sys.argv[1]
 

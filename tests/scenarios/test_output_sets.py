@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 from hostile import no_temp_files, scenario_file
 
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
 
 OUTPUTS = ("t.json", "t.rrd", "t_waypoints.csv", "t_trajectory.csv", "t_reference.csv")
 
@@ -39,7 +39,7 @@ def _fail(exc: BaseException):
 def test_a_failure_while_writing_leaves_no_half_set(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys, writer: str, exc, code: int
 ) -> None:
-    import antpath.scenarios.exports as exports
+    import antpath.scenarios.outputs.exports as exports
 
     path = scenario_file(tmp_path)
     out = tmp_path / "out"
@@ -105,7 +105,7 @@ def test_run_json_to_a_full_device_leaves_none_of_the_files(tmp_path: Path, caps
 def test_a_failed_write_names_the_target(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, where: str, exc: OSError
 ) -> None:
-    from antpath.scenarios import io
+    from antpath.scenarios.outputs import files as io
 
     module, name = where.split(".")
     monkeypatch.setattr(getattr(io, module), name, _fail(exc))
@@ -118,7 +118,7 @@ def test_a_failed_write_names_the_target(
 
 
 def test_an_output_set_names_the_output_that_failed(tmp_path: Path) -> None:
-    from antpath.scenarios.io import output_set
+    from antpath.scenarios.outputs.files import output_set
 
     def fill(tmp: Path) -> None:
         raise OSError(errno.ENOSPC, "No space left on device")  # as a write() raises it
@@ -131,7 +131,7 @@ def test_an_output_set_names_the_output_that_failed(tmp_path: Path) -> None:
 
 
 def test_a_broken_pipe_stays_a_broken_pipe(monkeypatch: pytest.MonkeyPatch) -> None:
-    from antpath.scenarios import io
+    from antpath.scenarios.outputs import files as io
 
     monkeypatch.setattr(io.sys.stdout, "write", _fail(BrokenPipeError(errno.EPIPE, "Broken pipe")))
     with pytest.raises(BrokenPipeError):
@@ -153,7 +153,7 @@ def test_run_writes_the_whole_set_and_json_to_stdout(tmp_path: Path, capsys) -> 
 
 
 def test_output_set_commits_all_or_nothing(tmp_path: Path) -> None:
-    from antpath.scenarios.io import output_set
+    from antpath.scenarios.outputs.files import output_set
 
     (tmp_path / "b.txt").write_text("old")
     with pytest.raises(RuntimeError), output_set() as outputs:
@@ -177,7 +177,7 @@ def test_output_set_commits_all_or_nothing(tmp_path: Path) -> None:
 @pytest.fixture
 def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
     """Planning fails the test: the outputs must be refused before any work."""
-    import antpath.scenarios.runner as runner
+    import antpath.scenarios.loop.runner as runner
 
     def plan(*args, **kwargs):
         raise AssertionError("planned before the outputs were checked")
@@ -216,7 +216,7 @@ def test_figures_refuses_an_out_that_is_a_file(tmp_path: Path, capsys, no_work: 
 
 
 def test_figures_appear_together(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    import antpath.scenarios.figures as figures
+    import antpath.scenarios.report.figures as figures
 
     path = scenario_file(tmp_path)
     out = tmp_path / "figs"

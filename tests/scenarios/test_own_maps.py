@@ -9,9 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.loader import DATA_DIR, load_scenario
 from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.loader import DATA_DIR, load_scenario
 
 # 8 x 4 pixels at 0.25 m (2 m x 1 m), first row = top; one black pixel, one grey (unknown)
 ROWS = [

@@ -9,11 +9,11 @@ import pytest
 from matplotlib.colors import same_color
 from matplotlib.patches import Rectangle
 
-from antpath.scenarios.cli import main
-from antpath.scenarios.loader import load_scenario, with_planner
-from antpath.scenarios.plot import plot_plan
-from antpath.scenarios.plot_events import EVENT_COLOUR, LABELS
-from antpath.scenarios.runner import plan_scenario
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.loader import load_scenario, with_planner
+from antpath.scenarios.loop.runner import plan_scenario
+from antpath.scenarios.report.plot import plot_plan
+from antpath.scenarios.report.plot_events import EVENT_COLOUR, LABELS
 
 QUICK = ["planner.iterations=5"]
 

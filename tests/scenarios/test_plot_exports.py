@@ -11,11 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from antpath.scenarios.cli import main
-from antpath.scenarios.figures import fig1_runs
-from antpath.scenarios.lattice import grid_report
-from antpath.scenarios.loader import load_scenario
-from antpath.scenarios.runner import plan_scenario
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.lattice import grid_report
+from antpath.scenarios.config.loader import load_scenario
+from antpath.scenarios.loop.runner import plan_scenario
+from antpath.scenarios.report.figures import fig1_runs
 
 PNG = b"\x89PNG\r\n\x1a\n"
 QUICK = ["--set", "planner.iterations=10"]
@@ -84,7 +84,7 @@ def test_plot_writes_a_png_and_draws_the_run(tmp_path: Path, capsys) -> None:
 
 
 def test_plot_of_the_run_reads_the_trajectory_csv(tmp_path: Path) -> None:
-    from antpath.scenarios.plot import load_run
+    from antpath.scenarios.report.plot import load_run
 
     assert main(["run", "paper_table1", *QUICK, "--no-record", "--out", str(tmp_path)]) == 0
     sc = load_scenario("paper_table1", ["planner.iterations=10"])
@@ -160,7 +160,7 @@ def test_figure_1_is_the_path_antpath_plan_gives() -> None:
 
 
 def test_figures_make_no_generators_of_their_own() -> None:
-    src = (Path(__file__).resolve().parents[2] / "scenarios" / "figures.py").read_text()
+    src = (Path(__file__).resolve().parents[2] / "scenarios" / "report" / "figures.py").read_text()
     for name in ("default_rng", "SeedSequence", "planner.plan(", "build_graph("):
         assert name not in src, name
 

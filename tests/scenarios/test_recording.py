@@ -11,12 +11,12 @@ import pytest
 
 from antpath import planner
 from antpath.planner import History, PheromoneSnapshots, PlanResult, build_graph, load_map
-from antpath.scenarios import closed_loop, runner
-from antpath.scenarios import recording as recording
-from antpath.scenarios.loader import load_scenario
-from antpath.scenarios.recording import ENTITIES, read_recording_summary, write_recording
-from antpath.scenarios.recording_events import EVENT_ENTITIES
-from antpath.scenarios.recording_layers import quantise_pheromone, threat_field_image
+from antpath.scenarios.config.loader import load_scenario
+from antpath.scenarios.loop import closed_loop, runner
+from antpath.scenarios.outputs import recording
+from antpath.scenarios.outputs.recording import ENTITIES, read_recording_summary, write_recording
+from antpath.scenarios.outputs.recording_events import EVENT_ENTITIES
+from antpath.scenarios.outputs.recording_layers import quantise_pheromone, threat_field_image
 
 SIM_ENTITIES = {e for e in ENTITIES if "robot" in e or (e.startswith("plots/") and "aco" not in e)}
 
@@ -133,7 +133,7 @@ def _luminance(rgb) -> float:
 
 
 def test_blocked_cells_stand_out_on_the_dark_viewer():
-    from antpath.scenarios.recording_layers import BLOCKED_RGBA
+    from antpath.scenarios.outputs.recording_layers import BLOCKED_RGBA
 
     viewer_background = (13, 13, 13)  # the commonest pixel of docs/img/recording_*.png
     ratio = (_luminance(BLOCKED_RGBA) + 0.05) / (_luminance(viewer_background) + 0.05)

@@ -13,11 +13,11 @@ from pathlib import Path
 import pytest
 from test_bad_input import BASE
 
-from antpath.scenarios.catalog import bundled
-from antpath.scenarios.cli import main
-from antpath.scenarios.lattice import far_threats, grid_report
-from antpath.scenarios.loader import load_scenario
-from antpath.scenarios.runner import never_fired
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.catalog import bundled
+from antpath.scenarios.config.lattice import far_threats, grid_report
+from antpath.scenarios.config.loader import load_scenario
+from antpath.scenarios.loop.runner import never_fired
 
 
 def test_far_threats_worked_by_hand() -> None:

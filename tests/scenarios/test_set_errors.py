@@ -13,9 +13,9 @@ from hostile import assert_clean, scenario_file
 from test_bad_input import BASE
 
 from antpath import load_scenario as api_load
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.loader import load_scenario
 from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.loader import load_scenario
 
 
 @pytest.mark.parametrize(

@@ -10,14 +10,14 @@ import numpy as np
 import pyarrow.parquet as pq
 import pytest
 
-from antpath.scenarios.cli import main
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.config.loader import DATA_DIR
 from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.loader import DATA_DIR
-from antpath.scenarios.sweep import JOURNAL, RESULTS, plan_sweep, run_sweep
-from antpath.scenarios.sweep_grid import parse_grid, split_values
-from antpath.scenarios.sweep_summary import Spread, best, summarize
-from antpath.scenarios.sweep_table import comparable
-from antpath.scenarios.sweep_task import run_task
+from antpath.scenarios.sweep.grid import parse_grid, split_values
+from antpath.scenarios.sweep.study import JOURNAL, RESULTS, plan_sweep, run_sweep
+from antpath.scenarios.sweep.summary import Spread, best, summarize
+from antpath.scenarios.sweep.table import comparable
+from antpath.scenarios.sweep.task import run_task
 
 TINY = ("planner.iterations=6", "planner.ants=4")
 
@@ -123,7 +123,7 @@ def test_rows_are_what_antpath_plan_computes_and_failures_are_recorded(tmp_path:
     assert all(r["status"] == "solved" and r["error"] is None for r in good)
     # a row is exactly `antpath plan` with the same overrides and seed
     from antpath import plan
-    from antpath.scenarios.loader import load_scenario
+    from antpath.scenarios.config.loader import load_scenario
 
     r = good[4]
     sc = load_scenario("paper_table1", [*TINY, "planner.gf_gamma=6"], seed=r["seed"])
@@ -231,7 +231,7 @@ def test_cli_sweep_writes_table_summary_and_figures(
 
 
 def test_batches_keep_one_scenario_and_a_bounded_size() -> None:
-    from antpath.scenarios.sweep_exec import MAX_BATCH, _batches
+    from antpath.scenarios.sweep.execute import MAX_BATCH, _batches
 
     sweep = plan_sweep(["paper_table1", "arena_threats"], ["cost.weight=0.5,0.9"], 40)
     batches = _batches(sweep.tasks, workers=1)
@@ -300,7 +300,7 @@ def test_an_unknown_option_among_sweep_scenarios_is_still_refused(capsys) -> Non
 
 
 def test_baseline_names_may_stand_among_the_options(monkeypatch: pytest.MonkeyPatch) -> None:
-    import antpath.scenarios.baseline as baseline
+    import antpath.scenarios.report.baseline as baseline
 
     seen = []
     monkeypatch.setattr(
@@ -327,7 +327,7 @@ def test_the_sweep_reports_tasks_per_second_over_the_commands_wall_time(
     import re
     import time
 
-    import antpath.scenarios.sweep as sweep_module
+    import antpath.scenarios.sweep.study as sweep_module
 
     real = sweep_module.run_sweep
 

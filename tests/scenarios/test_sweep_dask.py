@@ -17,9 +17,9 @@ from subprocess import STDOUT
 import pyarrow.parquet as pq
 import pytest
 
-from antpath.scenarios.cli import main
-from antpath.scenarios.sweep import RESULTS, plan_sweep, run_sweep
-from antpath.scenarios.sweep_table import comparable
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.sweep.study import RESULTS, plan_sweep, run_sweep
+from antpath.scenarios.sweep.table import comparable
 
 pytest.importorskip("distributed")
 
@@ -42,15 +42,15 @@ def test_local_cluster_of_two_workers_gives_the_in_process_table(tmp_path: Path)
 
 @pytest.mark.slow
 def test_workers_load_the_kernels_in_a_set_up_step_before_any_task() -> None:
-    from antpath.scenarios.sweep_exec import LOCAL, dask_client
-    from antpath.scenarios.sweep_workers import loaded_seconds
+    from antpath.scenarios.sweep.execute import LOCAL, dask_client
+    from antpath.scenarios.sweep.workers import loaded_seconds
 
     def _kernels_loaded() -> tuple[bool, bool]:  # in a worker (pickled by value)
         import sys
 
         from antpath.planner import warmup
 
-        return bool(warmup._LOADED), "antpath.scenarios.closed_loop" in sys.modules
+        return bool(warmup._LOADED), "antpath.scenarios.loop.closed_loop" in sys.modules
 
     with dask_client(LOCAL, 2, simulate=True) as client:
         seconds = client.run(loaded_seconds)  # no task submitted yet

@@ -12,9 +12,9 @@ from types import SimpleNamespace
 
 import pytest
 
-from antpath.scenarios import sweep_exec
-from antpath.scenarios.cli import main
-from antpath.scenarios.sweep import JOURNAL, RESULTS, SUMMARY_MD
+from antpath.scenarios.cli.main import main
+from antpath.scenarios.sweep import execute as sweep_exec
+from antpath.scenarios.sweep.study import JOURNAL, RESULTS, SUMMARY_MD
 
 ARGS = ["sweep", "paper_table1", "--seeds", "4", "--scheduler", "local", "--no-figures"]
 ARGS += ["--set", "planner.iterations=2", "--set", "planner.ants=2"]

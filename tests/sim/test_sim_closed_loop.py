@@ -9,9 +9,9 @@ import sys
 import numpy as np
 import pytest
 
-from antpath.scenarios.closed_loop import drive
-from antpath.scenarios.loader import load_scenario
-from antpath.scenarios.tuning import format_tune, tune_report
+from antpath.scenarios.config.loader import load_scenario
+from antpath.scenarios.loop.closed_loop import drive
+from antpath.scenarios.loop.tuning import format_tune, tune_report
 
 GRID_PATH = np.array([[0, 0], [4, 0], [4, 4], [8, 8], [8, 12], [12, 12]], dtype=float)
 
@@ -82,8 +82,8 @@ def test_wheel_step_on_the_pymunk_robot_matches_the_design() -> None:
 def test_trajectory_is_identical_across_processes() -> None:
     code = (
         "import hashlib, numpy as np\n"
-        "from antpath.scenarios.closed_loop import drive\n"
-        "from antpath.scenarios.loader import load_scenario\n"
+        "from antpath.scenarios.loop.closed_loop import drive\n"
+        "from antpath.scenarios.config.loader import load_scenario\n"
         "sc = load_scenario('paper_table1', overrides=['faults.heading_noise=0.01'])\n"
         "p = np.array([[0, 0], [4, 0], [4, 4], [8, 8]], float)\n"
         "r = drive(sc, p, np.random.default_rng(3))\n"
@@ -102,7 +102,7 @@ def test_trajectory_is_identical_across_processes() -> None:
 
 def test_constant_speed_on_the_smoothed_table1_plan() -> None:
     # issue 9: smoothed corners at cruise; targets of the issue, ideal sensing
-    from antpath.scenarios.runner import run_scenario
+    from antpath.scenarios.loop.runner import run_scenario
 
     sc = load_scenario("paper_table1", overrides=["cost.weight=0.99"])
     run = run_scenario(sc, snapshots=False)
@@ -118,7 +118,7 @@ def test_constant_speed_on_the_smoothed_table1_plan() -> None:
 
 
 def test_latency_compensation_beats_the_raw_delayed_pose() -> None:
-    from antpath.scenarios.runner import run_scenario
+    from antpath.scenarios.loop.runner import run_scenario
 
     sets = ["cost.weight=0.99", "sensing.profile='realistic'"]
     on = run_scenario(load_scenario("paper_table1", sets), snapshots=False).drive.metrics
@@ -140,7 +140,7 @@ def test_stop_turn_keeps_the_grid_plan() -> None:
 
 @pytest.mark.slow
 def test_bundled_scenario_plan_is_tracked_without_contact() -> None:
-    from antpath.scenarios.runner import run_scenario
+    from antpath.scenarios.loop.runner import run_scenario
 
     sc = load_scenario("random64_threats")
     m = run_scenario(sc, snapshots=False).drive.metrics
@@ -150,7 +150,7 @@ def test_bundled_scenario_plan_is_tracked_without_contact() -> None:
 
 @pytest.mark.slow
 def test_closed_loop_runs_at_least_300x_real_time_per_cpu_second() -> None:
-    from antpath.scenarios.runner import plan_scenario, reference_for, smooth_plan
+    from antpath.scenarios.loop.runner import plan_scenario, reference_for, smooth_plan
 
     sc = load_scenario("paper_table1", overrides=["cost.weight=0.99"])
     graph, plan = plan_scenario(sc)

@@ -1,0 +1,1 @@
+"""The ``antpath`` command line: the parser and one module per group of commands."""

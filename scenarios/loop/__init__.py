@@ -1,0 +1,3 @@
+"""The run: the runner that wires planner -> controller + sim -> metrics, the closed loop,
+online re-planning, the safe stop and the wheel-PI tuning check.
+"""

@@ -1,0 +1,406 @@
+"""The composition root: scenario -> planner (+ smoothing) -> controller + sim -> metrics.
+
+This is the only module that wires the packages together; each library package stays
+ignorant of the others' internals (the planner knows nothing of pymunk or rerun, the
+controller sees robot states, not bodies).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from antpath import planner
+from antpath.planner import Graph, PlanResult, Reference, Smoothed, SmoothingConfig, smooth
+from antpath.planner.reference import wrap
+from antpath.scenarios.config.budget import MAX_SNAPSHOTS, check_budget
+from antpath.scenarios.config.events import EventConfig
+from antpath.scenarios.config.loader import Scenario
+from antpath.scenarios.loop.scenario_graph import build_scenario_graph
+
+ProgressFn = Callable[[float, float], None]
+
+#: Clearance kept beyond the robot's footprint (half its diagonal) by the smoothed path, m:
+#: room for the tracking error.
+FOOTPRINT_MARGIN = 0.05
+
+
+def rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator]:
+    """The run's two independent generators (planner, simulation) from the scenario seed."""
+    plan_seq, sim_seq = np.random.SeedSequence(seed).spawn(2)
+    return np.random.default_rng(plan_seq), np.random.default_rng(sim_seq)
+
+
+def replan_rngs(seed: int) -> Callable[[], tuple[np.random.Generator, np.random.Generator]]:
+    """The re-planner's generators: each call gives two generators seeded alike (a warm and a
+    cold run of one re-plan), the seeds drawn from a third stream of the scenario seed (the
+    first two, of :func:`rngs`, are unchanged by it)."""
+    source = np.random.default_rng(np.random.SeedSequence(seed).spawn(3)[2])
+
+    def pair() -> tuple[np.random.Generator, np.random.Generator]:
+        s = int(source.integers(0, 2**63 - 1))
+        return np.random.default_rng(s), np.random.default_rng(s)
+
+    return pair
+
+
+def snapshot_interval(iterations: int, most: int = MAX_SNAPSHOTS) -> int:
+    """Every how many iterations to keep a pheromone snapshot so at most ``most`` are kept."""
+    return max(1, -(-iterations // most))
+
+
+def load_kernels(scenario: Scenario, snapshots: bool = True, drive: bool = False) -> float:
+    """Load (or, on a version's first use, compile) the kernels this scenario's plan calls.
+
+    :func:`plan_scenario` calls it before planning, so a plan's ``time_s`` never includes
+    numba's compile or cache load; call it first yourself to learn how long that took.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        Its ``planner`` table selects the kernels.
+    snapshots : bool
+        Also those of a plan keeping pheromone snapshots (for a recording).
+    drive : bool
+        On a first use (the colony's kernels compiling in a second process, see
+        :mod:`antpath._compile_jobs`), also compile the closed loop's kernels meanwhile (a
+        drive along three waypoints); otherwise the drive loads them when it starts.
+
+    Returns
+    -------
+    float
+        Seconds spent now (0.0 when this process has already loaded them).
+    """
+    from antpath.planner.warmup import load_kernels as load
+
+    def closed_loop() -> None:
+        from antpath.scenarios.loop.closed_loop import drive as drive_path
+
+        drive_path(scenario, np.array([[0.0, 0.0], [2.0, 2.0], [4.0, 2.0]]), rngs(0)[1])
+
+    return load(scenario.planner, snapshots, meanwhile=closed_loop if drive else None)
+
+
+def plan_scenario(
+    scenario: Scenario,
+    *,
+    graph: Graph | None = None,
+    snapshots: bool = False,
+    progress: ProgressFn | None = None,
+) -> tuple[Graph, PlanResult]:
+    """Plan a scenario with its own seed.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A validated scenario.
+    graph : Graph, optional
+        A graph already built for this scenario.
+    snapshots : bool
+        Keep pheromone snapshots (at most :data:`MAX_SNAPSHOTS`) for a recording.
+    progress : callable, optional
+        ``progress(done_iterations, total)``.
+
+    Returns
+    -------
+    graph : Graph
+    plan : PlanResult
+    """
+    check_budget(scenario, snapshots=snapshots)
+    load_kernels(scenario, snapshots)
+    graph = graph if graph is not None else build_scenario_graph(scenario)
+    plan_rng, _ = rngs(scenario.seed)
+    every = snapshot_interval(scenario.planner.iterations) if snapshots else 0
+    result = planner.plan(
+        graph.problem,
+        scenario.planner,
+        plan_rng,
+        graph=graph,
+        snapshot_every=every,
+        progress=progress,
+    )
+    return graph, result
+
+
+def smoothing_config(scenario: Scenario) -> SmoothingConfig:
+    """Smoothing for a scenario's robot: its turn radius and footprint (+ a margin)."""
+    r = scenario.robot
+    return SmoothingConfig(
+        min_turn_radius=scenario.controller.min_turn_radius,
+        footprint_radius=0.5 * math.hypot(r.length, r.width) + FOOTPRINT_MARGIN,
+    )
+
+
+def smooth_plan(scenario: Scenario, graph: Graph, plan: PlanResult) -> Smoothed | None:
+    """The smoothed plan (None without a path); the budget is checked with its length first."""
+    if not plan.solved:
+        return None
+    check_budget(scenario, path_length=plan.length)
+    return smooth(graph, plan.waypoints, smoothing_config(scenario))
+
+
+def reference_for(scenario: Scenario, plan: PlanResult, smoothed: Smoothed | None) -> Reference:
+    """What the controller follows: the smoothed reference, or the plan with stop-turn."""
+    if scenario.controller.corners == "smooth" and smoothed is not None:
+        return smoothed.reference
+    return Reference.from_polyline(plan.waypoints)
+
+
+def replan_reference(
+    scenario: Scenario,
+    graph: Graph,
+    head: NDArray[np.float64],
+    nodes: NDArray[np.float64],
+    heading: float,
+) -> Reference:
+    """What the controller follows after a re-plan.
+
+    Parameters
+    ----------
+    scenario : Scenario
+    graph : Graph
+        The updated graph the re-plan was made on.
+    head : numpy.ndarray, shape (1 or 2, 2)
+        The join point and, optionally, the end of a straight stub along the robot's heading
+        (m), from which the new plan starts; the stub is kept as it is, so that the
+        reference leaves the join along that heading.
+    nodes : numpy.ndarray, shape (N, 2)
+        The new plan's grid waypoints from the node snapped to the stub's end (m).
+    heading : float
+        The robot's heading at the join (rad); a reference leaving the join in another
+        direction starts with a turn in place.
+
+    Returns
+    -------
+    Reference
+        Smoothed (the plan shortcut from the stub's end, then the stub and that polyline with
+        its corners rounded), or with ``corners = "stop-turn"`` the polyline with stop-turn
+        corners.
+    """
+    polyline = np.vstack([head, nodes])
+    if scenario.controller.corners == "smooth":
+        cfg = smoothing_config(scenario)
+        # shortcut from the stub's end over the plan, then round every corner (the stub kept)
+        w = smooth(graph, polyline[len(head) - 1 :], cfg).waypoints
+        pts = np.vstack([head[:-1], w])
+        rounded = replace(cfg, shortcut=False)
+        return smooth(graph, pts, rounded, start_heading=heading).reference
+    r = Reference.from_polyline(polyline, stop_angle=scenario.controller.corner_angle)
+    if abs(float(wrap(r.heading[0] - heading))) <= 1e-6:
+        return r
+    hs = np.array(r.heading)
+    hs[0] = heading  # the heading of arrival at the join; a turn in place onto the path
+    return Reference(r.x, r.y, hs, r.curvature, r.s, np.append(0, r.stops))
+
+
+@dataclass(frozen=True, eq=False)
+class RunResult:
+    """Everything one run produced.
+
+    Attributes
+    ----------
+    scenario : Scenario
+    graph : Graph
+    plan : PlanResult
+    drive : DriveResult or None
+        The closed-loop simulation (None when the plan has no path or simulation was off).
+    smoothed : Smoothed or None
+        The smoothed plan (None without a path).
+    """
+
+    scenario: Scenario
+    graph: Graph
+    plan: PlanResult
+    drive: Any = None
+    smoothed: Smoothed | None = None
+    replanner: Any = None
+
+    @property
+    def status(self) -> str:
+        """``"reached"``, ``"blocked"`` (a safe stop: no path remained), ``"contact"`` (the
+        body touched a post, a blocked cell or the wall: a failure, goal reached or not),
+        ``"timeout"``, or ``"no_path"`` / ``"not_driven"`` when there was no drive (no plan,
+        or planning only)."""
+        if self.replanner is not None and self.replanner.stopped_short:
+            return "blocked"
+        if self.drive is None:
+            return "not_driven" if self.plan.solved else "no_path"
+        if self.drive.contact_list:
+            return "contact"
+        return "reached" if self.drive.metrics.reached_goal else "timeout"
+
+    @property
+    def reason(self) -> str:
+        """Why the run did not simply reach the goal (empty when it did): the safe stop, the
+        first contact, or where the robot was when the time ran out."""
+        status = self.status
+        if status == "blocked":
+            return self.replanner.reason
+        if status == "contact":
+            return contact_reason(self.drive)
+        if status == "timeout":
+            return timeout_reason(self.drive)
+        return ""
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready summary: scenario identification, the grid (snapped start and goal),
+        plan, tracking figures and events."""
+        from antpath.scenarios.config.lattice import grid_report
+
+        s = self.scenario
+        plan = self.plan.to_dict()
+        sm = self.smoothed
+        if sm is not None:
+            plan["smoothed_length"] = float(sm.length)
+            plan["smoothed_cost"] = float(sm.cost)
+            plan["smoothing"] = {"corners": sm.corners, "slowed": sm.slowed, "sharp": sm.sharp}
+        out: dict[str, Any] = {
+            "scenario": {"name": s.name, "seed": s.seed, "source": str(s.source),
+                         "corners": s.controller.corners, "sensing": s.sensing.profile},
+            "grid": grid_report(s, self.graph.problem).to_dict(),
+            "plan": plan,
+        }  # fmt: skip
+        if self.drive is not None:
+            out["tracking"] = {
+                **self.drive.metrics.to_dict(),
+                "status": self.status,
+                "reason": self.reason,
+                "contact_list": [c.to_dict() for c in self.drive.contact_list],
+            }
+        if self.replanner is not None:
+            out["events"] = [r.to_dict() for r in self.replanner.records]
+            out["replan_warnings"] = list(self.replanner.warnings)
+        return out
+
+
+#: How far (m) the robot must move to count as moving, for the "stuck since" of a timeout.
+STUCK_DISTANCE = 0.05
+
+
+def contact_reason(drive: Any) -> str:
+    """The first contact of a drive (time, where, what) and how many there were."""
+    c = drive.contact_list[0]
+    what = {"post": "a threat post", "box": "a blocked map cell", "wall": "the map's edge"}
+    n = len(drive.contact_list)
+    reached = "the goal was reached" if drive.metrics.reached_goal else "the goal was not reached"
+    return (
+        f"the robot touched {what.get(c.what, c.what)} at t = {c.t:.2f} s at ({c.x:.2f}, "
+        f"{c.y:.2f}) m (robot centre ({c.robot_x:.2f}, {c.robot_y:.2f}) m); {n} contact(s) in "
+        f"all; {reached}"
+    )
+
+
+def timeout_reason(drive: Any) -> str:
+    """Where the robot was when the time limit ran out, and since when it had not moved."""
+    traj, m = drive.trajectory, drive.metrics
+    xy = np.column_stack((traj.x, traj.y))
+    far = np.flatnonzero(np.hypot(*(xy - xy[-1]).T) > STUCK_DISTANCE)
+    since = float(traj.t[far[-1] + 1]) if len(far) and far[-1] + 1 < len(xy) else float(traj.t[0])
+    text = (
+        f"time limit {drive.time_limit_s:.1f} s; the robot ended {m.final_error_m:.2f} m from "
+        "the goal"
+    )
+    if traj.t[-1] - since > 1.0:
+        text += f", stuck (moved less than {STUCK_DISTANCE * 100:g} cm) since t = {since:.1f} s"
+    return text
+
+
+def run_scenario(
+    scenario: Scenario,
+    *,
+    simulate: bool = True,
+    snapshots: bool = True,
+    graph: Graph | None = None,
+    plan_progress: ProgressFn | None = None,
+    drive_progress: ProgressFn | None = None,
+) -> RunResult:
+    """Plan and (when a path exists) drive the robot along it, headless.
+
+    The budget is checked before planning (the smoothing and the drive estimated from the
+    straight start-goal distance) and again before smoothing, from the planned path's length.
+    """
+    check_budget(scenario, snapshots=snapshots, simulate=simulate)
+    graph, result = plan_scenario(
+        scenario, graph=graph, snapshots=snapshots, progress=plan_progress
+    )
+    if simulate and result.solved:  # before smoothing, which checks without the drive
+        check_budget(scenario, snapshots=snapshots, simulate=True, path_length=result.length)
+    smoothed = smooth_plan(scenario, graph, result)
+    drive = sup = None
+    if simulate and result.solved:
+        if scenario.events:
+            from antpath.scenarios.loop.online import Replanner
+
+            def make(g: Graph, hd: NDArray, w: NDArray, h: float) -> Reference:
+                return replan_reference(scenario, g, hd, w, h)
+
+            sup = Replanner(scenario, graph, result, replan_rngs(scenario.seed), make)
+        drive = drive_plan(scenario, result, smoothed, progress=drive_progress, supervisor=sup)
+        if sup is not None:
+            traj = drive.trajectory
+            sup.finish(traj.t, np.column_stack([traj.x, traj.y]), informed_lengths(scenario, graph))
+            sup.warnings += never_fired(scenario.events, drive.time_limit_s)
+    return RunResult(scenario=scenario, graph=graph, plan=result, drive=drive, smoothed=smoothed,
+                     replanner=sup)  # fmt: skip
+
+
+def never_fired(events: tuple[EventConfig, ...], limit_s: float) -> list[str]:
+    """A warning line for each event timed after the drive's time limit ``limit_s`` (s)."""
+    return [
+        f"events[{i}].time = {ev.time:g} s is after the run's time limit of {limit_s:.1f} s "
+        "(controller.time_limit_factor): the event never fired"
+        for i, ev in enumerate(events)
+        if ev.time > limit_s
+    ]
+
+
+def drive_plan(
+    scenario: Scenario,
+    plan: PlanResult,
+    smoothed: Smoothed | None,
+    progress: ProgressFn | None = None,
+    supervisor: Any = None,
+) -> Any:
+    """Drive the robot along a solved plan (smoothed or stop-turn) with the simulation seed.
+
+    ``supervisor`` (a :class:`scenarios.loop.online.Replanner`) changes the world and the
+    reference while the robot drives.
+    """
+    from antpath.scenarios.loop.closed_loop import drive as drive_fn
+
+    _, sim_rng = rngs(scenario.seed)
+    ref = reference_for(scenario, plan, smoothed)
+    return drive_fn(
+        scenario, ref, sim_rng, progress=progress, plan=plan.waypoints, supervisor=supervisor
+    )
+
+
+def informed_lengths(scenario: Scenario, graph: Graph) -> list[float]:
+    """Per event, the length (m) of the reference the robot would have driven had it known
+    every event up to that one from the start: the same planner, budget and seed, smoothed
+    like the run's own plan (``nan`` without a path).
+
+    Parameters
+    ----------
+    scenario : Scenario
+        A scenario with ``[[events]]``.
+    graph : Graph
+        Its initial graph.
+    """
+    from antpath.scenarios.loop.online import apply_event
+
+    order = sorted(range(len(scenario.events)), key=lambda i: scenario.events[i].time)
+    lengths: dict[int, float] = {}
+    g = graph
+    for i in order:
+        g = apply_event(g, scenario, scenario.events[i])
+        res = planner.plan(g.problem, scenario.planner, rngs(scenario.seed)[0], graph=g)
+        lengths[i] = math.nan
+        if res.solved and g.usable[g.start]:
+            lengths[i] = reference_for(scenario, res, smooth_plan(scenario, g, res)).length
+    return [lengths[i] for i in range(len(scenario.events))]

@@ -1,0 +1,426 @@
+"""A picture of any scenario: map, threat field, plan, exact optimum and the driven trajectory.
+
+``antpath plot SCENARIO [--run RESULT.json] [--out FILE.png]`` plans the scenario through the
+runner (the same path ``antpath plan`` prints for the same seed and overrides), solves the
+exact optimum on the same graph, and draws both over the map with metric axes. Given the JSON
+of ``antpath run``, it also draws the trajectory the robot drove (from the trajectory CSV the
+JSON names), after checking the run is of the same scenario, seed and plan.
+
+Plotting functions take results as input; :func:`write_plot` is the composition step.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib import patheffects
+from matplotlib.collections import LineCollection
+from matplotlib.colors import ListedColormap
+from matplotlib.figure import Figure
+from numpy.typing import NDArray
+
+#: Matplotlib resolution of the PNGs, dots per inch.
+DPI = 150
+#: Colour of blocked nodes: dark slate, opaque, so walls read at a glance over the field; the
+#: map's own occupied and unknown cells (when its resolution is not G) are drawn over them.
+BLOCKED_COLOUR, OCCUPIED_COLOUR, UNKNOWN_COLOUR = "#4a4a5e", "black", "#9c9cb0"
+#: Colours of the plan, the exact optimum and the driven trajectory.
+PLAN_COLOUR, OPTIMUM_COLOUR, DRIVEN_COLOUR = "tab:blue", "black", "tab:green"
+#: Colour of the smoothed reference the robot follows.
+REFERENCE_COLOUR = "tab:orange"
+#: Colours of the free nodes where the robot's body does not fit, and where it cannot turn.
+NO_FIT_COLOUR, NARROW_COLOUR = "#f4c7c3", "#fbe9d0"
+_OUTLINE = patheffects.withStroke(linewidth=2, foreground="white")
+
+
+def _extent(p: Any) -> tuple[float, float, float, float]:
+    g = p.grid
+    return (p.xmin - g / 2, p.xmin + (p.nx - 0.5) * g, p.ymin - g / 2, p.ymin + (p.ny - 0.5) * g)
+
+
+def _draw_cells(ax: Any, mask: Any, extent: Any, colour: str, label: str) -> None:
+    """Paint the True cells of ``mask`` (row 0 at the bottom) opaque in ``colour``."""
+    if not np.any(mask):
+        return
+    ax.imshow(
+        np.ma.masked_where(~np.asarray(mask), np.ones(np.shape(mask))),
+        origin="lower",
+        extent=extent,
+        cmap=ListedColormap([colour]),
+        vmin=0,
+        vmax=1,
+        interpolation="nearest",
+    )
+    ax.fill([], [], color=colour, label=label)  # legend entry only
+
+
+def draw_map(ax: Any, graph: Any, scenario: Any = None, label_threats: bool = True) -> Any:
+    """Draw the threat field (log10 of Eq. 5), blocked cells, threats, start and goal on ``ax``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    graph : Graph
+        The planning graph (its problem, ``eps`` in m^-4 and ``usable``).
+    scenario : Scenario, optional
+        With an occupancy map at another resolution than ``G``, its occupied and unknown
+        cells are drawn over the blocked nodes.
+    label_threats : bool
+        Write ``T1``, ``T2``, ... beside the threats (skipped beyond 30 threats).
+
+    Returns
+    -------
+    matplotlib.image.AxesImage or None
+        The field image (for a colour bar); None without threats.
+    """
+    from antpath.scenarios.outputs.recording_layers import threat_field_image
+
+    p = graph.problem
+    extent = _extent(p)
+    im = None
+    if len(p.threats):
+        img, (lo, hi) = threat_field_image(graph.eps, graph.usable, (p.ny, p.nx))
+        im = ax.imshow(
+            img,
+            origin="lower",
+            extent=extent,
+            cmap="YlOrRd",
+            vmin=lo,
+            vmax=hi,
+            interpolation="bilinear",
+            alpha=0.9,
+        )
+    body = getattr(graph, "body", None)
+    if body is not None:  # where the body does not fit, and where it cannot turn in place
+        free = ~p.blocked
+        _draw_cells(ax, free & ~body.usable.reshape(p.ny, p.nx), extent, NO_FIT_COLOUR,
+                    "robot does not fit (body + robot.clearance)")  # fmt: skip
+        _draw_cells(ax, free & body.usable.reshape(p.ny, p.nx) & ~body.wide.reshape(p.ny, p.nx),
+                    extent, NARROW_COLOUR, "no turning in place (straight runs only)")  # fmt: skip
+    _draw_cells(ax, p.blocked, extent, BLOCKED_COLOUR, "blocked node")
+    occ = getattr(scenario, "occupancy", None)
+    ext = getattr(scenario, "map_extent", None)
+    if occ is not None and ext is not None and not np.array_equal(occ.blocked, p.blocked):
+        # the map at its own resolution over the nodes, to show the conservative sampling
+        box = (ext[0], ext[2], ext[1], ext[3])
+        _draw_cells(ax, occ.unknown, box, UNKNOWN_COLOUR, "unknown in the map")
+        _draw_cells(ax, occ.blocked, box, OCCUPIED_COLOUR, "occupied in the map")
+    threats = np.asarray(p.threats).reshape(-1, 2)
+    turn = np.linspace(0.0, 2.0 * np.pi, 65)  # safety circles as one collection of 64-gons:
+    ring = p.safety_radius * np.stack((np.cos(turn), np.sin(turn)), axis=1)  # 20,000 patches
+    circles = LineCollection(threats[:, None, :] + ring[None], colors="tab:red", lw=0.8)
+    ax.add_collection(circles, autolim=False)  # added one by one took 40 s
+    labels = threats if label_threats and len(threats) <= 30 else threats[:0]
+    for i, (tx, ty) in enumerate(labels):
+        ax.annotate(
+            f"T{i}", (tx, ty), xytext=(4, 4), textcoords="offset points", fontsize=7,
+            path_effects=[_OUTLINE],
+        )  # fmt: skip
+    if len(threats):
+        ax.plot(*threats.T, "o", color="darkred", ms=3.5, label="threat (safety circle)")
+    ax.plot(*p.start, "s", color="limegreen", mec="black", ms=7, label="start", zorder=6)
+    ax.plot(*p.goal, "*", color="gold", mec="black", ms=12, label="goal", zorder=6)
+    ax.set_xlim(extent[0], extent[1])
+    ax.set_ylim(extent[2], extent[3])
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    return im
+
+
+def _draw_body(ax: Any, scenario: Any, xy: Any, heading: float, label: str, colour: str) -> None:
+    """The robot's outline (``robot.length x robot.width``) at a pose."""
+    r = scenario.robot
+    hl, hw = 0.5 * r.length, 0.5 * r.width
+    c, s = math.cos(heading), math.sin(heading)
+    corners = np.array([(-hl, -hw), (hl, -hw), (hl, hw), (-hl, hw), (-hl, -hw)])
+    pts = np.asarray(xy, dtype=float) + corners @ np.array([[c, s], [-s, c]])
+    ax.plot(*pts.T, "-", color=colour, lw=1.2, zorder=7, label=label)
+
+
+def draw_paths(ax: Any, plan: Any, exact: Any, label: str) -> int:
+    """Draw the exact optimum (dashed) and the plan (a wide translucent band) on ``ax``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    plan, exact : PlanResult
+        The planner's result (not drawn when it is ``exact`` itself) and Dijkstra's.
+    label : str
+        Legend label of the plan.
+
+    Returns
+    -------
+    int
+        Legend entries added (the last ones of ``ax``).
+    """
+    n = 0
+    if exact.solved:
+        n += 1
+        ax.plot(*exact.waypoints.T, "--", color=OPTIMUM_COLOUR, lw=1.6, zorder=4,
+                label=f"exact optimum, cost {exact.cost:.4g}")  # fmt: skip
+    if plan.solved and plan is not exact:
+        n += 1
+        ax.plot(*plan.waypoints.T, "-", color=PLAN_COLOUR, lw=4.0, alpha=0.5, zorder=3,
+                label=label)  # fmt: skip
+    elif not plan.solved:
+        n += 1
+        ax.plot([], [], "-", color=PLAN_COLOUR, label=f"{plan.algorithm}: no path")
+    return n
+
+
+def _gap(gap: float) -> str:
+    return "0 %" if abs(gap) < 1e-9 else f"{100 * gap:.2g} %"
+
+
+def plot_plan(
+    scenario: Any,
+    graph: Any,
+    plan: Any,
+    exact: Any,
+    driven: NDArray[np.float64] | None = None,
+    tracking: dict[str, Any] | None = None,
+    smoothed: Any = None,
+) -> Figure:
+    """The map with the plan, the exact optimum, the smoothed reference and the driven path.
+
+    Parameters
+    ----------
+    scenario : Scenario
+        For the title, and its ``[[events]]`` (:func:`scenarios.report.plot_events.draw_events`).
+    graph : Graph
+    plan, exact : PlanResult
+        The planner's result and Dijkstra's on the same graph.
+    driven : numpy.ndarray, shape (T, 2) or (T, 3), optional
+        Driven robot positions in metres (and headings in radians: the body is then drawn
+        where it came closest to a wall).
+    tracking : dict, optional
+        Tracking metrics (``rms_m``, ``final_error_m``, ... in metres) for the title.
+    smoothed : Smoothed, optional
+        The smoothed plan; its reference is drawn over the plan.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
+    p = graph.problem
+    w, h = p.nx * p.grid, p.ny * p.grid
+    width = 8.0
+    height = min(12.0, max(4.5, 0.7 * width * h / w + 2.0))
+    fig = Figure(figsize=(width, height), layout="constrained")
+    ax = fig.subplots()
+    im = draw_map(ax, graph, scenario)
+    from antpath.scenarios.report.plot_events import draw_events
+
+    before = " before the events" if draw_events(ax, scenario) else ""
+    draw_paths(ax, plan, exact, f"plan{before} ({plan.algorithm}), {len(plan.waypoints)} waypoints")
+    if smoothed is not None:
+        ref = smoothed.reference
+        ax.plot(ref.x, ref.y, "-", color=REFERENCE_COLOUR, lw=1.4, zorder=4.5,
+                label=f"smoothed ({smoothed.length:.1f} m, {smoothed.corners} corners, "
+                f"{smoothed.slowed} slowed)")  # fmt: skip
+    if plan.solved:
+        start = plan.waypoints[0]
+        d = plan.waypoints[1] - start
+        _draw_body(ax, scenario, start, math.atan2(d[1], d[0]), "body at the start", "black")
+    if driven is not None and len(driven):
+        driven = np.asarray(driven)
+        ax.plot(
+            *driven[:, :2].T,
+            "-",
+            color=DRIVEN_COLOUR,
+            lw=1.1,
+            zorder=5,
+            label="driven trajectory",
+        )
+        if driven.shape[1] >= 3:
+            from antpath.planner.footprint import closest_pose
+
+            r = scenario.robot
+            i, d = closest_pose(scenario.clearance, r.length, r.width, driven[:, :2], driven[:, 2])
+            if i >= 0:
+                _draw_body(ax, scenario, driven[i, :2], float(driven[i, 2]),
+                           f"body at its closest to a wall ({d:.3f} m)", "tab:red")  # fmt: skip
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=7, frameon=False)
+    if im is not None:
+        fig.colorbar(
+            im, ax=ax, shrink=0.8, label=r"threat field $\log_{10}\,\varepsilon$ (m$^{-4}$)"
+        )
+    title = f"{scenario.name} (seed {scenario.seed}, G = {p.grid:g} m, k = {p.weight:g})"
+    if plan.solved:
+        title += (
+            f"\n{plan.algorithm}: cost {plan.cost:.4g}, length {plan.length:.1f} m, "
+            f"optimum {plan.optimal_cost:.4g}, gap {_gap(plan.gap)}"
+        )
+    else:
+        title += f"\n{plan.algorithm}: no path"
+    if tracking:
+        rms, fin = tracking.get("rms_m"), tracking.get("final_error_m")
+        parts = [
+            f"cross-track RMS {1000 * rms:.2f} mm" if rms is not None else "",
+            f"final error {1000 * fin:.2f} mm" if fin is not None else "",
+            "goal reached" if tracking.get("reached_goal") else "goal NOT reached",
+        ]
+        title += "\ndriven: " + ", ".join(x for x in parts if x)
+    ax.set_title(title, fontsize=9)
+    return fig
+
+
+def _bad_run(path: Path, msg: str) -> Exception:
+    from antpath.scenarios.errors import ScenarioError
+
+    return ScenarioError("--run", "", f"{path}: {msg}")
+
+
+#: Tracking figures of a run JSON the title shows: numbers or null.
+TRACKED = ("rms_m", "final_error_m")
+
+
+#: Largest tracking error a run JSON may give, m (as the trajectory CSV's coordinates).
+MAX_TRACKED_M = 1e9
+
+
+def _number_or_none(v: Any) -> bool:
+    """True for null or a distance in [0, ``MAX_TRACKED_M``] m (the title shows it in mm)."""
+    if v is None:
+        return True
+    return isinstance(v, int | float) and not isinstance(v, bool) and 0 <= v <= MAX_TRACKED_M
+
+
+def read_run(path: Path, scenario: Any) -> tuple[dict[str, Any], NDArray[np.float64]]:
+    """Read an ``antpath run`` JSON of ``scenario`` and the trajectory CSV it names.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The JSON.
+    scenario : Scenario
+        Its scenario and seed must match the run's.
+
+    Returns
+    -------
+    data : dict
+        The JSON.
+    driven : numpy.ndarray, shape (T, 3) or (T, 2)
+        Driven positions in metres and headings in radians (when the CSV has them).
+
+    Raises
+    ------
+    ScenarioError
+        ``--run``: unreadable, of another scenario or seed, or without a trajectory CSV.
+    """
+    from antpath.inputs import InputError, read_input
+    from antpath.scenarios.errors import ScenarioError, shown
+    from antpath.scenarios.outputs.exports import read_csv_columns
+    from antpath.scenarios.outputs.run_outputs import SETTINGS_KEY, settings_digest
+
+    try:
+        data = json.loads(read_input(path, what="run result"))
+    except InputError as exc:
+        raise ScenarioError("--run", "", str(exc)) from None
+    except (ValueError, UnicodeDecodeError, RecursionError):  # RecursionError: [[[[...
+        raise _bad_run(path, "not a JSON file") from None
+    if not isinstance(data, dict) or not isinstance(data.get("scenario"), dict):
+        raise _bad_run(path, "not the JSON of 'antpath run' (no scenario block)")
+    sc = data["scenario"]
+    if sc.get("name") != scenario.name or sc.get("seed") != scenario.seed:
+        raise _bad_run(
+            path,
+            f"is a run of {shown(sc.get('name'))} seed {shown(sc.get('seed'))}, not of "
+            f"{scenario.name!r} seed {scenario.seed}; give the same scenario, --seed and --set",
+        )
+    if sc.get(SETTINGS_KEY) != settings_digest(scenario):
+        raise _bad_run(
+            path,
+            "was run with other settings than this scenario with these --set overrides"
+            if isinstance(sc.get(SETTINGS_KEY), str)
+            else f"records no {SETTINGS_KEY} (written by an older antpath); run it again",
+        )
+    files, tracking = data.get("files"), data.get("tracking")
+    rel = files.get("trajectory_csv") if isinstance(files, dict) else None
+    if tracking is not None and not (
+        isinstance(tracking, dict) and all(_number_or_none(tracking.get(k)) for k in TRACKED)
+    ):
+        raise _bad_run(
+            path,
+            f"not the JSON of 'antpath run' (tracking: {', '.join(TRACKED)} must be null or "
+            f"metres in [0, {MAX_TRACKED_M:g}])",
+        )
+    if not isinstance(rel, str):
+        raise _bad_run(path, "names no trajectory_csv (written before run exported it); rerun")
+    own = f"{scenario.name}_trajectory.csv"
+    if "\0" in rel or Path(rel).name != own:  # only the run's own CSV is ever opened
+        raise _bad_run(path, f"files.trajectory_csv must name the run's own {own}")
+    csv = Path(path).parent / rel
+    try:
+        try:
+            cols = read_csv_columns(csv, ("x_m", "y_m", "heading_rad"))
+        except ValueError as exc:  # headings only draw the body: without them, positions
+            if "'heading_rad'" not in str(exc):
+                raise
+            cols = read_csv_columns(csv, ("x_m", "y_m"))
+    except ValueError as exc:
+        raise ScenarioError("--run", "", str(exc)) from None
+    return data, np.column_stack([cols[k] for k in ("x_m", "y_m", "heading_rad") if k in cols])
+
+
+def check_run_plan(path: Path, data: dict[str, Any], plan: Any) -> None:
+    """Refuse a run whose planned waypoints differ from ``plan``'s (other ``--set``)."""
+    block = data.get("plan")
+    wp = block.get("waypoints") if isinstance(block, dict) else None
+    try:  # a ragged or non-numeric list is another plan too
+        wp = None if wp is None else np.asarray(wp, dtype=float)
+    except (TypeError, ValueError):
+        wp = None
+    if wp is None or wp.shape != plan.waypoints.shape or not np.allclose(wp, plan.waypoints):
+        raise _bad_run(path, "its plan differs from this scenario's plan; give the same --set")
+
+
+def load_run(path: Path, scenario: Any, plan: Any) -> tuple[NDArray[np.float64], dict[str, Any]]:
+    """The driven positions and tracking metrics of a run of ``scenario`` with ``plan``.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The ``antpath run`` JSON.
+    scenario : Scenario
+    plan : PlanResult
+        The plan the run must have driven.
+    """
+    data, driven = read_run(path, scenario)
+    check_run_plan(path, data, plan)
+    return driven, data.get("tracking") or {}
+
+
+def write_plot(scenario: Any, out: Path, run_json: Path | None = None) -> tuple[Path, Any]:
+    """Plan ``scenario`` through the runner, solve the optimum, draw and write ``out`` (PNG).
+
+    Returns
+    -------
+    path : pathlib.Path
+    plan : PlanResult
+    """
+    from antpath.scenarios.config.loader import with_planner
+    from antpath.scenarios.loop.runner import plan_scenario, smooth_plan
+    from antpath.scenarios.outputs.files import atomic_path
+
+    run = read_run(run_json, scenario) if run_json is not None else None  # fail before work
+    graph, plan = plan_scenario(scenario)
+    smoothed = smooth_plan(scenario, graph, plan)
+    exact = plan
+    if plan.algorithm != "dijkstra":
+        _, exact = plan_scenario(with_planner(scenario, algorithm="dijkstra"), graph=graph)
+    driven, tracking = (None, None)
+    if run is not None:
+        assert run_json is not None
+        check_run_plan(run_json, run[0], plan)
+        driven, tracking = run[1], run[0].get("tracking") or {}
+    fig = plot_plan(scenario, graph, plan, exact, driven, tracking, smoothed)
+    with atomic_path(out) as tmp:
+        fig.savefig(tmp, dpi=DPI, format="png", bbox_inches="tight", pad_inches=0.15)
+    return Path(out), plan
