@@ -34,16 +34,16 @@ from typing import Any
 
 #: (module, name) of the kernels Python calls to build and price the graph.
 GRAPH = (
-    ("antpath.planner.graph_kernels", "edge_geometry_serial"),
-    ("antpath.planner.dijkstra", "_dijkstra"),
-    ("antpath.planner.guidance", "_field"),
-    ("antpath.planner.weight_kernels", "edge_weights32"),
+    ("antpath.planner.graph.kernels", "edge_geometry_serial"),
+    ("antpath.planner.exact.dijkstra", "_dijkstra"),
+    ("antpath.planner.colony.guidance", "_field"),
+    ("antpath.planner.colony.weight_kernels", "edge_weights32"),
 )
 #: (module, name) of the kernels Python calls to run the colony (none calls a GRAPH one).
 COLONY = (
-    ("antpath.planner.colony_kernel", "run_iterations"),
-    ("antpath.planner.polish", "_final_pass"),
-    ("antpath.planner.colony_kernel", "true_pheromone"),
+    ("antpath.planner.colony.kernel", "run_iterations"),
+    ("antpath.planner.colony.polish", "_final_pass"),
+    ("antpath.planner.colony.kernel", "true_pheromone"),
 )
 
 

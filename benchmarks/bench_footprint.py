@@ -78,8 +78,8 @@ def main() -> int:
 
     import antpath
     from antpath.planner import build_graph, smooth
-    from antpath.planner.dijkstra import solve_exact
-    from antpath.planner.footprint import closest_pose
+    from antpath.planner.body.footprint import closest_pose
+    from antpath.planner.exact.dijkstra import solve_exact
     from antpath.scenarios.loop.runner import load_kernels, smoothing_config
 
     with tempfile.TemporaryDirectory() as tmp:

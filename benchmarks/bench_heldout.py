@@ -15,7 +15,8 @@ import time
 import numpy as np
 from cases import map_case
 
-from antpath.planner import colony, plan
+from antpath.planner import plan
+from antpath.planner.colony import run as colony
 
 HELD_OUT = [
     ("den520d.map", 20, 11, 0),

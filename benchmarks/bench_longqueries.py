@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from antpath.planner import PlannerConfig, Problem, build_graph, load_map, plan, solve_exact
-from antpath.planner.graph import Graph
+from antpath.planner.graph.build import Graph
 from antpath.planner.warmup import warm_up
 from antpath.scenarios.progress import Progress
 

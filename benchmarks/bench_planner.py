@@ -21,7 +21,7 @@ import numpy as np
 from cases import MAPS, Case, map_case, table1
 
 from antpath.planner import PlannerConfig, Problem, build_graph, plan
-from antpath.planner.colony import run_colony
+from antpath.planner.colony.run import run_colony
 
 COLONIES = ("aco-gf", "paper", "ant-system")
 

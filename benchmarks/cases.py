@@ -18,7 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from antpath.planner import PlannerConfig, Problem, build_graph, load_map, solve_exact  # noqa: E402
-from antpath.planner.graph import Graph  # noqa: E402
+from antpath.planner.graph.build import Graph  # noqa: E402
 
 MAPS = ("arena.map", "random-64-64-20.map", "Berlin_1_256.map")
 

@@ -5,7 +5,7 @@ in this process, one after the other as the command does, and prints one JSON ob
 stage its wall and CPU seconds (user + system of the whole process, numba's threads
 included), the resident set size after it and the highest one sampled during it (every
 2 ms, by a thread reading ``psutil``), in MB. The graph build is split into the point
-robot's graph, the body's rules (``planner.graph.apply_body``) and the edge weights
+robot's graph, the body's rules (``planner.graph.build.apply_body``) and the edge weights
 (``planner.cost.edge_cost``) by timing those calls where the graph builds them.
 
 With ``--run`` it instead runs ``antpath run SCENARIO --no-record`` in this process and
@@ -105,7 +105,7 @@ def measure(scenario: str, overrides: list[str]) -> dict:
     """The stage table of ``antpath plan scenario --set overrides`` (see the module doc)."""
     st = Stages()
     with st.stage("import"):
-        from antpath.planner import graph as graph_mod
+        from antpath.planner.graph import build as graph_mod
         from antpath.scenarios.cli.common import load_kernels
         from antpath.scenarios.config.loader import load_scenario
         from antpath.scenarios.loop.runner import build_scenario_graph, plan_scenario, smooth_plan

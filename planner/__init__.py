@@ -19,13 +19,12 @@ if TYPE_CHECKING:  # pragma: no cover
     from antpath.planner.api import plan
     from antpath.planner.config import ALGORITHMS, PlannerConfig
     from antpath.planner.cost import edge_cost, node_threat, path_cost, segment_threat
-    from antpath.planner.dijkstra import ExactResult, solve_exact
     from antpath.planner.errors import ConfigError, MapFormatError
-    from antpath.planner.graph import Graph, build_graph
-    from antpath.planner.movingai import load_map, parse_map
-    from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
+    from antpath.planner.exact.dijkstra import ExactResult, solve_exact
+    from antpath.planner.graph.build import Graph, build_graph
+    from antpath.planner.maps.movingai import load_map, parse_map
+    from antpath.planner.maps.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
     from antpath.planner.problem import Problem
-    from antpath.planner.reference import Reference
     from antpath.planner.replan import (
         add_threats,
         block_cells,
@@ -42,7 +41,8 @@ if TYPE_CHECKING:  # pragma: no cover
         PheromoneSnapshots,
         PlanResult,
     )
-    from antpath.planner.smoothing import Smoothed, SmoothingConfig, smooth
+    from antpath.planner.smoothing.reference import Reference
+    from antpath.planner.smoothing.smooth import Smoothed, SmoothingConfig, smooth
 
 __all__ = [
     "ALGORITHMS",
@@ -90,8 +90,8 @@ _WHERE = {
     "NO_PATH": "result",
     "SOLVED": "result",
     "ConfigError": "errors",
-    "ExactResult": "dijkstra",
-    "Graph": "graph",
+    "ExactResult": "exact.dijkstra",
+    "Graph": "graph.build",
     "History": "result",
     "MapFormatError": "errors",
     "Pheromone": "result",
@@ -99,23 +99,23 @@ _WHERE = {
     "PlanResult": "result",
     "PlannerConfig": "config",
     "Problem": "problem",
-    "Reference": "reference",
-    "Smoothed": "smoothing",
-    "SmoothingConfig": "smoothing",
-    "build_graph": "graph",
+    "Reference": "smoothing.reference",
+    "Smoothed": "smoothing.smooth",
+    "SmoothingConfig": "smoothing.smooth",
+    "build_graph": "graph.build",
     "edge_cost": "cost",
-    "load_map": "movingai",
-    "load_occupancy": "occupancy",
-    "node_grid": "occupancy",
-    "NodeGrid": "occupancy",
-    "OccupancyMap": "occupancy",
+    "load_map": "maps.movingai",
+    "load_occupancy": "maps.occupancy",
+    "node_grid": "maps.occupancy",
+    "NodeGrid": "maps.occupancy",
+    "OccupancyMap": "maps.occupancy",
     "node_threat": "cost",
-    "parse_map": "movingai",
+    "parse_map": "maps.movingai",
     "path_cost": "cost",
     "plan": "api",
     "segment_threat": "cost",
-    "smooth": "smoothing",
-    "solve_exact": "dijkstra",
+    "smooth": "smoothing.smooth",
+    "solve_exact": "exact.dijkstra",
     "add_threats": "replan",
     "block_cells": "replan",
     "map_pheromone": "replan",

@@ -10,12 +10,12 @@ from typing import Any
 
 import numpy as np
 
-from antpath.planner.colony import run_colony
+from antpath.planner.body.passage import unreachable_reason
+from antpath.planner.colony.run import run_colony
 from antpath.planner.config import PlannerConfig
 from antpath.planner.cost import path_cost
-from antpath.planner.dijkstra import EXACT_UNREACHABLE, ExactResult, solve_exact
-from antpath.planner.graph import Graph, build_graph
-from antpath.planner.passage import unreachable_reason
+from antpath.planner.exact.dijkstra import EXACT_UNREACHABLE, ExactResult, solve_exact
+from antpath.planner.graph.build import Graph, build_graph
 from antpath.planner.problem import Problem
 from antpath.planner.result import NO_PATH, SOLVED, History, Pheromone, PlanResult
 
@@ -105,14 +105,14 @@ def plan(
         (:func:`planner.replan.map_pheromone`); ignored by ``dijkstra``.
     stall : int
         Colonies stop after this many iterations without a better path (0: the full budget;
-        see :func:`planner.colony.run_colony`). ``aco-gf`` also stops by
+        see :func:`planner.colony.run.run_colony`). ``aco-gf`` also stops by
         ``config.gf_stall_steps`` (a stall counted in ant steps), whichever comes first.
 
     Returns
     -------
     PlanResult
         Status ``"solved"`` or ``"no_path"`` (with a message); ``optimal_cost`` is always the
-        exact optimum of :func:`planner.dijkstra.solve_exact` under ``max_nodes``.
+        exact optimum of :func:`planner.exact.dijkstra.solve_exact` under ``max_nodes``.
 
     Raises
     ------

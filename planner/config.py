@@ -93,7 +93,7 @@ class PlannerConfig:
         Guidance exponent of those explorer ants (>= 0).
     gf_final_window : int
         Path nodes per window of one last re-routing pass over the best path when the
-        iterations end, over every cell the run's ants walked (`planner/polish.py`; with
+        iterations end, over every cell the run's ants walked (`planner/colony/polish.py`; with
         ``gf_local_search`` only). It reaches detours longer than the run's 64-node windows
         and cells walked after the best path was last refined; it takes strictly cheaper
         routes only. 0 = no last pass; otherwise an integer >= 2 (default 256).

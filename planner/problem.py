@@ -12,8 +12,8 @@ from numpy.typing import NDArray
 from antpath.planner.errors import ConfigError
 
 if TYPE_CHECKING:
-    from antpath.planner.clearance import ClearanceField
-    from antpath.planner.footprint import Footprint
+    from antpath.planner.body.clearance import ClearanceField
+    from antpath.planner.body.footprint import Footprint
 
 #: Bytes of planner state per grid node (graph tables, pheromone, colony buffers), used to
 #: refuse grids that will not fit in memory before any work is done. Measured, not derived:
@@ -121,10 +121,10 @@ class Problem:
     safety_radius : float
         No node and no edge closer than this to a threat centre, in metres.
     footprint : Footprint, optional
-        The robot's body (:mod:`planner.footprint`): nodes and edges where it does not fit are
+        The robot's body (:mod:`planner.body.footprint`): nodes and edges where it does not fit are
         not usable. None (default): a point robot, only ``blocked`` counts.
     clearance : ClearanceField, optional
-        The map's clearance field the body is checked on (:mod:`planner.clearance`); default
+        The map's clearance field the body is checked on (:mod:`planner.body.clearance`); default
         with a footprint: the blocked node squares and the walls half a cell beyond the outer
         nodes.
     """
@@ -189,7 +189,7 @@ class Problem:
         """The clearance field the body is checked on: ``clearance`` when given, else (made
         once) the blocked node squares and the walls half a cell beyond the outer nodes."""
         if self.clearance is None:
-            from antpath.planner.clearance import clearance_field
+            from antpath.planner.body.clearance import clearance_field
 
             corner = (self.xmin - 0.5 * self.grid, self.ymin - 0.5 * self.grid)
             object.__setattr__(self, "clearance", clearance_field(self.blocked, self.grid, corner))

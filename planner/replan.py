@@ -3,7 +3,7 @@
 The paper's case for ACO is that a new threat needs no roadmap rebuild. These functions make
 that cheap and exact:
 
-* :func:`add_threats` updates a :class:`~planner.graph.Graph` for new threat points in
+* :func:`add_threats` updates a :class:`~planner.graph.build.Graph` for new threat points in
   ``O(edges)`` per threat: the node threat ``eps`` and every edge's threat integral gain the
   new threat's term (the same operations, in the same order, as :func:`build_graph`, so the
   result is bit-for-bit the rebuilt graph), and nodes or edges that now violate the safety
@@ -27,11 +27,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from antpath.planner.cost import edge_cost, point_segment_distance
-from antpath.planner.free_space import FreeSpace
-from antpath.planner.graph import DIRECTIONS, OPPOSITE, Graph, build_graph
-from antpath.planner.graph_kernels import add_threat_inplace
+from antpath.planner.graph.build import DIRECTIONS, OPPOSITE, Graph, build_graph
+from antpath.planner.graph.kernels import add_threat_inplace
 from antpath.planner.problem import Problem
 from antpath.planner.result import Pheromone
+from antpath.planner.smoothing.free_space import FreeSpace
 
 
 def _frozen(
@@ -238,7 +238,7 @@ def link_leaves(
     wall and out of the safety zone of every threat ``a`` is outside of; where an end of the
     segment is already closer than ``footprint`` to one, the segment may come that close to
     it and no closer (it cannot do better at its ends). The walls and cells are checked at
-    the points of :meth:`planner.free_space.FreeSpace.sample`, ``h`` apart, with ``h / 2``
+    the points of :meth:`planner.smoothing.free_space.FreeSpace.sample`, ``h`` apart, with ``h / 2``
     added (down to the ends' own clearance); the threats exactly.
     """
     p = graph.problem

@@ -98,7 +98,7 @@ class PlanResult:
     cost, length, threat_cost : float
         Eq. 1 cost, length (m) and threat integral (m^-3) of the path; ``inf`` without one.
     optimal_cost : float
-        Cost of the exact optimum on the same graph (:mod:`planner.dijkstra`).
+        Cost of the exact optimum on the same graph (:mod:`planner.exact.dijkstra`).
     gap : float
         ``cost / optimal_cost - 1``, >= 0: a rounding residue in ``[-1e-9, 0)`` (the relative
         pricing tolerance) is reported as 0.0.

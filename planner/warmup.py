@@ -107,7 +107,7 @@ def warm_up_replan() -> float:
     float
         Wall time in seconds.
     """
-    from antpath.planner.graph import build_graph
+    from antpath.planner.graph.build import build_graph
     from antpath.planner.replan import add_threats, block_cells, map_pheromone, with_start
 
     t0 = time.perf_counter()

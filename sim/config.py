@@ -50,7 +50,7 @@ class RobotConfig:
         Physics steps per second (Hz), [60, 2000].
     clearance : float
         Clearance the plan keeps between the body and every wall or blocked cell, in metres,
-        [0, 1]: room for the tracking error (the body's margin, :mod:`planner.footprint`).
+        [0, 1]: room for the tracking error (the body's margin, :mod:`planner.body.footprint`).
     """
 
     mass: float = 10.0  # [kg]

@@ -110,7 +110,7 @@ def test_one_range_check_serves_every_config() -> None:
 
     from antpath.controller.config import ControllerConfig
     from antpath.errors import ConfigError
-    from antpath.planner.smoothing import SmoothingConfig
+    from antpath.planner.smoothing.smooth import SmoothingConfig
     from antpath.sim.config import RobotConfig
 
     copies = [
@@ -136,8 +136,16 @@ def test_one_range_check_serves_every_config() -> None:
 SCENARIO_LAYERS = ("bags", "config", "loop", "outputs", "report", "sweep", "cli")
 
 
-def _scenario_layer_imports(path: Path) -> set[str]:
-    """The ``scenarios`` subpackages a module imports (``antpath.scenarios.<sub>...``)."""
+#: The subpackages of ``planner``, lowest first, as for ``scenarios``; they share the modules
+#: of the problem (``errors``, ``config``, ``cost``, ``problem``, ``result``), and the top-level
+#: ``api``, ``replan`` and ``warmup`` use them all. ``exact``, ``colony`` and ``smoothing``
+#: import none of each other.
+PLANNER_LAYERS = ("body", "maps", "graph", "exact", "colony", "smoothing")
+PLANNER_SHARED = {"errors", "config", "cost", "problem", "result"}
+
+
+def _layer_imports(path: Path, package: str = "scenarios") -> set[str]:
+    """The ``package`` subpackages or modules a module imports (``antpath.<package>.<sub>``)."""
     out: set[str] = set()
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), filename=str(path))):
         names = []
@@ -147,7 +155,7 @@ def _scenario_layer_imports(path: Path) -> set[str]:
             names = [a.name for a in node.names]
         for name in names:
             parts = name.split(".")
-            if parts[:2] == ["antpath", "scenarios"] and len(parts) > 2:
+            if parts[:2] == ["antpath", package] and len(parts) > 2:
                 out.add(parts[2])
     return out
 
@@ -159,7 +167,7 @@ def test_scenario_subpackages_import_only_lower_layers(layer: str) -> None:
     bad = {
         f"{path.relative_to(ROOT)} imports scenarios.{sub}"
         for path in sorted(folder.rglob("*.py"))
-        for sub in _scenario_layer_imports(path) - allowed
+        for sub in _layer_imports(path) - allowed
     }
     assert folder.is_dir() and not bad, sorted(bad)
 
@@ -169,3 +177,25 @@ def test_every_scenarios_module_lives_in_a_layer() -> None:
     assert top == {"__init__.py", "errors.py", "progress.py"}
     subs = {p.name for p in (ROOT / "scenarios").iterdir() if p.is_dir()} - {"data", "__pycache__"}
     assert subs == set(SCENARIO_LAYERS)
+
+
+@pytest.mark.parametrize("layer", PLANNER_LAYERS)
+def test_planner_subpackages_import_only_lower_layers(layer: str) -> None:
+    earlier = PLANNER_LAYERS[: PLANNER_LAYERS.index(layer)]
+    if layer in ("colony", "smoothing"):  # siblings of exact: the graph and below
+        earlier = PLANNER_LAYERS[: PLANNER_LAYERS.index("exact")]
+    allowed = PLANNER_SHARED | {layer, *earlier}
+    folder = ROOT / "planner" / layer
+    bad = {
+        f"{path.relative_to(ROOT)} imports planner.{sub}"
+        for path in sorted(folder.rglob("*.py"))
+        for sub in _layer_imports(path, "planner") - allowed
+    }
+    assert folder.is_dir() and not bad, sorted(bad)
+
+
+def test_every_planner_module_is_shared_top_level_or_in_a_layer() -> None:
+    top = {p.stem for p in (ROOT / "planner").glob("*.py")}
+    assert top == PLANNER_SHARED | {"__init__", "api", "replan", "warmup"}
+    subs = {p.name for p in (ROOT / "planner").iterdir() if p.is_dir()} - {"__pycache__"}
+    assert subs == set(PLANNER_LAYERS)

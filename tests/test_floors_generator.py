@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from antpath.planner.occupancy import load_occupancy
+from antpath.planner.maps.occupancy import load_occupancy
 
 BENCH = Path(__file__).resolve().parents[1] / "benchmarks"
 

@@ -118,7 +118,7 @@ def test_cache_key_counts_kernel_sources_and_their_constants_only(
 
 
 def test_kernels_are_cached_in_the_cache_folder_never_beside_the_sources() -> None:
-    from antpath.planner import graph_kernels
+    from antpath.planner.graph import kernels as graph_kernels
 
     folder = _numba.cache_dir()
     if folder is None:

@@ -59,7 +59,7 @@ def test_gc_paused_leaves_a_collector_switched_off_by_someone_else_off(collector
 def test_a_kernel_compile_switches_the_collector_back_on(collector_on, monkeypatch) -> None:
     monkeypatch.setattr(_numba, "_notice", lambda: None)
     monkeypatch.setattr(_numba, "_COMPILES", 0)
-    py_func = SimpleNamespace(__module__="antpath.planner.dijkstra")
+    py_func = SimpleNamespace(__module__="antpath.planner.exact.dijkstra")
     event = SimpleNamespace(data={"dispatcher": SimpleNamespace(py_func=py_func)})
     with _startup.gc_paused():
         _numba._CompileListener().on_start(event)

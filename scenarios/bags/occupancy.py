@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from antpath.planner.occupancy import OccupancyMap
+from antpath.planner.maps.occupancy import OccupancyMap
 from antpath.scenarios.bags.opening import connections, messages, open_bag
 from antpath.scenarios.errors import ScenarioError, safe_text
 

@@ -1,25 +1,25 @@
 """Counts of the budget beyond the grid and the colony: smoothing, events, the clearance field.
 
-* **Smoothing** (:mod:`planner.smoothing`) checks the path at points ``h`` apart
-  (:class:`planner.free_space.FreeSpace`: ``h = min(G / 4, 0.05 m, res / 2)``) and writes a
-  reference sample every :data:`REFERENCE_SPACING`; its memory grows with the path length,
+* **Smoothing** (:mod:`planner.smoothing.smooth`) checks the path at points ``h`` apart
+  (:class:`planner.smoothing.free_space.FreeSpace`: ``h = min(G / 4, 0.05 m, res / 2)``) and
+  writes a reference sample every :data:`REFERENCE_SPACING`; its memory grows with the path length,
   whatever the number of nodes (an 11 x 11 grid 1e8 m apart asked for 24 GB). Every point is
   compared with every threat.
 * **Events**: each ``[[events]]`` table re-plans and re-smooths (its informed comparison,
   even when it never fires), so the plan's work is done ``1 + events`` times.
-* **The clearance field** (:mod:`planner.clearance`) of a raster map of ``H x W`` cells is a
+* **The clearance field** (:mod:`planner.body.clearance`) of a raster map of ``H x W`` cells is a
   float32 array of ``(2H + 1) x (2W + 1)`` points, computed by a Euclidean distance transform
   whose working set is about three float64 arrays of the lattice
-  (:func:`planner.clearance.field_bytes`).
+  (:func:`planner.body.clearance.field_bytes`).
 """
 
 from __future__ import annotations
 
 import math
 
-from antpath.planner.clearance import field_bytes
-from antpath.planner.free_space import MAX_CHECK_SPACING
-from antpath.planner.smoothing import SmoothingConfig
+from antpath.planner.body.clearance import field_bytes
+from antpath.planner.smoothing.free_space import MAX_CHECK_SPACING
+from antpath.planner.smoothing.smooth import SmoothingConfig
 from antpath.scenarios.config.loader import Scenario
 from antpath.scenarios.errors import ScenarioError
 

@@ -31,9 +31,9 @@ from numpy.typing import NDArray
 from antpath.controller.config import ControllerConfig
 from antpath.inputs import MAX_SCENARIO_BYTES, InputError, read_text_input
 from antpath.planner import ConfigError, PlannerConfig, Problem
-from antpath.planner.clearance import ClearanceField, clearance_field, walls_only
-from antpath.planner.footprint import Footprint
-from antpath.planner.occupancy import OccupancyMap, map_cells
+from antpath.planner.body.clearance import ClearanceField, clearance_field, walls_only
+from antpath.planner.body.footprint import Footprint
+from antpath.planner.maps.occupancy import OccupancyMap, map_cells
 from antpath.planner.problem import OutsideNodes
 from antpath.scenarios.config.catalog import DATA_DIR, bundled
 from antpath.scenarios.config.events import (
@@ -100,7 +100,7 @@ class Scenario:
         The ``[[events]]`` tables in file order (empty: a static world).
     blocked : numpy.ndarray of bool or None
         Node occupancy mask ``(ny, nx)``, row 0 at the bottom, when ``map.occupancy`` is given
-        (the map sampled onto the grid, see :func:`planner.occupancy.node_grid`).
+        (the map sampled onto the grid, see :func:`planner.maps.occupancy.node_grid`).
     node_origin : tuple of float or None
         With ``blocked``: coordinates of node (0, 0) in metres.
     map_extent : tuple of float or None
@@ -132,7 +132,7 @@ class Scenario:
 
     @functools.cached_property
     def clearance(self) -> ClearanceField:
-        """The map's clearance field (:mod:`planner.clearance`), computed once per scenario:
+        """The map's clearance field (:mod:`planner.body.clearance`), computed once per scenario:
         the map's blocked cells at its own resolution and its outer edges; without a map, the
         walls half a cell beyond the outer nodes."""
         m = self.map

@@ -13,7 +13,7 @@ from pathlib import Path
 
 from antpath.inputs import rebased
 from antpath.planner import ConfigError, MapFormatError
-from antpath.planner.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
+from antpath.planner.maps.occupancy import NodeGrid, OccupancyMap, load_occupancy, node_grid
 from antpath.planner.problem import OutsideNodes, max_nodes
 from antpath.scenarios.config.map_table import MapConfig
 from antpath.scenarios.errors import ScenarioError, safe_text
@@ -131,7 +131,7 @@ def _max_cells(m: MapConfig) -> int:
     """Most cells of a Moving AI map: one node a cell without ``map.resolution``, else as many
     as an image may have (its nodes, at a coarser ``map.grid``, and its clearance field are
     counted by the budget)."""
-    from antpath.planner.imagemap import MAX_PIXELS
+    from antpath.planner.maps.image import MAX_PIXELS
 
     return max_nodes() if m.resolution is None else MAX_PIXELS
 

@@ -31,9 +31,9 @@ from antpath.controller.design import MotorModel, design_pi
 from antpath.controller.metrics import TrackingMetrics, cross_track, tracking_metrics
 from antpath.controller.pid import PIGains, WheelPI
 from antpath.controller.pursuit import Pose, PurePursuit, ReferencePath, wheel_setpoints
-from antpath.planner.footprint import closest_pose
-from antpath.planner.reference import Reference
+from antpath.planner.body.footprint import closest_pose
 from antpath.planner.replan import covered_rect
+from antpath.planner.smoothing.reference import Reference
 from antpath.scenarios.config.drive_reach import WHEEL_SPEED_FRACTION
 from antpath.scenarios.config.loader import Scenario
 from antpath.scenarios.loop.drive_kernel import pi_drive_step

@@ -38,7 +38,6 @@ from numpy.typing import NDArray
 
 from antpath.planner import Graph, PlanResult, Reference, plan
 from antpath.planner.cost import point_segment_distance
-from antpath.planner.free_space import FreeSpace
 from antpath.planner.replan import (
     add_threats,
     block_cells,
@@ -50,6 +49,7 @@ from antpath.planner.replan import (
     snap_start,
     with_start,
 )
+from antpath.planner.smoothing.free_space import FreeSpace
 from antpath.planner.warmup import warm_up_replan
 from antpath.scenarios.config.events import EventConfig, detection_distance
 from antpath.scenarios.config.loader import Scenario
@@ -339,7 +339,8 @@ class Replanner:
         taken in place. The stub is :data:`STUB_TURN_RADII` turn radii long (at least one
         cell), shortened to a half and a quarter unless the robot's footprint along it stays
         clear of blocked cells and walls, outside the safety radii and above ``R``
-        (:class:`planner.free_space.FreeSpace`); shape (2, 2), or (1, 2) without a stub."""
+        (:class:`planner.smoothing.free_space.FreeSpace`); shape (2, 2), or (1, 2) without a
+        stub."""
         d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, self.world.problem.grid)
         u = np.array([math.cos(heading), math.sin(heading)])
         for f in (1.0, 0.5, 0.25):

@@ -17,7 +17,7 @@ from numpy.typing import NDArray
 
 from antpath import planner
 from antpath.planner import Graph, PlanResult, Reference, Smoothed, SmoothingConfig, smooth
-from antpath.planner.reference import wrap
+from antpath.planner.smoothing.reference import wrap
 from antpath.scenarios.config.budget import MAX_SNAPSHOTS, check_budget
 from antpath.scenarios.config.events import EventConfig
 from antpath.scenarios.config.loader import Scenario

@@ -238,7 +238,7 @@ def plot_plan(
             label="driven trajectory",
         )
         if driven.shape[1] >= 3:
-            from antpath.planner.footprint import closest_pose
+            from antpath.planner.body.footprint import closest_pose
 
             r = scenario.robot
             i, d = closest_pose(scenario.clearance, r.length, r.width, driven[:, :2], driven[:, 2])

@@ -20,7 +20,7 @@ from antpath.controller.pursuit import (
     turn_angles,
     wheel_setpoints,
 )
-from antpath.planner.reference import Reference
+from antpath.planner.smoothing.reference import Reference
 
 finite = st.floats(-50, 50, allow_nan=False)
 

@@ -6,11 +6,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from antpath.planner import clearance as clearance_mod
-from antpath.planner import footprint as footprint_mod
-from antpath.planner.clearance import clearance_field
+from antpath.planner.body import clearance as clearance_mod
+from antpath.planner.body import footprint as footprint_mod
+from antpath.planner.body.clearance import clearance_field
+from antpath.planner.body.footprint import _runs_to_wide, edges_clear
 from antpath.planner.cost import edge_cost, edge_cost_table
-from antpath.planner.footprint import _runs_to_wide, edges_clear
 
 RES = 0.05
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from antpath.planner.clearance import clearance_field, lattice_seeds, walls_only
+from antpath.planner.body.clearance import clearance_field, lattice_seeds, walls_only
 
 RES = 0.05
 CORNER = (1.0, 2.0)

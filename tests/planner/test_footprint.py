@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from antpath.planner import ConfigError, PlannerConfig, Problem, build_graph, plan
-from antpath.planner.clearance import clearance_field
-from antpath.planner.footprint import Footprint, closest_pose, node_rules
+from antpath.planner.body.clearance import clearance_field
+from antpath.planner.body.footprint import Footprint, closest_pose, node_rules
 
 FP = Footprint(0.5, 0.4, 0.05)
 

@@ -13,13 +13,13 @@ from antpath.planner import (
     Problem,
     build_graph,
     edge_cost,
-    graph_kernels,
     node_threat,
     path_cost,
     segment_threat,
 )
 from antpath.planner import cost as cost_mod
-from antpath.planner.graph import OPPOSITE
+from antpath.planner.graph import kernels as graph_kernels
+from antpath.planner.graph.build import OPPOSITE
 
 NO_THREATS = np.zeros((0, 2))
 

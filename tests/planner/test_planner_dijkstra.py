@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from antpath.planner import Problem, build_graph, solve_exact
-from antpath.planner.dijkstra import (
+from antpath.planner.exact.dijkstra import (
     EXACT_TOO_FEW_NODES,
     EXACT_TOO_LONG,
     EXACT_UNREACHABLE,

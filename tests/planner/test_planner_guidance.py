@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from antpath.planner import PlannerConfig, Problem, build_graph, load_map, plan, solve_exact
-from antpath.planner.guidance import goal_distance
+from antpath.planner.colony.guidance import goal_distance
 
 MAPS = Path(__file__).resolve().parents[2] / "scenarios/data/maps"
 R2 = math.sqrt(2.0)

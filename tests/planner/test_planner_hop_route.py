@@ -1,4 +1,5 @@
-"""The hop-limited window re-route of ``planner.hop_route`` (the fallback under a node cap)."""
+"""The hop-limited window re-route of ``planner.colony.hop_route`` (the fallback under a node
+cap)."""
 
 from __future__ import annotations
 
@@ -9,9 +10,9 @@ import numpy as np
 import pytest
 
 from antpath.planner import Problem, build_graph
-from antpath.planner.dijkstra import solve_exact
-from antpath.planner.grid_steps import edge_bits
-from antpath.planner.hop_route import hop_route
+from antpath.planner.colony.hop_route import hop_route
+from antpath.planner.exact.dijkstra import solve_exact
+from antpath.planner.graph.grid_steps import edge_bits
 
 
 def _route(g, hops, lb=0.0, seen=None):

@@ -1,14 +1,15 @@
-"""The local search (``planner.local_search``) and the window re-routing and its memo
-(``planner.window_reroute``)."""
+"""The local search (``planner.colony.local_search``) and the window re-routing and its memo
+(``planner.colony.window_reroute``)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
 
-from antpath.planner import PlannerConfig, Problem, build_graph, local_search, window_reroute
-from antpath.planner.colony import run_colony
-from antpath.planner.grid_steps import edge_bits
+from antpath.planner import PlannerConfig, Problem, build_graph
+from antpath.planner.colony import local_search, window_reroute
+from antpath.planner.colony.run import run_colony
+from antpath.planner.graph.grid_steps import edge_bits
 
 
 def _reference_local_search(p, d, m, cost, length, nbr, nx, onpath, stamp, max_length):
@@ -102,7 +103,7 @@ def test_streaming_local_search_equals_the_shifting_formulation(max_length: floa
 def _corridor_grid():
     """A 5 x 3 grid with axis moves only: middle-row edges cost 10, all others 1.
 
-    Returns ``(nx, n, nbr, cost, length)`` in the layout of ``planner.graph.Graph``.
+    Returns ``(nx, n, nbr, cost, length)`` in the layout of ``planner.graph.build.Graph``.
     """
     nx, n = 5, 15
     nbr = np.full((n, 8), -1, np.int32)

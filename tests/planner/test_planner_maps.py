@@ -11,8 +11,8 @@ import pytest
 
 from antpath.inputs import InputError, read_input
 from antpath.planner.errors import ConfigError, MapFormatError
-from antpath.planner.occupancy import OccupancyMap, downsample_any, load_occupancy, node_grid
-from antpath.planner.rosmap import classify
+from antpath.planner.maps.occupancy import OccupancyMap, downsample_any, load_occupancy, node_grid
+from antpath.planner.maps.rosmap import classify
 
 # 3 x 2 image, first row = top: black, white, 205 grey / white, black, white
 PIXELS = [[0, 255, 205], [255, 0, 255]]
@@ -242,7 +242,7 @@ def test_read_input_refuses_special_and_large_files(tmp_path: Path) -> None:
 
 
 def test_image_with_too_many_pixels_is_refused_before_decoding(tmp_path: Path, monkeypatch) -> None:
-    import antpath.planner.imagemap as imagemap
+    import antpath.planner.maps.image as imagemap
 
     path = _png(tmp_path / "m.png", np.full((10, 10, 3), 255))
     monkeypatch.setattr(imagemap, "MAX_PIXELS", 50)

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from antpath.planner.errors import MapFormatError
-from antpath.planner.movingai import load_map, parse_map
+from antpath.planner.maps.movingai import load_map, parse_map
 
 ROOT = Path(__file__).resolve().parents[2]
 GRID = "..@\n...\n"

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from antpath.planner import NO_PATH, SOLVED, PlannerConfig, Problem, build_graph, path_cost, plan
-from antpath.planner.colony import explorers
+from antpath.planner.colony.run import explorers
 
 TABLE1 = np.array(
     [[2, 25], [11, 29], [12, 20], [13, 30], [16, 32], [16, 39],

@@ -1,4 +1,4 @@
-"""``planner.polish``: the last, wide re-routing pass of ``aco-gf`` (``gf_final_window``)."""
+"""``planner.colony.polish``: the last, wide re-routing pass of ``aco-gf`` (``gf_final_window``)."""
 
 from __future__ import annotations
 

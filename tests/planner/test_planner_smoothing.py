@@ -18,9 +18,14 @@ from hypothesis import strategies as st
 from scipy.special import fresnel
 
 from antpath.planner import Problem, build_graph, path_cost, solve_exact
-from antpath.planner.clothoid import RAMP_TURN, clothoid_pair, unit_length, unit_tangent_length
-from antpath.planner.reference import Reference
-from antpath.planner.smoothing import SmoothingConfig, simplify, smooth
+from antpath.planner.smoothing.clothoid import (
+    RAMP_TURN,
+    clothoid_pair,
+    unit_length,
+    unit_tangent_length,
+)
+from antpath.planner.smoothing.reference import Reference
+from antpath.planner.smoothing.smooth import SmoothingConfig, simplify, smooth
 
 
 def fresnel_tangent_length(theta: float) -> float:
@@ -107,7 +112,7 @@ def test_a_narrow_corner_is_rounded_tighter_and_counted_as_slowed() -> None:
     kmax = np.abs(sm.reference.curvature).max()
     assert kmax > 1.0
     # and still clear: every sample at least 0.3 m from the blocked squares and walls
-    from antpath.planner.free_space import FreeSpace
+    from antpath.planner.smoothing.free_space import FreeSpace
 
     space = FreeSpace(graph, 0.3, plan)
     assert space.wall_clearance(sm.reference.points).min() >= 0.3
@@ -260,7 +265,7 @@ def test_a_shortcut_is_taken_only_when_it_costs_no_more(weight: float) -> None:
 
 
 def test_wall_clearance_by_hand() -> None:
-    from antpath.planner.free_space import FreeSpace
+    from antpath.planner.smoothing.free_space import FreeSpace
 
     blocked = np.zeros((5, 5), dtype=bool)
     blocked[0, 2] = True  # the square [1.5, 2.5] x [-0.5, 0.5]
@@ -273,7 +278,7 @@ def test_wall_clearance_by_hand() -> None:
 
 
 def test_room_a_corner_cannot_use_goes_to_its_neighbour() -> None:
-    from antpath.planner.smoothing import allocate
+    from antpath.planner.smoothing.smooth import allocate
 
     t90 = unit_tangent_length(math.pi / 2)  # 1.26 m at kappa = 1
     seg = np.array([0.5, 2.0, 10.0])
@@ -292,8 +297,8 @@ def test_a_plan_starting_on_a_threat_point_smooths_without_numpy_warnings() -> N
     # inf - inf in the shortcut's cost budget printed a RuntimeWarning on the terminal.
     import warnings
 
-    from antpath.planner.free_space import FreeSpace
-    from antpath.planner.smoothing import shortcut
+    from antpath.planner.smoothing.free_space import FreeSpace
+    from antpath.planner.smoothing.smooth import shortcut
 
     blocked = np.zeros((11, 11), bool)
     blocked[0:9, 5] = True  # a wall at x = 5 from y = 0 to 8: the path goes over it

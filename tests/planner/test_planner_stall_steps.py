@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from antpath.planner import ConfigError, PlannerConfig, Problem, build_graph, plan
-from antpath.planner.warm_start import STALL_RTOL, steps_stall
+from antpath.planner.colony.warm_start import STALL_RTOL, steps_stall
 
 TABLE1 = np.array(
     [[2, 25], [11, 29], [12, 20], [13, 30], [16, 32], [16, 39],

@@ -66,7 +66,7 @@ def test_planning_loads_no_scipy_simulator_controller_design_plotting_or_rerun()
 _COMMAND = """
 import atexit, json, sys
 def report():
-    ck = sys.modules.get("antpath.planner.colony_kernel")
+    ck = sys.modules.get("antpath.planner.colony.kernel")
     snapshot = len(ck.true_pheromone.overloads) if ck is not None else None
     print(json.dumps({"modules": sorted(sys.modules), "snapshot_kernel": snapshot}))
 atexit.register(report)

@@ -123,7 +123,7 @@ def test_events_multiply_the_planning_work(tmp_path: Path) -> None:
 
 
 def test_the_budget_counts_the_clearance_field_of_a_raster_map() -> None:
-    from antpath.planner.clearance import field_bytes
+    from antpath.planner.body.clearance import field_bytes
     from antpath.scenarios.config.budget import estimate
 
     s = load_scenario("warehouse_threats")

@@ -95,7 +95,7 @@ def test_a_large_map_file_with_a_resolution_is_planned_like_the_same_image(
 )
 def test_a_map_file_short_of_rows_counts_rows(grid: str, needle: str) -> None:
     from antpath.planner import MapFormatError
-    from antpath.planner.movingai import parse_map
+    from antpath.planner.maps.movingai import parse_map
 
     with pytest.raises(MapFormatError, match=needle):
         parse_map(f"type octile\nheight 4\nwidth 5\nmap\n{grid}", "m.map", max_cells=10**6)

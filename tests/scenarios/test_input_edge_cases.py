@@ -68,7 +68,7 @@ def test_a_map_yaml_with_nested_aliases_is_refused_in_one_short_line(
 
 def test_a_map_yaml_with_yaml_1_2_exponents_is_read_as_map_server_reads_it(tmp_path: Path) -> None:
     # PyYAML (YAML 1.1) reads 5e-2 and 1.0e1 as strings; they were refused as "not a number"
-    from antpath.planner.rosmap import load_ros_map
+    from antpath.planner.maps.rosmap import load_ros_map
 
     (tmp_path / "m.pgm").write_bytes(b"P5\n4 2\n255\n" + bytes([254] * 8))
     text = YAML.replace("resolution: 1.0", "resolution: 5e-2")

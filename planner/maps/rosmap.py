@@ -32,8 +32,8 @@ from numpy.typing import NDArray
 
 from antpath.inputs import InputError, read_input, rebased
 from antpath.planner.errors import MapFormatError
-from antpath.planner.imagemap import occupancy_probability, read_grey
-from antpath.planner.occupancy import OccupancyMap
+from antpath.planner.maps.image import occupancy_probability, read_grey
+from antpath.planner.maps.occupancy import OccupancyMap
 
 #: Largest YAML file read, bytes.
 MAX_YAML_BYTES = 1024**2

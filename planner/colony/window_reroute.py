@@ -1,9 +1,9 @@
 """The window re-routing of ``aco-gf``'s paths: a small A* per window, and its memo.
 
 :func:`window_search` replaces windows of a path by their cheapest route *through nodes the
-ants have walked* inside the window's bounding box (see :mod:`planner.local_search` for the
-moves around it); :func:`planner.polish.final_pass` runs it once more with wide windows when
-the iterations end. Compiled with numba and called from :mod:`planner.colony_kernel`.
+ants have walked* inside the window's bounding box (see :mod:`planner.colony.local_search` for the
+moves around it); :func:`planner.colony.polish.final_pass` runs it once more with wide windows when
+the iterations end. Compiled with numba and called from :mod:`planner.colony.kernel`.
 
 Re-route memo.  A window re-route is a small A*; most of them (about two thirds on the 256 x
 256 benchmark maps) search a segment that an earlier iteration already searched, between the
@@ -24,11 +24,11 @@ from __future__ import annotations
 import numpy as np
 
 from antpath._numba import njit
-from antpath.planner.grid_steps import DC as _DC
-from antpath.planner.grid_steps import DR as _DR
-from antpath.planner.grid_steps import octile
-from antpath.planner.hop_route import hop_route
-from antpath.planner.local_search import edge_sum
+from antpath.planner.colony.hop_route import hop_route
+from antpath.planner.colony.local_search import edge_sum
+from antpath.planner.graph.grid_steps import DC as _DC
+from antpath.planner.graph.grid_steps import DR as _DR
+from antpath.planner.graph.grid_steps import octile
 
 #: log2 of the side (cells) of the blocks of the re-route memo's first-walk record.
 MEMO_SHIFT = 3
@@ -129,7 +129,7 @@ def _reroute(
     step (``(1 - weight) grid``: the search is A* towards the window's end node with the
     octile distance, which only prunes; tilted by :data:`TIE_TILT`, so a route it returns
     is within that of the box's cheapest), ``emask`` the graph's edge bits
-    (:func:`planner.grid_steps.edge_bits`; the search reads no row of ``nbr``).
+    (:func:`planner.graph.grid_steps.edge_bits`; the search reads no row of ``nbr``).
     ``ws = (lab, lcount, dist, par, pdk, seg, hk, hv, stats)`` is scratch (``hk``, ``hv``:
     the heap, allocated here when the box needs more than it holds; ``stats[0]`` counts the
     searches, ``stats[1]`` the nodes they expanded, ``stats[2]`` the re-routes taken,
@@ -138,7 +138,7 @@ def _reroute(
     Only nodes some ant has walked (``seen``) and not elsewhere on the path are used.  The
     segment is replaced in place when strictly cheaper and the path stays within ``cap``
     nodes and ``max_length``; when the cheapest route has too many nodes for ``cap``, the
-    cheapest one with few enough (:func:`planner.hop_route.hop_route`, same box and nodes)
+    cheapest one with few enough (:func:`planner.colony.hop_route.hop_route`, same box and nodes)
     is taken instead, and leaves no memo entry (its result depends on the path's node
     count, which the memo does not record).  Returns the new node count.
     """

@@ -9,7 +9,7 @@ Rules (fixed, so that results of different algorithms are comparable):
   integral is infinite), and a diagonal does not cut the corner of a blocked cell;
 * edge cost is Eq. 1 with the exact threat integral (:mod:`planner.cost`);
 * with the robot's body (``problem.footprint``), a node is usable only where the body fits and
-  edges keep to the rules of :mod:`planner.footprint` (narrow nodes: one axis only).
+  edges keep to the rules of :mod:`planner.body.footprint` (narrow nodes: one axis only).
 """
 
 from __future__ import annotations
@@ -20,11 +20,11 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from antpath.planner.body.footprint import BodyRules, edges_clear, node_rules
 from antpath.planner.cost import edge_cost_table, node_threat
-from antpath.planner.directions import DIRECTIONS, OPPOSITE
 from antpath.planner.errors import ConfigError
-from antpath.planner.footprint import BodyRules, edges_clear, node_rules
-from antpath.planner.graph_kernels import edge_geometry, edge_geometry_serial
+from antpath.planner.graph.directions import DIRECTIONS, OPPOSITE
+from antpath.planner.graph.kernels import edge_geometry, edge_geometry_serial
 from antpath.planner.problem import Problem
 
 #: Below this many (edge, threat) pairs per direction the edge geometry runs on one thread

@@ -2,10 +2,10 @@
 
 One dispatch (:func:`load_occupancy`) picks the reader by the file's suffix:
 
-* ``.map``: Moving AI benchmark map (:mod:`planner.movingai`), no resolution of its own;
-* ``.yaml`` / ``.yml``: ROS map_server pair (:mod:`planner.rosmap`), resolution and origin
+* ``.map``: Moving AI benchmark map (:mod:`planner.maps.movingai`), no resolution of its own;
+* ``.yaml`` / ``.yml``: ROS map_server pair (:mod:`planner.maps.rosmap`), resolution and origin
   from the YAML;
-* ``.png`` / ``.pgm``: a plain image (:mod:`planner.imagemap`), resolution from the scenario.
+* ``.png`` / ``.pgm``: a plain image (:mod:`planner.maps.image`), resolution from the scenario.
 
 :func:`node_grid` then puts the planner's lattice of spacing ``G`` over the map: the nodes
 are the centres of ``G x G`` squares tiling the map from its lower-left corner, and a node is
@@ -133,15 +133,15 @@ def load_occupancy(
     """
     kind = map_format(path)
     if kind == "movingai":
-        from antpath.planner.movingai import load_map
+        from antpath.planner.maps.movingai import load_map
 
         blocked = load_map(path, max_cells=max_cells)
         return OccupancyMap(blocked, np.zeros_like(blocked), "movingai", source=str(path))
     if kind == "ros":
-        from antpath.planner.rosmap import load_ros_map
+        from antpath.planner.maps.rosmap import load_ros_map
 
         return load_ros_map(path, root=root)
-    from antpath.planner.imagemap import load_image_map
+    from antpath.planner.maps.image import load_image_map
 
     return load_image_map(path)
 

@@ -1,7 +1,7 @@
 """The robot's body in the plan: where a ``length x width`` rectangle fits, and turns.
 
 The planning graph stays a graph of points; the body enters through the map's clearance
-field (:mod:`planner.clearance`) and two radii of a :class:`Footprint`:
+field (:mod:`planner.body.clearance`) and two radii of a :class:`Footprint`:
 
 * ``inscribed = width / 2 + margin``: a node is usable only this far from every blocked cell,
   wall and box, and so is every point of an edge (its straight, checked exactly). Driving
@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from antpath.planner.clearance import ClearanceField
+from antpath.planner.body.clearance import ClearanceField
 from antpath.planner.errors import ConfigError
 
 #: The four axes (E, NE, N, NW) as unit-cell offsets; an edge in direction k lies on axis k % 4.

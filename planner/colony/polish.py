@@ -1,9 +1,9 @@
 """The last re-routing pass of ``aco-gf``: wide windows over the best path, once the ants stop.
 
 During the run the colony kernel re-routes each iteration's best path in windows of
-``colony.WINDOW`` path nodes over the nodes walked so far (:mod:`planner.window_reroute`). Two
-things are out of its reach, both measured on braided mazes with threats (loops in the
-corridors; ``docs/planner.md``, "Held-out structures"):
+``colony.WINDOW`` path nodes over the nodes walked so far
+(:mod:`planner.colony.window_reroute`). Two things are out of its reach, both measured on
+braided mazes with threats (loops in the corridors; ``docs/planner.md``, "Held-out structures"):
 
 * a detour longer than a window: leaving the wrong side of a loop took 56-131 path nodes;
 * a route whose cells were walked only after the overall best path was refined for the last
@@ -23,10 +23,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from antpath._numba import njit
-from antpath.planner.local_search import dir_to as _dir_to
-from antpath.planner.local_search import edge_sum as _edge_sum
-from antpath.planner.window_reroute import heap_entries, new_memo
-from antpath.planner.window_reroute import window_search as _window_search
+from antpath.planner.colony.local_search import dir_to as _dir_to
+from antpath.planner.colony.local_search import edge_sum as _edge_sum
+from antpath.planner.colony.window_reroute import heap_entries, new_memo
+from antpath.planner.colony.window_reroute import window_search as _window_search
 
 
 @njit(cache=True)
@@ -66,7 +66,8 @@ def final_pass(
     m : int
         Its node count.
     g : tuple
-        ``(cost, length, nbr, nx, lb, emask)`` as for :func:`planner.window_reroute.window_search`.
+        ``(cost, length, nbr, nx, lb, emask)`` as for
+        :func:`planner.colony.window_reroute.window_search`.
     seen : numpy.ndarray of uint8, shape (n,)
         The nodes the run's ants walked (the only nodes a route may use).
     onpath : numpy.ndarray of int32, shape (n,)

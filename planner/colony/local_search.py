@@ -2,15 +2,15 @@
 
 Used by ``aco-gf`` on each iteration-best path before it deposits (``gf_local_search``).
 :func:`local_search` drops nodes and re-routes single nodes;
-:func:`planner.window_reroute.window_search` replaces
+:func:`planner.colony.window_reroute.window_search` replaces
 windows of the path by their cheapest route *through nodes the ants have walked* inside the
 window's bounding box (a large-neighbourhood move: the colony's exploration decides which
 corridors are available, the search only straightens what the ants found).  Moves go along
 usable grid edges, keep the path simple and within the node and length limits, and never look
 at the exact solver or a cost-to-go.  Compiled with numba and called from
-:mod:`planner.colony_kernel`.
+:mod:`planner.colony.kernel`.
 
-The window re-routing (its A* and its memo) is :mod:`planner.window_reroute`.
+The window re-routing (its A* and its memo) is :mod:`planner.colony.window_reroute`.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ from antpath._numba import njit
 def dir_to(a, b, nx, nbr):  # pragma: no cover - compiled
     """Direction index of the usable edge a -> b, or -1 (no integer division)."""
     d = b - a
-    # E, NE, N, NW, W, SW, S, SE as in planner.graph.DIRECTIONS
+    # E, NE, N, NW, W, SW, S, SE as in planner.graph.build.DIRECTIONS
     if d == 1:
         k = 0
     elif d == nx + 1:

@@ -5,10 +5,10 @@ Two stages (issue 9); the grid plan stays the plan of record:
 1. **Shortcut.** Collinear vertices are dropped, then, greedily from the start, the run of
    vertices ``i .. j`` is replaced by the straight segment ``i -> j`` for the farthest ``j``
    (giving up after :data:`PATIENCE` failures in a row) whose segment is usable
-   (:class:`~planner.free_space.FreeSpace`) and whose exact Eq. 1 cost (the closed-form
+   (:class:`~planner.smoothing.free_space.FreeSpace`) and whose exact Eq. 1 cost (the closed-form
    threat integral) is not above the cost of the grid sub-path it replaces.
 2. **Corner rounding.** Each remaining corner becomes a symmetric clothoid pair
-   (:mod:`planner.clothoid`; heading and curvature continuous) of peak curvature
+   (:mod:`planner.smoothing.clothoid`; heading and curvature continuous) of peak curvature
    ``1 / min_turn_radius`` where it fits: its tangent length within its share of the two
    adjacent segments, its samples usable, and the Eq. 1 cost of its chords not above the
    cost saved so far (the shortcut saving plus earlier corners). Otherwise the peak
@@ -28,11 +28,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from antpath.errors import check_range
-from antpath.planner.clothoid import clothoid_pair, unit_tangent_length
 from antpath.planner.cost import edge_cost, path_cost, segment_threat
-from antpath.planner.free_space import FreeSpace
-from antpath.planner.graph import Graph
-from antpath.planner.reference import Reference, wrap
+from antpath.planner.graph.build import Graph
+from antpath.planner.smoothing.clothoid import clothoid_pair, unit_tangent_length
+from antpath.planner.smoothing.free_space import FreeSpace
+from antpath.planner.smoothing.reference import Reference, wrap
 
 #: Consecutive failed shortcut candidates after which the search from a vertex stops.
 PATIENCE = 8

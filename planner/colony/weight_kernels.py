@@ -1,7 +1,7 @@
 """Static edge weights of the colonies, compiled: ``heuristic^beta x guidance^gamma``.
 
-Built once per graph and setting by :func:`planner.weights.edge_weights` (see there for the
-terms); the ants read them in :mod:`planner.colony_kernel`.
+Built once per graph and setting by :func:`planner.colony.weights.edge_weights` (see there for the
+terms); the ants read them in :mod:`planner.colony.kernel`.
 """
 
 from __future__ import annotations
@@ -19,7 +19,8 @@ def log_edge_weights(
 
     ``log w = b_node log(1/eps_j) + b_edge log(1/c_e) + g_inv log(1/d_jD) + g_prog cos theta``
     with ``cos theta = (d_iD - d_jD) / |ij|`` (``d_goal``: straight-line distance or the
-    obstacle-aware field of :mod:`planner.guidance`; 0 where it is not finite); ``-inf`` where
+    obstacle-aware field of :mod:`planner.colony.guidance`; 0 where it is not finite); ``-inf``
+    where
     there is no edge.
     """
     n = nbr.shape[0]

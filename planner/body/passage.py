@@ -1,5 +1,5 @@
 """Why no route joins start and goal once the robot's body is in the graph: the widest
-passage between them, measured on the nodes' clearance (:class:`planner.footprint.BodyRules`).
+passage between them, measured on the nodes' clearance (:class:`planner.body.footprint.BodyRules`).
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """Hop-limited re-route of a path window: the fallback of the window re-routing.
 
-The window re-routing of :mod:`planner.window_reroute` replaces a window of the path by the
+The window re-routing of :mod:`planner.colony.window_reroute` replaces a window of the path by the
 cheapest route between its end nodes (an A* over the walked nodes of the window's box).  When
 the node limit ``max_nodes`` binds, that cheapest route can need more nodes than the path may
 gain, and it used to be refused outright: with ``cost.weight = 1`` (no length term) the
@@ -9,7 +9,7 @@ unconstrained optimum has 41 nodes against ``max_nodes = 30``, about nine re-rou
 were refused and the path stayed where the ants left it.  :func:`hop_route` then finds the
 cheapest route with at most the allowed number of edges over the same nodes, by Bellman-Ford
 iterations over the hop count, ``D_h(v) = min(D_{h-1}(v), min_u D_{h-1}(u) + c(u, v))``: the
-same recurrence as the exact solver's (:mod:`planner.dijkstra`), restricted to the box, to
+same recurrence as the exact solver's (:mod:`planner.exact.dijkstra`), restricted to the box, to
 walked nodes off the rest of the path, and to nodes from which the window's end is still
 reachable in the hops left (Chebyshev distance) within the cost to beat (octile bound).
 
@@ -24,9 +24,9 @@ from __future__ import annotations
 import numpy as np
 
 from antpath._numba import njit
-from antpath.planner.grid_steps import DC as _DC
-from antpath.planner.grid_steps import DR as _DR
-from antpath.planner.grid_steps import octile
+from antpath.planner.graph.grid_steps import DC as _DC
+from antpath.planner.graph.grid_steps import DR as _DR
+from antpath.planner.graph.grid_steps import octile
 
 
 @njit(cache=True)

@@ -11,11 +11,11 @@ from __future__ import annotations
 import numpy as np
 
 from antpath._numba import njit
-from antpath.planner.grid_steps import DC as _DC
-from antpath.planner.grid_steps import DR as _DR
-from antpath.planner.hints import prefetch as _prefetch
-from antpath.planner.local_search import dir_to as _dir_to
-from antpath.planner.window_reroute import MEMO_SHIFT
+from antpath.planner.colony.hints import prefetch as _prefetch
+from antpath.planner.colony.local_search import dir_to as _dir_to
+from antpath.planner.colony.window_reroute import MEMO_SHIFT
+from antpath.planner.graph.grid_steps import DC as _DC
+from antpath.planner.graph.grid_steps import DR as _DR
 
 _GOLDEN = np.uint64(0x9E3779B97F4A7C15)
 _M1 = np.uint64(0xBF58476D1CE4E5B9)

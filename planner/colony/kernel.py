@@ -1,7 +1,7 @@
 """Compiled inner loop shared by the three colonies (``paper``, ``ant-system``, ``aco-gf``).
 
 One kernel runs a range of iterations of any of the colonies; the algorithms differ only in
-the static edge weights ``hw`` (heuristic x guidance, built in :mod:`planner.colony`) and in
+the static edge weights ``hw`` (heuristic x guidance, built in :mod:`planner.colony.run`) and in
 the integer/float switches documented in :func:`run_iterations`.
 
 Pheromone is kept per directed edge ``(node, direction)`` in a *scaled* form: the true value
@@ -20,10 +20,10 @@ from __future__ import annotations
 import numpy as np
 
 from antpath._numba import njit
-from antpath.planner.ant_walk import walk_ants as _walk_ants
-from antpath.planner.local_search import edge_sum as _edge_sum
-from antpath.planner.local_search import local_search as _local_search
-from antpath.planner.window_reroute import window_search as _window_search
+from antpath.planner.colony.local_search import edge_sum as _edge_sum
+from antpath.planner.colony.local_search import local_search as _local_search
+from antpath.planner.colony.walk import walk_ants as _walk_ants
+from antpath.planner.colony.window_reroute import window_search as _window_search
 
 #: Indices into the float state vector ``fstate``.
 F_SCALE, F_TMIN, F_TMAX, F_BEST, F_LAST_IN, F_BASE = 0, 1, 2, 3, 4, 5
@@ -102,7 +102,7 @@ def run_iterations(  # pragma: no cover - compiled
 
     Parameters (all arrays are modified in place where they are state)
     ----------
-    nbr, cost, length : (n, 8) arrays of the graph (``planner.graph.Graph``).
+    nbr, cost, length : (n, 8) arrays of the graph (``planner.graph.build.Graph``).
     emask : (n,) uint8, bit k set when edge k of the node is usable.
     hw : (n, 8) float32, static weight of each edge (heuristic^beta x guidance^gamma).
     tau : (n, 8) stored pheromone (see the module notes).  dep : (n,) uint8, 0 where every

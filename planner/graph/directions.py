@@ -1,6 +1,6 @@
 """The eight grid directions shared by the graph and the compiled kernels (constants only).
 
-Kept apart from :mod:`planner.graph` so that the kernels, which freeze these arrays into
+Kept apart from :mod:`planner.graph.build` so that the kernels, which freeze these arrays into
 their machine code, depend on this file alone (:func:`antpath._numba.kernel_key`).
 """
 

@@ -1,8 +1,8 @@
 """The colonies' static edge weights, ``heuristic^beta x guidance^gamma`` (Eq. 6's last terms).
 
-Built once per graph and setting (cached on the graph, :func:`planner.guidance.per_graph`);
-the compiled kernels are in :mod:`planner.weight_kernels`, the walk that reads the tables in
-:mod:`planner.ant_walk`.
+Built once per graph and setting (cached on the graph, :func:`planner.colony.guidance.per_graph`);
+the compiled kernels are in :mod:`planner.colony.weight_kernels`, the walk that reads the tables in
+:mod:`planner.colony.walk`.
 """
 
 from __future__ import annotations
@@ -10,10 +10,10 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import NDArray
 
-from antpath.planner import weight_kernels as wk
+from antpath.planner.colony import weight_kernels as wk
+from antpath.planner.colony.guidance import goal_distance, per_graph
 from antpath.planner.config import PlannerConfig
-from antpath.planner.graph import Graph
-from antpath.planner.guidance import goal_distance, per_graph
+from antpath.planner.graph.build import Graph
 
 __all__ = ["edge_weights", "weight_tables"]
 
@@ -92,7 +92,7 @@ def weight_tables(
 ) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
     """The ants' and the explorer ants' weight tables, computed once per graph and setting.
 
-    ``n_explore`` is the explorer ants' count per iteration (``planner.colony.explorers``):
+    ``n_explore`` is the explorer ants' count per iteration (``planner.colony.run.explorers``):
     with none, both tables are the ants'.
     """
     c = config

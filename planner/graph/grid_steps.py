@@ -6,9 +6,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from antpath._numba import njit
-from antpath.planner.directions import DIRECTIONS
+from antpath.planner.graph.directions import DIRECTIONS
 
-#: Column and row offset of each direction of :data:`planner.directions.DIRECTIONS`.
+#: Column and row offset of each direction of :data:`planner.graph.directions.DIRECTIONS`.
 DC = np.ascontiguousarray(DIRECTIONS[:, 0])
 DR = np.ascontiguousarray(DIRECTIONS[:, 1])
 
@@ -19,7 +19,7 @@ def edge_bits(nbr: NDArray[np.int64]) -> NDArray[np.uint8]:
     Parameters
     ----------
     nbr : numpy.ndarray, shape (n, 8)
-        Head node of each edge, -1 where there is none (``planner.graph.Graph.nbr``).
+        Head node of each edge, -1 where there is none (``planner.graph.build.Graph.nbr``).
 
     Returns
     -------

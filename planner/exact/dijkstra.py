@@ -1,7 +1,7 @@
 """The exact optimum on the planning graph: the yardstick every colony is measured against.
 
 The cost of Eq. 1 is additive over grid edges, so the cheapest path on the graph of
-:mod:`planner.graph` is a shortest-path problem:
+:mod:`planner.graph.build` is a shortest-path problem:
 
 * without a node limit (``max_nodes = 0``, or when the unconstrained optimum has few enough
   nodes) Dijkstra's algorithm with a binary heap solves it; ties in cost are broken towards
@@ -32,7 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from antpath._numba import njit
-from antpath.planner.graph import Graph
+from antpath.planner.graph.build import Graph
 
 #: ``ExactResult.status`` values.
 EXACT_SOLVED = "solved"

@@ -1,6 +1,6 @@
 """The three colonies on the planning graph: ``paper``, ``ant-system`` and ``aco-gf``.
 
-All three share the compiled loop of :mod:`planner.colony_kernel`; they differ in the static
+All three share the compiled loop of :mod:`planner.colony.kernel`; they differ in the static
 edge weight ``hw = heuristic^beta x guidance^gamma`` of each candidate edge ``i -> j`` and in
 the pheromone rules:
 
@@ -16,7 +16,7 @@ the pheromone rules:
 ``aco-gf`` (the product; keys ``gf_*`` of :class:`~planner.config.PlannerConfig`)
     ``eta = 1 / c_e`` (edge cost of Eq. 1) and a scale-free progress guidance
     ``exp(gf_gamma cos theta)`` along the obstacle-aware distance field of
-    :mod:`planner.guidance` (straight-line where the goal is in sight; threats and the weight
+    :mod:`planner.colony.guidance` (straight-line where the goal is in sight; threats and the weight
     ignored; built once per graph and cached with the weight tables); backtracking out of dead
     ends with a hop/length lookahead;
     MAX-MIN bounds ``tau_max = q / best``, ``tau_min = gf_tau_ratio tau_max``; kept fraction
@@ -36,16 +36,16 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from antpath.planner import colony_kernel as ck
-from antpath.planner import window_reroute as ls
+from antpath.planner.colony import kernel as ck
+from antpath.planner.colony import window_reroute as reroute
+from antpath.planner.colony.guidance import per_graph
+from antpath.planner.colony.polish import final_pass
+from antpath.planner.colony.warm_start import final_pheromone, initial_state, stalled, steps_stall
+from antpath.planner.colony.weights import weight_tables
 from antpath.planner.config import PlannerConfig
-from antpath.planner.graph import Graph
-from antpath.planner.grid_steps import edge_bits
-from antpath.planner.guidance import per_graph
-from antpath.planner.polish import final_pass
+from antpath.planner.graph.build import Graph
+from antpath.planner.graph.grid_steps import edge_bits
 from antpath.planner.result import History, Pheromone, PheromoneSnapshots
-from antpath.planner.warm_start import final_pheromone, initial_state, stalled, steps_stall
-from antpath.planner.weights import weight_tables
 
 #: Path nodes per window of the ``aco-gf`` window re-routing (see ``docs/planner.md``).
 WINDOW = 64
@@ -82,7 +82,7 @@ class ColonyOutcome:
     one is ``nodes``). ``walked_fraction`` is the share of usable nodes any ant of the run
     stepped on: the subgraph the window re-routing may search; ``window_searches`` counts the
     window re-routes run and ``window_expanded`` the nodes they expanded; ``window_reused``
-    the re-routes skipped by the memo of :mod:`planner.window_reroute` (not in
+    the re-routes skipped by the memo of :mod:`planner.colony.window_reroute` (not in
     ``window_searches``).
     """
 
@@ -177,11 +177,11 @@ def run_colony(
         :func:`planner.replan.map_pheromone`) and its bounds instead of ``tau0``; with MAX-MIN
         bounds (``aco-gf``) it is rescaled to the new ``tau_max`` at the first improvement.
     stall : int
-        Stop when the best path is less than ``planner.warm_start.STALL_RTOL`` cheaper than
+        Stop when the best path is less than ``planner.colony.warm_start.STALL_RTOL`` cheaper than
         ``stall`` iterations earlier (checked every ``stall // 4`` iterations; 0: run all
         ``config.iterations``). Before the first arrival the colony runs on. The history then
         covers the iterations run. ``aco-gf`` also stops after ``config.gf_stall_steps`` ant
-        steps without improvement (:func:`planner.warm_start.steps_stall`: checked after the
+        steps without improvement (:func:`planner.colony.warm_start.steps_stall`: checked after the
         first iteration, which the step rate is read from, then every quarter of that
         stall), whichever stall comes first. Each rule is checked on its own iterations
         only, so the iteration a run stops at does not depend on ``snapshot_every`` or
@@ -217,10 +217,14 @@ def run_colony(
     par = np.empty(len(lab), np.int64)
     pdk = np.empty(len(lab), np.int64)
     seg = np.empty(cap if rules.window > 0 else 1, np.int64)
-    heap = ls.heap_entries(rules.window, graph.problem.nx, graph.problem.ny) if rules.window else 1
+    heap = (
+        reroute.heap_entries(rules.window, graph.problem.nx, graph.problem.ny)
+        if rules.window
+        else 1
+    )
     hk, hv = np.empty(heap), np.empty(heap, np.int64)
     stats = np.zeros(4, np.int64)
-    memo = ls.new_memo(graph.problem.nx, graph.problem.ny)
+    memo = reroute.new_memo(graph.problem.nx, graph.problem.ny)
     rpath = np.empty(len(seg), np.int64)
     rdir = np.empty(len(seg), np.int64)
     imp_log = np.zeros((iters, 3), np.int64)
@@ -332,7 +336,7 @@ def run_colony(
         (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
     ]
     if rules.window > 0 and config.gf_final_window > 0 and istate[ck.I_BEST_N] > 0:
-        # the last, wide re-routing pass (planner.polish)
+        # the last, wide re-routing pass (planner.colony.polish)
         istate[ck.I_STAMP] += 1
         shape = (graph.problem.nx, graph.problem.ny)
         m, c = final_pass(best, int(istate[ck.I_BEST_N]), (cost, length, nbr, shape[0], lb, emask),

@@ -18,9 +18,9 @@ import numpy as np
 from numpy.typing import NDArray
 
 from antpath.inputs import InputError, read_input
-from antpath.planner.clearance import field_bytes
+from antpath.planner.body.clearance import field_bytes
 from antpath.planner.errors import MapFormatError
-from antpath.planner.occupancy import OccupancyMap
+from antpath.planner.maps.occupancy import OccupancyMap
 from antpath.planner.problem import MAX_MEMORY_BYTES
 
 #: Largest image accepted, in pixels (checked from the header, before decoding).

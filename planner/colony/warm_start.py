@@ -1,4 +1,4 @@
-"""Warm starts and the stall stop of a colony run (:func:`planner.colony.run_colony`).
+"""Warm starts and the stall stop of a colony run (:func:`planner.colony.run.run_colony`).
 
 A re-plan continues from the pheromone of the last run on the same lattice (mapped by
 :func:`planner.replan.map_pheromone`) and may stop early once it has converged.
@@ -11,8 +11,8 @@ from functools import partial
 import numpy as np
 from numpy.typing import NDArray
 
-from antpath.planner import colony_kernel as ck
-from antpath.planner.graph import Graph
+from antpath.planner.colony import kernel as ck
+from antpath.planner.graph.build import Graph
 from antpath.planner.result import Pheromone
 
 #: Relative improvement over ``stall`` iterations below which a colony with ``stall > 0``

@@ -1,12 +1,12 @@
 """Where a smoothed path may go: the graph's usability rules, applied to any point or segment.
 
-A grid path is usable node by node and edge by edge (:mod:`planner.graph`). A shortcut or a
+A grid path is usable node by node and edge by edge (:mod:`planner.graph.build`). A shortcut or a
 rounded corner leaves the lattice, so the same rules are checked on the continuous path, on
-the map's clearance field (:mod:`planner.clearance`, one look-up per point):
+the map's clearance field (:mod:`planner.body.clearance`, one look-up per point):
 
 * the robot's body clear of every blocked cell, wall and box by its margin. With the body in
   the problem (``problem.footprint``) that is the rectangle at each sample's heading
-  (:meth:`planner.footprint.Footprint.body_clear`); for a point-robot problem, a disc of
+  (:meth:`planner.body.footprint.Footprint.body_clear`); for a point-robot problem, a disc of
   ``footprint_radius``, capped at the grid plan's own clearance (a plan on a grid finer than
   the robot is not made unusable, and no smoothed path passes closer than it does);
 * at least ``safety_radius`` from every threat (exact for segments);
@@ -16,7 +16,7 @@ Points are checked at a spacing ``h``; the wall test adds ``h / 2`` (distance is
 so no obstacle hides between samples), the ``eta`` test is on the samples. A straight segment
 with the body is checked without samples (:meth:`FreeSpace.segment_ok`). Sharp corners need
 no check here: a simplified grid plan turns only at wide nodes, where the body can turn in
-place (:mod:`planner.footprint`).
+place (:mod:`planner.body.footprint`).
 """
 
 from __future__ import annotations
@@ -27,9 +27,9 @@ import math
 import numpy as np
 from numpy.typing import NDArray
 
+from antpath.planner.body.footprint import edges_clear
 from antpath.planner.cost import node_threat, point_segment_distance
-from antpath.planner.footprint import edges_clear
-from antpath.planner.graph import Graph
+from antpath.planner.graph.build import Graph
 
 #: Largest spacing of the points checked along a path, m (finer on a fine grid or raster).
 MAX_CHECK_SPACING = 0.05
@@ -130,7 +130,7 @@ class FreeSpace:
         """True when the straight segment ``a -> b`` is usable (the body along its heading).
 
         With the robot's body: the centre line at least ``inscribed`` clear (exactly,
-        :func:`planner.footprint.edges_clear`) and the body clear at both ends. The body
+        :func:`planner.body.footprint.edges_clear`) and the body clear at both ends. The body
         sweeps a rectangle along the segment, inside the band ``width / 2`` round the centre
         line and the body at the two ends, so this is exact and needs no samples.
         """

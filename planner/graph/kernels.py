@@ -1,4 +1,4 @@
-"""Compiled per-edge geometry for :func:`planner.graph.build_graph`.
+"""Compiled per-edge geometry for :func:`planner.graph.build.build_graph`.
 
 The same closed form as :func:`planner.cost.segment_threat`, operation for operation, so the
 two agree to rounding (tested to 1e-12 relative), plus the clearance of each segment from the

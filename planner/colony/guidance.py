@@ -30,10 +30,10 @@ import numpy as np
 from numpy.typing import NDArray
 
 from antpath._numba import njit
-from antpath.planner.graph import Graph
-from antpath.planner.grid_steps import DC as _DC
-from antpath.planner.grid_steps import DR as _DR
-from antpath.planner.window_reroute import heap_pop, heap_push
+from antpath.planner.colony.window_reroute import heap_pop, heap_push
+from antpath.planner.graph.build import Graph
+from antpath.planner.graph.grid_steps import DC as _DC
+from antpath.planner.graph.grid_steps import DR as _DR
 
 _SQRT2 = np.sqrt(2.0)
 
@@ -102,7 +102,7 @@ def _field(blocked, goal, xmin, ymin, grid):  # pragma: no cover - compiled
     relaxed from ``v`` takes ``v``'s parent as its own, priced by the straight segment, and the
     segment's line of sight is checked when the cell is expanded (if it is blocked, the cell
     falls back to its best expanded grid neighbour). Where the goal is in sight the value is
-    the straight-line distance, computed as ``planner.weights.edge_weights`` computes it.
+    the straight-line distance, computed as ``planner.colony.weights.edge_weights`` computes it.
     """
     ny, nx = blocked.shape
     n = nx * ny

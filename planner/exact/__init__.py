@@ -1,0 +1,1 @@
+"""The exact optimum on the same graph (Dijkstra), the yardstick of every plan."""
