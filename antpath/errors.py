@@ -57,6 +57,9 @@ def check_range(
         return
     ok = math.isfinite(value) and (value > lo if lo_open else value >= lo) and value <= hi
     if not ok:
-        left = "(" if lo_open else "["
         zero = "0 or " if zero_ok else ""
+        if math.isinf(hi):  # no upper bound: say so, not "in [lo, inf]"
+            op = ">" if lo_open else ">="
+            raise ConfigError(field, f"must be {zero}a finite number {op} {lo:g}, got {value!r}")
+        left = "(" if lo_open else "["
         raise ConfigError(field, f"must be {zero}in {left}{lo:g}, {hi:g}], got {value!r}")

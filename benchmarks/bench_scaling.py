@@ -13,9 +13,8 @@ Printed, in one run on one machine:
   costs, left out) and its growth against the smallest floor (1.0: linear; the fixed part of
   the rest, e.g. importing scipy for the field, makes small floors dearer per node), and the
   budget's estimate of the planner's memory (``scenarios.config.budget.estimate``; the RSS also
-  holds
-  the interpreter, numpy, numba and the loaded kernels, about 200 MB, so on small floors it
-  is above the estimate; on big ones the estimate must stay above it, else a command the
+  holds the interpreter, numpy, numba and the loaded kernels, about 200 MB, so on small
+  floors it is above the estimate; on big ones the estimate must stay above it, else a command the
   budget accepts could outgrow the limit);
 * per size, with ``aco-gf``: the colony's time, iterations, ant steps, its gap to the exact
   optimum, the process's wall, CPU and peak RSS and the budget's estimate;

@@ -121,7 +121,7 @@ def bytecode_cached() -> tuple[int, int]:
                  "antpath.scenarios"):  # fmt: skip
         spec = importlib.util.find_spec(name)
         if spec is not None and spec.submodule_search_locations:
-            files += Path(next(iter(spec.submodule_search_locations))).glob("*.py")
+            files += Path(next(iter(spec.submodule_search_locations))).rglob("*.py")
     cached = sum(Path(importlib.util.cache_from_source(str(f))).exists() for f in files)
     return cached, len(files)
 

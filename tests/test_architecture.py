@@ -43,7 +43,7 @@ def _top(module: str) -> str:
 
 @pytest.mark.parametrize("package", sorted(FORBIDDEN))
 def test_package_imports_nothing_downstream(package: str) -> None:
-    files = sorted((ROOT / package).glob("*.py"))
+    files = sorted((ROOT / package).rglob("*.py"))  # subpackages (planner/colony/, ...) too
     assert files
     for path in files:
         bad = _imports(path) & FORBIDDEN[package]
@@ -78,7 +78,7 @@ def test_every_import_goes_through_the_antpath_namespace() -> None:
 
 
 #: Modules of scenarios/ that may create random generators: the runner (``rngs(seed)``) only.
-MAY_SEED = {"runner.py"}
+MAY_SEED = {"loop/runner.py"}
 _SEEDING = {"default_rng", "SeedSequence", "RandomState", "Generator", "seed", "PCG64"}
 
 
@@ -96,9 +96,12 @@ def _seeding_calls(path: Path) -> set[str]:
 
 def test_only_the_runner_creates_generators(tmp_path: Path) -> None:
     # The closed loop and the tuning take the generator they are given; they never seed one.
-    for path in sorted((ROOT / "scenarios").glob("*.py")):
-        if path.name not in MAY_SEED:
-            assert not _seeding_calls(path), f"{path.name} creates a generator"
+    files = sorted((ROOT / "scenarios").rglob("*.py"))
+    assert any(f.relative_to(ROOT / "scenarios").as_posix() in MAY_SEED for f in files)
+    for path in files:
+        name = path.relative_to(ROOT / "scenarios").as_posix()
+        if name not in MAY_SEED and not name.startswith("data/"):
+            assert not _seeding_calls(path), f"{name} creates a generator"
     bad = tmp_path / "x.py"
     bad.write_text("import numpy as np\nrng = np.random.default_rng(3)\n")
     assert _seeding_calls(bad) == {"default_rng"}  # the check can fail
@@ -126,7 +129,8 @@ def test_one_range_check_serves_every_config() -> None:
         (lambda: RobotConfig(mass=math.inf), "robot.mass"),
         (lambda: SmoothingConfig(spacing=0.0), "smoothing.spacing"),
     ):
-        with pytest.raises(ConfigError, match=r"must be .*in [\[(]") as err:
+        allowed = r"must be (.*in [\[(]|a finite number [>=]+ 0)"
+        with pytest.raises(ConfigError, match=allowed) as err:
             build()
         assert err.value.field == key
 

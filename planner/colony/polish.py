@@ -1,7 +1,7 @@
 """The last re-routing pass of ``aco-gf``: wide windows over the best path, once the ants stop.
 
 During the run the colony kernel re-routes each iteration's best path in windows of
-``colony.WINDOW`` path nodes over the nodes walked so far
+``colony.run.WINDOW`` path nodes over the nodes walked so far
 (:mod:`planner.colony.window_reroute`). Two things are out of its reach, both measured on
 braided mazes with threats (loops in the corridors; ``docs/planner.md``, "Held-out structures"):
 

@@ -53,7 +53,7 @@ WINDOW = 64
 
 @dataclass(frozen=True)
 class ColonyRules:
-    """Switches and constants of one colony run (see ``colony_kernel.run_iterations``)."""
+    """Switches and constants of one colony run (see ``colony.kernel.run_iterations``)."""
 
     alpha: float
     rho: float

@@ -39,7 +39,7 @@ def walk_ants(  # pragma: no cover - compiled
 ):  # fmt: skip
     """Walk the ``ants`` ants of iteration ``it``; returns ``(ib_cost, ib_n, arrived, nt)``.
 
-    The arguments are those of ``colony_kernel.run_iterations`` (``tcom``: the pheromone of
+    The arguments are those of ``colony.kernel.run_iterations`` (``tcom``: the pheromone of
     a never-deposited edge, raised to ``alpha``; ``scale``, ``tmin``, ``tmax``: the stored
     pheromone's scale and bounds; ``i_*``: indices into ``istate``).  The iteration-best
     path (the cheapest; the first of equal ones) is left in ``ipath``/``idir`` with

@@ -35,7 +35,7 @@ def initial_state(
         MAX-MIN bounds from the best cost (``aco-gf``).
     warm : Pheromone or None
         Pheromone to start from instead of ``tau0`` (with its bounds; with MAX-MIN bounds it
-        is rescaled to the new ``tau_max`` at the first improvement, ``colony_kernel.WARM``).
+        is rescaled to the new ``tau_max`` at the first improvement, ``colony.kernel.WARM``).
 
     Returns
     -------

@@ -20,8 +20,7 @@ def log_edge_weights(
     ``log w = b_node log(1/eps_j) + b_edge log(1/c_e) + g_inv log(1/d_jD) + g_prog cos theta``
     with ``cos theta = (d_iD - d_jD) / |ij|`` (``d_goal``: straight-line distance or the
     obstacle-aware field of :mod:`planner.colony.guidance`; 0 where it is not finite); ``-inf``
-    where
-    there is no edge.
+    where there is no edge.
     """
     n = nbr.shape[0]
     out = np.full((n, 8), -np.inf)

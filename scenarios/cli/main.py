@@ -55,8 +55,8 @@ def _cmd_warmup(args: argparse.Namespace) -> int:
 
 
 def _write_failure(exc: OSError) -> str:
-    """The one line for a failed write: the file (:func:`scenarios.outputs.files.naming`) and
-    why."""
+    """The one line for a failed write: the file and why
+    (:func:`scenarios.outputs.files.naming`)."""
     from antpath.scenarios.cli.common import display
 
     if exc.filename is not None and exc.strerror is not None:

@@ -1,8 +1,7 @@
 """The ``[map]`` and ``[cost]`` tables of a scenario (metres; checked on construction).
 
 Each is a frozen dataclass bound from its TOML table by :func:`scenarios.config.schema.bind`; a
-value
-out of range raises ``ConfigError`` naming the key and what is allowed.
+value out of range raises ``ConfigError`` naming the key and what is allowed.
 """
 
 from __future__ import annotations

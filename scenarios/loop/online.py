@@ -339,8 +339,8 @@ class Replanner:
         taken in place. The stub is :data:`STUB_TURN_RADII` turn radii long (at least one
         cell), shortened to a half and a quarter unless the robot's footprint along it stays
         clear of blocked cells and walls, outside the safety radii and above ``R``
-        (:class:`planner.smoothing.free_space.FreeSpace`); shape (2, 2), or (1, 2) without a
-        stub."""
+        (:class:`planner.smoothing.free_space.FreeSpace`); shape (2, 2), or (1, 2)
+        without a stub."""
         d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, self.world.problem.grid)
         u = np.array([math.cos(heading), math.sin(heading)])
         for f in (1.0, 0.5, 0.25):

@@ -1,9 +1,9 @@
 """Write one run (map, colony history, robot drive) to a rerun ``.rrd`` file, and read it back.
 
 The layers are sent by :mod:`scenarios.outputs.recording_layers` (map, colony),
-:mod:`scenarios.outputs.recording_drive` and :mod:`scenarios.outputs.recording_events`; the reader
-is
-:mod:`scenarios.outputs.recording_read` (:func:`read_recording_summary`, re-exported here).
+:mod:`scenarios.outputs.recording_drive` and :mod:`scenarios.outputs.recording_events`; the
+reader is :mod:`scenarios.outputs.recording_read` (:func:`read_recording_summary`,
+re-exported here).
 
 The recording is a result viewer: it takes the scenario, the planning graph, the
 :class:`~planner.result.PlanResult` and optionally the closed-loop drive as input, and never

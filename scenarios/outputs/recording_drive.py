@@ -1,8 +1,7 @@
 """The drive layer of a recording (``sim_time``): robot pose, trail, lookahead, tracking plots.
 
 Helpers of :mod:`scenarios.outputs.recording`, as :mod:`scenarios.outputs.recording_layers` (whose
-draw order
-and scalar plots they share): the closed-loop trajectory sent with ``send_columns``.
+draw order and scalar plots they share): the closed-loop trajectory sent with ``send_columns``.
 """
 
 from __future__ import annotations

@@ -2,9 +2,8 @@
 optional ROS 2 bag folder, as a set.
 
 Every file is written under a temporary name in its folder and all are renamed onto their
-names only once every one is complete (:func:`scenarios.outputs.files.output_set`): a failed write,
-a
-full disk or a Ctrl-C midway leaves none of the new files (and any older ones untouched),
+names only once every one is complete (:func:`scenarios.outputs.files.output_set`): a failed
+write, a full disk or a Ctrl-C midway leaves none of the new files (and any older ones untouched),
 never a recording without its JSON or a JSON naming CSVs that are not there. ``--json -``
 (standard output), a device or a FIFO cannot be taken back: it is written once every file is
 complete and before any is renamed onto its name, so a device that fails (``/dev/full``, a

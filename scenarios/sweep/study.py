@@ -4,11 +4,10 @@
 :func:`run_sweep` runs them (:mod:`~antpath.scenarios.sweep.execute`), then writes into the output
 folder ``results.parquet`` (one row per task), ``summary.md`` and ``summary.csv`` (median and
 spread per setting, the best setting) and one figure per swept key, as one set
-(:func:`~antpath.scenarios.outputs.files.output_set`: a failure or a signal while they are written
-leaves
-none of them). Finished tasks are journaled in ``results.journal.jsonl`` as they arrive, so
-the same command run again resumes an interrupted sweep (and re-runs nothing once it is
-complete): the journal is resume state, kept on a signal (whose line says so).
+(:func:`~antpath.scenarios.outputs.files.output_set`: a failure or a signal while they are
+written leaves none of them). Finished tasks are journaled in ``results.journal.jsonl`` as
+they arrive, so the same command run again resumes an interrupted sweep (and re-runs nothing
+once it is complete): the journal is resume state, kept on a signal (whose line says so).
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
-"""The hop-limited window re-route of ``planner.colony.hop_route`` (the fallback under a node
-cap)."""
+"""The hop-limited window re-route of ``planner.colony.hop_route``: the fallback under a
+node cap."""
 
 from __future__ import annotations
 

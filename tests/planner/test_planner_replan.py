@@ -1,5 +1,5 @@
-"""``planner.replan``: graph updates equal a rebuild, re-rooting, warm starts, the stall
-stop."""
+"""``planner.replan``: graph updates equal a rebuild, re-rooting, warm starts and the
+stall stop."""
 
 from __future__ import annotations
 

@@ -66,9 +66,13 @@ def test_a_large_map_file_with_a_resolution_is_planned_like_the_same_image(
     import numpy as np
     from PIL import Image
 
-    # 2,200 x 2,200 cells, over the one-node-a-cell limit (4.8 M), at 0.05 m on a 1 m grid:
-    # 110 x 110 nodes. The .map was refused from its header; the same PNG was accepted.
-    n = 2200
+    # 3,000 x 3,000 cells (the case), over the one-node-a-cell limit (max_nodes(), 8.4 M
+    # since the budget counts 512 bytes a node), at 0.05 m on a 1 m grid: 150 x 150 nodes. The
+    # .map was refused from its header; the same PNG was accepted.
+    from antpath.planner.problem import max_nodes
+
+    n = 3000
+    assert n * n > max_nodes()  # else this test would not test the limit
     free = np.ones((n, n), dtype=bool)
     free[n // 2, 100 : n - 100] = False  # a wall across the middle, open at both ends
     rows = ["".join(".@"[int(not f)] for f in row) for row in free]

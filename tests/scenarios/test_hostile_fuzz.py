@@ -1,7 +1,7 @@
 """Fuzz every numeric scenario key (issue 25, "Done when"): no traceback, no crash, no hang.
 
 Every key whose type is a number (int, float, optional or inside a fixed list of numbers),
-enumerated from the configuration dataclasses as the README's key table is, gets each of
+enumerated from the configuration dataclasses as the key table of docs/scenarios.md is, gets each of
 0, the smallest subnormal, 1e300, -1, inf, nan and 2**63 through ``--set`` (the ``[[events]]``
 keys through a scenario file). The cases of one test run one after another in a single child
 process bounded in time and address space (``RLIMIT_AS``, see :mod:`hostile`), through the
