@@ -314,7 +314,7 @@ def _notice() -> None:
     _NOTICE_SHOWN = True
     folder = cache_dir()
     where = (
-        f"into {folder} (about a minute on 2 cores, once per version)"
+        f"into {folder} (20-60 s on 2 cores, once per version)"
         if folder is not None
         else "in memory: no writable cache folder, so every run compiles (set NUMBA_CACHE_DIR)"
     )

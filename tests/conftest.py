@@ -2,7 +2,7 @@
 
 The numba kernels are loaded (or, on a version's first use, compiled into the kernel cache)
 once, before the first test: otherwise the first test that touches a kernel pays the whole
-compile (about a minute on 2 cores) and ``--durations`` blames it on that test. With this
+compile (20-60 s on 2 cores) and ``--durations`` blames it on that test. With this
 fixture a test's own time is what ``--durations`` reports for its call; the warm-up shows
 as the set-up of the first test.
 """

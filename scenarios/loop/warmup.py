@@ -1,7 +1,7 @@
 """Compile every numba kernel once, so that later runs load them from the kernel cache.
 
 Numba compiles on first use and caches the machine code in the per-user kernel cache
-(:mod:`antpath._numba`); the first run of a version pays that cost (about a minute on 2
+(:mod:`antpath._numba`); the first run of a version pays that cost (20-60 s on 2
 cores), every later run does not. ``antpath warmup`` is optional: it pays the cost up front,
 e.g. in a container build or before timing benchmarks; ``antpath run`` compiles what it needs
 by itself.
