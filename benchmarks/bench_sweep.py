@@ -9,7 +9,8 @@ Printed: tasks per second of each and their ratio per round (measured in the sam
 machine load affects both), how busy the workers were (sum of the tasks' wall times / (wall
 time x workers)), which share of that busy time the tasks' threads got on a CPU (the rest went
 to other processes on the machine), the median CPU time of a task, and whether the tables
-are identical (timing columns left out).
+are identical (timing columns left out). ``--run --seeds 4``: 40 run tasks (plan and the
+closed-loop drive, as ``antpath sweep --run``), against issue 22's 1.6x for two workers.
 """
 
 from __future__ import annotations
@@ -37,13 +38,18 @@ def main() -> None:
     ap.add_argument("--seeds", type=int, default=100, help="seeds per setting (default 100)")
     ap.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     ap.add_argument("--rounds", type=int, default=2, help="alternating rounds (default 2)")
+    ap.add_argument(
+        "--run", action="store_true",
+        help="run tasks (plan + closed-loop drive, as sweep --run); --seeds 4 gives 40 tasks",
+    )  # fmt: skip
     args = ap.parse_args()
     from antpath.scenarios.loop.warmup import warm_up
 
     warm_up()
-    sweep = plan_sweep(["paper_table1"], GRID, args.seeds)
+    sweep = plan_sweep(["paper_table1"], GRID, args.seeds, simulate=args.run)
     n = len(sweep.tasks)
-    print(f"{n} planning tasks on Table I ({' x '.join(GRID)} x {args.seeds} seeds)")
+    kind = "run (plan + drive)" if args.run else "planning"
+    print(f"{n} {kind} tasks on Table I ({' x '.join(GRID)} x {args.seeds} seeds)")
     print(f"load average before: {' '.join(f'{x:.2f}' for x in os.getloadavg())}\n")
     print("| round | scheduler | workers | wall s (with cluster start-up) | tasks/s | "
           "workers busy | CPU share of the busy time | CPU ms/task (median) |")  # fmt: skip
@@ -68,6 +74,8 @@ def main() -> None:
                 )
     ratios = [b / a for a, b in zip(rates["in-process"], rates["local"], strict=True)]
     print(f"\nlocal / in-process tasks/s per round: {', '.join(f'{r:.2f}' for r in ratios)}")
+    if args.run:  # issue 22: >= 1.6x on >= 40 run tasks, 2 workers on 2 cores at low load
+        print(f"target (run tasks, 2 workers): >= 1.6x; median {float(np.median(ratios)):.2f}x")
     same = tables["local"].equals(tables["in-process"])
     print(f"tables identical (timing columns left out): {same}")
     print(f"load average after: {' '.join(f'{x:.2f}' for x in os.getloadavg())}")
