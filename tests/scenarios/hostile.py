@@ -66,6 +66,27 @@ def child(
     )
 
 
+#: A tiny kernel of a module named ``antpath.*`` (so cached as antpath's own), and the child
+#: source that imports it from a file and prints ``twice(21.0)``.
+PROBE_SOURCE = (
+    "from antpath._numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2 * x\n"
+)
+_PROBE_KERNEL = """
+import importlib.util, sys
+spec = importlib.util.spec_from_file_location("antpath._probe_kernel", sys.argv[1])
+module = sys.modules[spec.name] = importlib.util.module_from_spec(spec)
+spec.loader.exec_module(module)
+print(module.twice(21.0))
+"""
+
+
+def probe_kernel(tmp: Path, cache: Path) -> subprocess.CompletedProcess:
+    """Run :data:`PROBE_SOURCE`'s kernel (written to ``tmp/probe.py``) in a bounded child whose
+    kernel cache is ``cache`` (``NUMBA_CACHE_DIR``); it prints ``42.0``."""
+    (tmp / "probe.py").write_text(PROBE_SOURCE)
+    return child(tmp, _PROBE_KERNEL, str(tmp / "probe.py"), env={"NUMBA_CACHE_DIR": str(cache)})
+
+
 def assert_clean(proc: subprocess.CompletedProcess, code: int, *needles: str) -> None:
     err = proc.stderr.strip().splitlines()
     assert proc.returncode == code, proc.stderr[-2000:]

@@ -11,7 +11,7 @@ import json
 from pathlib import Path
 
 import pytest
-from hostile import antpath, assert_clean, child, scenario_file
+from hostile import antpath, assert_clean, child, probe_kernel, scenario_file
 
 # ---- plot --run: only the run's own files, its own settings ----------------------------
 
@@ -106,22 +106,11 @@ def test_plot_run_of_millions_of_rows_is_thinned_not_refused(tmp_path: Path, a_r
 
 # ---- a damaged kernel cache ------------------------------------------------------------
 
-_KERNEL = """
-import importlib.util, sys
-spec = importlib.util.spec_from_file_location("antpath._probe_kernel", sys.argv[1])
-module = sys.modules[spec.name] = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(module)
-print(module.twice(21.0))
-"""
-_PROBE = "from antpath._numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2 * x\n"
-
 
 @pytest.mark.parametrize("damage", ["truncated-nbc", "empty-nbi"])
 def test_a_damaged_kernel_cache_is_removed_and_compiled_again(tmp_path: Path, damage: str) -> None:
     # an antpath kernel (a module named antpath.*) cached into a folder of the test's own
-    (tmp_path / "probe.py").write_text(_PROBE)
-    env = {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}
-    first = child(tmp_path, _KERNEL, str(tmp_path / "probe.py"), env=env)
+    first = probe_kernel(tmp_path, tmp_path / "cache")
     assert_clean(first, 0)
     (nbi,) = (tmp_path / "cache").rglob("*.nbi")
     (nbc,) = (tmp_path / "cache").rglob("*.nbc")
@@ -129,10 +118,10 @@ def test_a_damaged_kernel_cache_is_removed_and_compiled_again(tmp_path: Path, da
         nbc.write_bytes(nbc.read_bytes()[:40])  # a crash or a full disk midway
     else:
         nbi.write_bytes(b"")
-    again = child(tmp_path, _KERNEL, str(tmp_path / "probe.py"), env=env)
+    again = probe_kernel(tmp_path, tmp_path / "cache")
     assert_clean(again, 0, "damaged kernel cache file", "compiling that kernel again")
     assert again.stdout.strip() == "42.0" and len(again.stderr.strip().splitlines()) == 1
-    third = child(tmp_path, _KERNEL, str(tmp_path / "probe.py"), env=env)
+    third = probe_kernel(tmp_path, tmp_path / "cache")
     assert_clean(third, 0)  # the cache is whole again: loaded, nothing said
     assert third.stderr == "" and not [p for p in nbi.parent.iterdir() if ".tmp." in p.name]
 

@@ -26,7 +26,7 @@ import typing
 from pathlib import Path
 
 import pytest
-from hostile import TIMEOUT, _env, _limits
+from hostile import TIMEOUT, _env, _limits, probe_kernel
 from test_bad_input import BASE
 
 from antpath.scenarios.config.loader import ARRAYS, TABLES
@@ -405,44 +405,23 @@ def _damage(path: Path, how: str) -> None:
         raise AssertionError(how)
 
 
-_PROBE_KERNEL = """
-import importlib.util, sys
-spec = importlib.util.spec_from_file_location("antpath._probe_kernel", sys.argv[1])
-module = sys.modules[spec.name] = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(module)
-print(module.twice(21.0))
-"""
-_PROBE_SOURCE = (
-    "from antpath._numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2 * x\n"
-)
-
-
-def _probe(tmp: Path, cache: Path) -> subprocess.CompletedProcess:
-    return subprocess.run(
-        [sys.executable, "-c", _PROBE_KERNEL, str(tmp / "probe.py")],
-        cwd=tmp, capture_output=True, text=True, timeout=TIMEOUT, preexec_fn=_limits(),
-        env=_env() | {"NUMBA_CACHE_DIR": str(cache)}, check=False,
-    )  # fmt: skip
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("damage", CACHE_DAMAGE)
 def test_a_kernel_cache_damaged_in_any_way_is_compiled_again(tmp_path: Path, damage: str) -> None:
     """Every damage: the kernel still answers, at most a line on stderr, no traceback, and the
     run after it finds the cache whole (loaded, silent) with no temporary file left."""
-    (tmp_path / "probe.py").write_text(_PROBE_SOURCE)
     cache = tmp_path / "cache"
-    first = _probe(tmp_path, cache)
+    first = probe_kernel(tmp_path, cache)
     assert first.returncode == 0 and first.stdout.strip() == "42.0", first.stderr[-2000:]
     (nbi,) = cache.rglob("*.nbi")
     (nbc,) = cache.rglob("*.nbc")
     which, how = damage.split("-", 1)
     for path in {"nbi": [nbi], "nbc": [nbc], "both": [nbi, nbc]}[which]:
         _damage(path, how)
-    again = _probe(tmp_path, cache)
+    again = probe_kernel(tmp_path, cache)
     assert again.returncode == 0 and again.stdout.strip() == "42.0", again.stderr[-2000:]
     assert "Traceback" not in again.stderr and len(again.stderr.strip().splitlines()) <= 1
-    third = _probe(tmp_path, cache)
+    third = probe_kernel(tmp_path, cache)
     assert third.returncode == 0 and third.stdout.strip() == "42.0", third.stderr[-2000:]
     assert third.stderr == "", third.stderr
     assert not [p for p in cache.rglob("*") if ".tmp." in p.name]
