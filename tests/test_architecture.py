@@ -21,18 +21,25 @@ FORBIDDEN = {
 }
 
 
-def _imports(path: Path) -> set[str]:
+def _imported_modules(path: Path) -> set[str]:
+    """Dotted names of the modules a file imports (absolute imports; ``from antpath import
+    planner`` counts as ``antpath.planner``)."""
     tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
     names: set[str] = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Import):
-            names |= {_top(a.name) for a in node.names}
+            names |= {a.name for a in node.names}
         elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
             if node.module == "antpath":  # from antpath import planner
-                names |= {a.name for a in node.names}
+                names |= {f"antpath.{a.name}" for a in node.names}
             else:
-                names.add(_top(node.module))
+                names.add(node.module)
     return names
+
+
+def _imports(path: Path) -> set[str]:
+    """The packages a file imports (``antpath.planner.cost`` -> ``planner``)."""
+    return {_top(m) for m in _imported_modules(path)}
 
 
 def _top(module: str) -> str:
@@ -66,15 +73,8 @@ def test_every_import_goes_through_the_antpath_namespace() -> None:
     for path in sorted(ROOT.glob("*/**/*.py")):
         if ".venv" in path.parts or "build" in path.parts:
             continue
-        tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
-        for node in ast.walk(tree):
-            mods = []
-            if isinstance(node, ast.Import):
-                mods = [a.name for a in node.names]
-            elif isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-                mods = [node.module]
-            for mod in mods:
-                assert mod.split(".")[0] not in bare, f"{path.relative_to(ROOT)} imports {mod}"
+        for mod in _imported_modules(path):
+            assert mod.split(".")[0] not in bare, f"{path.relative_to(ROOT)} imports {mod}"
 
 
 #: Modules of scenarios/ that may create random generators: the runner (``rngs(seed)``) only.
@@ -150,18 +150,8 @@ PLANNER_SHARED = {"errors", "config", "cost", "problem", "result"}
 
 def _layer_imports(path: Path, package: str = "scenarios") -> set[str]:
     """The ``package`` subpackages or modules a module imports (``antpath.<package>.<sub>``)."""
-    out: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"), filename=str(path))):
-        names = []
-        if isinstance(node, ast.ImportFrom) and node.module and node.level == 0:
-            names = [node.module]
-        elif isinstance(node, ast.Import):
-            names = [a.name for a in node.names]
-        for name in names:
-            parts = name.split(".")
-            if parts[:2] == ["antpath", package] and len(parts) > 2:
-                out.add(parts[2])
-    return out
+    parts = (m.split(".") for m in _imported_modules(path))
+    return {p[2] for p in parts if p[:2] == ["antpath", package] and len(p) > 2}
 
 
 @pytest.mark.parametrize("layer", SCENARIO_LAYERS)
