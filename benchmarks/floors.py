@@ -108,10 +108,14 @@ class _Canvas:
         r0, r1 = sorted((round(y0 / self.res), round(y1 / self.res)))
         self.cells[max(r0, 0) : min(r1, h), max(c0, 0) : min(c1, w)] = val
 
-    def rotated(self, cx: float, cy: float, length: float, width: float, ang: float) -> None:
-        """Cells whose centres are inside a rectangle rotated by ``ang`` (rad) about its centre."""
+    def rotated_mask(
+        self, cx: float, cy: float, length: float, width: float, ang: float, cells: int = 1
+    ) -> tuple[tuple[slice, slice], NDArray[np.bool_]]:
+        """The window round a rectangle rotated by ``ang`` (rad) about its centre (m), its
+        half-diagonal plus ``cells`` cells wide, and the mask of the window's cells whose
+        centres are inside the rectangle."""
         h, w = self.cells.shape
-        reach = 0.5 * math.hypot(length, width) + self.res
+        reach = 0.5 * math.hypot(length, width) + cells * self.res
         c0, c1 = max(0, int((cx - reach) / self.res)), min(w, int((cx + reach) / self.res) + 1)
         r0, r1 = max(0, int((cy - reach) / self.res)), min(h, int((cy + reach) / self.res) + 1)
         xs = (np.arange(c0, c1) + 0.5) * self.res - cx
@@ -120,7 +124,12 @@ class _Canvas:
         u = gx * math.cos(ang) + gy * math.sin(ang)
         v = -gx * math.sin(ang) + gy * math.cos(ang)
         inside = (np.abs(u) <= 0.5 * length) & (np.abs(v) <= 0.5 * width)
-        self.cells[r0:r1, c0:c1][inside] = OCCUPIED
+        return (slice(r0, r1), slice(c0, c1)), inside
+
+    def rotated(self, cx: float, cy: float, length: float, width: float, ang: float) -> None:
+        """Cells whose centres are inside a rectangle rotated by ``ang`` (rad) about its centre."""
+        window, inside = self.rotated_mask(cx, cy, length, width, ang)
+        self.cells[window][inside] = OCCUPIED
 
     def disc(self, cx: float, cy: float, radius: float) -> None:
         """Cells whose centres are within ``radius`` of the point (at least the cell under it)."""
@@ -385,18 +394,9 @@ def _near(
     """Whether a rotated rectangle, grown by ``gap`` (m, in steps of one cell), would touch an
     occupied cell of ``cv`` (computed in a window round it)."""
     k = round(gap / cv.res)
-    reach = 0.5 * math.hypot(length, width) + (k + 2) * cv.res
-    h, w = cv.cells.shape
-    c0, c1 = max(0, int((cx - reach) / cv.res)), min(w, int((cx + reach) / cv.res) + 1)
-    r0, r1 = max(0, int((cy - reach) / cv.res)), min(h, int((cy + reach) / cv.res) + 1)
-    xs = (np.arange(c0, c1) + 0.5) * cv.res - cx
-    ys = (np.arange(r0, r1) + 0.5) * cv.res - cy
-    gx, gy = np.meshgrid(xs, ys)
-    u = gx * math.cos(ang) + gy * math.sin(ang)
-    v = -gx * math.sin(ang) + gy * math.cos(ang)
-    piece = (np.abs(u) <= 0.5 * length) & (np.abs(v) <= 0.5 * width)
+    window, piece = cv.rotated_mask(cx, cy, length, width, ang, cells=k + 2)
     grown = ndimage.binary_dilation(piece, iterations=k)
-    return bool(np.any(grown & (cv.cells[r0:r1, c0:c1] == OCCUPIED)))
+    return bool(np.any(grown & (cv.cells[window] == OCCUPIED)))
 
 
 def cluttered(seed: int) -> Floor:
