@@ -54,15 +54,14 @@ STAGES = sys.executable, str(ROOT / "benchmarks" / "plan_stages.py")
 EXACT_S, ACO_S, RSS_MB, RUN_S = 2.0, 6.0, 600.0, 8.0
 BIG_FACTOR, BIG_RSS_MB = 2.5, 1300.0
 GAP_MEDIAN, GAP_WORST = 0.01, 0.03
-#: The last stderr line of the latest child (printed when it fails).
-LAST_ERROR = [""]
 RES = 0.03
 SHOWN = ("import", "load scenario + map", "clearance field", "load kernels",
          "plan (exact + colony)", "smoothing")  # fmt: skip
 
 
-def child(cmd: list[str]) -> tuple[str, float, float, float, int]:
-    """Run ``cmd``; its stdout, wall s, CPU s (user + system), peak RSS MB and exit code."""
+def child(cmd: list[str]) -> tuple[str, float, float, float, int, str]:
+    """Run ``cmd``; its stdout, wall s, CPU s (user + system), peak RSS MB, exit code and the
+    last line of its stderr (what to print when it fails)."""
     import time
 
     t0 = time.perf_counter()
@@ -71,18 +70,18 @@ def child(cmd: list[str]) -> tuple[str, float, float, float, int]:
         out = proc.stdout.read() if proc.stdout else ""
         _, status, ru = os.wait4(proc.pid, 0)
         err.seek(0)
-        LAST_ERROR[0] = (err.read().strip().splitlines() or [""])[-1][:400]
+        last = (err.read().strip().splitlines() or [""])[-1][:400]
     proc.returncode = os.waitstatus_to_exitcode(status)
     wall = time.perf_counter() - t0
-    return out, wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0, proc.returncode
+    return out, wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0, proc.returncode, last
 
 
 def stages(scen: Path, algo: str, run: bool = False) -> dict:
-    out, wall, cpu, rss, code = child([*STAGES, str(scen), "--set", f"planner.algorithm={algo}",
-                                       *(["--run"] if run else [])])  # fmt: skip
+    cmd = [*STAGES, str(scen), "--set", f"planner.algorithm={algo}", *(["--run"] if run else [])]
+    out, wall, cpu, rss, code, last = child(cmd)
     lines = [ln for ln in out.splitlines() if ln.startswith("{")]
     if code != 0 or not lines:
-        print(f"{scen.name} {algo}: exit {code}: {LAST_ERROR[0]}", file=sys.stderr)
+        print(f"{scen.name} {algo}: exit {code}: {last}", file=sys.stderr)
         return None
     d = json.loads(lines[-1])
     d.update(proc_wall_s=wall, proc_cpu_s=cpu, proc_rss_mb=rss)
@@ -91,7 +90,7 @@ def stages(scen: Path, algo: str, run: bool = False) -> dict:
 
 def antpath(args: list[str]) -> tuple[float, float, float, int]:
     exe = Path(sys.executable).parent / "antpath"
-    _, wall, cpu, rss, code = child([str(exe), *args])
+    _, wall, cpu, rss, code, _ = child([str(exe), *args])
     return wall, cpu, rss, code
 
 
