@@ -77,13 +77,10 @@ def load_kernels(scenario: Scenario, snapshots: bool = True, drive: bool = False
         Seconds spent now (0.0 when this process has already loaded them).
     """
     from antpath.planner.warmup import load_kernels as load
+    from antpath.scenarios.loop.warmup import warm_up_drive
 
-    def closed_loop() -> None:
-        from antpath.scenarios.loop.closed_loop import drive as drive_path
-
-        drive_path(scenario, np.array([[0.0, 0.0], [2.0, 2.0], [4.0, 2.0]]), rngs(0)[1])
-
-    return load(scenario.planner, snapshots, meanwhile=closed_loop if drive else None)
+    meanwhile = (lambda: warm_up_drive(scenario)) if drive else None
+    return load(scenario.planner, snapshots, meanwhile=meanwhile)
 
 
 def plan_scenario(

@@ -14,7 +14,19 @@ import time
 import numpy as np
 
 from antpath.planner.warmup import warm_up as warm_up_planner
-from antpath.scenarios.config.loader import load_scenario
+from antpath.scenarios.config.loader import Scenario, load_scenario
+
+#: The drive that loads (or compiles) the closed loop's kernels: three waypoints, one corner.
+WARM_UP_WAYPOINTS = np.array([[0.0, 0.0], [2.0, 2.0], [4.0, 2.0]])  # [m]
+
+
+def warm_up_drive(scenario: Scenario) -> None:
+    """Drive ``scenario``'s robot along :data:`WARM_UP_WAYPOINTS` (the result is discarded),
+    so that the controller and simulator kernels of its settings are loaded or compiled."""
+    from antpath.scenarios.loop.closed_loop import drive
+    from antpath.scenarios.loop.runner import rngs
+
+    drive(scenario, WARM_UP_WAYPOINTS, rngs(scenario.seed)[1])
 
 
 def warm_up() -> dict[str, float]:
@@ -28,12 +40,7 @@ def warm_up() -> dict[str, float]:
     t0 = time.perf_counter()
     planner_s = warm_up_planner()
     t1 = time.perf_counter()
-    from antpath.scenarios.loop.closed_loop import drive
-    from antpath.scenarios.loop.runner import rngs
-
-    waypoints = np.array([[0.0, 0.0], [2.0, 2.0], [4.0, 2.0]])
     for corners in ("smooth", "stop-turn"):  # both pursuit kernels
-        scenario = load_scenario("paper_table1", [f"controller.corners='{corners}'"])
-        drive(scenario, waypoints, rngs(scenario.seed)[1])
+        warm_up_drive(load_scenario("paper_table1", [f"controller.corners='{corners}'"]))
     t2 = time.perf_counter()
     return {"planner": planner_s, "closed_loop": t2 - t1, "total": t2 - t0}
