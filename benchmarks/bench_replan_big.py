@@ -35,6 +35,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import big_floors  # noqa: E402
+from bench_replan import to_within  # noqa: E402
 
 from antpath.planner.api import plan  # noqa: E402
 from antpath.planner.exact.dijkstra import solve_exact  # noqa: E402
@@ -44,13 +45,6 @@ from antpath.scenarios.config.loader import load_scenario  # noqa: E402
 from antpath.scenarios.loop.runner import build_scenario_graph  # noqa: E402
 
 TARGET_S = 1.0
-
-
-def to_one_percent(result) -> int | None:
-    """The first iteration (from 1) whose best cost is within 1 % of the optimum, or None."""
-    best = np.asarray(result.history.best_cost)
-    hit = np.nonzero(best <= 1.01 * result.optimal_cost)[0]
-    return int(hit[0]) + 1 if hit.size else None
 
 
 def one_floor(folder: Path, cells: float, seed: int, at: float) -> dict:
@@ -75,14 +69,14 @@ def one_floor(folder: Path, cells: float, seed: int, at: float) -> dict:
     t0 = time.perf_counter()
     solve_exact(new)
     exact_s = time.perf_counter() - t0
-    return {
-        "seed": seed, "nodes": graph.problem.n, "first_s": first.time_s, "update_s": update_s,
-        "map_s": map_s, "warm_s": warm.time_s, "warm_it": to_one_percent(warm),
-        "warm_iters": int(np.asarray(warm.history.best_cost).size), "warm_gap": warm.gap,
-        "cold_s": cold.time_s, "cold_it": to_one_percent(cold),
-        "cold_iters": int(np.asarray(cold.history.best_cost).size), "cold_gap": cold.gap,
-        "exact_s": exact_s, "replan_s": update_s + map_s + warm.time_s,
-    }  # fmt: skip
+    row = {"seed": seed, "nodes": graph.problem.n, "first_s": first.time_s,
+           "update_s": update_s, "map_s": map_s, "exact_s": exact_s,
+           "replan_s": update_s + map_s + warm.time_s}  # fmt: skip
+    for name, res in (("warm", warm), ("cold", cold)):
+        best = np.asarray(res.history.best_cost)
+        row |= {f"{name}_s": res.time_s, f"{name}_it": to_within(best, res.optimal_cost),
+                f"{name}_iters": best.size, f"{name}_gap": res.gap}  # fmt: skip
+    return row
 
 
 def main() -> int:
@@ -101,8 +95,8 @@ def main() -> int:
             print(f"floor {r['seed']} ({r['nodes']:,} nodes): first plan {r['first_s']:.2f} s; "
                   f"update {r['update_s']:.2f} s + pheromone {r['map_s']:.2f} s; warm "
                   f"{r['warm_s']:.2f} s, {r['warm_iters']} iterations, within 1 % at "
-                  f"{r['warm_it']}, gap {100 * r['warm_gap']:.3f} %; cold {r['cold_s']:.2f} s, "
-                  f"{r['cold_iters']} iterations, within 1 % at {r['cold_it']}, gap "
+                  f"{r['warm_it']:g}, gap {100 * r['warm_gap']:.3f} %; cold {r['cold_s']:.2f} s, "
+                  f"{r['cold_iters']} iterations, within 1 % at {r['cold_it']:g}, gap "
                   f"{100 * r['cold_gap']:.3f} %; exact {r['exact_s']:.2f} s",
                   flush=True)  # fmt: skip
     re = [r["replan_s"] for r in rows]
