@@ -18,9 +18,13 @@ two at a time, with a timeout); its exit code, ``tracking.status``, reason, cont
   free cells, :func:`scipy.ndimage.distance_transform_edt` at the map's resolution, minus half
   a cell; unknown cells and the map's edge count as blocked) is at least the turning radius
   ``hypot(L, W) / 2 + clearance``; else antpath must exit 2.
-* *fits driving straight*: start and goal are joined through 8-connected cells of clearance
-  at least ``W / 2 + clearance``; then antpath must reach the goal with 0 contacts (exit 0),
-  else it must exit 3.
+* *the body fits*: the robot's free configuration space ``(x, y, heading)`` joins start and
+  goal (:func:`floors_oracle.body_connected`: cell centres, 36 headings over 180 degrees, the
+  rectangle with its clearance inflated by the discretisation's slack); then antpath must
+  reach the goal with 0 contacts (exit 0). When even the configuration space inflated only by
+  half a cell does not join them, it must exit 3; in between (*marginal*) either is right.
+  The weaker *fits driving straight* (8-connected cells of clearance ``W / 2 + clearance``, a
+  disc of the half-width) is reported beside it.
 * *body overlap*: for every row of ``<name>_trajectory.csv`` the ``L x W`` rectangle at
   ``(x_m, y_m, heading_rad)`` must not overlap any occupied or unknown cell square (an exact
   separating-axis test, touching allowed) and must stay inside the map.
@@ -144,7 +148,7 @@ def judge(res: dict[str, Any], orc: dict[str, Any]) -> str:
         if rc == 0 and not res.get("contacts"):
             return "pass"
         return f"expected to reach (exit 0), got exit {rc}"
-    if rc == orc["expect"]:
+    if rc == orc["expect"] or (orc["expect"] == -1 and rc in (0, 3) and not res.get("contacts")):
         return "pass"
     return f"expected exit {orc['expect']}, got exit {rc}"
 
@@ -176,7 +180,8 @@ def summarise(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
         rows.append({
             "type": typ, "G": gl,
             "queries": len({(r["map"], r["query"]) for r in rs}), "runs": len(rs),
-            "fits": sum(r["oracle"]["fits"] and r["oracle"]["expect"] == 0 for r in rs),
+            "fits": sum(r["oracle"]["expect"] == 0 for r in rs),
+            "marginal": sum(r["oracle"]["expect"] == -1 for r in rs),
             "reached_0_contacts": len(reached),
             "reached_fits": sum(r["oracle"]["expect"] == 0 for r in reached),
             "exit3_fits": sum(r["exit"] == 3 and r["oracle"]["expect"] == 0 for r in rs),
@@ -199,7 +204,7 @@ def summarise(runs: list[dict[str, Any]]) -> list[dict[str, Any]]:
 
 COLUMNS = [
     ("type", "type"), ("G", "G"), ("queries", "queries"), ("runs", "runs"), ("fits", "fits"),
-    ("reached_0_contacts", "reached 0c"), ("exit3_fits", "x3 fits"),
+    ("marginal", "marginal"), ("reached_0_contacts", "reached 0c"), ("exit3_fits", "x3 fits"),
     ("exit3_no_fit", "x3 no-fit"), ("exit3_says_fit", "x3 'not fit'"), ("exit2", "x2"),
     ("expect2", "exp x2"), ("exit5", "x5"), ("exit6", "x6"), ("other", "other"),
     ("overlap_runs", "overlap"), ("median_clear_m", "med clr m"), ("min_clear_m", "min clr m"),
@@ -222,7 +227,7 @@ def print_table(rows: list[dict[str, Any]]) -> None:
 def failure_line(r: dict[str, Any]) -> str:
     s = (f"{r['map']} {r['query']} ({r['kind']}) G={r['grid_label']} seed={r['seed']}: "
          f"{r['verdict']}; exit {r['exit']}, status {r.get('status')}, "
-         f"contacts {r.get('contacts')}, fits {r['oracle']['fits']}")  # fmt: skip
+         f"contacts {r.get('contacts')}, body fits {r['oracle']['body_fits']}")  # fmt: skip
     if r.get("reason"):
         s += f", reason: {r['reason'][:300]}"
     first = (r.get("body") or {}).get("first")
@@ -253,7 +258,7 @@ def report(
             print(
                 f"  {m['name']} {q['id']} {q['kind']:<11} start {q['start']} "
                 f"({o['start_clearance_m']} m) goal {q['goal']} ({o['goal_clearance_m']} m): "
-                f"fits {o['fits']}, expect exit {o['expect']}"
+                f"disc fits {o['fits']}, body fits {o['body_fits']}, expect exit {o['expect']}"
             )
     print()
     print_table(rows)

@@ -16,7 +16,7 @@ import numpy as np
 import yaml
 from floors import ROBOT_CLEARANCE, ROBOT_LENGTH, ROBOT_WIDTH
 from numpy.typing import NDArray
-from scipy import ndimage
+from scipy import ndimage, signal
 
 #: Slack of the geometric tests, m (a rectangle touching a cell does not overlap it).
 EPS = 1e-9
@@ -76,7 +76,9 @@ def oracle(
     clear: NDArray[np.float64] | None = None,
 ) -> dict[str, Any]:
     """What antpath must do with a query: exit 2 (start or goal where the robot cannot turn),
-    0 (it fits driving straight from start to goal) or 3 (it does not)."""
+    0 (the body can move from start to goal, :func:`body_connected` ``sure``), 3 (it cannot,
+    not even ``maybe``), or -1: marginal, 0 or 3 both right. ``fits``: the weaker test of a
+    disc of the body's half-width (8-connected cells of that clearance), a necessary one."""
     clear = clearance(blocked, res) if clear is None else clear
     inscribed, turning = 0.5 * width + margin, 0.5 * math.hypot(length, width) + margin
     out: dict[str, Any] = {}
@@ -92,7 +94,14 @@ def oracle(
         labels, _ = ndimage.label(mask, structure=np.ones((3, 3), dtype=bool))
         fits = bool(labels[cells["start"]] == labels[cells["goal"]])
     out["fits"] = fits
-    out["expect"] = 2 if not (out["start_valid"] and out["goal_valid"]) else (0 if fits else 3)
+    valid = out["start_valid"] and out["goal_valid"]
+    body = (
+        body_connected(blocked, res, origin, start, goal, length, width, margin)
+        if valid and fits
+        else {"sure": False, "maybe": False}
+    )
+    out["body_fits"] = "yes" if body["sure"] else ("marginal" if body["maybe"] else "no")
+    out["expect"] = 2 if not valid else {"yes": 0, "marginal": -1, "no": 3}[out["body_fits"]]
     return out
 
 
@@ -178,3 +187,91 @@ def body_overlaps(
                 first = {"row": k + 1, "what": what}
                 first.update({name: float(v) for name, v in zip(header, row, strict=False)})
     return {"rows": len(data), "overlap_rows": bad, "first": first}
+
+
+def _rect_kernel(
+    length: float, width: float, inflate: float, heading: float, res: float
+) -> NDArray[np.bool_]:
+    """Cell offsets ``(dr, dc)`` whose centre lies within ``inflate`` (m) of the ``length x
+    width`` rectangle centred at the origin with its length along ``heading``: the body's
+    shape, rounded, on the cell lattice (odd sides, centre at the middle)."""
+    reach = 0.5 * math.hypot(length, width) + inflate
+    k = math.ceil(reach / res)
+    off = np.arange(-k, k + 1) * res
+    y, x = np.meshgrid(off, off, indexing="ij")
+    c, s = math.cos(heading), math.sin(heading)
+    u = np.abs(x * c + y * s) - 0.5 * length  # body frame, beyond the sides
+    v = np.abs(-x * s + y * c) - 0.5 * width
+    dist = np.hypot(np.maximum(u, 0.0), np.maximum(v, 0.0))
+    return dist <= inflate + EPS
+
+
+def body_connected(
+    blocked: NDArray[np.bool_],
+    res: float,
+    origin: tuple[float, float],
+    start: list[float],
+    goal: list[float],
+    length: float = ROBOT_LENGTH,
+    width: float = ROBOT_WIDTH,
+    margin: float = ROBOT_CLEARANCE,
+    headings: int = 36,
+) -> dict[str, bool]:
+    """Whether the robot's body (``length x width`` with ``margin`` round it) can move from
+    ``start`` to ``goal``: connectivity of its free configuration space ``(x, y, heading)``.
+
+    Positions are the cell centres, headings ``headings`` steps over 180 degrees (the body is
+    symmetric under a half turn); neighbours are the four cells beside a cell at one heading
+    (driving, and for a differential drive any path in an open free set can be followed) and
+    the next heading at one cell (turning in place). A configuration is free when no blocked
+    cell's centre (the map's edge padded as blocked) lies within ``margin + extra`` of the
+    rectangle, for two values of ``extra``:
+
+    * ``sure``: ``res / sqrt(2)`` (a cell square lies within that of its centre) plus what
+      the body moves between neighbouring configurations (half a cell, or the corner's arc
+      over half a heading step): every configuration on the way is free, so the body fits;
+    * ``maybe``: ``res / 2`` (a cell square holds the disc of that radius round its centre):
+      when even this is not connected, the body does not fit (up to the heading steps).
+
+    Returns
+    -------
+    dict
+        ``{"sure": bool, "maybe": bool}``.
+    """
+    pad = np.pad(blocked, 1, constant_values=True)
+    pad_f = pad.astype(np.float32)
+    rc = []
+    for p in (start, goal):
+        cell = cell_of(p, res, origin, blocked.shape)
+        if cell is None:
+            return {"sure": False, "maybe": False}
+        rc.append((cell[0] + 1, cell[1] + 1))
+    step = math.pi / headings
+    move = max(0.5 * res, 0.5 * math.hypot(length, width) * 2.0 * math.sin(0.25 * step))
+    out = {}
+    for key, extra in (("maybe", 0.5 * res), ("sure", res / math.sqrt(2.0) + move)):
+        free = np.empty((headings, *pad.shape), dtype=bool)
+        for k in range(headings):
+            kern = _rect_kernel(length, width, margin + extra, k * step, res)
+            free[k] = signal.fftconvolve(pad_f, kern.astype(np.float32), mode="same") < 0.5
+        struct = ndimage.generate_binary_structure(3, 1)
+        labels, n = ndimage.label(free, structure=struct)
+        parent = np.arange(n + 1)
+
+        def find(a: int, parent: NDArray[np.int64] = parent) -> int:
+            while parent[a] != a:
+                parent[a] = parent[parent[a]]
+                a = int(parent[a])
+            return a
+
+        both = free[0] & free[-1]  # heading 0 and heading 180 - step are neighbours
+        for a, b in set(zip(labels[0][both].tolist(), labels[-1][both].tolist(), strict=True)):
+            ra, rb = find(a), find(b)
+            if ra != rb:
+                parent[ra] = rb
+        ends = []
+        for r, c in rc:
+            ids = {find(int(i)) for i in labels[:, r, c] if i}
+            ends.append(ids)
+        out[key] = bool(ends[0] & ends[1])
+    return out

@@ -9,6 +9,10 @@ as the set-up of the first test.
 
 from __future__ import annotations
 
+import math
+from collections.abc import Callable
+
+import numpy as np
 import pytest
 
 
@@ -25,3 +29,47 @@ def kernels() -> float:
     from antpath.scenarios.loop.warmup import warm_up
 
     return warm_up()["total"]
+
+
+# -- drawn floors with narrow passages (0.02 m cells, row 0 at the bottom) -------------------
+
+FLOOR_RES = 0.02
+
+
+def _slanted_door(angle_deg: float, door: float) -> np.ndarray:
+    """8 x 5 m at 0.02 m: a wall 0.6 m thick across x = 3.7-4.3 m with one straight channel
+    ``door`` m wide through (4, 2.5) at ``angle_deg`` from the x axis; blocked cells."""
+    ny, nx = round(5.0 / FLOOR_RES), round(8.0 / FLOOR_RES)
+    yy, xx = (np.mgrid[0:ny, 0:nx] + 0.5) * FLOOR_RES
+    a = math.radians(angle_deg)
+    across = -(xx - 4.0) * math.sin(a) + (yy - 2.5) * math.cos(a)
+    b = (np.abs(xx - 4.0) <= 0.3) & (np.abs(across) > door / 2)
+    b[:2], b[-2:], b[:, :2], b[:, -2:] = True, True, True, True
+    return b
+
+
+def _bend(width: float) -> np.ndarray:
+    """8 x 5 m at 0.02 m: a wall across x = 3-6 m with one corridor ``width`` m wide through it
+    that turns twice at right angles (east at y = 1 m to x = 4.5 m, north to y = 3.5 m, east
+    again); blocked cells."""
+    ny, nx = round(5.0 / FLOOR_RES), round(8.0 / FLOOR_RES)
+    yy, xx = (np.mgrid[0:ny, 0:nx] + 0.5) * FLOOR_RES
+    h = width / 2
+    leg1 = (np.abs(yy - 1.0) <= h) & (xx <= 4.5 + h)
+    leg2 = (np.abs(xx - 4.5) <= h) & (yy >= 1.0 - h) & (yy <= 3.5 + h)
+    leg3 = (np.abs(yy - 3.5) <= h) & (xx >= 4.5 - h)
+    b = (xx > 3.0) & (xx < 6.0) & ~(leg1 | leg2 | leg3)
+    b[:2], b[-2:], b[:, :2], b[:, -2:] = True, True, True, True
+    return b
+
+
+@pytest.fixture
+def slanted_door() -> Callable[[float, float], np.ndarray]:
+    """``slanted_door(angle_deg, door)``: the blocked cells of that floor."""
+    return _slanted_door
+
+
+@pytest.fixture
+def bend() -> Callable[[float], np.ndarray]:
+    """``bend(width)``: the blocked cells of that floor."""
+    return _bend

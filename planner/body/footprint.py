@@ -47,11 +47,19 @@ class Footprint:
         Body size along and across the heading, m (> 0).
     margin : float
         Clearance kept beyond the body, m (>= 0): room for the tracking error.
+    narrow_turns : bool
+        A guide graph: a narrow node keeps the edges of every axis (not only one) and nodes a
+        little closer to walls are usable (:meth:`usable_clearance`), so that a plan may
+        change direction inside a passage narrower than the turning disc, or pass one that no
+        node lies in the middle of. Drivable only once its passages are replaced by straights
+        along them (:mod:`planner.smoothing.passages`) and checked
+        (:mod:`planner.smoothing.drivable`). Default False.
     """
 
     length: float
     width: float
     margin: float = 0.0
+    narrow_turns: bool = False
 
     def __post_init__(self) -> None:
         for name in ("length", "width"):
@@ -67,6 +75,17 @@ class Footprint:
     def inscribed(self) -> float:
         """Clearance a straight run needs at the body's centre line, m."""
         return 0.5 * self.width + self.margin
+
+    def usable_clearance(self, grid: float) -> float:
+        """Clearance a node and every point of its edges need to be usable, m.
+
+        ``inscribed``; with :attr:`narrow_turns` (a guide graph) that less ``G / sqrt(2)``
+        (whatever the grid, some node lies that close to a point where the body fits), but
+        at least ``inscribed / 2``.
+        """
+        if not self.narrow_turns:
+            return self.inscribed
+        return max(self.inscribed - grid / math.sqrt(2.0), 0.5 * self.inscribed)
 
     @property
     def turning(self) -> float:
@@ -158,12 +177,17 @@ class BodyRules:
     axis : numpy.ndarray of int8
         For narrow nodes, the one axis (0-3, :data:`AXES`) their edges may lie on; -1 for
         wide or unusable nodes.
+    axes : numpy.ndarray of uint8
+        For narrow nodes, the axes their edges may lie on, bit ``k`` for axis ``k``: the one
+        of ``axis``, or with :attr:`Footprint.narrow_turns` all four; 0 for wide or unusable
+        nodes.
     """
 
     clearance: NDArray[np.float32]
     usable: NDArray[np.bool_]
     wide: NDArray[np.bool_]
     axis: NDArray[np.int8]
+    axes: NDArray[np.uint8]
 
 
 def _runs_to_wide(
@@ -227,7 +251,7 @@ def node_rules(
         ``(ny, nx)`` of the lattice, for the runs; without it the clearance alone decides.
     """
     d = field.distance(xy, fp.turning)
-    usable = d >= fp.inscribed
+    usable = d >= fp.usable_clearance(grid)
     wide = d >= fp.turning
     axis = np.full(len(xy), -1, dtype=np.int8)
     narrow_mask = usable & ~wide
@@ -246,7 +270,10 @@ def node_rules(
                 both &= _runs_to_wide(narrow_mask, wide, shape, (-dc, -dr))
                 score[:, k] += np.where(both[narrow], 1e6, 0.0)
         axis[narrow] = np.argmax(score, axis=1).astype(np.int8)
-    return BodyRules(clearance=d.astype(np.float32), usable=usable, wide=wide, axis=axis)
+    axes = np.where(axis >= 0, np.left_shift(1, np.maximum(axis, 0)), 0).astype(np.uint8)
+    if fp.narrow_turns:
+        axes[narrow] = 0xF
+    return BodyRules(clearance=d.astype(np.float32), usable=usable, wide=wide, axis=axis, axes=axes)
 
 
 def edges_clear(

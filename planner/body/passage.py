@@ -9,6 +9,11 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+#: How the no-path reason starts when a point robot would pass where the body does not.
+DOES_NOT_FIT = "the robot does not fit through"
+#: What it adds when the widest passage is wide enough for the body.
+WIDE_ENOUGH = "wide enough, but no route of grid nodes runs straight through it"
+
 
 def widest_passage(
     clearance: NDArray[np.float32],
@@ -61,16 +66,13 @@ def unreachable_reason(graph: Any, plain: str) -> str:
     if c is None:
         return plain
     out = (
-        f"the robot does not fit through: driving straight it needs passages at least "
+        f"{DOES_NOT_FIT}: driving straight it needs passages at least "
         f"{2 * fp.inscribed:.2f} m wide (robot.width {fp.width:g} m + 2 x robot.clearance "
         f"{fp.margin:g} m) and {2 * fp.turning:.2f} m to turn in place, and the widest passage "
         f"between start and goal is about {2 * c:.2f} m"
     )
     if c >= fp.inscribed:
-        out += (
-            f" (wide enough, but no route of grid nodes runs straight through it at map.grid = "
-            f"{p.grid:g} m: a finer grid may find one)"
-        )
+        out += f" ({WIDE_ENOUGH} at map.grid = {p.grid:g} m: a finer grid may find one)"
     if len(p.threats):
         out += "; the threats (map.safety_radius, planner.r_critical) may cut routes too"
     return out

@@ -199,11 +199,12 @@ def apply_body(
         src = np.flatnonzero(nbr[:, k] >= 0)
         dst = nbr[src, k].astype(np.int64)
         keep = usable[src] & usable[dst]
-        keep &= (rules.wide[src] | (rules.axis[src] == k)) & (
-            rules.wide[dst] | (rules.axis[dst] == k)
+        bit = np.uint8(1 << k)
+        keep &= (rules.wide[src] | (rules.axes[src] & bit > 0)) & (
+            rules.wide[dst] | (rules.axes[dst] & bit > 0)
         )
         idx = np.flatnonzero(keep)
-        keep[idx] = edges_clear(field, fp.inscribed, xy[src[idx]], xy[dst[idx]])
+        keep[idx] = edges_clear(field, fp.usable_clearance(p.grid), xy[src[idx]], xy[dst[idx]])
         drop, kr = src[~keep], OPPOSITE[k]
         back = nbr[drop, k].astype(np.int64)
         nbr[drop, k] = -1

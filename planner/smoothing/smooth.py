@@ -32,6 +32,7 @@ from antpath.planner.cost import edge_cost, path_cost, segment_threat
 from antpath.planner.graph.build import Graph
 from antpath.planner.smoothing.clothoid import clothoid_pair, unit_tangent_length
 from antpath.planner.smoothing.free_space import FreeSpace
+from antpath.planner.smoothing.passages import through_passages
 from antpath.planner.smoothing.reference import Reference, wrap
 
 #: Consecutive failed shortcut candidates after which the search from a vertex stops.
@@ -280,7 +281,7 @@ def smooth(
     """
     cfg = config if config is not None else SmoothingConfig()
     p = graph.problem
-    plan = np.asarray(waypoints, dtype=np.float64).reshape(-1, 2)
+    plan = through_passages(graph, np.asarray(waypoints, dtype=np.float64).reshape(-1, 2))
     plan_cost = path_cost(plan, p.threats, p.weight)[0]
     pts = simplify(plan)
     if len(pts) < 2:

@@ -10,6 +10,7 @@ import argparse
 import sys
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from antpath.scenarios.cli.common import (
     display,
@@ -31,6 +32,15 @@ from antpath.scenarios.errors import (
 from antpath.scenarios.outputs.files import check_outputs, write_json
 from antpath.scenarios.outputs.folders import check_folder
 from antpath.scenarios.progress import Progress
+
+
+def plan_note(result: Any) -> None:
+    """Say on stderr when the plan turns inside a narrow passage (its second try)."""
+    from antpath.scenarios.loop.narrow_turns import note
+
+    line = note(result)
+    if line is not None:
+        print(f"note: {line}", file=sys.stderr)
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
@@ -62,6 +72,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
     graph, result = plan_scenario(scenario, graph=graph, progress=bar)
     bar.close()
     smoothed = smooth_plan(scenario, graph, result)
+    plan_note(result)
     say = say_to(args)
     print(f"scenario {safe_text(scenario.name)} (seed {scenario.seed})", file=say)
     print_grid(scenario, graph.problem, say)
@@ -107,6 +118,7 @@ def cmd_run(args: argparse.Namespace) -> int:
     finally:
         plan_bar.close()
         drive_bar.close()
+    plan_note(run.plan)
     say = say_to(args)
     print(f"scenario {safe_text(scenario.name)} (seed {scenario.seed})", file=say)
     print_grid(scenario, run.graph.problem, say)

@@ -21,6 +21,7 @@ from antpath.planner.smoothing.reference import wrap
 from antpath.scenarios.config.budget import MAX_SNAPSHOTS, check_budget
 from antpath.scenarios.config.events import EventConfig
 from antpath.scenarios.config.loader import Scenario
+from antpath.scenarios.loop import narrow_turns
 from antpath.scenarios.loop.scenario_graph import build_scenario_graph
 
 ProgressFn = Callable[[float, float], None]
@@ -113,14 +114,16 @@ def plan_scenario(
     graph = graph if graph is not None else build_scenario_graph(scenario)
     plan_rng, _ = rngs(scenario.seed)
     every = snapshot_interval(scenario.planner.iterations) if snapshots else 0
-    result = planner.plan(
-        graph.problem,
-        scenario.planner,
-        plan_rng,
-        graph=graph,
-        snapshot_every=every,
-        progress=progress,
-    )
+
+    def plan_on(g: Graph, rng: np.random.Generator) -> PlanResult:
+        return planner.plan(g.problem, scenario.planner, rng, graph=g, snapshot_every=every,
+                            progress=progress)  # fmt: skip
+
+    result = plan_on(graph, plan_rng)
+    if narrow_turns.wanted(graph, result):  # the body's rules found no path: turn in passages
+        return narrow_turns.plan_with_narrow_turns(
+            graph, result, lambda g: plan_on(g, rngs(scenario.seed)[0]), smoothing_config(scenario)
+        )
     return graph, result
 
 

@@ -1,0 +1,242 @@
+"""Straight runs through the narrow passages of a plan made with narrow turns.
+
+On a graph with :attr:`~planner.body.footprint.Footprint.narrow_turns` a plan may zigzag
+through a passage narrower than the robot's turning disc: the body cannot turn at those
+nodes. The robot can take such a passage only driving straight along it, from a point where
+it can turn in place to another. :func:`through_passages` replaces each stretch of the plan
+between two *wide* nodes (where the body can turn) that is not already one straight run by
+such a straight, a *portal* ``P -> Q``:
+
+* the centre line of ``P -> Q`` at least ``inscribed`` clear and the body clear at both ends
+  along its heading (:meth:`planner.smoothing.free_space.FreeSpace.segment_ok`, exact);
+* ``P`` and ``Q`` at least ``turning + G`` clear, so that the nearest node of each is wide and
+  the step between them stays where the body can turn;
+* ``P``'s node joined to the stretch's first wide node, and ``Q``'s to its last, through wide
+  nodes (where the body moves at any heading), by the shortest such route.
+
+Portals are searched on lines through a few nodes of the stretch (pivots) in
+:data:`RAY_DIRECTIONS` directions, marched at the clearance field's lattice step on its
+cheap lower bound (within a lattice diagonal of the truth); the candidates are checked
+exactly, shortest route first. Where the two wide nodes are joined through wide
+nodes anyway, that route is a candidate too. A stretch without a portal is left as it is (the
+check of the smoothed reference, :func:`planner.smoothing.drivable.undrivable`, then refuses
+the plan).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import NDArray
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components, dijkstra
+
+from antpath.planner.graph.build import Graph
+from antpath.planner.smoothing.free_space import FreeSpace
+
+#: Directions of the lines searched through a pivot, over a half turn.
+RAY_DIRECTIONS = 180
+#: Most pivots (nodes of a stretch, evenly spaced) that lines are searched through.
+MAX_PIVOTS = 12
+#: How far beyond the stretch's ends a portal may reach, m.
+PORTAL_REACH = 2.0
+#: Most candidate portals checked exactly per stretch.
+MAX_CANDIDATES = 64
+
+
+class _WideNodes:
+    """The subgraph of usable wide nodes: its components and shortest routes in it."""
+
+    def __init__(self, graph: Graph) -> None:
+        body = graph.body
+        assert body is not None
+        wide = body.wide & graph.usable
+        src, k = np.nonzero(graph.nbr[:, :4] >= 0)
+        dst = graph.nbr[src, k].astype(np.int64)
+        keep = wide[src] & wide[dst]
+        src, dst, length = src[keep], dst[keep], graph.length[src[keep], k[keep]]
+        n = graph.problem.n
+        self.matrix = csr_matrix((length, (src, dst)), shape=(n, n))
+        _, labels = connected_components(self.matrix, directed=False)
+        self.label = np.where(wide, labels, -1)
+
+    def route(self, a: int, b: int, limit: float) -> NDArray[np.int64] | None:
+        """Nodes of the shortest route from ``a`` to ``b`` through wide nodes no longer than
+        ``limit`` (m), both ends included; None when there is none."""
+        if a == b:
+            return np.array([a], dtype=np.int64)
+        dist, pred = dijkstra(
+            self.matrix, directed=False, indices=a, return_predecessors=True, limit=limit
+        )
+        if not np.isfinite(dist[b]):
+            return None
+        out = [b]
+        while out[-1] != a:
+            out.append(int(pred[out[-1]]))
+        return np.array(out[::-1], dtype=np.int64)
+
+
+def _straight(points: NDArray[np.float64]) -> bool:
+    d = np.diff(points, axis=0)
+    cross = d[0, 0] * d[:, 1] - d[0, 1] * d[:, 0]
+    return bool(np.all(np.abs(cross) <= 1e-9) and np.all(d @ d[0] > 0.0))
+
+
+def _candidates(
+    graph: Graph, space: FreeSpace, pivots: NDArray[np.float64], reach: float
+) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
+    """Segments ``(P, Q)`` through the pivots whose samples keep ``inscribed`` and whose ends
+    are ``turning + G`` clear (module docstring)."""
+    p = graph.problem
+    fp = p.footprint
+    assert fp is not None
+    field = p.field()
+    need_end = fp.turning + p.grid
+    step = field.lattice_step if field.lattice is not None else 0.25 * p.grid
+    step = min(step, 0.25 * p.grid)
+    slack = math.sqrt(2.0) * step if field.lattice is not None else 0.0  # bound's shortfall
+    theta = math.pi * np.arange(RAY_DIRECTIONS) / RAY_DIRECTIONS
+    u = np.column_stack((np.cos(theta), np.sin(theta)))
+    ts = np.arange(-math.ceil(reach / step), math.ceil(reach / step) + 1) * step
+    mid = len(ts) // 2
+    out = []
+    for c in pivots:
+        pts = c[None, None, :] + ts[None, :, None] * u[:, None, :]
+        lb = field.bound(pts.reshape(-1, 2)).reshape(len(theta), len(ts))
+        low, end = lb + slack < fp.inscribed, lb >= need_end  # surely short, surely clear
+        for r in range(len(theta)):
+            fwd_low = np.flatnonzero(low[r, mid:])
+            fwd_end = np.flatnonzero(end[r, mid:])
+            back_low = np.flatnonzero(low[r, : mid + 1][::-1])
+            back_end = np.flatnonzero(end[r, : mid + 1][::-1])
+            if not (len(fwd_end) and len(back_end)):
+                continue
+            if len(fwd_low) and fwd_low[0] < fwd_end[0]:
+                continue
+            if len(back_low) and back_low[0] < back_end[0]:
+                continue
+            out.append((pts[r, mid - back_end[0]], pts[r, mid + fwd_end[0]]))
+    return out
+
+
+def _centred(graph: Graph, pivots: NDArray[np.float64]) -> NDArray[np.float64]:
+    """Each pivot moved to the clearest point within ``G / sqrt(2)`` of it (a node of a
+    coarse grid may lie off a passage's middle), on the field's lower bound."""
+    p = graph.problem
+    field = p.field()
+    step = max(field.lattice_step if field.lattice is not None else 0.0, p.grid / 8.0)
+    r = p.grid / math.sqrt(2.0)
+    k = math.ceil(r / step)
+    off = np.arange(-k, k + 1) * step
+    ox, oy = np.meshgrid(off, off)
+    keep = np.hypot(ox, oy) <= r + 1e-12
+    offsets = np.column_stack((ox[keep], oy[keep]))
+    pts = pivots[:, None, :] + offsets[None, :, :]
+    lb = field.bound(pts.reshape(-1, 2)).reshape(len(pivots), len(offsets))
+    return pts[np.arange(len(pivots)), np.argmax(lb, axis=1)]
+
+
+def _portal(
+    graph: Graph,
+    space: FreeSpace,
+    wide: _WideNodes,
+    a: int,
+    b: int,
+    inner: NDArray[np.float64],
+) -> NDArray[np.float64] | None:
+    """The points replacing the stretch strictly between wide nodes ``a`` and ``b`` (its
+    inner points ``inner``, m), or None when no portal is found."""
+    p = graph.problem
+    xa, xb = p.node_xy(a), p.node_xy(b)
+    reach = float(np.max(np.hypot(*(inner - xa).T))) + float(np.max(np.hypot(*(inner - xb).T)))
+    reach = min(reach, float(np.hypot(*(xb - xa)))) + PORTAL_REACH
+    limit = 3.0 * reach + 2.0
+    best: list[tuple[float, NDArray[np.float64] | None, NDArray[np.float64] | None]] = []
+    if wide.label[a] == wide.label[b]:
+        best.append((0.0, None, None))  # a route through wide nodes, priced below
+    pick = np.linspace(0, len(inner) - 1, min(MAX_PIVOTS, len(inner))).round().astype(np.int64)
+    for pp, qq in _candidates(graph, space, _centred(graph, inner[np.unique(pick)]), reach):
+        na, nb = p.node_of(tuple(pp)), p.node_of(tuple(qq))
+        if wide.label[na] == wide.label[a] and wide.label[nb] == wide.label[b]:
+            pass
+        elif wide.label[nb] == wide.label[a] and wide.label[na] == wide.label[b]:
+            pp, qq = qq, pp
+        else:
+            continue
+        cost = math.dist(xa, pp) + math.dist(pp, qq) + math.dist(qq, xb)
+        best.append((cost, pp, qq))
+    best.sort(key=lambda c: c[0])
+    for _, pp, qq in best[:MAX_CANDIDATES]:
+        if pp is None or qq is None:
+            route = wide.route(a, b, limit)
+            if route is not None:
+                return p.node_xy(route[1:-1])
+            continue
+        if not space.segment_ok(pp, qq):
+            continue
+        head = wide.route(a, p.node_of(tuple(pp)), limit)
+        tail = wide.route(p.node_of(tuple(qq)), b, limit)
+        if head is None or tail is None:
+            continue
+        return np.vstack((p.node_xy(head[1:]), pp, qq, p.node_xy(tail[:-1])))
+    return None
+
+
+def through_passages(graph: Graph, waypoints: NDArray[np.float64]) -> NDArray[np.float64]:
+    """The plan with each stretch through narrow nodes replaced by a straight through the
+    passage (module docstring); the plan itself when it has none or the graph's body rules
+    do not allow narrow turns. See :func:`passages`."""
+    return passages(graph, waypoints)[0]
+
+
+def passages(
+    graph: Graph, waypoints: NDArray[np.float64]
+) -> tuple[NDArray[np.float64], list[NDArray[np.int64]]]:
+    """:func:`through_passages`, and the inner nodes of each stretch it found no portal for.
+
+    Parameters
+    ----------
+    graph : Graph
+        The graph the plan was made on.
+    waypoints : numpy.ndarray, shape (N, 2)
+        The grid plan (node positions), m.
+
+    Returns
+    -------
+    polyline : numpy.ndarray, shape (M, 2)
+        The polyline to smooth, m.
+    failed : list of numpy.ndarray of int
+        For each stretch left as it was (no portal found), its nodes between the two wide
+        ones.
+    """
+    p = graph.problem
+    fp = p.footprint
+    w = np.asarray(waypoints, dtype=np.float64).reshape(-1, 2)
+    failed: list[NDArray[np.int64]] = []
+    if fp is None or not fp.narrow_turns or graph.body is None or len(w) < 3:
+        return w, failed
+    nodes = np.array([p.node_of(tuple(x)) for x in w], dtype=np.int64)
+    is_wide = graph.body.wide[nodes]
+    if is_wide.all() or not (is_wide[0] and is_wide[-1]):
+        return w, failed
+    space = FreeSpace(graph)
+    wide: _WideNodes | None = None
+    out = [w[0]]
+    i = 1
+    while i < len(w):
+        if is_wide[i]:
+            out.append(w[i])
+            i += 1
+            continue
+        a, b = i - 1, i + int(np.argmax(is_wide[i:]))
+        if _straight(w[a : b + 1]) and space.segment_ok(w[a], w[b]):
+            out.extend(w[i:b])
+        else:
+            wide = wide if wide is not None else _WideNodes(graph)
+            piece = _portal(graph, space, wide, int(nodes[a]), int(nodes[b]), w[a + 1 : b])
+            if piece is None:
+                failed.append(nodes[a + 1 : b])
+            out.extend(w[i:b] if piece is None else piece)
+        i = b
+    return np.array(out, dtype=np.float64).reshape(-1, 2), failed

@@ -1,0 +1,58 @@
+"""A door the body fits through only at a slant, and a bend it cannot turn in, as a user runs
+them: the second plan with narrow turns, its note, its JSON and its exit codes."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+from PIL import Image
+
+from antpath.scenarios.cli.main import main
+
+RES = 0.02  # the fixtures' floors (tests/conftest.py)
+
+
+def _scenario(tmp_path: Path, blocked: np.ndarray, goal: str, *extra: str) -> Path:
+    img = np.where(blocked, 0, 254).astype(np.uint8)[::-1]  # first row = top
+    Image.fromarray(img).save(tmp_path / "floor.pgm")
+    (tmp_path / "floor.yaml").write_text(
+        f"image: floor.pgm\nresolution: {RES}\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
+    )
+    path = tmp_path / "floor.toml"
+    path.write_text(f'name = "floor"\nseed = 1\n[map]\noccupancy = "floor.yaml"\ngrid = {RES}\n'
+                    f"start = [1.5, 2.5]\ngoal = {goal}\n" + "".join(extra))  # fmt: skip
+    return path
+
+
+def test_a_slanted_door_is_driven_through_without_contact(
+    tmp_path: Path, capsys, slanted_door
+) -> None:
+    path = _scenario(tmp_path, slanted_door(30.0, 0.64), "[6.5, 2.5]")
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record"])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    assert "note: no path keeps the default rules of the robot's body" in err
+    data = json.loads((out / "floor.json").read_text())
+    tr, plan = data["tracking"], data["plan"]
+    assert plan["extra"]["narrow_turns"] is True
+    assert "wide enough, but no route" in plan["extra"]["default_rules_message"]
+    assert tr["status"] == "reached" and tr["contacts"] == 0
+    assert tr["min_wall_clearance_m"] >= 0.05 - 0.01  # the margin, less a tracking error
+
+
+def test_a_bend_the_body_cannot_turn_in_exits_3_saying_what_was_tried(
+    tmp_path: Path, capsys, bend
+) -> None:
+    path = _scenario(tmp_path, bend(0.56), "[7.0, 2.5]", '[planner]\nalgorithm = "dijkstra"\n')
+    assert main(["plan", str(path)]) == 3
+    err = capsys.readouterr().err
+    line = [x for x in err.splitlines() if x.startswith("no path: ")]
+    assert len(line) == 1 and "the robot does not fit through" in line[0]
+    assert (
+        "a plan that may turn inside narrow passages finds no route either once the 1 "
+        "passage(s) that no straight runs through are closed" in line[0]
+    )
