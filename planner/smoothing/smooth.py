@@ -2,11 +2,14 @@
 
 Two stages (issue 9); the grid plan stays the plan of record:
 
-1. **Shortcut.** Collinear vertices are dropped, then, greedily from the start, the run of
-   vertices ``i .. j`` is replaced by the straight segment ``i -> j`` for the farthest ``j``
-   (giving up after :data:`PATIENCE` failures in a row) whose segment is usable
-   (:class:`~planner.smoothing.free_space.FreeSpace`) and whose exact Eq. 1 cost (the closed-form
-   threat integral) is not above the cost of the grid sub-path it replaces.
+1. **Shortcut.** On a guide graph with narrow turns, each stretch through narrow nodes is
+   first replaced by a straight along its passage (:mod:`planner.smoothing.passages`; the
+   costs below are then those of that polyline). Collinear vertices are dropped, then,
+   greedily from the start, the run of vertices ``i .. j`` is replaced by the straight
+   segment ``i -> j`` for the farthest ``j`` (giving up after :data:`PATIENCE` failures in a
+   row) whose segment is usable (:class:`~planner.smoothing.free_space.FreeSpace`) and whose
+   exact Eq. 1 cost (the closed-form threat integral) is not above the cost of the grid
+   sub-path it replaces.
 2. **Corner rounding.** Each remaining corner becomes a symmetric clothoid pair
    (:mod:`planner.smoothing.clothoid`; heading and curvature continuous) of peak curvature
    ``1 / min_turn_radius`` where it fits: its tangent length within its share of the two
@@ -281,7 +284,9 @@ def smooth(
     """
     cfg = config if config is not None else SmoothingConfig()
     p = graph.problem
-    plan = through_passages(graph, np.asarray(waypoints, dtype=np.float64).reshape(-1, 2))
+    plan = np.asarray(waypoints, dtype=np.float64).reshape(-1, 2)
+    if cfg.shortcut:  # a guide graph's passages as straights (planner.smoothing.passages)
+        plan = through_passages(graph, plan)
     plan_cost = path_cost(plan, p.threats, p.weight)[0]
     pts = simplify(plan)
     if len(pts) < 2:

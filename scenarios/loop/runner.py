@@ -120,7 +120,8 @@ def plan_scenario(
                             progress=progress)  # fmt: skip
 
     result = plan_on(graph, plan_rng)
-    if narrow_turns.wanted(graph, result):  # the body's rules found no path: turn in passages
+    smooth_corners = scenario.controller.corners == "smooth"  # stop-turn drives the grid plan
+    if smooth_corners and narrow_turns.wanted(graph, result):  # no path by the body's rules
         return narrow_turns.plan_with_narrow_turns(
             graph, result, lambda g: plan_on(g, rngs(scenario.seed)[0]), smoothing_config(scenario)
         )

@@ -58,6 +58,22 @@ def _draw_cells(ax: Any, mask: Any, extent: Any, colour: str, label: str) -> Non
     ax.fill([], [], color=colour, label=label)  # legend entry only
 
 
+def _default_rules(graph: Any) -> Any:
+    """The body's rules to shade: the graph's own, or for a guide graph with narrow turns
+    (:mod:`antpath.planner.smoothing.passages`) the default ones it relaxes."""
+    body = getattr(graph, "body", None)
+    fp = graph.problem.footprint if body is not None else None
+    if fp is None or not fp.narrow_turns:
+        return body
+    from dataclasses import replace
+
+    from antpath.planner.body.footprint import node_rules
+
+    p = graph.problem
+    xy = p.node_xy(np.arange(p.n, dtype=np.int64))
+    return node_rules(p.field(), replace(fp, narrow_turns=False), xy, p.grid, (p.ny, p.nx))
+
+
 def draw_map(ax: Any, graph: Any, scenario: Any = None, label_threats: bool = True) -> Any:
     """Draw the threat field (log10 of Eq. 5), blocked cells, threats, start and goal on ``ax``.
 
@@ -94,7 +110,7 @@ def draw_map(ax: Any, graph: Any, scenario: Any = None, label_threats: bool = Tr
             interpolation="bilinear",
             alpha=0.9,
         )
-    body = getattr(graph, "body", None)
+    body = _default_rules(graph)
     if body is not None:  # where the body does not fit, and where it cannot turn in place
         free = ~p.blocked
         _draw_cells(ax, free & ~body.usable.reshape(p.ny, p.nx), extent, NO_FIT_COLOUR,
