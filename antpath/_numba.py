@@ -23,16 +23,8 @@ working). The first compile of a process prints one line on stderr (where to, an
 happens once); loading cached kernels prints nothing. ``ANTPATH_QUIET_COMPILE=1`` silences it.
 Kernel modules use :func:`njit` (and :data:`prange`) from here instead of numba's own.
 
-numba is imported here with its scipy probes deferred (:func:`_import_numba`): numba imports
-scipy when it starts and, through ``numba.np.arraymath``, all of ``scipy.linalg`` (0.2 to
-0.4 s, mostly numpy.f2py and numpy.testing pulled in by scipy's array-API layer) to learn
-whether BLAS is there. No antpath kernel calls BLAS or LAPACK; numba's ``np.dot``,
-``np.linalg.*`` and the rest import ``scipy.linalg`` themselves when a kernel using them is
-compiled, so only the moment scipy is imported changes. In the ``antpath`` command's own
-process, where only antpath's kernels run, two more are left out: PyYAML (numba reads it for
-a ``.numba_config.yaml`` in the working folder; not left out when there is one) and cffi with
-pycparser (for kernels calling cffi functions, which antpath's do not), some 50 ms of each
-start.
+numba is imported through :func:`antpath._numba_import.import_numba`, which defers the
+packages (scipy, and in the ``antpath`` command also PyYAML and cffi) that only slow its start.
 """
 
 from __future__ import annotations
@@ -46,69 +38,14 @@ import re
 import stat
 import sys
 import tempfile
-import threading
 from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
 from antpath import _startup
+from antpath._numba_import import import_numba
 
-
-class _Hidden:
-    """A ``sys.meta_path`` finder under which some top-level packages cannot be imported by
-    the thread that made it (other threads import them as usual)."""
-
-    def __init__(self, *packages: str) -> None:
-        self.packages = frozenset(packages)
-        self.thread = threading.get_ident()
-
-    def find_spec(self, name: str, path: Any = None, target: Any = None) -> None:
-        if name.partition(".")[0] in self.packages and threading.get_ident() == self.thread:
-            raise ModuleNotFoundError(f"{name} deferred by antpath._numba", name=name)
-
-
-def _deferred() -> list[str]:
-    """The packages :func:`_import_numba` hides: scipy when installed and not yet imported;
-    in the console script's process also cffi and PyYAML (this one only when the working
-    folder has no ``.numba_config.yaml``, the file numba would read with it)."""
-    out = []
-    if "scipy" not in sys.modules and importlib.util.find_spec("scipy"):
-        out.append("scipy")
-    if _startup.state["console"]:
-        out += [p for p in ("cffi", "yaml") if p not in sys.modules]
-        if os.path.isfile(".numba_config.yaml") and "yaml" in out:
-            out.remove("yaml")
-    return out
-
-
-def _import_numba() -> None:
-    """Import numba, its array-math registry and its cffi typing with :func:`_deferred`
-    hidden, then give numba the answer its BLAS probe would have found.
-
-    ``import numba`` checks scipy's version (antpath requires scipy >= 1.11 itself) and
-    ``numba.np.arraymath`` sets ``_HAVE_BLAS`` by importing ``scipy.linalg.cython_blas``.
-    ``_HAVE_BLAS`` only selects how ``np.correlate`` and ``np.convolve`` take inner products
-    (through ``np.dot``, whose own typing imports scipy, or a loop); it is set to True when
-    scipy is installed, as numba's probe finds. ``numba.core.config`` imports PyYAML and
-    ``numba.core.typing.cffi_utils`` (imported by the first kernel load) cffi, whose
-    ``FFI()`` imports pycparser; hidden, numba reads no config file and types no cffi
-    function in this process. Nothing is hidden when numba is already imported.
-    """
-    if "numba" in sys.modules:
-        return
-    hide = _deferred()
-    hidden = _Hidden(*hide)
-    sys.meta_path.insert(0, hidden)
-    try:
-        import numba.core.typing.cffi_utils  # noqa: F401 - imported now with cffi hidden
-        import numba.np.arraymath as arraymath
-    finally:
-        sys.meta_path.remove(hidden)
-    if "scipy" in hide and getattr(arraymath, "_HAVE_BLAS", None) is False:
-        arraymath._HAVE_BLAS = True
-
-
-_import_numba()
+import_numba()
 
 import numba  # noqa: E402
 from numba.core import caching, event  # noqa: E402

@@ -1,5 +1,5 @@
 """antpath._startup (collector held off while a command starts, exit without teardown) and
-antpath._numba's deferral of numba's scipy imports."""
+antpath._numba_import's deferral of numba's scipy imports."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from types import SimpleNamespace
 
 import pytest
 
-from antpath import _numba, _startup
+from antpath import _numba, _numba_import, _startup
 
 
 @pytest.fixture
@@ -118,17 +118,17 @@ def test_pyyaml_and_cffi_are_deferred_in_the_console_script_only(monkeypatch, tm
     for name in ("cffi", "yaml"):
         monkeypatch.delitem(sys.modules, name, raising=False)
     monkeypatch.chdir(tmp_path)
-    assert not {"cffi", "yaml"} & set(_numba._deferred())  # a user's process: numba as usual
+    assert not {"cffi", "yaml"} & set(_numba_import._deferred())  # a user's process: numba as usual
     monkeypatch.setitem(_startup.state, "console", True)
-    assert {"cffi", "yaml"} <= set(_numba._deferred())
+    assert {"cffi", "yaml"} <= set(_numba_import._deferred())
     (tmp_path / ".numba_config.yaml").write_text("DEBUG_CACHE: 0\n")  # numba reads it with yaml
-    assert "yaml" not in _numba._deferred() and "cffi" in _numba._deferred()
+    assert "yaml" not in _numba_import._deferred() and "cffi" in _numba_import._deferred()
 
 
 def test_the_hidden_package_is_hidden_from_the_hiding_thread_only() -> None:
     import threading
 
-    hidden = _numba._Hidden("colorsys", "wave")
+    hidden = _numba_import._Hidden("colorsys", "wave")
     for name in ("colorsys", "wave.sub"):
         with pytest.raises(ModuleNotFoundError):
             hidden.find_spec(name)
