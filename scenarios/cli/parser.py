@@ -63,29 +63,8 @@ def _add_scenario_args(p: argparse.ArgumentParser) -> None:
     _add_set(p)
 
 
-def build_parser() -> argparse.ArgumentParser:
-    from antpath._version import __version__
-
-    ap = argparse.ArgumentParser(
-        prog="antpath",
-        description="ACO path planning with a guidance factor, tracked by a simulated robot.",
-        epilog=EPILOG,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    ap.add_argument("--version", action="version", version=f"antpath {__version__}")
-    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
-
-    sub.add_parser("list", help="list the bundled scenarios")
-    sub.add_parser(
-        "warmup",
-        help="optional: compile the numba kernels now (else the first run compiles them, once)",
-    )
-
-    p = sub.add_parser("plan", help="plan a scenario and print the plan figures")
-    _add_scenario_args(p)
-    _add_json(p, "write the plan as JSON ('-' = stdout)")
-
-    p = sub.add_parser("run", help="plan, simulate headless, write recording and JSON")
+def _add_run_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``antpath run``: outputs, the recording and the ROS 2 bag."""
     _add_scenario_args(p)
     _add_out(p, "recordings")
     _add_json(p, "also write the JSON summary here ('-': stdout)")
@@ -105,10 +84,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="storage of the bag (default mcap)",
     )
 
-    p = sub.add_parser(
-        "track",
-        help="measure the tracking of a recorded run (ROS 2 bag): the table of 'antpath run'",
-    )
+
+def _add_track_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``antpath track``: the bag's topics, the figures' settings, the outputs."""
     p.add_argument("bag", type=Path, help="bag folder (or its .mcap / .db3 file)")
     p.add_argument(
         "--pose-topic",
@@ -165,11 +143,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="draw the map, the paths and the poses (PNG)",
     )
 
-    p = sub.add_parser("tune", help="print the wheel-PI design and its measured step response")
-    p.add_argument("scenario", help="scenario file or bundled name")
-    _add_set(p, "override one scenario key")
 
-    p = sub.add_parser("plot", help="draw a scenario's map, threat field, plan and optimum (PNG)")
+def _add_plot_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``antpath plot``: the scenario, a run's trajectory, the image."""
     _add_scenario_args(p)
     p.add_argument(
         "--run",
@@ -186,7 +162,9 @@ def build_parser() -> argparse.ArgumentParser:
         help="output image (default: figures/<name>.png)",
     )
 
-    p = sub.add_parser("figures", help="write the paper's figures as PNG files")
+
+def _add_figures_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``antpath figures``: the scenario, the output folder, the seeds."""
     p.add_argument(
         "scenario",
         nargs="?",
@@ -199,13 +177,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--seeds", type=int, default=10, help="seeds per curve (default 10, at most 1000)"
     )
 
-    p = sub.add_parser(
-        "sweep",
-        help="run every combination of settings and seeds as a task (in-process or on Dask)",
-        description="Plan (with --run: plan and drive) every combination of the --grid values "
-        "and seeds; write DIR/results.parquet (one row per task), summary.md / summary.csv and "
-        "one figure per swept key. Run the same command again to resume an interrupted sweep.",
-    )
+
+def _add_sweep_options(p: argparse.ArgumentParser) -> None:
+    """The options of ``antpath sweep``: the scenarios, the grid, the seeds, the scheduler."""
     p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="files or bundled names")
     p.add_argument(
         "--grid",
@@ -231,6 +205,67 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--workers", type=int, default=None, help="workers of the local cluster")
     p.add_argument("--no-figures", action="store_true", help="do not write the PNG figures")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The ``antpath`` parser: its commands in the order ``antpath --help`` lists them.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The parser; the chosen command is ``args.command``.
+    """
+    from antpath._version import __version__
+
+    ap = argparse.ArgumentParser(
+        prog="antpath",
+        description="ACO path planning with a guidance factor, tracked by a simulated robot.",
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    ap.add_argument("--version", action="version", version=f"antpath {__version__}")
+    sub = ap.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    sub.add_parser("list", help="list the bundled scenarios")
+    sub.add_parser(
+        "warmup",
+        help="optional: compile the numba kernels now (else the first run compiles them, once)",
+    )
+
+    p = sub.add_parser("plan", help="plan a scenario and print the plan figures")
+    _add_scenario_args(p)
+    _add_json(p, "write the plan as JSON ('-' = stdout)")
+
+    _add_run_options(
+        sub.add_parser("run", help="plan, simulate headless, write recording and JSON")
+    )
+
+    _add_track_options(
+        sub.add_parser(
+            "track",
+            help="measure the tracking of a recorded run (ROS 2 bag): the table of 'antpath run'",
+        )
+    )
+
+    p = sub.add_parser("tune", help="print the wheel-PI design and its measured step response")
+    p.add_argument("scenario", help="scenario file or bundled name")
+    _add_set(p, "override one scenario key")
+
+    _add_plot_options(
+        sub.add_parser("plot", help="draw a scenario's map, threat field, plan and optimum (PNG)")
+    )
+
+    _add_figures_options(sub.add_parser("figures", help="write the paper's figures as PNG files"))
+
+    _add_sweep_options(
+        sub.add_parser(
+            "sweep",
+            help="run every combination of settings and seeds as a task (in-process or on Dask)",
+            description="Plan (with --run: plan and drive) every combination of the --grid values "
+            "and seeds; write DIR/results.parquet (one row per task), summary.md / summary.csv and "
+            "one figure per swept key. Run the same command again to resume an interrupted sweep.",
+        )
+    )
 
     p = sub.add_parser("baseline", help="check (or --update) the tracking-regression baselines")
     p.add_argument("--update", action="store_true", help="rewrite the baselines on purpose")
