@@ -313,36 +313,57 @@ def execute(
         return results, reused, time.perf_counter() - t0
     with dask_client(scheduler, workers, simulate=simulate) as client:
         begin()
-        distributed = _dask()
-        n_workers = max(1, len(client.scheduler_info(n_workers=-1)["workers"]))
-        t0 = time.perf_counter()
-        scattered = {name: client.scatter(src, broadcast=True) for name, src in sources.items()}
-        futures = {}
-        for batch in _batches(todo, n_workers):
-            fut = client.submit(
-                run_batch,
-                scattered[batch[0].scenario],
-                batch,
-                key=f"antpath-sweep-{batch[0].key}-{len(batch)}",
-                pure=False,
-            )
-            futures[fut] = batch
-        try:
-            for fut in distributed.as_completed(futures):
-                batch = futures[fut]
-                if fut.status == "finished":
-                    rows = list(zip((t.key for t in batch), fut.result(), strict=True))
-                    journal.append(rows)
-                else:  # a worker or the scheduler was lost: no summary from partial data
-                    why = describe(fut.exception()) if fut.status == "error" else fut.status
-                    raise ClusterLost(
-                        f"the Dask cluster was lost mid-sweep ({why}); "
-                        f"{len(results) - reused:,} of {len(todo):,} tasks finished"
-                    )
-                results.update(rows)
-                tick()
-        finally:
-            with suppress(Exception):  # a lost scheduler cannot cancel
-                client.cancel(list(futures))
-        wall = time.perf_counter() - t0
+        wall = _run_on_dask(client, sources, todo, journal, results, tick)
     return results, reused, wall
+
+
+def _run_on_dask(
+    client: Any,
+    sources: dict[str, ScenarioSource],
+    todo: Sequence[Task],
+    journal: Journal,
+    results: dict[str, dict[str, Any]],
+    tick: Callable[[], None],
+) -> float:
+    """Run ``todo`` on a Dask client's workers in batches (:func:`_batches`), journaling and
+    adding each batch's results to ``results`` as it arrives (``tick()`` after each); return
+    the wall time from the first task submitted to the last result, s.
+
+    Raises
+    ------
+    ClusterLost
+        A worker or the scheduler was lost (the batches journaled so far stay).
+    """
+    distributed = _dask()
+    reused = len(results)
+    n_workers = max(1, len(client.scheduler_info(n_workers=-1)["workers"]))
+    t0 = time.perf_counter()
+    scattered = {name: client.scatter(src, broadcast=True) for name, src in sources.items()}
+    futures = {}
+    for batch in _batches(todo, n_workers):
+        fut = client.submit(
+            run_batch,
+            scattered[batch[0].scenario],
+            batch,
+            key=f"antpath-sweep-{batch[0].key}-{len(batch)}",
+            pure=False,
+        )
+        futures[fut] = batch
+    try:
+        for fut in distributed.as_completed(futures):
+            batch = futures[fut]
+            if fut.status == "finished":
+                rows = list(zip((t.key for t in batch), fut.result(), strict=True))
+                journal.append(rows)
+            else:  # a worker or the scheduler was lost: no summary from partial data
+                why = describe(fut.exception()) if fut.status == "error" else fut.status
+                raise ClusterLost(
+                    f"the Dask cluster was lost mid-sweep ({why}); "
+                    f"{len(results) - reused:,} of {len(todo):,} tasks finished"
+                )
+            results.update(rows)
+            tick()
+    finally:
+        with suppress(Exception):  # a lost scheduler cannot cancel
+            client.cancel(list(futures))
+    return time.perf_counter() - t0
