@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from antpath.planner.body.passage import unreachable_reason
-from antpath.planner.colony.run import run_colony
+from antpath.planner.colony.run import ColonyOutcome, run_colony
 from antpath.planner.config import PlannerConfig
 from antpath.planner.cost import path_cost
 from antpath.planner.exact.dijkstra import EXACT_UNREACHABLE, ExactResult, solve_exact
@@ -144,6 +144,14 @@ def plan(
         graph, config, rng, snapshot_every=snapshot_every, progress=progress, warm=warm,
         stall=stall,
     )  # fmt: skip
+    return _from_colony(graph, config, exact, optimum, out)
+
+
+def _from_colony(
+    graph: Graph, config: PlannerConfig, exact: ExactResult, optimum: float, out: ColonyOutcome
+) -> PlanResult:
+    """The ``PlanResult`` of a colony's run: its path priced and checked, or no path (the
+    exact solver's reason, or that no ant arrived although a path exists)."""
     extra = {
         "ant_steps": out.ant_steps,
         "walked_fraction": out.walked_fraction,
