@@ -22,6 +22,8 @@ import threading
 import time
 import uuid
 import warnings
+from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -201,41 +203,24 @@ def write_recording(
     """
     path = Path(path)
     shown = Path(shown_as) if shown_as is not None else path
+
+    def log(rec: rr.RecordingStream) -> None:
+        rec.send_recording_name(f"{scenario.name} (seed {scenario.seed})")
+        log_world(rec, scenario, graph, plan)
+        if smoothed is not None:
+            log_reference(rec, smoothed)
+        log_colony(rec, graph, plan, max_pheromone_bytes)
+        if drive is not None:
+            log_drive(rec, scenario, drive)
+        if drive is not None and replanner is not None:
+            log_events(rec, replanner, plan.waypoints)
+
     with atomic_path(path) as tmp:
         error: list[BaseException] = []
         sink_error: list[BaseException] = []
-
-        def work() -> None:
-            rec = rr.RecordingStream(app_id, recording_id=str(uuid.uuid4()), send_properties=False)
-            try:  # rerun creates the file by name: a signal's clean-up must not come first
-                with _cleanup.signals_held():
-                    rec.save(tmp, default_blueprint=default_blueprint(drive is not None))
-            except RuntimeError as exc:  # e.g. "No space left on device" from the start
-                sink_error.append(exc)
-                rec.disconnect()
-                return
-            try:
-                with catch_and_log_exceptions("antpath recording", strict=True):
-                    rec.send_recording_name(f"{scenario.name} (seed {scenario.seed})")
-                    log_world(rec, scenario, graph, plan)
-                    if smoothed is not None:
-                        log_reference(rec, smoothed)
-                    log_colony(rec, graph, plan, max_pheromone_bytes)
-                    if drive is not None:
-                        log_drive(rec, scenario, drive)
-                    if drive is not None and replanner is not None:
-                        log_events(rec, replanner, plan.waypoints)
-            except RuntimeError as exc:  # rerun's sink failing mid-write is not the data's fault
-                (sink_error if "os error" in str(exc) else error).append(exc)
-            except BaseException as exc:  # reported by the waiting thread
-                error.append(exc)
-            try:
-                rec.flush(timeout_sec=stall_s)
-            except BaseException as exc:  # rerun's sink failed (e.g. its writer thread died)
-                sink_error.append(exc)
-            finally:
-                rec.disconnect()  # writes the footer
-
+        work = partial(
+            _write_stream, tmp, app_id, drive is not None, log, stall_s, error, sink_error
+        )
         _run_with_stall_limit(work, tmp, stall_s, shown)
         if error:
             raise error[0]
@@ -246,6 +231,42 @@ def write_recording(
             ) from None
         verify_recording(tmp, shown)
     return path
+
+
+def _write_stream(
+    tmp: Path,
+    app_id: str,
+    with_drive: bool,
+    log: Callable[[rr.RecordingStream], None],
+    stall_s: float,
+    error: list[BaseException],
+    sink_error: list[BaseException],
+) -> None:
+    """Open a rerun recording stream saved to ``tmp``, send the layers (``log(rec)``), flush
+    and disconnect (which writes the footer); run by the thread :func:`_run_with_stall_limit`
+    watches. Each failure is sorted into ``error`` (the data's: raised as is by the waiting
+    thread) or ``sink_error`` (rerun's file sink: no space, a dead writer thread)."""
+    rec = rr.RecordingStream(app_id, recording_id=str(uuid.uuid4()), send_properties=False)
+    try:  # rerun creates the file by name: a signal's clean-up must not come first
+        with _cleanup.signals_held():
+            rec.save(tmp, default_blueprint=default_blueprint(with_drive))
+    except RuntimeError as exc:  # e.g. "No space left on device" from the start
+        sink_error.append(exc)
+        rec.disconnect()
+        return
+    try:
+        with catch_and_log_exceptions("antpath recording", strict=True):
+            log(rec)
+    except RuntimeError as exc:  # rerun's sink failing mid-write is not the data's fault
+        (sink_error if "os error" in str(exc) else error).append(exc)
+    except BaseException as exc:  # reported by the waiting thread
+        error.append(exc)
+    try:
+        rec.flush(timeout_sec=stall_s)
+    except BaseException as exc:  # rerun's sink failed (e.g. its writer thread died)
+        sink_error.append(exc)
+    finally:
+        rec.disconnect()  # writes the footer
 
 
 class RecordingError(OSError):
