@@ -256,6 +256,54 @@ def check_budget(
     return est
 
 
+def _memory_error(scenario: Scenario, est: Estimate) -> ScenarioError:
+    """The error for a scenario over the memory limit: the three largest parts, and the key
+    that shrinks the largest one."""
+    p = scenario.planner
+    grid_key, grid_advice = _grid_advice(scenario)
+    part = max(est.memory, key=lambda k: est.memory[k])
+    parts = ", ".join(
+        f"{k} {_gib(v)}" for k, v in sorted(est.memory.items(), key=lambda kv: -kv[1])[:3]
+    )
+    nodes = f"{est.nx:,.0f} x {est.ny:,.0f} nodes"
+    key, advice = {
+        "grid": (grid_key, f"{nodes}: {grid_advice}"),
+        "iterations": ("planner.iterations", "lower planner.iterations"),
+        "path buffers": (
+            ("planner.max_nodes", f"lower planner.max_nodes (the grid has {est.nodes:,.0f})")
+            if p.max_nodes > 0
+            else (grid_key, f"{nodes}: {grid_advice}")
+        ),
+        "snapshots": (
+            grid_key,
+            f"pheromone snapshots of {nodes} for the recording: run with --no-record, or "
+            + grid_advice,
+        ),
+        "smoothing": (
+            "map.goal",
+            f"smoothing a path of {est.path_m:.3g} m takes {est.smooth_points:.3g} points: "
+            "bring map.start and map.goal closer",
+        ),
+        "clearance field": (
+            "map.occupancy",
+            f"the clearance field of the {_cells(scenario)} map cells: crop or downsample the map",
+        ),
+        "drive record": (
+            "map.goal",
+            f"the drive may last {est.drive_s:.3g} s simulated (path of {est.path_m:.3g} m "
+            f"at controller.cruise_speed = {scenario.controller.cruise_speed:g} m/s): bring "
+            "map.start and map.goal closer, raise controller.cruise_speed or lower "
+            "controller.control_rate",
+        ),
+    }[part]
+    return ScenarioError(
+        str(scenario.source),
+        key,
+        f"would need about {_gib(est.total_bytes)} of memory ({parts}), more than the "
+        f"limit of {_gib(MAX_MEMORY_BYTES)}; {advice}",
+    )
+
+
 def _check(
     scenario: Scenario, snapshots: bool, simulate: bool, path_length: float | None
 ) -> Estimate:
@@ -282,48 +330,7 @@ def _check(
             f"{_gib(MAX_MEMORY_BYTES)} of memory hold about {_count(fit)}; {grid_advice}",
         )
     if est.total_bytes > MAX_MEMORY_BYTES:
-        part = max(est.memory, key=lambda k: est.memory[k])
-        parts = ", ".join(
-            f"{k} {_gib(v)}" for k, v in sorted(est.memory.items(), key=lambda kv: -kv[1])[:3]
-        )
-        nodes = f"{est.nx:,.0f} x {est.ny:,.0f} nodes"
-        key, advice = {
-            "grid": (grid_key, f"{nodes}: {grid_advice}"),
-            "iterations": ("planner.iterations", "lower planner.iterations"),
-            "path buffers": (
-                ("planner.max_nodes", f"lower planner.max_nodes (the grid has {est.nodes:,.0f})")
-                if p.max_nodes > 0
-                else (grid_key, f"{nodes}: {grid_advice}")
-            ),
-            "snapshots": (
-                grid_key,
-                f"pheromone snapshots of {nodes} for the recording: run with --no-record, or "
-                + grid_advice,
-            ),
-            "smoothing": (
-                "map.goal",
-                f"smoothing a path of {est.path_m:.3g} m takes {est.smooth_points:.3g} points: "
-                "bring map.start and map.goal closer",
-            ),
-            "clearance field": (
-                "map.occupancy",
-                f"the clearance field of the {_cells(scenario)} map cells: crop or downsample "
-                "the map",
-            ),
-            "drive record": (
-                "map.goal",
-                f"the drive may last {est.drive_s:.3g} s simulated (path of {est.path_m:.3g} m "
-                f"at controller.cruise_speed = {scenario.controller.cruise_speed:g} m/s): bring "
-                "map.start and map.goal closer, raise controller.cruise_speed or lower "
-                "controller.control_rate",
-            ),
-        }[part]
-        raise ScenarioError(
-            src,
-            key,
-            f"would need about {_gib(est.total_bytes)} of memory ({parts}), more than the "
-            f"limit of {_gib(MAX_MEMORY_BYTES)}; {advice}",
-        )
+        raise _memory_error(scenario, est)
     if est.threat_pairs > MAX_THREAT_PAIRS:
         raise ScenarioError(
             src,
