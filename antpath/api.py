@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 
 if TYPE_CHECKING:  # pragma: no cover
     from antpath.planner import PlanResult
-    from antpath.scenarios.config.loader import Scenario
+    from antpath.scenarios.config.scenario import Scenario
     from antpath.scenarios.loop.runner import RunResult
 
 
@@ -63,7 +63,7 @@ def _scenario(scenario: Scenario | str | Path) -> Scenario:
     import os
 
     from antpath.errors import ConfigError
-    from antpath.scenarios.config.loader import Scenario
+    from antpath.scenarios.config.scenario import Scenario
     from antpath.scenarios.config.toml_text import check_name
     from antpath.scenarios.errors import ScenarioError, shown
 

@@ -9,7 +9,8 @@ from typing import TYPE_CHECKING
 from antpath._lazy import lazy_exports
 
 if TYPE_CHECKING:  # pragma: no cover
-    from antpath.scenarios.config.loader import Scenario, bundled, load_scenario, resolve
+    from antpath.scenarios.config.loader import bundled, load_scenario, resolve
+    from antpath.scenarios.config.scenario import Scenario
     from antpath.scenarios.errors import ScenarioError
 
 __all__ = [
@@ -23,7 +24,7 @@ __all__ = [
 # Each name is imported from its submodule on first use (see antpath._lazy): importing the
 # package loads no numba, pymunk or python-control.
 _WHERE = {
-    "Scenario": "config.loader",
+    "Scenario": "config.scenario",
     "ScenarioError": "errors",
     "bundled": "config.loader",
     "load_scenario": "config.loader",

@@ -16,7 +16,7 @@ from antpath.scenarios.errors import safe_text
 from antpath.scenarios.outputs.files import is_stdout
 
 if TYPE_CHECKING:  # pragma: no cover
-    from antpath.scenarios.config.loader import Scenario
+    from antpath.scenarios.config.scenario import Scenario
 
 
 def inputs_of(scenario: Scenario) -> list[tuple[str, Path]]:

@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 
 from antpath.planner.problem import BYTES_PER_NODE, MAX_MEMORY_BYTES
 from antpath.scenarios.config import budget_parts
-from antpath.scenarios.config.loader import Scenario
+from antpath.scenarios.config.scenario import Scenario
 from antpath.scenarios.errors import ScenarioError
 
 #: Pheromone snapshots a run keeps for its recording, at most.

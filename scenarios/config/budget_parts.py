@@ -20,7 +20,7 @@ import math
 from antpath.planner.body.clearance import field_bytes
 from antpath.planner.smoothing.free_space import MAX_CHECK_SPACING
 from antpath.planner.smoothing.smooth import SmoothingConfig
-from antpath.scenarios.config.loader import Scenario
+from antpath.scenarios.config.scenario import Scenario
 from antpath.scenarios.errors import ScenarioError
 
 #: Spacing of the smoothed reference's samples, m.

@@ -10,7 +10,7 @@ under load (``faults.torque_scale``) is a fault scenario, not an error: the run 
 
 from __future__ import annotations
 
-from antpath.scenarios.config.loader import Scenario
+from antpath.scenarios.config.scenario import Scenario
 from antpath.scenarios.errors import ScenarioError
 
 #: Share of the top speed the wheel set-points may ask for (the rest is the PI's headroom).

@@ -11,7 +11,7 @@ import dataclasses
 import inspect
 import re
 
-from antpath.scenarios.config.loader import ARRAYS, TABLES
+from antpath.scenarios.config.scenario import ARRAYS, TABLES
 
 _TOP = [
     ("name", "file stem", "Names the output files (`recordings/<name>.rrd`, `.json`)."),

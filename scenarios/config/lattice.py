@@ -13,7 +13,7 @@ from dataclasses import dataclass
 from typing import Any
 
 from antpath.planner import Problem
-from antpath.scenarios.config.loader import Scenario
+from antpath.scenarios.config.scenario import Scenario
 
 #: Moves and uncovered strips below this (metres) count as none (float round-off).
 TOLERANCE = 1e-9

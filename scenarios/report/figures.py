@@ -250,7 +250,7 @@ def fig1_runs(
     -------
     list of (weight, graph, plan, exact)
     """
-    from antpath.scenarios.config.loader import with_planner
+    from antpath.scenarios.config.scenario import with_planner
     from antpath.scenarios.loop.runner import plan_scenario
 
     runs = []
@@ -343,7 +343,7 @@ def _write_all(
     tick: Callable[[], None],
 ) -> None:
     """Draw the figures of :func:`write_figures` into temporary files of ``outputs``."""
-    from antpath.scenarios.config.loader import with_planner
+    from antpath.scenarios.config.scenario import with_planner
     from antpath.scenarios.loop.runner import build_scenario_graph, plan_scenario
 
     fig1, fig2, fig3 = (out / name for name in FIGURE_FILES)

@@ -405,7 +405,7 @@ def write_plot(scenario: Any, out: Path, run_json: Path | None = None) -> tuple[
     path : pathlib.Path
     plan : PlanResult
     """
-    from antpath.scenarios.config.loader import with_planner
+    from antpath.scenarios.config.scenario import with_planner
     from antpath.scenarios.loop.runner import plan_scenario, smooth_plan
     from antpath.scenarios.outputs.files import atomic_path
 
