@@ -84,7 +84,7 @@ def test_plot_writes_a_png_and_draws_the_run(tmp_path: Path, capsys) -> None:
 
 
 def test_plot_of_the_run_reads_the_trajectory_csv(tmp_path: Path) -> None:
-    from antpath.scenarios.report.plot import load_run
+    from antpath.scenarios.report.run_result import load_run
 
     assert main(["run", "paper_table1", *QUICK, "--no-record", "--out", str(tmp_path)]) == 0
     sc = load_scenario("paper_table1", ["planner.iterations=10"])
