@@ -13,7 +13,7 @@ import time
 
 from antpath.scenarios.cli.common import display, inputs_of
 from antpath.scenarios.errors import EXIT_NO_PATH, ScenarioError, counted
-from antpath.scenarios.outputs.files import check_outputs
+from antpath.scenarios.outputs.checks import check_outputs
 from antpath.scenarios.outputs.folders import check_folder
 from antpath.scenarios.progress import Progress
 

@@ -28,7 +28,8 @@ from antpath.scenarios.errors import (
     counted,
     safe_text,
 )
-from antpath.scenarios.outputs.files import check_outputs, write_json
+from antpath.scenarios.outputs.checks import check_outputs
+from antpath.scenarios.outputs.files import write_json
 from antpath.scenarios.outputs.folders import check_folder
 from antpath.scenarios.progress import Progress
 

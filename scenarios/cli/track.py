@@ -17,7 +17,8 @@ from typing import Any
 
 from antpath.scenarios.cli.common import display, say_to
 from antpath.scenarios.errors import ScenarioError, safe_text
-from antpath.scenarios.outputs.files import check_outputs, json_text, output_set
+from antpath.scenarios.outputs.checks import check_outputs
+from antpath.scenarios.outputs.files import json_text, output_set
 
 #: Columns of ``--csv``.
 CSV_COLUMNS = ("t_s", "x_m", "y_m", "v_m_s", "cross_track_m", "path")

@@ -21,7 +21,8 @@ import pyarrow.parquet as pq
 
 from antpath import _cleanup
 from antpath.scenarios.errors import counted
-from antpath.scenarios.outputs.files import check_outputs, output_set
+from antpath.scenarios.outputs.checks import check_outputs
+from antpath.scenarios.outputs.files import output_set
 from antpath.scenarios.sweep.execute import IN_PROCESS, check_scheduler, execute
 from antpath.scenarios.sweep.grid import GridAxis, ScenarioSource, Task, build_tasks, parse_grid
 from antpath.scenarios.sweep.journal import Journal
