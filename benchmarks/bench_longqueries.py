@@ -129,14 +129,16 @@ def _query(base: Graph, label: str, s: int, g: int, held_out: bool) -> Query:
 def run(queries: list[Query], cfg: PlannerConfig, seeds: int, bar: Progress) -> list[dict]:
     """Gap and colony time of every (query, seed); a fresh graph object per plan."""
     rows = []
-    for qi, q in enumerate(queries):
-        for s in range(seeds):
-            g = dataclasses.replace(q.graph)  # new object: nothing cached from earlier plans
-            r = plan(g.problem, cfg, np.random.default_rng(s), graph=g)
-            gap = r.gap if r.solved else np.inf
-            rows.append({"q": q, "seed": s, "gap": gap, "time": r.time_s, "arr": r.arrival_rate})
-        bar(qi + 1, len(queries))
-    bar.close()
+    with bar:
+        for qi, q in enumerate(queries):
+            for s in range(seeds):
+                g = dataclasses.replace(q.graph)  # new object: nothing cached from earlier plans
+                r = plan(g.problem, cfg, np.random.default_rng(s), graph=g)
+                gap = r.gap if r.solved else np.inf
+                rows.append(
+                    {"q": q, "seed": s, "gap": gap, "time": r.time_s, "arr": r.arrival_rate}
+                )
+            bar(qi + 1, len(queries))
     return rows
 
 

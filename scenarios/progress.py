@@ -1,14 +1,22 @@
-"""A small progress bar for long work, drawn on stderr only when it is a terminal."""
+"""A small progress bar for long work, drawn on stderr only when it is a terminal.
+
+A command opens its bars with ``with Progress(label) as bar:`` so that each is closed (its
+line ended) however the work ends: the error that stops it goes on a line of its own.
+"""
 
 from __future__ import annotations
 
 import sys
 import time
+from types import TracebackType
 from typing import TextIO
 
 
 class Progress:
     """Progress bar with a label; silent when ``stream`` is not a TTY or ``enabled`` is False.
+
+    Used as a context manager, it is closed on leaving the block: finished (at 100 %) when
+    the block ends normally, left where it stood when it raises (the exception propagates).
 
     Parameters
     ----------
@@ -55,3 +63,14 @@ class Progress:
             self.stream.write("\n")
             self.stream.flush()
             self._shown = False
+
+    def __enter__(self) -> Progress:
+        return self
+
+    def __exit__(
+        self,
+        exc_type: type[BaseException] | None,
+        exc: BaseException | None,
+        tb: TracebackType | None,
+    ) -> None:
+        self.close(finished=exc_type is None)

@@ -30,11 +30,8 @@ def cmd_figures(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario, args.overrides, cli=True)
     check_folder(args.out, "--out")  # then every file, before any work (as `antpath run`)
     check_outputs([("--out", args.out / n, False) for n in FIGURE_FILES], inputs_of(scenario))
-    bar = Progress("figures")
-    try:
+    with Progress("figures") as bar:
         paths = write_figures(args.out, seeds=args.seeds, progress=bar, scenario=scenario)
-    finally:
-        bar.close()
     for path in paths:
         print(f"wrote {display(path)}")
     return 0 if "fig3_tracking.png" in {p.name for p in paths} else EXIT_NO_PATH
@@ -53,8 +50,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             "--workers", "", f"must be from 1 to {cores} (the cores of this machine), got "
             f"{args.workers:,}",
         )  # fmt: skip
-    checked = Progress("validating")  # 0.6 ms a combination: 10 minutes for a million
-    try:
+    # 0.6 ms a combination: 10 minutes for a million
+    with Progress("validating") as checked:  # an error goes on a line of its own
         sweep = plan_sweep(
             args.scenarios,
             args.grid,
@@ -66,29 +63,24 @@ def cmd_sweep(args: argparse.Namespace) -> int:
             fixed=args.overrides,
             progress=checked,
         )
-    except BaseException:
-        checked.close(finished=False)  # the error goes on a line of its own
-        raise
-    checked.close()
     check_folder(args.out, "--out")
     n = len(sweep.tasks)
-    bar = Progress("sweep")
     try:
-        res = run_sweep(
-            sweep,
-            args.out,
-            scheduler=args.scheduler,
-            workers=args.workers,
-            progress=bar,
-            figures=not args.no_figures,
-            started=lambda: print(  # once the scheduler is reached: a refusal is one line
-                f"{counted(n, 'task')}: {counted(n // args.seeds, 'setting')} x "
-                f"{counted(args.seeds, 'seed')}, on {args.scheduler}",
-                flush=True,
-            ),
-        )
+        with Progress("sweep") as bar:  # closed before a message below
+            res = run_sweep(
+                sweep,
+                args.out,
+                scheduler=args.scheduler,
+                workers=args.workers,
+                progress=bar,
+                figures=not args.no_figures,
+                started=lambda: print(  # once the scheduler is reached: a refusal is one line
+                    f"{counted(n, 'task')}: {counted(n // args.seeds, 'setting')} x "
+                    f"{counted(args.seeds, 'seed')}, on {args.scheduler}",
+                    flush=True,
+                ),
+            )
     except KeyboardInterrupt:
-        bar.close()
         print(
             f"antpath: sweep interrupted; finished tasks are kept in "
             f"{display(args.out / JOURNAL)}: run the same command again to resume",
@@ -96,15 +88,12 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         )
         raise
     except ClusterLost as exc:  # no summary from partial data; the journal resumes it
-        bar.close()
         print(
             f"antpath: error: {exc}; finished tasks are kept in {display(args.out / JOURNAL)}: "
             "run the same command again to resume",
             file=sys.stderr,
         )
         return 1
-    finally:
-        bar.close()
     print()
     print(res.summary)
     wall = time.perf_counter() - t0

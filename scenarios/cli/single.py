@@ -59,9 +59,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
             " `antpath run` only, this is the plan on the map at time 0",
             file=sys.stderr,
         )
-    bar = Progress("planning")
-    graph, result = plan_scenario(scenario, graph=graph, progress=bar)
-    bar.close()
+    with Progress("planning") as bar:
+        graph, result = plan_scenario(scenario, graph=graph, progress=bar)
     smoothed = smooth_plan(scenario, graph, result)
     say = say_to(args)
     print(f"scenario {safe_text(scenario.name)} (seed {scenario.seed})", file=say)
@@ -96,8 +95,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     targets.check_bag(inputs_of(scenario))
     graph = build_scenario_graph(scenario)  # start/goal checks before any output exists
     load_kernels(scenario, drive=True)
-    plan_bar, drive_bar = Progress("planning"), Progress("driving")
-    try:
+    # the planning bar (inner) is closed first: its line is drawn first
+    with Progress("driving") as drive_bar, Progress("planning") as plan_bar:
         run = run_scenario(
             scenario,
             graph=graph,
@@ -105,9 +104,6 @@ def cmd_run(args: argparse.Namespace) -> int:
             plan_progress=plan_bar,
             drive_progress=drive_bar,
         )
-    finally:
-        plan_bar.close()
-        drive_bar.close()
     say = say_to(args)
     print(f"scenario {safe_text(scenario.name)} (seed {scenario.seed})", file=say)
     print_grid(scenario, run.graph.problem, say)
