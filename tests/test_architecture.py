@@ -193,3 +193,60 @@ def test_every_planner_module_is_shared_top_level_or_in_a_layer() -> None:
     assert top == PLANNER_SHARED | {"__init__", "api", "replan", "warmup"}
     subs = {p.name for p in (ROOT / "planner").iterdir() if p.is_dir()} - {"__pycache__"}
     assert subs == set(PLANNER_LAYERS)
+
+
+#: Longest function outside the numba kernels, lines (its ``def`` line to its last line).
+MAX_FUNCTION_LINES = 99
+#: Longest module of the antpath packages, lines.
+MAX_MODULE_LINES = 400
+#: Offenders being split elsewhere (issue 24: scenarios/loop/ and planner/colony/ are being
+#: reworked on their own branches); this list only shrinks, and goes once they land.
+SIZE_ALLOWED = {
+    "planner/colony/run.py:run_colony",
+    "scenarios/loop/closed_loop.py:drive",
+    "scenarios/loop/closed_loop.py",
+    "scenarios/loop/online.py",
+    "scenarios/loop/runner.py",
+}
+
+
+def _is_kernel(node: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
+    """A numba kernel: decorated with ``njit`` (``@njit``, ``@njit(...)``, ``@numba.njit``)."""
+    for deco in node.decorator_list:
+        target = deco.func if isinstance(deco, ast.Call) else deco
+        name = target.attr if isinstance(target, ast.Attribute) else getattr(target, "id", "")
+        if name == "njit":
+            return True
+    return False
+
+
+def _oversized(path: Path, name: str) -> list[str]:
+    """``name`` (and ``name:function``) with the module's or a function's length, for a module
+    over :data:`MAX_MODULE_LINES` lines and every function (methods and nested functions
+    too) over :data:`MAX_FUNCTION_LINES` lines that is not a numba kernel."""
+    text = path.read_text(encoding="utf-8")
+    out = []
+    if (n := len(text.splitlines())) > MAX_MODULE_LINES:
+        out.append(f"{name} ({n} lines)")
+    for node in ast.walk(ast.parse(text, filename=str(path))):
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef) and not _is_kernel(node):
+            if (n := node.end_lineno - node.lineno + 1) > MAX_FUNCTION_LINES:
+                out.append(f"{name}:{node.name} ({n} lines)")
+    return out
+
+
+def test_no_module_over_400_lines_and_no_function_of_100_outside_kernels(tmp_path: Path) -> None:
+    found = [
+        item
+        for package in ("planner", "sim", "controller", "scenarios", "antpath")
+        for path in sorted((ROOT / package).rglob("*.py"))
+        for item in _oversized(path, path.relative_to(ROOT).as_posix())
+    ]
+    offenders = sorted(f for f in found if f.rsplit(" (", 1)[0] not in SIZE_ALLOWED)
+    assert not offenders, "split these by idea: " + "; ".join(offenders)
+    stale = SIZE_ALLOWED - {f.rsplit(" (", 1)[0] for f in found}
+    assert not stale, f"no longer oversized, drop from SIZE_ALLOWED: {sorted(stale)}"
+    big = tmp_path / "x.py"  # the check can fail, and leaves kernels alone
+    body = "".join(f"    x{i} = {i}\n" for i in range(99))
+    big.write_text(f"def f():\n{body}\n@njit(cache=True)\ndef k():\n{body}\n" + "#\n" * 200)
+    assert _oversized(big, "x.py") == ["x.py (403 lines)", "x.py:f (100 lines)"]
