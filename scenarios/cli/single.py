@@ -29,7 +29,8 @@ from antpath.scenarios.errors import (
     counted,
     safe_text,
 )
-from antpath.scenarios.outputs.files import check_outputs, write_json
+from antpath.scenarios.outputs.checks import check_outputs
+from antpath.scenarios.outputs.files import write_json
 from antpath.scenarios.outputs.folders import check_folder
 from antpath.scenarios.progress import Progress
 
@@ -68,9 +69,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
             " `antpath run` only, this is the plan on the map at time 0",
             file=sys.stderr,
         )
-    bar = Progress("planning")
-    graph, result = plan_scenario(scenario, graph=graph, progress=bar)
-    bar.close()
+    with Progress("planning") as bar:
+        graph, result = plan_scenario(scenario, graph=graph, progress=bar)
     smoothed = smooth_plan(scenario, graph, result)
     plan_note(result)
     say = say_to(args)
@@ -106,8 +106,8 @@ def cmd_run(args: argparse.Namespace) -> int:
     targets.check_bag(inputs_of(scenario))
     graph = build_scenario_graph(scenario)  # start/goal checks before any output exists
     load_kernels(scenario, drive=True)
-    plan_bar, drive_bar = Progress("planning"), Progress("driving")
-    try:
+    # the planning bar (inner) is closed first: its line is drawn first
+    with Progress("driving") as drive_bar, Progress("planning") as plan_bar:
         run = run_scenario(
             scenario,
             graph=graph,
@@ -115,9 +115,6 @@ def cmd_run(args: argparse.Namespace) -> int:
             plan_progress=plan_bar,
             drive_progress=drive_bar,
         )
-    finally:
-        plan_bar.close()
-        drive_bar.close()
     plan_note(run.plan)
     say = say_to(args)
     print(f"scenario {safe_text(scenario.name)} (seed {scenario.seed})", file=say)
