@@ -12,6 +12,7 @@ from PIL import Image
 from antpath.scenarios.cli.main import main
 
 RES = 0.02  # the fixtures' floors (tests/conftest.py)
+GRID = 0.04  # planned at twice the resolution: the same passages, a quarter of the nodes
 
 
 def _scenario(tmp_path: Path, blocked: np.ndarray, goal: str, *extra: str) -> Path:
@@ -22,7 +23,7 @@ def _scenario(tmp_path: Path, blocked: np.ndarray, goal: str, *extra: str) -> Pa
         "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
     )
     path = tmp_path / "floor.toml"
-    path.write_text(f'name = "floor"\nseed = 1\n[map]\noccupancy = "floor.yaml"\ngrid = {RES}\n'
+    path.write_text(f'name = "floor"\nseed = 1\n[map]\noccupancy = "floor.yaml"\ngrid = {GRID}\n'
                     f"start = [1.5, 2.5]\ngoal = {goal}\n" + "".join(extra))  # fmt: skip
     return path
 
