@@ -23,6 +23,7 @@ from antpath.planner import Graph, PlanResult, smooth
 from antpath.planner.body.passage import DOES_NOT_FIT
 from antpath.planner.exact.dijkstra import EXACT_UNREACHABLE, solve_exact
 from antpath.planner.graph.build import build_graph
+from antpath.planner.problem import BYTES_PER_NODE, MAX_MEMORY_BYTES
 from antpath.planner.smoothing.drivable import undrivable, with_narrow_turns
 from antpath.planner.smoothing.passages import passages
 
@@ -65,6 +66,12 @@ def plan_with_narrow_turns(
     smoothing : SmoothingConfig
         The scenario's smoothing (the reference that is checked is the one driven).
     """
+    need = 2 * graph.problem.n * BYTES_PER_NODE  # the first graph stays alive beside the guide
+    if need > MAX_MEMORY_BYTES:
+        return graph, _tried(result, f"a second plan that may turn inside narrow passages was "
+                             f"not tried: with the first graph it would need about "
+                             f"{need / 1024**3:.1f} GiB (limit {MAX_MEMORY_BYTES / 1024**3:.0f} "
+                             "GiB)")  # fmt: skip
     problem = with_narrow_turns(graph.problem)
     closed = 0
     for _ in range(MAX_TRIES):

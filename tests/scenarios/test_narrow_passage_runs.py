@@ -9,7 +9,12 @@ from pathlib import Path
 import numpy as np
 from PIL import Image
 
+from antpath.planner import PlannerConfig, Problem, SmoothingConfig, build_graph, plan
+from antpath.planner.body.clearance import clearance_field
+from antpath.planner.body.footprint import Footprint
+from antpath.planner.problem import BYTES_PER_NODE
 from antpath.scenarios.cli.main import main
+from antpath.scenarios.loop import narrow_turns
 
 RES = 0.02  # the fixtures' floors (tests/conftest.py)
 GRID = 0.04  # planned at twice the resolution: the same passages, a quarter of the nodes
@@ -57,3 +62,19 @@ def test_a_bend_the_body_cannot_turn_in_exits_3_saying_what_was_tried(
         "a plan that may turn inside narrow passages finds no route either once the 1 "
         "passage(s) that no straight runs through are closed" in line[0]
     )
+
+
+def test_no_second_plan_when_two_graphs_would_not_fit_in_memory(monkeypatch, slanted_door) -> None:
+    blocked = slanted_door(25.0, 0.64)
+    fp = Footprint(0.5, 0.4, 0.05)
+    field = clearance_field(blocked, RES, (0.0, 0.0))
+    p = Problem(0.01, 0.01, RES, blocked, np.zeros((0, 2)), (1.5, 2.5), (6.5, 2.5),
+                footprint=fp, clearance=field)  # fmt: skip
+    exact = PlannerConfig(algorithm="dijkstra")
+    g = build_graph(p, exact.r_critical)
+    first = plan(p, exact, np.random.default_rng(0), graph=g)
+    assert narrow_turns.wanted(g, first)
+    monkeypatch.setattr(narrow_turns, "MAX_MEMORY_BYTES", 2 * p.n * BYTES_PER_NODE - 1)
+    same, res = narrow_turns.plan_with_narrow_turns(g, first, lambda _: first, SmoothingConfig())
+    assert same is g and not res.solved
+    assert res.message.startswith(first.message) and "was not tried" in res.message
