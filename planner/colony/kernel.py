@@ -1,8 +1,9 @@
 """Compiled inner loop shared by the three colonies (``paper``, ``ant-system``, ``aco-gf``).
 
 One kernel runs a range of iterations of any of the colonies; the algorithms differ only in
-the static edge weights ``hw`` (heuristic x guidance, built in :mod:`planner.colony.run`) and in
-the integer/float switches documented in :func:`run_iterations`.
+the static edge weights (``ColonyGraph.weight``: heuristic x guidance, built in
+:mod:`planner.colony.prepare`) and in the switches of ``ColonyRules``
+(:mod:`planner.colony.kernel_args` describes the argument groups).
 
 Pheromone is kept per directed edge ``(node, direction)`` in a *scaled* form: the true value
 is ``clip(stored * scale, tau_min, tau_max)``.  Evaporation of every edge is then one
@@ -20,128 +21,69 @@ from __future__ import annotations
 import numpy as np
 
 from antpath._numba import njit
+from antpath.planner.colony.kernel_args import (
+    COST_FLOOR,
+    F_BASE,
+    F_BEST,
+    F_LAST_IN,
+    F_SCALE,
+    F_TMAX,
+    F_TMIN,
+    I_ARRIVALS,
+    I_BEST_IT,
+    I_BEST_N,
+    I_IMPLEN,
+    I_INIT,
+    I_LAST_N,
+    I_NIMP,
+    I_REF_N,
+    I_STAMP,
+    WARM,
+)
 from antpath.planner.colony.local_search import edge_sum as _edge_sum
 from antpath.planner.colony.local_search import local_search as _local_search
 from antpath.planner.colony.walk import walk_ants as _walk_ants
 from antpath.planner.colony.window_reroute import window_search as _window_search
 
-#: Indices into the float state vector ``fstate``.
-F_SCALE, F_TMIN, F_TMAX, F_BEST, F_LAST_IN, F_BASE = 0, 1, 2, 3, 4, 5
-#: ``istate[I_INIT]`` of a warm start (pheromone given): the first improvement rescales the
-#: given pheromone by ``new tau_max / given tau_max`` instead of resetting it to ``tau_max``.
-WARM = 2
-#: Indices into the integer state vector ``istate``.
-I_BEST_N, I_BEST_IT, I_STEPS, I_ARRIVALS, I_STAMP, I_INIT = 0, 1, 2, 3, 4, 5
-I_LAST_N, I_REF_N, I_NIMP, I_IMPLEN, I_VSTAMP = 6, 7, 8, 9, 10
-
-
-#: Smallest path cost a deposit divides by: with ``cost.weight = 1`` and no threats every
-#: path costs 0, and ``Q / L`` would divide by zero (the deposit is then just very large).
-COST_FLOOR = 1e-12
-
 
 @njit(cache=True)
-def run_iterations(  # pragma: no cover - compiled
-    nbr,
-    emask,
-    cost,
-    length,
-    hw,
-    nx,
-    grid,
-    start,
-    goal,
-    ants,
-    it0,
-    it1,
-    seed,
-    alpha,
-    rho,
-    q,
-    dep_coef,
-    deposit_all,
-    backtrack,
-    lookahead,
-    goal_greedy,
-    local_search,
-    mmas,
-    tau_ratio,
-    max_nodes,
-    max_length,
-    tau,
-    dep,
-    fstate,
-    istate,
-    best_path,
-    hist_best,
-    hist_iter,
-    hist_arr,
-    visited,
-    onpath,
-    path,
-    pdir,
-    cumlen,
-    ipath,
-    idir,
-    dtau,
-    dstamp,
-    touched,
-    window,
-    seen,
-    lb_step,
-    ws,
-    rpath,
-    rdir,
-    imp_log,
-    imp_nodes,
-    hw_explore,
-    n_explore,
-    memo,
-):
-    """Run iterations ``it0 .. it1-1`` of a colony, updating the state arrays in place.
+def run_iterations(graph, rules, state, work, it0, it1):  # pragma: no cover - compiled
+    """Run iterations ``it0 .. it1-1`` of a colony, updating ``state`` in place.
 
-    Parameters (all arrays are modified in place where they are state)
+    Parameters
     ----------
-    nbr, cost, length : (n, 8) arrays of the graph (``planner.graph.build.Graph``).
-    emask : (n,) uint8, bit k set when edge k of the node is usable.
-    hw : (n, 8) float32, static weight of each edge (heuristic^beta x guidance^gamma).
-    tau : (n, 8) stored pheromone (see the module notes).  dep : (n,) uint8, 0 where every
-        edge of the node holds the common value ``fstate[F_BASE]`` (never deposited on since
-        the last reset): the walk then reads that value, and the node's row of ``tau`` is
-        neither kept up to date nor read (it gets its own row at its first deposit).
-    alpha : pheromone exponent.  rho : kept fraction per iteration.  q : deposit intensity.
-    dep_coef : factor of the deposit in the update (``1 - rho`` for Eq. 7, 1 for the AS).
-    deposit_all : every arriving ant deposits (AS) instead of the iteration-best only.
-    backtrack : an ant in a dead end steps back (its dead node stays tabu) instead of dying.
-    lookahead : refuse steps after which the goal is out of reach of ``max_nodes`` (grid
-        Chebyshev hop bound) or ``max_length`` (straight-line bound).
-    goal_greedy : an ant next to the goal steps onto it (the limit of ``1 / d_jD``).
-    local_search : improve the iteration-best path (shortcuts and one-node re-routes).
-    mmas : ``tau_max = q / best cost``, ``tau_min = tau_ratio * tau_max`` (else fixed
-        ``fstate`` bounds).
-    max_nodes : most nodes of a path (0 = number of graph nodes).  max_length : metres, 0 =
-        none.
-    window : path nodes per window of ``window_reroute.window_search`` run after the local
-        search (0 = none).  seen : (n,) uint8, set for every node an ant has walked (the
-        window search uses only those).  lb_step : lower bound of the cost of one
-        straight grid step (``(1 - weight) grid`` shrunk by 1e-12).  ws : its scratch
-        ``(lab, lcount, dist, par, pdk, seg, hk, hv, stats)``.
-        rpath, rdir : the last refined path (reused when the next iteration-best has the same
-        cost and node count).
-    imp_log : (iterations, 3) int64, one row ``(iteration, offset, node count)`` per
-        improvement of the best path, whose nodes are ``imp_nodes[offset : offset + count]``.
-    hw_explore : (n, 8) float32, the static weights of the explorer ants (weaker guidance).
-    n_explore : the first ``n_explore`` ants of each iteration walk with ``hw_explore``
-        instead of ``hw`` (0 = none).
-    memo : the window re-route memo (``window_reroute.new_memo``); the walk stamps its
-        first-walk record.
-    visited : (n,) uint8 tabu marks, the stamp ``1 + istate[I_VSTAMP] % 255`` of the ant
-        walking (cleared whenever the stamp wraps to 1; one byte per node keeps it in cache).
-        onpath : (n,) int32 stamps of the local search (``istate[I_STAMP]``).
+    graph : planner.colony.kernel_args.ColonyGraph
+        The graph and the run's static edge weights.
+    rules : planner.colony.kernel_args.ColonyRules
+        The colony's switches and constants.
+    state : planner.colony.kernel_args.ColonyState
+        Pheromone (see the module notes), best path, histories, walked nodes and the
+        improvement log: updated in place.
+    work : planner.colony.kernel_args.Workspace
+        Buffers (the walk's, the local search's, the deposits', the window re-routing's
+        scratch and memo).
+    it0, it1 : int
+        The iterations to run (0-based, ``it1`` excluded).
 
-    Returns the iteration after the last one run: ``it1``, or earlier when ``imp_nodes`` has
-    less than ``cap + 1`` free entries (grow it and call again from there).
+    Returns
+    -------
+    int
+        The iteration after the last one run: ``it1``, or earlier when
+        ``state.improvement_nodes`` has less than ``cap + 1`` free entries (grow it and call
+        again from there).
     """
+    nbr, emask, cost, length = graph.neighbours, graph.edge_bits, graph.edge_cost, graph.edge_length
+    nx, lb_step = graph.nx, graph.step_cost_bound
+    ants, rho, q, dep_coef = rules.ants, rules.rho, rules.q, rules.dep_coef
+    deposit_all, local_search, mmas = rules.deposit_all, rules.local_search, rules.mmas
+    tau_ratio, max_nodes, max_length, window = (
+        rules.tau_ratio, rules.max_nodes, rules.max_length, rules.window
+    )  # fmt: skip
+    tau, dep, fstate, istate = state.pheromone, state.deposited, state.floats, state.ints
+    best_path, imp_log, imp_nodes = state.best_path, state.improvement_log, state.improvement_nodes
+    seen = state.walked
+    onpath, ipath, idir = work.on_path, work.best_path, work.best_dir
+    rpath, rdir, dtau, touched = work.refined_path, work.refined_dir, work.deposit, work.touched
     n = nbr.shape[0]
     cap = max_nodes if max_nodes > 0 else n
     for it in range(it0, it1):
@@ -150,16 +92,7 @@ def run_iterations(  # pragma: no cover - compiled
         scale = fstate[F_SCALE]
         tmin = fstate[F_TMIN]
         tmax = fstate[F_TMAX]
-        tcom = min(tmax, max(tmin, fstate[F_BASE] * scale))  # a never-deposited edge's
-        if alpha != 1.0:
-            tcom = tcom**alpha
-        ib_cost, ib_n, arrived, nt = _walk_ants(
-            it, ants, seed, start, goal, nx, grid, nbr, emask, cost, length, hw, hw_explore,
-            n_explore, tau, dep, tcom, scale, tmin, tmax, alpha, goal_greedy, backtrack,
-            lookahead, max_nodes, max_length, cap, istate, I_STAMP, I_VSTAMP, I_STEPS, seen,
-            memo, visited, path, pdir, cumlen, ipath, idir, deposit_all, q, COST_FLOOR, dtau,
-            dstamp, touched,
-        )  # fmt: skip
+        ib_cost, ib_n, arrived, nt = _walk_ants(graph, rules, state, work, it)
         if ib_n > 0 and local_search:
             istate[I_STAMP] += 1
             ib_n = _local_search(
@@ -178,7 +111,7 @@ def run_iterations(  # pragma: no cover - compiled
                     g = (cost, length, nbr, nx, lb_step, emask)
                     ib_n = _window_search(
                         ipath, idir, ib_n, g, seen, onpath, istate[I_STAMP], window, cap,
-                        max_length, ws, memo, it + 1,
+                        max_length, work.reroute, work.memo, it + 1,
                     )  # fmt: skip
                     istate[I_REF_N] = ib_n
                     rpath[:ib_n] = ipath[:ib_n]
@@ -232,9 +165,9 @@ def run_iterations(  # pragma: no cover - compiled
         fstate[F_TMIN] = tmin
         fstate[F_TMAX] = tmax
         istate[I_ARRIVALS] += arrived
-        hist_best[it] = fstate[F_BEST]
-        hist_iter[it] = ib_cost
-        hist_arr[it] = arrived / ants
+        state.best_cost[it] = fstate[F_BEST]
+        state.iteration_cost[it] = ib_cost
+        state.arrival_rate[it] = arrived / ants
     return it1
 
 

@@ -23,6 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from antpath._numba import njit
+from antpath.planner.colony.kernel_args import RerouteScratch
 from antpath.planner.colony.local_search import dir_to as _dir_to
 from antpath.planner.colony.local_search import edge_sum as _edge_sum
 from antpath.planner.colony.window_reroute import heap_entries, new_memo
@@ -53,7 +54,7 @@ def final_pass(
     stamp: int,
     cap: int,
     max_length: float,
-    ws: tuple,
+    ws: RerouteScratch,
     shape: tuple[int, int],
     window: int,
 ) -> tuple[int, float]:
@@ -79,9 +80,8 @@ def final_pass(
         holds at least ``cap + 1`` entries.
     max_length : float
         Largest path length, m (0: none).
-    ws : tuple
-        The re-routing scratch of the run (``(lab, lcount, dist, par, pdk, seg, hk, hv,
-        stats)``); its statistics count this pass's searches too.
+    ws : RerouteScratch
+        The re-routing scratch of the run; its statistics count this pass's searches too.
     shape : tuple of int
         ``(nx, ny)`` of the grid.
     window : int
@@ -94,7 +94,7 @@ def final_pass(
     """
     nx, ny = shape
     heap = heap_entries(window, nx, ny)  # (its pages are used only as needed)
-    if len(ws[6]) < heap:
-        ws = (*ws[:6], np.empty(heap), np.empty(heap, np.int64), ws[8])
+    if len(ws.heap_keys) < heap:
+        ws = ws._replace(heap_keys=np.empty(heap), heap_nodes=np.empty(heap, np.int64))
     memo = new_memo(nx, ny)  # entries of the run's smaller windows do not carry over
     return _final_pass(best, m, g, seen, onpath, stamp, window, cap, max_length, ws, memo)

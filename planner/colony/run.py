@@ -31,45 +31,35 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import get_type_hints
 
 import numpy as np
 from numpy.typing import NDArray
 
 from antpath.planner.colony import kernel as ck
-from antpath.planner.colony import window_reroute as reroute
-from antpath.planner.colony.guidance import per_graph
+from antpath.planner.colony.kernel_args import (
+    F_BEST,
+    I_ARRIVALS,
+    I_BEST_IT,
+    I_BEST_N,
+    I_NIMP,
+    I_STAMP,
+    I_STEPS,
+    ColonyGraph,
+    ColonyRules,
+    ColonyState,
+    Workspace,
+)
 from antpath.planner.colony.polish import final_pass
-from antpath.planner.colony.warm_start import final_pheromone, initial_state, stalled, steps_stall
-from antpath.planner.colony.weights import weight_tables
+from antpath.planner.colony.prepare import colony_graph, colony_state, workspace
+from antpath.planner.colony.warm_start import final_pheromone, stalled, steps_stall
 from antpath.planner.config import PlannerConfig
 from antpath.planner.graph.build import Graph
-from antpath.planner.graph.grid_steps import edge_bits
 from antpath.planner.result import History, Pheromone, PheromoneSnapshots
 
 #: Path nodes per window of the ``aco-gf`` window re-routing (see ``docs/planner.md``).
 WINDOW = 64
-
-
-@dataclass(frozen=True)
-class ColonyRules:
-    """Switches and constants of one colony run (see ``colony.kernel.run_iterations``)."""
-
-    alpha: float
-    rho: float
-    q: float
-    dep_coef: float
-    deposit_all: bool
-    backtrack: bool
-    lookahead: bool
-    goal_greedy: bool
-    local_search: bool
-    mmas: bool
-    tau_ratio: float
-    tau0: float
-    tau_min: float
-    tau_max: float
-    window: int = 0
 
 
 @dataclass(frozen=True, eq=False)
@@ -104,11 +94,6 @@ class ColonyOutcome:
     final: Pheromone | None = None
 
 
-def edge_mask(graph: Graph) -> NDArray[np.uint8]:
-    """Bit ``k`` of entry ``v`` set when edge ``k`` of node ``v`` is usable, shape (n,)."""
-    return edge_bits(graph.nbr)
-
-
 def explorers(config: PlannerConfig) -> int:
     """Ants per iteration that walk with ``gf_explore_gamma`` (``aco-gf``; 0 otherwise)."""
     if config.algorithm != "aco-gf" or config.gf_explore_fraction <= 0.0:
@@ -116,35 +101,225 @@ def explorers(config: PlannerConfig) -> int:
     return min(config.ants, max(1, round(config.gf_explore_fraction * config.ants)))
 
 
-def colony_rules(config: PlannerConfig) -> ColonyRules:
-    """The pheromone and walking rules of ``config.algorithm``."""
+def colony_rules(config: PlannerConfig, seed: int) -> ColonyRules:
+    """The pheromone and walking rules of ``config.algorithm``, each of its declared type.
+
+    Parameters
+    ----------
+    config : PlannerConfig
+        The colony's parameters.
+    seed : int
+        The run's 63-bit seed.
+
+    Returns
+    -------
+    ColonyRules
+        Floats, ints and bools as :class:`~planner.colony.kernel_args.ColonyRules` declares
+        them (a ``1`` given for a float is ``1.0``), so the kernel compiles once.
+    """
     c = config
-    off = dict(backtrack=False, lookahead=False, local_search=False, mmas=False, tau_ratio=1.0)
+    common = dict(alpha=c.alpha, q=c.q, ants=c.ants, seed=seed, max_nodes=c.max_nodes,
+                  max_length=c.max_length, explorers=explorers(c))  # fmt: skip
+    off = dict(backtrack=False, lookahead=False, local_search=False, mmas=False, tau_ratio=1.0,
+               window=0)  # fmt: skip
     if c.algorithm == "paper":
-        return ColonyRules(
-            alpha=c.alpha, rho=c.rho, q=c.q, dep_coef=1.0 - c.rho, deposit_all=False,
-            goal_greedy=True, tau0=c.tau0, tau_min=c.tau_min, tau_max=c.tau_max, **off,
+        rules = ColonyRules(
+            rho=c.rho, dep_coef=1.0 - c.rho, deposit_all=False, goal_greedy=True, tau0=c.tau0,
+            tau_min=c.tau_min, tau_max=c.tau_max, **off, **common,
         )  # fmt: skip
-    if c.algorithm == "ant-system":
-        return ColonyRules(
-            alpha=c.alpha, rho=c.rho, q=c.q, dep_coef=1.0, deposit_all=True,
-            goal_greedy=False, tau0=c.tau0, tau_min=0.0, tau_max=np.inf, **off,
+    elif c.algorithm == "ant-system":
+        rules = ColonyRules(
+            rho=c.rho, dep_coef=1.0, deposit_all=True, goal_greedy=False, tau0=c.tau0,
+            tau_min=0.0, tau_max=np.inf, **off, **common,
         )  # fmt: skip
-    if c.algorithm == "aco-gf":
-        return ColonyRules(
-            alpha=c.alpha, rho=c.gf_rho, q=c.q, dep_coef=1.0 - c.gf_rho, deposit_all=False,
+    elif c.algorithm == "aco-gf":
+        rules = ColonyRules(
+            rho=c.gf_rho, dep_coef=1.0 - c.gf_rho, deposit_all=False,
             backtrack=c.gf_dead_end == "backtrack", lookahead=c.gf_lookahead, goal_greedy=True,
             local_search=c.gf_local_search, mmas=True, tau_ratio=c.gf_tau_ratio, tau0=1.0,
-            tau_min=0.0, tau_max=np.inf, window=WINDOW if c.gf_local_search else 0,
+            tau_min=0.0, tau_max=np.inf, window=WINDOW if c.gf_local_search else 0, **common,
         )  # fmt: skip
-    raise ValueError(f"{config.algorithm!r} is not a colony")
+    else:
+        raise ValueError(f"{config.algorithm!r} is not a colony")
+    types = get_type_hints(ColonyRules).values()  # float, int or bool
+    return ColonyRules(*(t(v) for t, v in zip(types, rules, strict=True)))
 
 
-def _snapshot(
-    graph: Graph, tau: NDArray[np.float64], dep: NDArray[np.uint8], fstate: NDArray[np.float64]
-) -> NDArray:
-    per_node = final_pheromone(graph, tau, dep, fstate).tau.sum(axis=1)
-    return per_node.reshape(graph.problem.ny, graph.problem.nx).astype(np.float32)
+@dataclass
+class _Colony:
+    """One run's kernel arguments, its path room and the iterations run so far."""
+
+    graph: ColonyGraph
+    rules: ColonyRules
+    state: ColonyState
+    work: Workspace
+    cap: int
+    done: int = 0
+    kernel_s: float = 0.0
+
+
+@dataclass
+class _Stops:
+    """Where the kernel stops between iterations: at the points of each grid in use.
+
+    Snapshots or progress (outputs) and each stall rule's checks. A stall is checked on its
+    own grid only, so where a run stops does not depend on its snapshots or progress bar.
+    """
+
+    iterations: int
+    out_every: int
+    stall: int
+    stall_every: int
+    stall_steps: int
+    steps_every: int
+
+    @classmethod
+    def of(cls, config: PlannerConfig, snapshot_every: int, progress: bool, stall: int) -> _Stops:
+        """The grids of a run of ``config`` (see :func:`run_colony`)."""
+        iters = config.iterations
+        if snapshot_every > 0:
+            out_every = snapshot_every
+        else:
+            out_every = max(1, -(-iters // 20)) if progress else 0
+        # gf_stall_steps: the first iteration measures the walk, then a quarter of the stall
+        stall_steps = config.gf_stall_steps if config.algorithm == "aco-gf" else 0
+        return cls(iters, out_every, stall, max(1, stall // 4) if stall > 0 else 0,
+                   stall_steps, 1 if stall_steps > 0 else 0)  # fmt: skip
+
+    def next(self, done: int) -> int:
+        """The next grid point after ``done`` iterations (or the last iteration)."""
+        grids = (self.out_every, self.stall_every, self.steps_every)
+        return min([self.iterations] + [(done // e + 1) * e for e in grids if e])
+
+    def stalled(self, best_cost: NDArray[np.float64], done: int, steps: int) -> bool:
+        """Whether a stall rule stops the run after ``done`` iterations and ``steps`` ant
+        steps (the step rule first; it sets its next check from the step rate)."""
+        if self.steps_every and done % self.steps_every == 0:
+            by_steps = steps_stall(self.stall_steps, steps, done)
+            self.steps_every = max(1, by_steps // 4)
+            if stalled(best_cost, done, by_steps):
+                return True
+        every = self.stall_every
+        return bool(every and done % every == 0 and stalled(best_cost, done, self.stall))
+
+
+@dataclass
+class _Snapshots:
+    """Per-node pheromone after every ``every``-th iteration (0: none kept)."""
+
+    graph: Graph
+    every: int
+    iterations: list[int] = field(default_factory=list)
+    values: list[NDArray[np.float32]] = field(default_factory=list)
+
+    def take(self, run: _Colony) -> None:
+        """Keep the pheromone of ``run`` when its iteration is on the grid."""
+        if self.every > 0 and run.done % self.every == 0:
+            s = run.state
+            tau = final_pheromone(self.graph, s.pheromone, s.deposited, s.floats).tau
+            p = self.graph.problem
+            self.iterations.append(run.done)
+            self.values.append(tau.sum(axis=1).reshape(p.ny, p.nx).astype(np.float32))
+
+    def result(self) -> PheromoneSnapshots | None:
+        """The snapshots kept, or None when none were asked for."""
+        if self.every <= 0:
+            return None
+        p = self.graph.problem
+        values = np.stack(self.values) if self.values else np.zeros((0, p.ny, p.nx), np.float32)
+        return PheromoneSnapshots(np.asarray(self.iterations, dtype=np.int64), values)
+
+
+def _iterate(
+    run: _Colony,
+    stops: _Stops,
+    snapshots: _Snapshots,
+    progress: Callable[[int, int], None] | None,
+) -> None:
+    """Run the kernel from grid point to grid point until the last iteration or a stall."""
+    while run.done < stops.iterations:
+        # the next grid point (after a full improvement log the kernel stops early: it
+        # resumes from there towards the same point)
+        upto = stops.next(run.done)
+        tk = time.perf_counter()
+        reached = ck.run_iterations(run.graph, run.rules, run.state, run.work, run.done, upto)
+        run.kernel_s += time.perf_counter() - tk
+        if reached < upto:  # the improvement log is full
+            nodes = run.state.improvement_nodes
+            grown = np.concatenate([nodes, np.empty(len(nodes) + run.cap, np.int64)])
+            run.state = run.state._replace(improvement_nodes=grown)
+        run.done = reached
+        if run.done < upto:
+            continue
+        if stops.stalled(run.state.best_cost, run.done, int(run.state.ints[I_STEPS])):
+            break
+        snapshots.take(run)
+        if progress is not None:
+            progress(run.done, stops.iterations)
+
+
+def _improvements(state: ColonyState) -> list[tuple[int, NDArray[np.int64]]]:
+    """``(iteration, nodes)`` of each improvement of the best path, from the kernel's log."""
+    log = state.improvement_log[: state.ints[I_NIMP]]
+    return [(int(it), state.improvement_nodes[at : at + k].copy()) for it, at, k in log]
+
+
+def _polish(
+    run: _Colony,
+    graph: Graph,
+    config: PlannerConfig,
+    improvements: list[tuple[int, NDArray[np.int64]]],
+) -> None:
+    """The last, wide re-routing pass (:mod:`planner.colony.polish`), when ``aco-gf``
+    re-routes and found a path; a cheaper path counts as found in the last iteration."""
+    istate, fstate, best = run.state.ints, run.state.floats, run.state.best_path
+    if run.rules.window <= 0 or config.gf_final_window <= 0 or istate[I_BEST_N] <= 0:
+        return
+    istate[I_STAMP] += 1
+    g, shape = run.graph, (graph.problem.nx, graph.problem.ny)
+    m, c = final_pass(best, int(istate[I_BEST_N]),
+                      (g.edge_cost, g.edge_length, g.neighbours, shape[0], g.step_cost_bound,
+                       g.edge_bits), run.state.walked, run.work.on_path, int(istate[I_STAMP]),
+                      run.cap - 1, float(config.max_length), run.work.reroute, shape,
+                      config.gf_final_window)  # fmt: skip
+    if c < fstate[F_BEST]:
+        istate[I_BEST_N], fstate[F_BEST], istate[I_BEST_IT] = m, c, run.done
+        run.state.best_cost[run.done - 1] = c
+        improvements.append((run.done, best[:m].copy()))
+
+
+def _outcome(
+    run: _Colony,
+    graph: Graph,
+    improvements: list[tuple[int, NDArray[np.int64]]],
+    pheromone: PheromoneSnapshots | None,
+    t0: float,
+) -> ColonyOutcome:
+    """The run's outcome from its final state (``t0``: when the call started)."""
+    state, done, ints, stats = run.state, run.done, run.state.ints, run.work.reroute.stats
+    walked = float(state.walked.sum()) / max(int(graph.usable.sum()), 1)
+    final = final_pheromone(graph, state.pheromone, state.deposited, state.floats)  # lazy
+    elapsed = time.perf_counter() - t0  # the whole call
+    return ColonyOutcome(
+        nodes=state.best_path[: ints[I_BEST_N]].copy(),
+        edge_cost=float(state.floats[F_BEST]),
+        history=History(
+            state.best_cost[:done], state.iteration_cost[:done], state.arrival_rate[:done]
+        ),
+        arrival_rate=float(ints[I_ARRIVALS]) / (run.rules.ants * max(done, 1)),
+        best_iteration=int(ints[I_BEST_IT]),
+        time_s=elapsed,
+        kernel_s=run.kernel_s,
+        ant_steps=int(ints[I_STEPS]),
+        walked_fraction=walked,
+        window_searches=int(stats[0]),
+        window_expanded=int(stats[1]),
+        window_improved=int(stats[2]),
+        window_reused=int(stats[3]),
+        pheromone=pheromone,
+        improvements=improvements,
+        final=final,
+    )
 
 
 def run_colony(
@@ -192,187 +367,18 @@ def run_colony(
     ColonyOutcome
     """
     t0 = time.perf_counter()
-    rules = colony_rules(config)
-    seed = int(rng.integers(0, 2**63 - 1))
-    n_explore = explorers(config)
-    hw, hw_explore = weight_tables(graph, config, n_explore)
-    n = graph.n
-    iters = config.iterations
-    cap = (config.max_nodes if config.max_nodes > 0 else n) + 1
-    tau, dep, fstate, istate = initial_state(n, rules.tau0, rules.tau_min, rules.tau_max,
-                                        rules.mmas, warm)  # fmt: skip
-    hist = [np.full(iters, np.inf), np.full(iters, np.inf), np.zeros(iters)]
-    ints = [np.zeros(n, np.uint8), np.zeros(n, np.int32)]  # tabu marks, local-search stamps
-    bufs = [np.zeros(cap, np.int64) for _ in range(5)]
-    path, pdir, ipath, idir, best = bufs
-    cumlen = np.zeros(cap)
-    m_dep = min(n * 8, config.ants * cap) if rules.deposit_all else 1
-    dtau = np.zeros(n * 8 if rules.deposit_all else 1)
-    dstamp = np.zeros(n * 8 if rules.deposit_all else 1, np.int64)
-    touched = np.zeros(m_dep, np.int64)
-    seen = np.zeros(n, np.uint8)
-    lab = np.zeros(n if rules.window > 0 else 1, np.int64)
-    lcount = np.zeros(1, np.int64)
-    dist = np.empty(len(lab))
-    par = np.empty(len(lab), np.int64)
-    pdk = np.empty(len(lab), np.int64)
-    seg = np.empty(cap if rules.window > 0 else 1, np.int64)
-    heap = (
-        reroute.heap_entries(rules.window, graph.problem.nx, graph.problem.ny)
-        if rules.window
-        else 1
+    rules = colony_rules(config, int(rng.integers(0, 2**63 - 1)))
+    cap = (config.max_nodes if config.max_nodes > 0 else graph.n) + 1
+    run = _Colony(
+        colony_graph(graph, config, rules.explorers),
+        rules,
+        colony_state(graph.n, config.iterations, cap, rules, warm),
+        workspace(graph, rules, cap),
+        cap,
     )
-    hk, hv = np.empty(heap), np.empty(heap, np.int64)
-    stats = np.zeros(4, np.int64)
-    memo = reroute.new_memo(graph.problem.nx, graph.problem.ny)
-    rpath = np.empty(len(seg), np.int64)
-    rdir = np.empty(len(seg), np.int64)
-    imp_log = np.zeros((iters, 3), np.int64)
-    imp_nodes = np.empty(2 * cap, np.int64)  # grown on demand
-    # The kernel stops between iterations at the points of each grid in use: snapshots or
-    # progress (outputs), and each stall rule's checks. A stall is checked on its own grid
-    # only, so where a run stops does not depend on its snapshots or progress bar.
-    if snapshot_every > 0:
-        out_every = snapshot_every
-    else:
-        out_every = max(1, -(-iters // 20)) if progress is not None else 0
-    stall_every = max(1, stall // 4) if stall > 0 else 0
-    # gf_stall_steps: the first iteration measures the walk, then a quarter of the stall
-    stall_steps = config.gf_stall_steps if config.algorithm == "aco-gf" else 0
-    steps_every = 1 if stall_steps > 0 else 0
-    snaps_it: list[int] = []
-    snaps: list[NDArray[np.float32]] = []
-    nbr = np.ascontiguousarray(graph.nbr)
-    emask = per_graph(graph, "emask", lambda: edge_mask(graph))
-    cost = np.ascontiguousarray(graph.cost)
-    length = np.ascontiguousarray(graph.length)
-    lb = (1.0 - graph.problem.weight) * graph.problem.grid * (1.0 - 1e-12)
-    ws = (lab, lcount, dist, par, pdk, seg, hk, hv, stats)
-    done = 0
-    kernel_s = 0.0
-    while done < iters:
-        # the next grid point (after a full improvement log the kernel stops early: it
-        # resumes from there towards the same point)
-        upto = min(
-            [iters] + [(done // e + 1) * e for e in (out_every, stall_every, steps_every) if e]
-        )
-        tk = time.perf_counter()
-        reached = ck.run_iterations(
-            nbr,
-            emask,
-            cost,
-            length,
-            hw,
-            graph.problem.nx,
-            graph.problem.grid,
-            graph.start,
-            graph.goal,
-            config.ants,
-            done,
-            upto,
-            seed,
-            float(rules.alpha),
-            float(rules.rho),
-            float(rules.q),
-            float(rules.dep_coef),
-            rules.deposit_all,
-            rules.backtrack,
-            rules.lookahead,
-            rules.goal_greedy,
-            rules.local_search,
-            rules.mmas,
-            float(rules.tau_ratio),
-            config.max_nodes,
-            float(config.max_length),
-            tau,
-            dep,
-            fstate,
-            istate,
-            best,
-            hist[0],
-            hist[1],
-            hist[2],
-            ints[0],
-            ints[1],
-            path,
-            pdir,
-            cumlen,
-            ipath,
-            idir,
-            dtau,
-            dstamp,
-            touched,
-            rules.window,
-            seen,
-            lb,
-            ws,
-            rpath,
-            rdir,
-            imp_log,
-            imp_nodes,
-            hw_explore,
-            n_explore,
-            memo,
-        )
-        kernel_s += time.perf_counter() - tk
-        if reached < upto:  # the improvement log is full
-            imp_nodes = np.concatenate([imp_nodes, np.empty(len(imp_nodes) + cap, np.int64)])
-        done = reached
-        if done < upto:
-            continue
-        if steps_every and done % steps_every == 0:
-            by_steps = steps_stall(stall_steps, int(istate[ck.I_STEPS]), done)
-            steps_every = max(1, by_steps // 4)
-            if stalled(hist[0], done, by_steps):
-                break
-        if stall_every and done % stall_every == 0 and stalled(hist[0], done, stall):
-            break
-        if snapshot_every > 0 and done % snapshot_every == 0:
-            snaps_it.append(done)
-            snaps.append(_snapshot(graph, tau, dep, fstate))
-        if progress is not None:
-            progress(done, iters)
-    improvements = [
-        (int(it), imp_nodes[at : at + k].copy()) for it, at, k in imp_log[: istate[ck.I_NIMP]]
-    ]
-    if rules.window > 0 and config.gf_final_window > 0 and istate[ck.I_BEST_N] > 0:
-        # the last, wide re-routing pass (planner.colony.polish)
-        istate[ck.I_STAMP] += 1
-        shape = (graph.problem.nx, graph.problem.ny)
-        m, c = final_pass(best, int(istate[ck.I_BEST_N]), (cost, length, nbr, shape[0], lb, emask),
-                          seen, ints[1], int(istate[ck.I_STAMP]), cap - 1, float(config.max_length),
-                          ws, shape, config.gf_final_window)  # fmt: skip
-        if c < fstate[ck.F_BEST]:  # counted as found in the last iteration
-            istate[ck.I_BEST_N], fstate[ck.F_BEST], istate[ck.I_BEST_IT] = m, c, done
-            hist[0][done - 1] = c
-            improvements.append((done, best[:m].copy()))
-    nodes = best[: istate[ck.I_BEST_N]].copy()
-    pher = None
-    if snapshot_every > 0:
-        values = (
-            np.stack(snaps)
-            if snaps
-            else np.zeros((0, graph.problem.ny, graph.problem.nx), np.float32)
-        )
-        pher = PheromoneSnapshots(np.asarray(snaps_it, dtype=np.int64), values)
-    walked = float(seen.sum()) / max(int(graph.usable.sum()), 1)
-    final = final_pheromone(graph, tau, dep, fstate)  # its table is built when first read
-    elapsed = time.perf_counter() - t0  # the whole call
-    return ColonyOutcome(
-        nodes=nodes,
-        edge_cost=float(fstate[ck.F_BEST]),
-        history=History(hist[0][:done], hist[1][:done], hist[2][:done]),
-        arrival_rate=float(istate[ck.I_ARRIVALS]) / (config.ants * max(done, 1)),
-        best_iteration=int(istate[ck.I_BEST_IT]),
-        time_s=elapsed,
-        kernel_s=kernel_s,
-        ant_steps=int(istate[ck.I_STEPS]),
-        walked_fraction=walked,
-        window_searches=int(stats[0]),
-        window_expanded=int(stats[1]),
-        window_improved=int(stats[2]),
-        window_reused=int(stats[3]),
-        pheromone=pher,
-        improvements=improvements,
-        final=final,
-    )
+    snapshots = _Snapshots(graph, snapshot_every)
+    stops = _Stops.of(config, snapshot_every, progress is not None, stall)
+    _iterate(run, stops, snapshots, progress)
+    improvements = _improvements(run.state)
+    _polish(run, graph, config, improvements)
+    return _outcome(run, graph, improvements, snapshots.result(), t0)

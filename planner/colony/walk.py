@@ -12,6 +12,16 @@ import numpy as np
 
 from antpath._numba import njit
 from antpath.planner.colony.hints import prefetch as _prefetch
+from antpath.planner.colony.kernel_args import (
+    COST_FLOOR,
+    F_BASE,
+    F_SCALE,
+    F_TMAX,
+    F_TMIN,
+    I_STAMP,
+    I_STEPS,
+    I_VSTAMP,
+)
 from antpath.planner.colony.local_search import dir_to as _dir_to
 from antpath.planner.colony.window_reroute import MEMO_SHIFT
 from antpath.planner.graph.grid_steps import DC as _DC
@@ -31,22 +41,46 @@ def _mix(z):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def walk_ants(  # pragma: no cover - compiled
-    it, ants, seed, start, goal, nx, grid, nbr, emask, cost, length, hw, hw_explore, n_explore,
-    tau, dep, tcom, scale, tmin, tmax, alpha, goal_greedy, backtrack, lookahead, max_nodes,
-    max_length, cap, istate, i_stamp, i_vstamp, i_steps, seen, memo, visited, path, pdir,
-    cumlen, ipath, idir, deposit_all, q, cost_floor, dtau, dstamp, touched,
-):  # fmt: skip
-    """Walk the ``ants`` ants of iteration ``it``; returns ``(ib_cost, ib_n, arrived, nt)``.
+def walk_ants(graph, rules, state, work, it):  # pragma: no cover - compiled
+    """Walk the ants of iteration ``it``; returns ``(ib_cost, ib_n, arrived, nt)``.
 
-    The arguments are those of ``colony.kernel.run_iterations`` (``tcom``: the pheromone of
-    a never-deposited edge, raised to ``alpha``; ``scale``, ``tmin``, ``tmax``: the stored
-    pheromone's scale and bounds; ``i_*``: indices into ``istate``).  The iteration-best
-    path (the cheapest; the first of equal ones) is left in ``ipath``/``idir`` with
-    ``ib_n`` nodes and cost ``ib_cost``; ``arrived`` ants reached the goal; with
-    ``deposit_all`` their deposits are summed into ``dtau`` over the ``nt`` edges listed in
-    ``touched``.
+    Parameters
+    ----------
+    graph, rules, state, work
+        As for ``colony.kernel.run_iterations`` (:mod:`planner.colony.kernel_args`); the walk
+        reads the pheromone's scale and bounds in ``state.floats``, counts its steps and
+        stamps in ``state.ints``, marks the nodes walked in ``state.walked`` and the blocks
+        first walked in ``work.memo``.
+    it : int
+        The iteration (0-based; the ants' random streams derive from it).
+
+    Returns
+    -------
+    tuple
+        The iteration-best path's cost and node count (the cheapest; the first of equal
+        ones), left in ``work.best_path`` / ``work.best_dir``; the ants that reached the
+        goal; with ``rules.deposit_all`` the count of edges listed in ``work.touched``,
+        whose deposits are summed into ``work.deposit``.
     """
+    nbr, emask, cost, length = graph.neighbours, graph.edge_bits, graph.edge_cost, graph.edge_length
+    hw, hw_explore, nx, grid = graph.weight, graph.explore_weight, graph.nx, graph.grid
+    start, goal = graph.start, graph.goal
+    ants, seed, alpha, n_explore = rules.ants, rules.seed, rules.alpha, rules.explorers
+    goal_greedy, backtrack, lookahead = rules.goal_greedy, rules.backtrack, rules.lookahead
+    max_nodes, max_length = rules.max_nodes, rules.max_length
+    deposit_all, q = rules.deposit_all, rules.q
+    tau, dep, istate, seen = state.pheromone, state.deposited, state.ints, state.walked
+    visited, path, pdir, cumlen = work.visited, work.path, work.path_dir, work.path_length
+    ipath, idir = work.best_path, work.best_dir
+    dtau, dstamp, touched = work.deposit, work.deposit_stamp, work.touched
+    fstate = state.floats
+    scale = fstate[F_SCALE]
+    tmin = fstate[F_TMIN]
+    tmax = fstate[F_TMAX]
+    tcom = min(tmax, max(tmin, fstate[F_BASE] * scale))  # a never-deposited edge's
+    if alpha != 1.0:
+        tcom = tcom**alpha
+    cap = max_nodes if max_nodes > 0 else nbr.shape[0]
     step_cap = 4 * cap + 16
     gc = goal % nx
     gr = goal // nx
@@ -56,8 +90,8 @@ def walk_ants(  # pragma: no cover - compiled
     off = np.empty(8, dtype=np.int64)
     for k in range(8):
         off[k] = _DC[k] + _DR[k] * nx
-    bwalk = memo[4]
-    nbx = memo[5]
+    bwalk = work.memo.block_walked
+    nbx = work.memo.blocks_per_row
     simple = max_length <= 0.0 and alpha == 1.0
     hop_cap = lookahead and max_nodes > 0
     ib_cost = np.inf
@@ -67,11 +101,11 @@ def walk_ants(  # pragma: no cover - compiled
     for a in range(ants):
         st = _mix(np.uint64(seed) ^ _mix(np.uint64(it * ants + a + 1) * _GOLDEN))
         hwa = hw_explore if a < n_explore else hw
-        istate[i_stamp] += 1
-        stamp = istate[i_vstamp] % 255 + 1  # tabu stamps 1..255: clear on each wrap
+        istate[I_STAMP] += 1
+        stamp = istate[I_VSTAMP] % 255 + 1  # tabu stamps 1..255: clear on each wrap
         if stamp == 1:
             visited[:] = 0
-        istate[i_vstamp] = stamp
+        istate[I_VSTAMP] = stamp
         path[0] = start
         if seen[start] == 0:
             seen[start] = 1
@@ -208,7 +242,7 @@ def walk_ants(  # pragma: no cover - compiled
             if seen[j] == 0:
                 seen[j] = 1
                 bwalk[(vr >> MEMO_SHIFT) * nbx + (vc >> MEMO_SHIFT)] = it + 1
-        istate[i_steps] += steps
+        istate[I_STEPS] += steps
         if not ok:
             continue
         arrived += 1
@@ -216,7 +250,7 @@ def walk_ants(  # pragma: no cover - compiled
         for i in range(1, m):
             c += cost[path[i - 1], pdir[i]]
         if deposit_all:
-            q_dep = q / max(c, cost_floor)
+            q_dep = q / max(c, COST_FLOOR)
             for i in range(1, m):
                 e = path[i - 1] * 8 + pdir[i]
                 if dstamp[e] != it + 1:

@@ -12,6 +12,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from antpath.planner.colony import kernel as ck
+from antpath.planner.colony.kernel_args import F_BASE, F_SCALE, F_TMAX, F_TMIN, I_INIT, WARM
 from antpath.planner.graph.build import Graph
 from antpath.planner.result import Pheromone
 
@@ -35,7 +36,7 @@ def initial_state(
         MAX-MIN bounds from the best cost (``aco-gf``).
     warm : Pheromone or None
         Pheromone to start from instead of ``tau0`` (with its bounds; with MAX-MIN bounds it
-        is rescaled to the new ``tau_max`` at the first improvement, ``colony.kernel.WARM``).
+        is rescaled to the new ``tau_max`` at the first improvement, ``colony.kernel_args.WARM``).
 
     Returns
     -------
@@ -58,8 +59,8 @@ def initial_state(
         tau = np.array(warm.tau, dtype=np.float64)
         dep[:] = 1
         if mmas:
-            fstate[ck.F_TMIN], fstate[ck.F_TMAX] = warm.tau_min, warm.tau_max
-            istate[ck.I_INIT] = ck.WARM if np.isfinite(warm.tau_max) else 0
+            fstate[F_TMIN], fstate[F_TMAX] = warm.tau_min, warm.tau_max
+            istate[I_INIT] = WARM if np.isfinite(warm.tau_max) else 0
     return tau, dep, fstate, istate
 
 
@@ -89,8 +90,8 @@ def final_pheromone(
     graph: Graph, tau: NDArray[np.float64], dep: NDArray[np.uint8], fstate: NDArray[np.float64]
 ) -> Pheromone:
     """The true (scaled back and clipped) pheromone of a run's state, 0 off the graph."""
-    lo, hi = float(fstate[ck.F_TMIN]), float(fstate[ck.F_TMAX])
-    base, scale = float(fstate[ck.F_BASE]), float(fstate[ck.F_SCALE])
+    lo, hi = float(fstate[F_TMIN]), float(fstate[F_TMAX])
+    base, scale = float(fstate[F_BASE]), float(fstate[F_SCALE])
     # built at the first read of ``tau`` (the run's state is no longer written); a partial of
     # a module function, so that a result still pickles
     return Pheromone(partial(_true_table, tau, dep, graph.nbr, base, scale, lo, hi), lo, hi)

@@ -25,6 +25,7 @@ import numpy as np
 
 from antpath._numba import njit
 from antpath.planner.colony.hop_route import hop_route
+from antpath.planner.colony.kernel_args import RerouteMemo, RerouteScratch
 from antpath.planner.colony.local_search import edge_sum
 from antpath.planner.graph.grid_steps import DC as _DC
 from antpath.planner.graph.grid_steps import DR as _DR
@@ -42,19 +43,49 @@ MEMO_SIZE = 4096
 TIE_TILT = 1e-9
 
 
-def new_memo(nx: int, ny: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, int]:
+def new_memo(nx: int, ny: int) -> RerouteMemo:
     """An empty re-route memo for an ``nx`` x ``ny`` grid (see the module notes).
 
-    Returns ``(key, cost, iteration, region, block_walked, blocks_per_row)``: ``key`` -1
-    where empty; ``region[e]`` the cell box ``(c0, c1, r0, r1)`` of the nodes entry ``e``'s
-    search expanded;
-    ``block_walked[b]`` is the iteration (1-based) in which a cell of block ``b`` was first
-    walked, 0 for none; the colony's walk keeps it.
+    Returns
+    -------
+    RerouteMemo
+        Keys -1 (empty); ``block_walked`` 0 (the colony's walk keeps it).
     """
     nbx = (nx + (1 << MEMO_SHIFT) - 1) >> MEMO_SHIFT
     nby = (ny + (1 << MEMO_SHIFT) - 1) >> MEMO_SHIFT
-    return (np.full(MEMO_SIZE, -1, np.int64), np.zeros(MEMO_SIZE), np.zeros(MEMO_SIZE, np.int64),
-            np.zeros((MEMO_SIZE, 4), np.int64), np.zeros(nbx * nby, np.int32), nbx)  # fmt: skip
+    return RerouteMemo(np.full(MEMO_SIZE, -1, np.int64), np.zeros(MEMO_SIZE),
+                       np.zeros(MEMO_SIZE, np.int64), np.zeros((MEMO_SIZE, 4), np.int64),
+                       np.zeros(nbx * nby, np.int32), nbx)  # fmt: skip
+
+
+def new_scratch(n: int, cap: int, window: int, nx: int, ny: int) -> RerouteScratch:
+    """The re-routing scratch of a colony run on ``n`` nodes (one entry each when
+    ``window`` is 0: no re-routing).
+
+    Parameters
+    ----------
+    n : int
+        Graph nodes.
+    cap : int
+        Room of a path, nodes (the node limit or ``n``, plus one).
+    window : int
+        Path nodes per window (0: none); sizes the heap (:func:`heap_entries`).
+    nx, ny : int
+        Grid size in nodes.
+
+    Returns
+    -------
+    RerouteScratch
+        Zeroed labels and statistics, the rest uninitialised.
+    """
+    size = n if window > 0 else 1
+    heap = heap_entries(window, nx, ny) if window else 1
+    return RerouteScratch(
+        np.zeros(size, np.int64), np.zeros(1, np.int64), np.empty(size),
+        np.empty(size, np.int64), np.empty(size, np.int64),
+        np.empty(cap if window > 0 else 1, np.int64), np.empty(heap), np.empty(heap, np.int64),
+        np.zeros(4, np.int64),
+    )  # fmt: skip
 
 
 @njit(cache=True, inline="always")
@@ -130,11 +161,9 @@ def _reroute(
     octile distance, which only prunes; tilted by :data:`TIE_TILT`, so a route it returns
     is within that of the box's cheapest), ``emask`` the graph's edge bits
     (:func:`planner.graph.grid_steps.edge_bits`; the search reads no row of ``nbr``).
-    ``ws = (lab, lcount, dist, par, pdk, seg, hk, hv, stats)`` is scratch (``hk``, ``hv``:
-    the heap, allocated here when the box needs more than it holds; ``stats[0]`` counts the
-    searches, ``stats[1]`` the nodes they expanded, ``stats[2]`` the re-routes taken,
-    ``stats[3]`` the searches the memo skipped); ``memo`` is :func:`new_memo`'s tuple and
-    ``now`` the current iteration (1-based).
+    ``ws`` is the scratch (a :class:`~planner.colony.kernel_args.RerouteScratch`, or a tuple
+    in its field order; its heap is allocated here when the box needs more than it holds),
+    ``memo`` a :func:`new_memo` and ``now`` the current iteration (1-based).
     Only nodes some ant has walked (``seen``) and not elsewhere on the path are used.  The
     segment is replaced in place when strictly cheaper and the path stays within ``cap``
     nodes and ``max_length``; when the cheapest route has too many nodes for ``cap``, the
@@ -314,7 +343,7 @@ def window_search(
     changes nothing (at most 4), and a pass after the first re-routes only the windows that
     overlap the span of path indices changed by the pass before (the others would search the
     same segment in the same box again).  ``g = (cost, length, nbr, nx, lb, emask)``; ``ws`` the
-    scratch of :func:`_reroute` (``lab <= lcount[0]`` everywhere), ``memo`` and ``now`` its
+    scratch of :func:`_reroute` (``label <= label_count[0]`` everywhere), ``memo`` and ``now`` its
     re-route memo and the current iteration.  ``onpath`` must hold
     ``stamp`` for the path's nodes and less for all others.  Returns the new node count.
     """
