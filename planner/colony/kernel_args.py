@@ -189,7 +189,8 @@ class ColonyState(NamedTuple):
 
 
 class RerouteScratch(NamedTuple):
-    """Scratch of the window re-routing's A* (``window_reroute._reroute``).
+    """Scratch of the window re-routing's A* (``window_reroute._reroute``); one entry per
+    array (the heap and statistics aside) when the run does not re-route.
 
     Attributes
     ----------

@@ -36,8 +36,8 @@ def colony_graph(graph: Graph, config: PlannerConfig, explorers: int) -> ColonyG
     config : PlannerConfig
         The colony's parameters (the weights' exponents and heuristic).
     explorers : int
-        Explorer ants per iteration (:func:`explorers`; with none both weight tables are the
-        ants').
+        Explorer ants per iteration (``planner.colony.run.explorers``; with none both weight
+        tables are the ants').
 
     Returns
     -------
@@ -56,7 +56,7 @@ def colony_graph(graph: Graph, config: PlannerConfig, explorers: int) -> ColonyG
         grid=float(p.grid),
         start=int(graph.start),
         goal=int(graph.goal),
-        step_cost_bound=(1.0 - p.weight) * p.grid * (1.0 - 1e-12),
+        step_cost_bound=float((1.0 - p.weight) * p.grid * (1.0 - 1e-12)),
     )
 
 

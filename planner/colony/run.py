@@ -29,6 +29,7 @@ the pheromone rules:
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -141,8 +142,13 @@ def colony_rules(config: PlannerConfig, seed: int) -> ColonyRules:
         )  # fmt: skip
     else:
         raise ValueError(f"{config.algorithm!r} is not a colony")
-    types = get_type_hints(ColonyRules).values()  # float, int or bool
-    return ColonyRules(*(t(v) for t, v in zip(types, rules, strict=True)))
+    return ColonyRules(*(t(v) for t, v in zip(_rule_types(), rules, strict=True)))
+
+
+@functools.cache
+def _rule_types() -> tuple[type, ...]:
+    """The declared type (float, int or bool) of each field of ``ColonyRules``."""
+    return tuple(get_type_hints(ColonyRules).values())
 
 
 @dataclass
