@@ -202,7 +202,6 @@ MAX_MODULE_LINES = 400
 #: Offenders being split elsewhere (issue 24: scenarios/loop/ and planner/colony/ are being
 #: reworked on their own branches); this list only shrinks, and goes once they land.
 SIZE_ALLOWED = {
-    "planner/colony/run.py:run_colony",
     "scenarios/loop/closed_loop.py:drive",
     "scenarios/loop/closed_loop.py",
     "scenarios/loop/online.py",
