@@ -238,6 +238,33 @@ class Problem:
         r = int(np.clip(round((point[1] - self.ymin) / self.grid), 0, self.ny - 1))
         return c + r * self.nx
 
+    def end_node(self, point: tuple[float, float]) -> int:
+        """The node a start or goal at ``point`` (m) snaps to: the nearest one, or with the
+        robot's body, when the body can turn in place at ``point`` but not at that node, the
+        nearest node within ``G`` where it can (a coarse grid's nearest node may lie nearer
+        a wall than the point itself).
+        """
+        near = self.node_of(point)
+        fp = self.footprint
+        if fp is None:
+            return near
+        field = self.field()
+        xy = np.asarray(point, dtype=np.float64).reshape(1, 2)
+        here = self.node_xy(near).reshape(1, 2)
+        if field.clear(here, fp.turning)[0] or not field.clear(xy, fp.turning)[0]:
+            return near
+        c0, r0 = near % self.nx, near // self.nx
+        cand = [c + r * self.nx for r in range(max(r0 - 1, 0), min(r0 + 2, self.ny))
+                for c in range(max(c0 - 1, 0), min(c0 + 2, self.nx))]  # fmt: skip
+        nodes = np.array(cand, dtype=np.int64)
+        pts = self.node_xy(nodes)
+        d = np.hypot(*(pts - xy).T)
+        ok = (d <= self.grid * (1.0 + 1e-9)) & ~self.blocked.reshape(-1)[nodes]
+        ok &= field.clear(pts, fp.turning)
+        if not ok.any():
+            return near
+        return int(nodes[ok][np.argmin(np.where(ok, d, np.inf)[ok])])
+
     def node_xy(self, nodes: NDArray[np.int64] | list[int] | int) -> NDArray[np.float64]:
         """Coordinates in metres of node numbers, shape ``(..., 2)``."""
         nodes = np.asarray(nodes, dtype=np.int64)

@@ -327,8 +327,8 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
         length=length,
         threat_table=threat,
         cost=cost,
-        start=p.node_of(p.start),
-        goal=p.node_of(p.goal),
+        start=p.end_node(p.start),
+        goal=p.end_node(p.goal),
         body=body,
     )
     for name, node in (("start", g.start), ("goal", g.goal)) if check_ends else ():

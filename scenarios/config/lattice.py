@@ -173,7 +173,7 @@ def far_threats(
 
 
 def _snap(problem: Problem, point: tuple[float, float]) -> Snap:
-    xy = problem.node_xy(problem.node_of(point))
+    xy = problem.node_xy(problem.end_node(point))
     node = (float(xy[0]), float(xy[1]))
     return Snap(tuple(map(float, point)), node, math.dist(point, node))  # type: ignore[arg-type]
 

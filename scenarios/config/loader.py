@@ -269,7 +269,7 @@ def _validated(data: dict[str, Any], path: Path, files: Mapping[str, bytes] | No
     if "events" in data:
         problem = scenario.problem()
         events = parse_events(data["events"], src, problem.bounds, len(m.threats))
-        start = tuple(problem.node_xy(problem.node_of(problem.start)).tolist())
+        start = tuple(problem.node_xy(problem.end_node(problem.start)).tolist())
         clearance = max(m.safety_radius, m.threat_radius)
         check_start_clear(events, src, start, m.grid, clearance)  # type: ignore[arg-type]
         scenario = replace(scenario, events=events)

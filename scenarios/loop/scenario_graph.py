@@ -27,7 +27,7 @@ def _check_threats_off_ends(scenario: Scenario, problem: planner.Problem) -> Non
     if not len(problem.threats):
         return
     for name, point in (("start", problem.start), ("goal", problem.goal)):
-        x, y = problem.node_xy(problem.node_of(point))
+        x, y = problem.node_xy(problem.end_node(point))
         d = np.hypot(problem.threats[:, 0] - x, problem.threats[:, 1] - y)
         i = int(np.argmin(d))
         if d[i] <= 1e-9 * problem.grid:
@@ -51,9 +51,9 @@ def _end_inputs(scenario: Scenario, problem: planner.Problem, key: str) -> list[
     """The keys an unusable start or goal (``key``: ``map.start`` or ``map.goal``) was checked
     against (:meth:`planner.Graph.node_issue`): the map file for a blocked cell, else the
     nearest threat and the safety radius or ``R`` (the goal for a shared node)."""
-    if key == "map.goal" and problem.node_of(problem.start) == problem.node_of(problem.goal):
+    if key == "map.goal" and problem.end_node(problem.start) == problem.end_node(problem.goal):
         return ["map.start"]
-    node = problem.node_of(problem.start if key == "map.start" else problem.goal)
+    node = problem.end_node(problem.start if key == "map.start" else problem.goal)
     c, r = node % problem.nx, node // problem.nx
     if problem.blocked[r, c]:
         return ["map.occupancy"] if scenario.map.occupancy is not None else []

@@ -113,3 +113,27 @@ def test_a_point_robot_problem_plans_as_before() -> None:
     g = build_graph(point)
     assert g.body is None
     assert plan(point, PlannerConfig(algorithm="dijkstra"), np.random.default_rng(0)).solved
+
+
+def test_an_end_where_the_body_turns_snaps_to_a_node_where_it_turns_too() -> None:
+    # a wall over x = 3.9-4.1 m (0.05 m cells), nodes 0.25 m apart at x = 0.125 + 0.25 k
+    b = np.zeros((100, 160), dtype=bool)
+    b[:, 78:82] = True
+    field = clearance_field(b, 0.05, (0.0, 0.0))
+    nodes = np.zeros((20, 32), dtype=bool)
+
+    def end(x: float) -> tuple[float, float]:
+        p = Problem(0.125, 0.125, 0.25, nodes, np.zeros((0, 2)), (1.125, 2.625), (x, 2.625),
+                    footprint=FP, clearance=field)  # fmt: skip
+        return tuple(p.node_xy(p.end_node(p.goal)))
+
+    # 4.48 m is 0.38 m from the wall (the body turns there); its nearest node, 4.375 m, is
+    # 0.275 m from it (it does not): the goal goes to 4.625 m, 0.145 m away, within G
+    assert FP.turning < 4.48 - 4.1 and 4.375 - 4.1 < FP.turning
+    assert end(4.48) == pytest.approx((4.625, 2.625))
+    # where the body cannot turn at the point itself, the nearest node stays (and is refused)
+    assert end(4.43) == pytest.approx((4.375, 2.625))
+    # a node where it turns already is kept, and a point-robot problem snaps as before
+    assert end(4.7) == pytest.approx((4.625, 2.625))
+    p = Problem(0.125, 0.125, 0.25, nodes, np.zeros((0, 2)), (1.125, 2.625), (4.48, 2.625))
+    assert tuple(p.node_xy(p.end_node(p.goal))) == pytest.approx((4.375, 2.625))
