@@ -9,10 +9,15 @@ such a straight, a *portal* ``P -> Q``:
 
 * the centre line of ``P -> Q`` at least ``inscribed`` clear and the body clear at both ends
   along its heading (:meth:`planner.smoothing.free_space.FreeSpace.segment_ok`, exact);
-* ``P`` and ``Q`` at least ``turning + G`` clear, so that the nearest node of each is wide and
-  the step between them stays where the body can turn;
-* ``P``'s node joined to the stretch's first wide node, and ``Q``'s to its last, through wide
-  nodes (where the body moves at any heading), by the shortest such route.
+* ``P`` and ``Q`` at least ``turning`` clear (the body turns in place there), each joined by a
+  straight that keeps the body clear to a wide node within ``2 G``;
+* ``P``'s wide node joined to the stretch's first wide node, and ``Q``'s to its last, through
+  wide nodes (where the body moves at any heading), by the shortest such route.
+
+When no single straight does (on a coarse grid a stretch of narrow nodes may hold several
+passages and the corners between them), the stretch becomes the shortest chain of straights,
+each checked the same way, that turns only at *spots*: points within ``G / sqrt(2)`` of its
+nodes where the body can turn in place.
 
 Portals are searched on lines through a few nodes of the stretch (pivots) in
 :data:`RAY_DIRECTIONS` directions, marched at the clearance field's lattice step on its
@@ -25,6 +30,7 @@ the plan).
 
 from __future__ import annotations
 
+import heapq
 import math
 
 import numpy as np
@@ -43,6 +49,8 @@ MAX_PIVOTS = 12
 PORTAL_REACH = 2.0
 #: Most candidate portals checked exactly per stretch.
 MAX_CANDIDATES = 64
+#: Most spots (points where the body turns) a chain of straights through a stretch may use.
+MAX_SPOTS = 40
 
 
 class _WideNodes:
@@ -87,12 +95,12 @@ def _candidates(
     graph: Graph, space: FreeSpace, pivots: NDArray[np.float64], reach: float
 ) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
     """Segments ``(P, Q)`` through the pivots whose samples keep ``inscribed`` and whose ends
-    are ``turning + G`` clear (module docstring)."""
+    are ``turning`` clear (module docstring)."""
     p = graph.problem
     fp = p.footprint
     assert fp is not None
     field = p.field()
-    need_end = fp.turning + p.grid
+    need_end = fp.turning
     step = field.lattice_step if field.lattice is not None else 0.25 * p.grid
     step = min(step, 0.25 * p.grid)
     slack = math.sqrt(2.0) * step if field.lattice is not None else 0.0  # bound's shortfall
@@ -137,6 +145,30 @@ def _centred(graph: Graph, pivots: NDArray[np.float64]) -> NDArray[np.float64]:
     return pts[np.arange(len(pivots)), np.argmax(lb, axis=1)]
 
 
+def _near_wide(graph: Graph, wide: _WideNodes, xy: NDArray[np.float64]) -> NDArray[np.int64]:
+    """The usable wide nodes within ``2 G`` of ``xy`` (m), nearest first."""
+    p = graph.problem
+    c0, r0 = p.node_of(tuple(xy)) % p.nx, p.node_of(tuple(xy)) // p.nx
+    cs = np.arange(max(c0 - 2, 0), min(c0 + 3, p.nx))
+    rs = np.arange(max(r0 - 2, 0), min(r0 + 3, p.ny))
+    nodes = (cs[None, :] + rs[:, None] * p.nx).ravel()
+    d = np.hypot(*(p.node_xy(nodes) - xy).T)
+    keep = (wide.label[nodes] >= 0) & (d <= 2.0 * p.grid)
+    return nodes[keep][np.argsort(d[keep], kind="stable")]
+
+
+def _link(
+    graph: Graph, space: FreeSpace, wide: _WideNodes, xy: NDArray[np.float64], label: int
+) -> int | None:
+    """The nearest wide node of component ``label`` within ``2 G`` of ``xy`` (a point where
+    the body turns) joined to it by a straight that keeps the body clear; None if none is."""
+    p = graph.problem
+    for n in _near_wide(graph, wide, xy):
+        if wide.label[n] == label and space.segment_ok(p.node_xy(n), xy):
+            return int(n)
+    return None
+
+
 def _portal(
     graph: Graph,
     space: FreeSpace,
@@ -156,14 +188,14 @@ def _portal(
     if wide.label[a] == wide.label[b]:
         best.append((0.0, None, None))  # a route through wide nodes, priced below
     pick = np.linspace(0, len(inner) - 1, min(MAX_PIVOTS, len(inner))).round().astype(np.int64)
+    la, lb = wide.label[a], wide.label[b]
     for pp, qq in _candidates(graph, space, _centred(graph, inner[np.unique(pick)]), reach):
-        na, nb = p.node_of(tuple(pp)), p.node_of(tuple(qq))
-        if wide.label[na] == wide.label[a] and wide.label[nb] == wide.label[b]:
-            pass
-        elif wide.label[nb] == wide.label[a] and wide.label[na] == wide.label[b]:
-            pp, qq = qq, pp
-        else:
-            continue
+        near_p, near_q = _near_wide(graph, wide, pp), _near_wide(graph, wide, qq)
+        if not (la in wide.label[near_p] and lb in wide.label[near_q]):
+            if la in wide.label[near_q] and lb in wide.label[near_p]:
+                pp, qq = qq, pp
+            else:
+                continue
         cost = math.dist(xa, pp) + math.dist(pp, qq) + math.dist(qq, xb)
         best.append((cost, pp, qq))
     best.sort(key=lambda c: c[0])
@@ -175,11 +207,57 @@ def _portal(
             continue
         if not space.segment_ok(pp, qq):
             continue
-        head = wide.route(a, p.node_of(tuple(pp)), limit)
-        tail = wide.route(p.node_of(tuple(qq)), b, limit)
+        np_, nq = _link(graph, space, wide, pp, la), _link(graph, space, wide, qq, lb)
+        if np_ is None or nq is None:
+            continue
+        head, tail = wide.route(a, np_, limit), wide.route(nq, b, limit)
         if head is None or tail is None:
             continue
         return np.vstack((p.node_xy(head[1:]), pp, qq, p.node_xy(tail[:-1])))
+    return _chain(graph, space, xa, xb, inner)
+
+
+def _chain(
+    graph: Graph,
+    space: FreeSpace,
+    xa: NDArray[np.float64],
+    xb: NDArray[np.float64],
+    inner: NDArray[np.float64],
+) -> NDArray[np.float64] | None:
+    """Straights from ``xa`` to ``xb`` (m) that turn only at *spots*, points near the
+    stretch's nodes where the body can turn in place (a coarse grid's narrow stretch may hold
+    several passages and corners, with room to turn between them off the nodes): the shortest
+    chain by A* over ``xa``, ``xb`` and at most :data:`MAX_SPOTS` spots, each straight checked
+    by :meth:`FreeSpace.segment_ok` when first reached. None when there is none."""
+    fp = graph.problem.footprint
+    assert fp is not None
+    pick = np.linspace(0, len(inner) - 1, min(MAX_SPOTS, len(inner))).round().astype(np.int64)
+    spots = _centred(graph, inner[np.unique(pick)])
+    spots = spots[graph.problem.field().clear(spots, fp.turning)]
+    pts = np.vstack((xa, spots, xb))
+    goal = len(pts) - 1
+    h = np.hypot(*(pts - xb).T)
+    best = np.full(len(pts), np.inf)
+    best[0] = 0.0
+    back = np.full(len(pts), -1)
+    heap = [(h[0], 0)]
+    done = np.zeros(len(pts), dtype=bool)
+    while heap:
+        _, u = heapq.heappop(heap)
+        if done[u]:
+            continue
+        if u == goal:
+            out, v = [], int(back[goal])
+            while v > 0:
+                out.append(pts[v])
+                v = int(back[v])
+            return np.array(out[::-1]).reshape(-1, 2)
+        done[u] = True
+        for v in np.flatnonzero(~done):
+            g = best[u] + math.dist(pts[u], pts[v])
+            if g < best[v] and space.segment_ok(pts[u], pts[v]):
+                best[v], back[v] = g, u
+                heapq.heappush(heap, (g + h[v], int(v)))
     return None
 
 

@@ -85,9 +85,7 @@ def plan_with_narrow_turns(
             return graph, result
         _, failed = passages(guide, second.waypoints)
         if failed:
-            blocked = np.array(problem.blocked)
-            blocked.flat[np.concatenate(failed)] = True
-            problem = replace(problem, blocked=blocked)
+            problem = replace(problem, blocked=_closed(guide, problem.blocked, failed))
             closed += len(failed)
             continue
         bad = undrivable(guide, smooth(guide, second.waypoints, smoothing))
@@ -100,6 +98,19 @@ def plan_with_narrow_turns(
         return guide, replace(second, extra=extra)
     return graph, _tried(result, f"no straight runs through the passages of {MAX_TRIES} plans "
                          "that may turn inside narrow passages")  # fmt: skip
+
+
+def _closed(guide: Graph, blocked: np.ndarray, failed: list[np.ndarray]) -> np.ndarray:
+    """``blocked`` with the passages no straight runs through closed: in each failed
+    stretch the nodes nearer a wall than the body's half-width and margin (those only the
+    guide's lower clearance let in), or the whole stretch when it has none."""
+    assert guide.body is not None and guide.problem.footprint is not None
+    need = guide.problem.footprint.inscribed
+    out = np.array(blocked)
+    for nodes in failed:
+        tight = nodes[guide.body.clearance[nodes] < need]
+        out.flat[tight if len(tight) else nodes] = True
+    return out
 
 
 def _tried(result: PlanResult, what: str) -> PlanResult:
