@@ -96,14 +96,17 @@ def test_yaml_loads_with_antpath(tmp_path: Path) -> None:
 
 
 def test_oracle_on_a_door() -> None:
-    """A wall with one door: 0.5 m fits driving straight (0.25 m needed), 0.45 m does not."""
+    """A wall with one door: 0.55 m fits a disc of the half-width and margin (0.25 m) and the
+    body only marginally (within the configuration space's discretisation), 0.7 m surely,
+    0.45 m neither."""
     res = 0.05
-    for door, fits in ((0.55, True), (0.45, False)):
+    for door, fits, body, expect in ((0.7, True, "yes", 0), (0.55, True, "marginal", -1),
+                                     (0.45, False, "no", 3)):  # fmt: skip
         b = np.zeros((60, 60), dtype=bool)
         b[:, 29:31] = True
         b[20 : 20 + round(door / res), 29:31] = False
         o = bf.oracle(b, res, (0.0, 0.0), [0.75, 1.5], [2.25, 1.5])
-        assert o["fits"] is fits and o["expect"] == (0 if fits else 3)
+        assert (o["fits"], o["body_fits"], o["expect"]) == (fits, body, expect), door
         assert o["start_valid"] and o["goal_valid"]
     o = bf.oracle(b, res, (0.0, 0.0), [1.5, 1.5], [2.25, 1.5])  # start in the wall
     assert o["expect"] == 2 and not o["start_valid"]

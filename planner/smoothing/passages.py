@@ -35,8 +35,6 @@ import math
 
 import numpy as np
 from numpy.typing import NDArray
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import connected_components, dijkstra
 
 from antpath.planner.graph.build import Graph
 from antpath.planner.smoothing.free_space import FreeSpace
@@ -57,6 +55,9 @@ class _WideNodes:
     """The subgraph of usable wide nodes: its components and shortest routes in it."""
 
     def __init__(self, graph: Graph) -> None:
+        from scipy.sparse import csr_matrix  # here: planning without narrow turns needs no scipy
+        from scipy.sparse.csgraph import connected_components
+
         body = graph.body
         assert body is not None
         wide = body.wide & graph.usable
@@ -74,6 +75,8 @@ class _WideNodes:
         ``limit`` (m), both ends included; None when there is none."""
         if a == b:
             return np.array([a], dtype=np.int64)
+        from scipy.sparse.csgraph import dijkstra
+
         dist, pred = dijkstra(
             self.matrix, directed=False, indices=a, return_predecessors=True, limit=limit
         )
