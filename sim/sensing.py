@@ -23,6 +23,7 @@ from __future__ import annotations
 import math
 from collections import deque
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -34,6 +35,24 @@ PROFILES: dict[str, tuple[float, float, float, float]] = {
     "ideal": (0.0, 0.0, 0.0, 0.0),
     "realistic": (50.0, 0.01, math.radians(0.5), 0.1),
 }
+
+
+class SensingValues(NamedTuple):
+    """A :class:`SensingConfig`'s values with its profile filled in (:data:`PROFILES`)."""
+
+    rate: float  # [Hz] measurements per second (0: every control tick)
+    position_noise: float  # [m] standard deviation of the measured x and y
+    heading_noise: float  # [rad] standard deviation of the measured heading
+    latency: float  # [s] from taking a measurement to the controller receiving it
+
+
+class Measurement(NamedTuple):
+    """A pose measurement as the controller receives it (:meth:`PoseSensor.observe`)."""
+
+    t: float  # [s] when it was taken
+    x: float  # [m]
+    y: float  # [m]
+    heading: float  # [rad]
 
 
 @dataclass(frozen=True)
@@ -77,11 +96,13 @@ class SensingConfig:
         check_range("sensing.heading_noise", self.heading_noise, 0.0, 0.5)
         check_range("sensing.latency", self.latency, 0.0, 2.0)
 
-    def values(self) -> tuple[float, float, float, float]:
+    def values(self) -> SensingValues:
         """``(rate, position_noise, heading_noise, latency)`` with the profile filled in."""
         base = PROFILES[self.profile]
         given = (self.rate, self.position_noise, self.heading_noise, self.latency)
-        return tuple(b if g is None else float(g) for g, b in zip(given, base, strict=True))
+        return SensingValues(
+            *(b if g is None else float(g) for g, b in zip(given, base, strict=True))
+        )
 
     @property
     def ideal(self) -> bool:
@@ -105,23 +126,23 @@ class PoseSensor:
         self.rng = rng
         self._k = 0  # next measurement number
         self._prev: tuple[float, float, float, float] | None = None
-        self._pending: deque[tuple[float, float, float, float, float]] = deque()
-        self.latest: tuple[float, float, float, float] | None = None
+        self._pending: deque[tuple[float, Measurement]] = deque()  # (arrival s, measurement)
+        self.latest: Measurement | None = None
 
     def _take(self, tk: float, pose: tuple[float, float, float]) -> None:
         x, y, h = pose
         if self.sig_p > 0.0 or self.sig_h > 0.0:
             n = self.rng.standard_normal(3)
             x, y, h = x + self.sig_p * n[0], y + self.sig_p * n[1], h + self.sig_h * n[2]
-        self._pending.append((tk + self.latency, tk, x, y, h))
+        self._pending.append((tk + self.latency, Measurement(tk, x, y, h)))
 
-    def observe(self, t: float, x: float, y: float, h: float) -> tuple[float, ...] | None:
+    def observe(self, t: float, x: float, y: float, h: float) -> Measurement | None:
         """Feed the true pose at time ``t``; the latest measurement received by ``t``.
 
         Returns
         -------
-        tuple or None
-            ``(t_measured, x, y, heading)`` or None before the first measurement arrives.
+        Measurement or None
+            ``(t, x, y, heading)`` of the measurement, or None before the first one arrives.
         """
         if self.rate == 0.0:
             self._take(t, (x, y, h))
@@ -139,5 +160,5 @@ class PoseSensor:
                 self._k += 1
         self._prev = (t, x, y, h)
         while self._pending and self._pending[0][0] <= t + 1e-12:
-            self.latest = self._pending.popleft()[1:]
+            self.latest = self._pending.popleft()[1]
         return self.latest
