@@ -39,13 +39,10 @@ from numpy.typing import NDArray
 from antpath.planner import Graph, PlanResult, Reference, plan
 from antpath.planner.cost import point_segment_distance
 from antpath.planner.replan import (
-    add_threats,
-    block_cells,
     cells_under,
     escape_node,
     link_leaves,
     map_pheromone,
-    remove_threats,
     snap_start,
     with_start,
 )
@@ -56,6 +53,7 @@ from antpath.scenarios.config.loader import Scenario
 from antpath.scenarios.loop.event_record import EventRecord, fill_outcomes
 from antpath.scenarios.loop.safe_stop import Pinned, brake_reference, stop_reference, unpin
 from antpath.scenarios.loop.supervisor import Swap
+from antpath.scenarios.loop.world import apply_event
 
 #: Length of the straight stub a re-planned reference starts with, in turn radii
 #: (``controller.min_turn_radius``): room to round the turn onto the new plan.
@@ -75,18 +73,6 @@ class _InFlight:
     new_ref: Reference | None = None  # None: no path (safe stop)
     braking: bool = False  # the robot was sent to a stop at the join point at detection
     graph: Graph | None = None  # the graph the new plan was made on
-
-
-def apply_event(graph: Graph, scenario: Scenario, ev: EventConfig) -> Graph:
-    """``graph`` updated for event ``ev`` of ``scenario`` (:mod:`planner.replan`)."""
-    if ev.add_threat is not None:
-        return add_threats(graph, [ev.add_threat])
-    if ev.remove_threat is not None:
-        x, y = scenario.map.threats[ev.remove_threat]
-        idx = np.flatnonzero(np.hypot(*(graph.problem.threats - (x, y)).T) < 1e-9)
-        return remove_threats(graph, idx[:1])
-    assert ev.block is not None
-    return block_cells(graph, ev.block)
 
 
 #: ``make_reference(graph, head, plan, start_heading) -> Reference``: how a new plan (``plan``,
@@ -152,7 +138,9 @@ class Replanner:
         self.pinned: Pinned | None = None  # an escape driven, watched until the robot is off
         self.footprint = 0.5 * math.hypot(scenario.robot.length, scenario.robot.width)  # m
         #: standard deviation of the x and y the supervisor is given, m (sensing and faults)
-        self.noise = math.hypot(scenario.sensing.values()[1], scenario.faults.position_noise)
+        self.noise = math.hypot(
+            scenario.sensing.values().position_noise, scenario.faults.position_noise
+        )
         warm_up_replan()  # so that the first re-plan's compute time is not kernel loading
 
     # -- the closed loop's hooks -------------------------------------------------------------

@@ -393,7 +393,7 @@ def informed_lengths(scenario: Scenario, graph: Graph) -> list[float]:
     graph : Graph
         Its initial graph.
     """
-    from antpath.scenarios.loop.online import apply_event
+    from antpath.scenarios.loop.world import apply_event
 
     order = sorted(range(len(scenario.events)), key=lambda i: scenario.events[i].time)
     lengths: dict[int, float] = {}

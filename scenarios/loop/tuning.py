@@ -21,12 +21,10 @@ from typing import Any
 import numpy as np
 
 from antpath.controller.design import predict, step_figures
-from antpath.controller.pid import WheelPI
 from antpath.scenarios.config.loader import Scenario
 from antpath.scenarios.errors import ScenarioError
-from antpath.scenarios.loop.closed_loop import motor_model, wheel_gains
-from antpath.scenarios.loop.drive_kernel import pi_drive_step
-from antpath.sim import FaultConfig, Simulator, world_geometry
+from antpath.scenarios.loop.closed_loop import WheelDrive, motor_model, wheel_gains
+from antpath.sim import FaultConfig, world_geometry
 
 BASE_SPEED = 0.5  # [m/s] rim speed before the step
 STEP_SPEED = 0.1  # [m/s] size of the step (small enough not to saturate duty or torque)
@@ -56,8 +54,8 @@ def measure_step(scenario: Scenario, turn: bool = False) -> dict[str, Any]:
     gains = wheel_gains(robot, scenario.controller)
     length = 2.0 * (SETTLE + HORIZON) * (BASE_SPEED + STEP_SPEED) + 10.0
     geom = world_geometry(1.0, (0.0, 0.0), (11, math.ceil(length)), np.zeros((0, 2)), 0.0, None)
-    sim = Simulator(robot, geom, FaultConfig(), (2.0, 5.0, 0.0))
-    pi = WheelPI(gains)
+    wheels = WheelDrive(robot, geom, FaultConfig(), (2.0, 5.0, 0.0), gains)
+    sim = wheels.sim
     w0 = BASE_SPEED / robot.wheel_radius
     w1 = (BASE_SPEED + STEP_SPEED) / robot.wheel_radius
     sign = -1.0 if turn else 1.0
@@ -66,16 +64,16 @@ def measure_step(scenario: Scenario, turn: bool = False) -> dict[str, Any]:
         wl, wr = sim.wheel_speeds()
         return 0.5 * (sign * wl + wr)
 
-    pi.set_setpoints(sign * w0, w0)
-    sim.run_kernel(round(SETTLE / robot.dt), pi_drive_step, pi.buffer)
+    wheels.set_setpoints(sign * w0, w0)
+    wheels.run(round(SETTLE / robot.dt))
     y0 = speed()
-    pi.set_setpoints(sign * w1, w1)
+    wheels.set_setpoints(sign * w1, w1)
     n = round(HORIZON / robot.dt) + 1
     y = np.empty(n)
     y[0] = y0
     peak_torque = 0.0
     for i in range(1, n):
-        sim.run_kernel(1, pi_drive_step, pi.buffer)
+        wheels.run(1)
         y[i] = speed()
         s = sim.state()
         peak_torque = max(peak_torque, abs(s.torque_left), abs(s.torque_right))
