@@ -82,16 +82,21 @@ MAY_SEED = {"loop/runner.py"}
 _SEEDING = {"default_rng", "SeedSequence", "RandomState", "Generator", "seed", "PCG64"}
 
 
-def _seeding_calls(path: Path) -> set[str]:
+def _calls(path: Path, names: set[str]) -> set[str]:
+    """Which of ``names`` a file calls (``f(...)`` or ``x.f(...)``)."""
     tree = ast.parse(path.read_text(encoding="utf-8"), filename=str(path))
     called = set()
     for node in ast.walk(tree):
         if isinstance(node, ast.Call):
             f = node.func
             name = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", "")
-            if name in _SEEDING:
+            if name in names:
                 called.add(name)
     return called
+
+
+def _seeding_calls(path: Path) -> set[str]:
+    return _calls(path, _SEEDING)
 
 
 def test_only_the_runner_creates_generators(tmp_path: Path) -> None:
@@ -105,6 +110,24 @@ def test_only_the_runner_creates_generators(tmp_path: Path) -> None:
     bad = tmp_path / "x.py"
     bad.write_text("import numpy as np\nrng = np.random.default_rng(3)\n")
     assert _seeding_calls(bad) == {"default_rng"}  # the check can fail
+
+
+#: The module of scenarios/ that builds the controller, the simulator, the wheel PI, the pose
+#: sensor and the latency compensator of a run (``ClosedLoop``, and ``WheelDrive`` for tuning).
+MAY_BUILD = {"loop/closed_loop.py"}
+_LOOP_PARTS = {"Simulator", "PurePursuit", "WheelPI", "PoseSensor", "LatencyCompensator"}
+
+
+def test_only_the_closed_loop_builds_controller_and_simulator(tmp_path: Path) -> None:
+    files = sorted((ROOT / "scenarios").rglob("*.py"))
+    assert any(f.relative_to(ROOT / "scenarios").as_posix() in MAY_BUILD for f in files)
+    for path in files:
+        name = path.relative_to(ROOT / "scenarios").as_posix()
+        if name not in MAY_BUILD:
+            assert not _calls(path, _LOOP_PARTS), f"{name} builds {_calls(path, _LOOP_PARTS)}"
+    bad = tmp_path / "x.py"
+    bad.write_text("from antpath import sim\ns = sim.Simulator(r, g, f, p)\n")
+    assert _calls(bad, _LOOP_PARTS) == {"Simulator"}  # the check can fail
 
 
 def test_one_range_check_serves_every_config() -> None:
