@@ -222,14 +222,6 @@ def test_every_planner_module_is_shared_top_level_or_in_a_layer() -> None:
 MAX_FUNCTION_LINES = 99
 #: Longest module of the antpath packages, lines.
 MAX_MODULE_LINES = 400
-#: Offenders being split elsewhere (issue 24: scenarios/loop/ and planner/colony/ are being
-#: reworked on their own branches); this list only shrinks, and goes once they land.
-SIZE_ALLOWED = {
-    "scenarios/loop/closed_loop.py:drive",
-    "scenarios/loop/closed_loop.py",
-    "scenarios/loop/online.py",
-    "scenarios/loop/runner.py",
-}
 
 
 def _is_kernel(node: ast.FunctionDef | ast.AsyncFunctionDef) -> bool:
@@ -264,10 +256,7 @@ def test_no_module_over_400_lines_and_no_function_of_100_outside_kernels(tmp_pat
         for path in sorted((ROOT / package).rglob("*.py"))
         for item in _oversized(path, path.relative_to(ROOT).as_posix())
     ]
-    offenders = sorted(f for f in found if f.rsplit(" (", 1)[0] not in SIZE_ALLOWED)
-    assert not offenders, "split these by idea: " + "; ".join(offenders)
-    stale = SIZE_ALLOWED - {f.rsplit(" (", 1)[0] for f in found}
-    assert not stale, f"no longer oversized, drop from SIZE_ALLOWED: {sorted(stale)}"
+    assert not found, "split these by idea: " + "; ".join(sorted(found))
     big = tmp_path / "x.py"  # the check can fail, and leaves kernels alone
     body = "".join(f"    x{i} = {i}\n" for i in range(99))
     big.write_text(f"def f():\n{body}\n@njit(cache=True)\ndef k():\n{body}\n" + "#\n" * 200)
