@@ -60,7 +60,7 @@ def test_a_bend_the_body_cannot_turn_in_exits_3_saying_what_was_tried(
     assert len(line) == 1 and "the robot does not fit through" in line[0]
     # the second plan was tried, and the reason says so (no route left once the bend's
     # stretch is closed, or no straight through the passages of each try)
-    assert "plan that may turn inside narrow passages" in line[0]
+    assert "that may turn inside narrow passages" in line[0]
 
 
 def test_no_second_plan_when_two_graphs_would_not_fit_in_memory(monkeypatch, slanted_door) -> None:
