@@ -60,10 +60,13 @@ def turn_clear(
     """Whether the body turning in place at ``xy`` (m) from heading ``h0`` to ``h1`` (rad, the
     shorter way round) keeps its margin from every blocked cell, wall and box.
 
-    Poses at most :data:`TURN_STEP` apart, each asked for the slack the body's corners move
-    between two poses (the chord of half a step at the half-diagonal), so nothing hides
-    between them.
+    True at once where the whole turning disc is clear (exactly); else poses at most
+    :data:`TURN_STEP` apart on the body's disc cover (conservative), each asked for the slack
+    the body's corners move between two poses (the chord of half a step at the
+    half-diagonal), so nothing hides between them.
     """
+    if field.clear(np.asarray(xy, dtype=np.float64).reshape(1, 2), fp.turning)[0]:
+        return True  # the whole turning disc is clear (exact): any turn fits
     turn = math.remainder(h1 - h0, 2.0 * math.pi)
     n = max(1, math.ceil(abs(turn) / TURN_STEP))
     heads = h0 + turn * np.arange(n + 1) / n
