@@ -95,7 +95,7 @@ def _straight(points: NDArray[np.float64]) -> bool:
 
 
 def _candidates(
-    graph: Graph, space: FreeSpace, pivots: NDArray[np.float64], reach: float
+    graph: Graph, pivots: NDArray[np.float64], reach: float
 ) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
     """Segments ``(P, Q)`` through the pivots whose samples keep ``inscribed`` and whose ends
     are ``turning`` clear (module docstring)."""
@@ -131,6 +131,12 @@ def _candidates(
     return out
 
 
+def _evenly(points: NDArray[np.float64], most: int) -> NDArray[np.float64]:
+    """At most ``most`` of ``points``, evenly spaced along them, the first and last kept."""
+    pick = np.linspace(0, len(points) - 1, min(most, len(points))).round().astype(np.int64)
+    return points[np.unique(pick)]
+
+
 def _centred(graph: Graph, pivots: NDArray[np.float64]) -> NDArray[np.float64]:
     """Each pivot moved to the clearest point within ``G / sqrt(2)`` of it (a node of a
     coarse grid may lie off a passage's middle), on the field's lower bound."""
@@ -151,7 +157,7 @@ def _centred(graph: Graph, pivots: NDArray[np.float64]) -> NDArray[np.float64]:
 def _near_wide(graph: Graph, wide: _WideNodes, xy: NDArray[np.float64]) -> NDArray[np.int64]:
     """The usable wide nodes within ``2 G`` of ``xy`` (m), nearest first."""
     p = graph.problem
-    c0, r0 = p.node_of(tuple(xy)) % p.nx, p.node_of(tuple(xy)) // p.nx
+    r0, c0 = divmod(p.node_of(tuple(xy)), p.nx)
     cs = np.arange(max(c0 - 2, 0), min(c0 + 3, p.nx))
     rs = np.arange(max(r0 - 2, 0), min(r0 + 3, p.ny))
     nodes = (cs[None, :] + rs[:, None] * p.nx).ravel()
@@ -190,9 +196,8 @@ def _portal(
     best: list[tuple[float, NDArray[np.float64] | None, NDArray[np.float64] | None]] = []
     if wide.label[a] == wide.label[b]:
         best.append((0.0, None, None))  # a route through wide nodes, priced below
-    pick = np.linspace(0, len(inner) - 1, min(MAX_PIVOTS, len(inner))).round().astype(np.int64)
     la, lb = wide.label[a], wide.label[b]
-    for pp, qq in _candidates(graph, space, _centred(graph, inner[np.unique(pick)]), reach):
+    for pp, qq in _candidates(graph, _centred(graph, _evenly(inner, MAX_PIVOTS)), reach):
         near_p, near_q = _near_wide(graph, wide, pp), _near_wide(graph, wide, qq)
         if not (la in wide.label[near_p] and lb in wide.label[near_q]):
             if la in wide.label[near_q] and lb in wide.label[near_p]:
@@ -234,8 +239,7 @@ def _chain(
     by :meth:`FreeSpace.segment_ok` when first reached. None when there is none."""
     fp = graph.problem.footprint
     assert fp is not None
-    pick = np.linspace(0, len(inner) - 1, min(MAX_SPOTS, len(inner))).round().astype(np.int64)
-    spots = _centred(graph, inner[np.unique(pick)])
+    spots = _centred(graph, _evenly(inner, MAX_SPOTS))
     spots = spots[graph.problem.field().clear(spots, fp.turning)]
     pts = np.vstack((xa, spots, xb))
     goal = len(pts) - 1
