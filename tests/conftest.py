@@ -63,6 +63,23 @@ def _bend(width: float) -> np.ndarray:
     return b
 
 
+def _wall_gap(gap: float) -> np.ndarray:
+    """8 x 5 m at 0.02 m: a wall 1 m thick across x = 3.5-4.5 m, leaving one gap ``gap`` m
+    wide beside the outer wall at the top (y from 4.96 - gap to 4.96 m); blocked cells. The
+    body turns in place only near the gap's lower side, off its middle."""
+    ny, nx = round(5.0 / FLOOR_RES), round(8.0 / FLOOR_RES)
+    yy, xx = (np.mgrid[0:ny, 0:nx] + 0.5) * FLOOR_RES
+    b = (xx >= 3.5) & (xx <= 4.5) & (yy < 4.96 - gap)
+    b[:2], b[-2:], b[:, :2], b[:, -2:] = True, True, True, True
+    return b
+
+
+@pytest.fixture
+def wall_gap() -> Callable[[float], np.ndarray]:
+    """``wall_gap(gap)``: the blocked cells of that floor."""
+    return _wall_gap
+
+
 @pytest.fixture
 def slanted_door() -> Callable[[float, float], np.ndarray]:
     """``slanted_door(angle_deg, door)``: the blocked cells of that floor."""

@@ -17,12 +17,13 @@ such a straight, a *portal* ``P -> Q``:
 When no single straight does (on a coarse grid a stretch of narrow nodes may hold several
 passages and the corners between them), the stretch becomes the shortest chain of straights,
 each checked the same way, that turns only at *spots*: points within ``G / sqrt(2)`` of its
-nodes where the body can turn in place.
+nodes where the body can turn in place. Its first straight may start at any wide node within
+``2 G`` of a spot that the stretch's first wide node reaches through wide nodes (the corner
+into a passage is often cut by the wide node the grid path left from), and its last likewise.
 
-Portals are searched on lines through a few nodes of the stretch (pivots) in
-:data:`RAY_DIRECTIONS` directions, marched at the clearance field's lattice step on its
-cheap lower bound (within a lattice diagonal of the truth); the candidates are checked
-exactly, shortest route first. Where the two wide nodes are joined through wide
+Portals are searched on lines through a few nodes of the stretch (pivots) and beside them
+(:func:`planner.smoothing.portals.candidates`); the candidates are checked exactly, shortest
+route first. Where the two wide nodes are joined through wide
 nodes anyway, that route is a candidate too. A stretch without a portal is left as it is (the
 check of the smoothed reference, :func:`planner.smoothing.drivable.undrivable`, then refuses
 the plan).
@@ -38,9 +39,8 @@ from numpy.typing import NDArray
 
 from antpath.planner.graph.build import Graph
 from antpath.planner.smoothing.free_space import FreeSpace
+from antpath.planner.smoothing.portals import candidates, centred, evenly
 
-#: Directions of the lines searched through a pivot, over a half turn.
-RAY_DIRECTIONS = 180
 #: Most pivots (nodes of a stretch, evenly spaced) that lines are searched through.
 MAX_PIVOTS = 12
 #: How far beyond the stretch's ends a portal may reach, m.
@@ -70,88 +70,36 @@ class _WideNodes:
         _, labels = connected_components(self.matrix, directed=False)
         self.label = np.where(wide, labels, -1)
 
+    def tree(self, a: int, limit: float) -> tuple[NDArray[np.float64], NDArray[np.int32]]:
+        """Shortest distances (m; inf beyond ``limit``) from ``a`` through wide nodes, and
+        each node's predecessor on its route."""
+        from scipy.sparse.csgraph import dijkstra
+
+        return dijkstra(  # type: ignore[no-any-return]
+            self.matrix, directed=False, indices=a, return_predecessors=True, limit=limit
+        )
+
     def route(self, a: int, b: int, limit: float) -> NDArray[np.int64] | None:
         """Nodes of the shortest route from ``a`` to ``b`` through wide nodes no longer than
         ``limit`` (m), both ends included; None when there is none."""
         if a == b:
             return np.array([a], dtype=np.int64)
-        from scipy.sparse.csgraph import dijkstra
+        dist, pred = self.tree(a, limit)
+        return _unwind(pred, a, b) if np.isfinite(dist[b]) else None
 
-        dist, pred = dijkstra(
-            self.matrix, directed=False, indices=a, return_predecessors=True, limit=limit
-        )
-        if not np.isfinite(dist[b]):
-            return None
-        out = [b]
-        while out[-1] != a:
-            out.append(int(pred[out[-1]]))
-        return np.array(out[::-1], dtype=np.int64)
+
+def _unwind(pred: NDArray[np.int32], a: int, b: int) -> NDArray[np.int64]:
+    """The route from ``a`` to ``b`` in a predecessor array (``b`` reached), both included."""
+    out = [b]
+    while out[-1] != a:
+        out.append(int(pred[out[-1]]))
+    return np.array(out[::-1], dtype=np.int64)
 
 
 def _straight(points: NDArray[np.float64]) -> bool:
     d = np.diff(points, axis=0)
     cross = d[0, 0] * d[:, 1] - d[0, 1] * d[:, 0]
     return bool(np.all(np.abs(cross) <= 1e-9) and np.all(d @ d[0] > 0.0))
-
-
-def _candidates(
-    graph: Graph, pivots: NDArray[np.float64], reach: float
-) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
-    """Segments ``(P, Q)`` through the pivots whose samples keep ``inscribed`` and whose ends
-    are ``turning`` clear (module docstring)."""
-    p = graph.problem
-    fp = p.footprint
-    assert fp is not None
-    field = p.field()
-    need_end = fp.turning
-    step = field.lattice_step if field.lattice is not None else 0.25 * p.grid
-    step = min(step, 0.25 * p.grid)
-    slack = math.sqrt(2.0) * step if field.lattice is not None else 0.0  # bound's shortfall
-    theta = math.pi * np.arange(RAY_DIRECTIONS) / RAY_DIRECTIONS
-    u = np.column_stack((np.cos(theta), np.sin(theta)))
-    ts = np.arange(-math.ceil(reach / step), math.ceil(reach / step) + 1) * step
-    mid = len(ts) // 2
-    out = []
-    for c in pivots:
-        pts = c[None, None, :] + ts[None, :, None] * u[:, None, :]
-        lb = field.bound(pts.reshape(-1, 2)).reshape(len(theta), len(ts))
-        low, end = lb + slack < fp.inscribed, lb >= need_end  # surely short, surely clear
-        for r in range(len(theta)):
-            fwd_low = np.flatnonzero(low[r, mid:])
-            fwd_end = np.flatnonzero(end[r, mid:])
-            back_low = np.flatnonzero(low[r, : mid + 1][::-1])
-            back_end = np.flatnonzero(end[r, : mid + 1][::-1])
-            if not (len(fwd_end) and len(back_end)):
-                continue
-            if len(fwd_low) and fwd_low[0] < fwd_end[0]:
-                continue
-            if len(back_low) and back_low[0] < back_end[0]:
-                continue
-            out.append((pts[r, mid - back_end[0]], pts[r, mid + fwd_end[0]]))
-    return out
-
-
-def _evenly(points: NDArray[np.float64], most: int) -> NDArray[np.float64]:
-    """At most ``most`` of ``points``, evenly spaced along them, the first and last kept."""
-    pick = np.linspace(0, len(points) - 1, min(most, len(points))).round().astype(np.int64)
-    return points[np.unique(pick)]
-
-
-def _centred(graph: Graph, pivots: NDArray[np.float64]) -> NDArray[np.float64]:
-    """Each pivot moved to the clearest point within ``G / sqrt(2)`` of it (a node of a
-    coarse grid may lie off a passage's middle), on the field's lower bound."""
-    p = graph.problem
-    field = p.field()
-    step = max(field.lattice_step if field.lattice is not None else 0.0, p.grid / 8.0)
-    r = p.grid / math.sqrt(2.0)
-    k = math.ceil(r / step)
-    off = np.arange(-k, k + 1) * step
-    ox, oy = np.meshgrid(off, off)
-    keep = np.hypot(ox, oy) <= r + 1e-12
-    offsets = np.column_stack((ox[keep], oy[keep]))
-    pts = pivots[:, None, :] + offsets[None, :, :]
-    lb = field.bound(pts.reshape(-1, 2)).reshape(len(pivots), len(offsets))
-    return pts[np.arange(len(pivots)), np.argmax(lb, axis=1)]
 
 
 def _near_wide(graph: Graph, wide: _WideNodes, xy: NDArray[np.float64]) -> NDArray[np.int64]:
@@ -197,7 +145,7 @@ def _portal(
     if wide.label[a] == wide.label[b]:
         best.append((0.0, None, None))  # a route through wide nodes, priced below
     la, lb = wide.label[a], wide.label[b]
-    for pp, qq in _candidates(graph, _centred(graph, _evenly(inner, MAX_PIVOTS)), reach):
+    for pp, qq in candidates(graph, centred(graph, evenly(inner, MAX_PIVOTS)), reach):
         near_p, near_q = _near_wide(graph, wide, pp), _near_wide(graph, wide, qq)
         if not (la in wide.label[near_p] and lb in wide.label[near_q]):
             if la in wide.label[near_q] and lb in wide.label[near_p]:
@@ -222,50 +170,95 @@ def _portal(
         if head is None or tail is None:
             continue
         return np.vstack((p.node_xy(head[1:]), pp, qq, p.node_xy(tail[:-1])))
-    return _chain(graph, space, xa, xb, inner)
+    return _chain(graph, space, wide, (a, b), inner, limit)
+
+
+def _entries(
+    graph: Graph,
+    space: FreeSpace,
+    wide: _WideNodes,
+    tree: tuple[NDArray[np.float64], NDArray[np.int32]],
+    spots: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
+    """For each spot, the cheapest way in from a route tree's root: through wide nodes to a
+    wide node within ``2 G`` of the spot, then a straight that keeps the body clear. Its cost
+    (m; inf where there is none) and that wide node (-1)."""
+    p = graph.problem
+    dist = tree[0]
+    cost = np.full(len(spots), np.inf)
+    node = np.full(len(spots), -1, dtype=np.int64)
+    for i, s in enumerate(spots):
+        near = _near_wide(graph, wide, s)
+        near = near[np.isfinite(dist[near])]
+        total = dist[near] + np.hypot(*(p.node_xy(near) - s).T)
+        for j in np.argsort(total, kind="stable"):
+            if space.segment_ok(p.node_xy(near[j]), s):
+                cost[i], node[i] = total[j], near[j]
+                break
+    return cost, node
 
 
 def _chain(
     graph: Graph,
     space: FreeSpace,
-    xa: NDArray[np.float64],
-    xb: NDArray[np.float64],
+    wide: _WideNodes,
+    ends: tuple[int, int],
     inner: NDArray[np.float64],
+    limit: float,
 ) -> NDArray[np.float64] | None:
-    """Straights from ``xa`` to ``xb`` (m) that turn only at *spots*, points near the
-    stretch's nodes where the body can turn in place (a coarse grid's narrow stretch may hold
-    several passages and corners, with room to turn between them off the nodes): the shortest
-    chain by A* over ``xa``, ``xb`` and at most :data:`MAX_SPOTS` spots, each straight checked
-    by :meth:`FreeSpace.segment_ok` when first reached. None when there is none."""
-    fp = graph.problem.footprint
+    """Straights from wide node ``a`` to wide node ``b`` (``ends``) that turn only at *spots*,
+    points near the stretch's nodes where the body can turn in place (a coarse grid's narrow
+    stretch may hold several passages and corners, with room to turn between them off the
+    nodes). The first straight starts at a wide node reached from ``a`` through wide nodes
+    (within ``limit``, m), the last ends at one from which ``b`` is reached so. The shortest
+    such chain by A* over at most :data:`MAX_SPOTS` spots, each straight checked by
+    :meth:`FreeSpace.segment_ok` when first reached. None when there is none."""
+    p = graph.problem
+    fp = p.footprint
     assert fp is not None
-    spots = _centred(graph, _evenly(inner, MAX_SPOTS))
-    spots = spots[graph.problem.field().clear(spots, fp.turning)]
-    pts = np.vstack((xa, spots, xb))
-    goal = len(pts) - 1
-    h = np.hypot(*(pts - xb).T)
-    best = np.full(len(pts), np.inf)
-    best[0] = 0.0
-    back = np.full(len(pts), -1)
-    heap = [(h[0], 0)]
-    done = np.zeros(len(pts), dtype=bool)
+    a, b = ends
+    spots = centred(graph, evenly(inner, MAX_SPOTS))
+    spots = spots[p.field().clear(spots, fp.turning)]
+    if not len(spots):
+        return None
+    tree_a, tree_b = wide.tree(a, limit), wide.tree(b, limit)
+    enter, via_a = _entries(graph, space, wide, tree_a, spots)
+    leave, via_b = _entries(graph, space, wide, tree_b, spots)
+    k = len(spots)
+    h = np.append(np.hypot(*(spots - p.node_xy(b)).T), 0.0)  # index k: the goal
+    best = np.append(enter, np.inf)
+    back = np.full(k + 1, -1)
+    heap = [(best[i] + h[i], i) for i in np.flatnonzero(np.isfinite(enter))]
+    heapq.heapify(heap)
+    done = np.zeros(k + 1, dtype=bool)
     while heap:
         _, u = heapq.heappop(heap)
         if done[u]:
             continue
-        if u == goal:
-            out, v = [], int(back[goal])
-            while v > 0:
-                out.append(pts[v])
-                v = int(back[v])
-            return np.array(out[::-1]).reshape(-1, 2)
+        if u == k:
+            used = _walk_back(back, k)
+            head = _unwind(tree_a[1], a, int(via_a[used[0]]))
+            tail = _unwind(tree_b[1], b, int(via_b[used[-1]]))[::-1]
+            return np.vstack((p.node_xy(head[1:]), spots[used], p.node_xy(tail[:-1])))
         done[u] = True
-        for v in np.flatnonzero(~done):
-            g = best[u] + math.dist(pts[u], pts[v])
-            if g < best[v] and space.segment_ok(pts[u], pts[v]):
+        if best[u] + leave[u] < best[k]:
+            best[k], back[k] = best[u] + leave[u], u
+            heapq.heappush(heap, (best[k], k))
+        for v in np.flatnonzero(~done[:k]):
+            g = best[u] + math.dist(spots[u], spots[v])
+            if g < best[v] and space.segment_ok(spots[u], spots[v]):
                 best[v], back[v] = g, u
                 heapq.heappush(heap, (g + h[v], int(v)))
     return None
+
+
+def _walk_back(back: NDArray[np.int64], goal: int) -> list[int]:
+    """The spots of a chain, first to last, from each one's predecessor (-1: an entry)."""
+    used, v = [], int(back[goal])
+    while v >= 0:
+        used.append(v)
+        v = int(back[v])
+    return used[::-1]
 
 
 def through_passages(graph: Graph, waypoints: NDArray[np.float64]) -> NDArray[np.float64]:

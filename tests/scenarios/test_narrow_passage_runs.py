@@ -20,7 +20,9 @@ RES = 0.02  # the fixtures' floors (tests/conftest.py)
 GRID = 0.04  # planned at twice the resolution: the same passages, a quarter of the nodes
 
 
-def _scenario(tmp_path: Path, blocked: np.ndarray, goal: str, *extra: str) -> Path:
+def _scenario(
+    tmp_path: Path, blocked: np.ndarray, goal: str, *extra: str, grid: float = GRID
+) -> Path:
     img = np.where(blocked, 0, 254).astype(np.uint8)[::-1]  # first row = top
     Image.fromarray(img).save(tmp_path / "floor.pgm")
     (tmp_path / "floor.yaml").write_text(
@@ -28,7 +30,7 @@ def _scenario(tmp_path: Path, blocked: np.ndarray, goal: str, *extra: str) -> Pa
         "occupied_thresh: 0.65\nfree_thresh: 0.196\n"
     )
     path = tmp_path / "floor.toml"
-    path.write_text(f'name = "floor"\nseed = 1\n[map]\noccupancy = "floor.yaml"\ngrid = {GRID}\n'
+    path.write_text(f'name = "floor"\nseed = 1\n[map]\noccupancy = "floor.yaml"\ngrid = {grid}\n'
                     f"start = [1.5, 2.5]\ngoal = {goal}\n" + "".join(extra))  # fmt: skip
     return path
 
@@ -48,6 +50,26 @@ def test_a_slanted_door_is_driven_through_without_contact(
     assert "wide enough, but no route" in plan["extra"]["default_rules_message"]
     assert tr["status"] == "reached" and tr["contacts"] == 0
     assert tr["min_wall_clearance_m"] >= 0.05 - 0.01  # the margin, less a tracking error
+
+
+def test_a_gap_beside_a_wall_is_driven_straight_along_the_side_it_can_turn_from(
+    tmp_path: Path, capsys, wall_gap
+) -> None:
+    # 0.64 m beside the outer wall at G = 0.25 m: the body turns in place only within 0.02 m
+    # of the gap's side away from the wall (off its middle, where the search's pivot sits),
+    # and only the exact distance tells those points from the bound's
+    path = _scenario(tmp_path, wall_gap(0.64), "[6.5, 2.5]", '[planner]\nalgorithm = "dijkstra"\n',
+                     grid=0.25)  # fmt: skip
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record"])
+    err = capsys.readouterr().err
+    assert code == 0, err
+    tr = json.loads((out / "floor.json").read_text())["tracking"]
+    assert tr["status"] == "reached" and tr["contacts"] == 0
+    ref = np.loadtxt(out / "floor_reference.csv", delimiter=",", skiprows=1, usecols=(1, 2))
+    in_gap = ref[np.abs(ref[:, 0] - 4.0) <= 0.5]
+    assert np.ptp(in_gap[:, 1]) < 0.01  # one straight along the gap
+    assert 4.96 - 0.37 - 0.03 <= in_gap[0, 1] <= 4.96 - 0.37  # where the body turns
 
 
 def test_a_bend_the_body_cannot_turn_in_exits_3_saying_what_was_tried(
