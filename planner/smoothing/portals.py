@@ -25,6 +25,8 @@ RAY_DIRECTIONS = 180
 #: Most lines beside a pivot's, each side, searched per direction (a passage's band of centre
 #: lines where the body's ends can turn may lie off its middle, where the pivot is).
 MAX_OFFSETS = 8
+#: Samples per line marched at once (most lines meet a wall within a few).
+CHUNK = 32
 #: Most points per side of a line where the end may be turning clear but the field's cheap
 #: bound cannot tell, checked exactly.
 EXACT_ENDS = 4
@@ -53,40 +55,72 @@ def centred(graph: Graph, pivots: NDArray[np.float64]) -> NDArray[np.float64]:
     return pts[np.arange(len(pivots)), np.argmax(lb, axis=1)]
 
 
-def _ends(
-    lb: NDArray[np.float64], slack: float, inscribed: float, need: float
+def _march(
+    field: ClearanceField,
+    base: NDArray[np.float64],
+    u: NDArray[np.float64],
+    steps: tuple[float, int, int],
+    slack: float,
+    fp: Footprint,
 ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
-    """Per row of ``lb`` (lower bounds along a half line from its pivot, index 0 the pivot):
-    the index where the centre line first surely falls short of ``inscribed`` (the row's
-    length if never), and up to :data:`EXACT_ENDS` + 1 indices before it where the point may
-    be ``need`` clear, nearest first (-1 padded; the last is surely clear)."""
-    n = lb.shape[1]
-    low = lb + slack < inscribed
-    first_low = np.where(low.any(axis=1), np.argmax(low, axis=1), n)
-    before = np.arange(n)[None, :] < first_low[:, None]
-    sure = (lb >= need) & before
-    maybe = (lb + slack >= need) & before & ~sure
-    first_sure = np.where(sure.any(axis=1), np.argmax(sure, axis=1), n)
-    maybe &= np.arange(n)[None, :] < first_sure[:, None]
-    k = EXACT_ENDS
-    idx = np.full((len(lb), k + 1), -1, dtype=np.int64)
-    order = np.argsort(~maybe, axis=1, kind="stable")[:, :k]
-    got = np.take_along_axis(maybe, order, axis=1)
-    idx[:, :k] = np.where(got, order, -1)
-    idx[:, k] = np.where(first_sure < n, first_sure, -1)
+    """Half lines ``base[r] + k step u[r]`` (``k = 0 .. n``), marched outward in chunks of
+    :data:`CHUNK` samples on the field's lower bound, each only until it is decided.
+
+    Per line: the first ``k`` where the centre line surely falls short of ``inscribed``
+    (``n + 1`` if none is), known at least up to ``near`` (``steps = (step, n, near)``); and
+    up to :data:`EXACT_ENDS` + 1 ``k`` before it where the point may be ``turning`` clear,
+    nearest first (-1 padded; the last is surely clear, the others need the exact check).
+    """
+    step, n, near = steps
+    lines = len(u)
+    first_low = np.full(lines, n + 1, dtype=np.int64)
+    idx = np.full((lines, EXACT_ENDS + 1), -1, dtype=np.int64)
+    maybes = np.zeros(lines, dtype=np.int64)
+    alive = np.arange(lines)
+    for k0 in range(0, n + 1, CHUNK):
+        if not len(alive):
+            break
+        ks = np.arange(k0, min(k0 + CHUNK, n + 1))
+        pts = base[alive, None, :] + (ks * step)[None, :, None] * u[alive, None, :]
+        lb = field.bound(pts.reshape(-1, 2)).reshape(len(alive), len(ks))
+        low = lb + slack < fp.inscribed
+        ended = idx[alive, -1] >= 0  # an end found earlier: only looking for low up to near
+        sure = (lb >= fp.turning) & ~ended[:, None]
+        maybe = (lb + slack >= fp.turning) & ~sure & ~ended[:, None]
+        big = len(ks)
+        at_low = np.where(low.any(axis=1), np.argmax(low, axis=1), big)
+        at_sure = np.where(sure.any(axis=1), np.argmax(sure, axis=1), big)
+        maybe &= np.arange(big)[None, :] < np.minimum(at_low, at_sure)[:, None]
+        for i in np.flatnonzero(maybe.any(axis=1)):
+            r = alive[i]
+            got = ks[np.flatnonzero(maybe[i])][: EXACT_ENDS - maybes[r]]
+            idx[r, maybes[r] : maybes[r] + len(got)] = got
+            maybes[r] += len(got)
+        hit_sure = at_sure < at_low
+        idx[alive[hit_sure], -1] = ks[at_sure[hit_sure]]
+        hit_low = at_low < big
+        first_low[alive[hit_low]] = ks[at_low[hit_low]]
+        done = hit_low | ((idx[alive, -1] >= 0) & (ks[-1] >= near))
+        alive = alive[~done]
     return first_low, idx
 
 
 def _pick_ends(
-    field: ClearanceField, pts: NDArray[np.float64], idx: NDArray[np.int64], need: float
+    field: ClearanceField,
+    base: NDArray[np.float64],
+    u: NDArray[np.float64],
+    step: float,
+    idx: NDArray[np.int64],
+    need: float,
 ) -> NDArray[np.int64]:
-    """Per row, the first index of ``idx`` whose point of ``pts`` (rows, samples, 2) is
-    exactly ``need`` clear; -1 where none is."""
+    """Per row, the first ``k`` of ``idx`` whose point ``base + k step u`` (m) is exactly
+    ``need`` clear; -1 where none is."""
     rows, cols = np.nonzero(idx[:, :-1] >= 0)
     ok = np.zeros(idx.shape, dtype=bool)
     ok[:, -1] = idx[:, -1] >= 0
     if len(rows):
-        ok[rows, cols] = field.clear(pts[rows, idx[rows, cols]], need)
+        k = idx[rows, cols]
+        ok[rows, cols] = field.clear(base[rows] + (k * step)[:, None] * u[rows], need)
     first = np.argmax(ok, axis=1)
     return np.where(ok.any(axis=1), idx[np.arange(len(idx)), first], -1)
 
@@ -95,27 +129,25 @@ def _on_lines(
     field: ClearanceField,
     base: NDArray[np.float64],
     u: NDArray[np.float64],
-    ts: NDArray[np.float64],
+    steps: tuple[float, int, int],
     slack: float,
     fp: Footprint,
 ) -> tuple[NDArray[np.int64], list[tuple[int, NDArray[np.float64], NDArray[np.float64]]]]:
-    """The lines ``base[r] + t u[r]`` (``t`` in ``ts``, 0 in the middle): for each, how far
-    (in samples) its centre line keeps ``inscribed`` the shorter way from ``base``, and the
-    segments ``(r, P, Q)`` between the nearest exactly ``turning``-clear points either side
-    with the centre line kept on the way."""
-    mid = len(ts) // 2
-    pts = base[:, None, :] + ts[None, :, None] * u[:, None, :]
-    lb = field.bound(pts.reshape(-1, 2)).reshape(len(u), len(ts))
-    fwd_low, fwd_idx = _ends(lb[:, mid:], slack, fp.inscribed, fp.turning)
-    back_low, back_idx = _ends(lb[:, : mid + 1][:, ::-1], slack, fp.inscribed, fp.turning)
+    """The lines ``base[r] + k step u[r]`` (``|k| <= n``; ``steps`` as in :func:`_march`):
+    for each, how far (in samples) its centre line keeps ``inscribed`` the shorter way from
+    ``base`` (exact up to ``near``), and the segments ``(r, P, Q)`` between the nearest
+    exactly ``turning``-clear points either side with the centre line kept on the way."""
+    step = steps[0]
+    fwd_low, fwd_idx = _march(field, base, u, steps, slack, fp)
+    back_low, back_idx = _march(field, base, -u, steps, slack, fp)
     sel = np.flatnonzero((fwd_idx.max(axis=1) >= 0) & (back_idx.max(axis=1) >= 0))
     out = []
     if len(sel):
-        fwd = _pick_ends(field, pts[sel, mid:], fwd_idx[sel], fp.turning)
-        back = _pick_ends(field, pts[sel, : mid + 1][:, ::-1], back_idx[sel], fp.turning)
-        for r, f, b in zip(sel, fwd, back, strict=True):
+        fwd = _pick_ends(field, base[sel], u[sel], step, fwd_idx[sel], fp.turning)
+        back = _pick_ends(field, base[sel], -u[sel], step, back_idx[sel], fp.turning)
+        for i, f, b in zip(sel, fwd, back, strict=True):
             if f >= 0 and b >= 0:
-                out.append((int(r), pts[r, mid - b], pts[r, mid + f]))
+                out.append((int(i), base[i] + (b * step) * -u[i], base[i] + (f * step) * u[i]))
     return np.minimum(fwd_low, back_low), out
 
 
@@ -141,20 +173,20 @@ def candidates(
     theta = math.pi * np.arange(RAY_DIRECTIONS) / RAY_DIRECTIONS
     u = np.column_stack((np.cos(theta), np.sin(theta)))
     normal = np.column_stack((-u[:, 1], u[:, 0]))
-    ts = np.arange(-math.ceil(reach / step), math.ceil(reach / step) + 1) * step
-    near = max(1, math.ceil(p.grid / step))
+    steps = (step, math.ceil(reach / step), max(1, math.ceil(p.grid / step)))
     out = []
     for c in pivots:
-        keep, found = _on_lines(field, np.repeat(c[None, :], len(u), axis=0), u, ts, slack, fp)
+        keep, found = _on_lines(field, np.repeat(c[None, :], len(u), axis=0), u, steps, slack, fp)
         out.extend((a, b) for _, a, b in found)
-        rows = np.flatnonzero(keep > near)  # the passage's axes through the pivot
+        rows = np.flatnonzero(keep > steps[2])  # the passage's axes through the pivot
         rows = np.setdiff1d(rows, [r for r, _, _ in found])
         spare = float(field.bound(c[None, :])[0]) + slack - fp.inscribed  # at most this
         k = min(MAX_OFFSETS, max(0, math.ceil(spare / step)))
         for o in spare / max(k, 1) * np.concatenate((np.arange(1, k + 1), -np.arange(1, k + 1))):
             if not len(rows):
                 break
-            _, found = _on_lines(field, c[None, :] + o * normal[rows], u[rows], ts, slack, fp)
+            base = c[None, :] + o * normal[rows]
+            _, found = _on_lines(field, base, u[rows], steps, slack, fp)
             out.extend((a, b) for _, a, b in found)
             rows = np.delete(rows, [r for r, _, _ in found])
     return out
