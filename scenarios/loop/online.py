@@ -75,10 +75,11 @@ class _InFlight:
     graph: Graph | None = None  # the graph the new plan was made on
 
 
-#: ``make_reference(graph, head, plan, start_heading) -> Reference``: how a new plan (``plan``,
-#: its grid waypoints from the snapped node) joined from ``head`` (the join point and a stub,
-#: fixed) becomes what the controller follows (smoothed, or with stop-turn corners).
-MakeReference = Callable[[Graph, NDArray[np.float64], NDArray[np.float64], float], Reference]
+#: ``make_reference(graph, head, plan, start_heading) -> Reference | None``: how a new plan
+#: (``plan``, its grid waypoints from the snapped node) joined from ``head`` (the join point
+#: and a stub, fixed) becomes what the controller follows (smoothed, or with stop-turn
+#: corners); None when the robot's body cannot drive it (no path, in effect).
+MakeReference = Callable[[Graph, NDArray[np.float64], NDArray[np.float64], float], Reference | None]
 
 
 def tail(ref: Reference, s: float) -> tuple[Reference, float]:
@@ -105,7 +106,7 @@ class Replanner:
         ``rng_pair() -> (warm, cold)``: two generators seeded alike for each re-plan (the
         runner's, the only place that seeds; warm and cold runs share the seed).
     make_reference : callable
-        ``make_reference(graph, head, plan, start_heading) -> Reference`` (see
+        ``make_reference(graph, head, plan, start_heading) -> Reference | None`` (see
         :data:`MakeReference`; the runner's smoothing or stop-turn corners).
     """
 
@@ -296,6 +297,12 @@ class Replanner:
         polyline = np.vstack([head, nodes_xy])
         last.smooth_s = time.perf_counter() - t1
         last.compute_s = t_update + (0.0 if res is None else res.time_s) + last.smooth_s
+        if new_ref is None:
+            last.plan = res
+            f.reason = ("no path the robot's body can drive remains to the goal: the re-plan "
+                        "turns inside a passage narrower than its turning disc where no "
+                        "straight keeps the body clear")  # fmt: skip
+            return brake
         f.nodes_xy, f.new_ref, f.graph = polyline, new_ref, graph
         if res is not None:
             cold = plan(graph.problem, cfg, rng_cold, graph=graph, stall=stall)

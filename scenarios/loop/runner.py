@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 from antpath import planner
 from antpath.planner import Graph, PlanResult, Reference, Smoothed, SmoothingConfig, smooth
+from antpath.planner.smoothing.drivable import undrivable
 from antpath.planner.smoothing.reference import wrap
 from antpath.scenarios.config.budget import MAX_SNAPSHOTS, check_budget
 from antpath.scenarios.config.events import EventConfig
@@ -161,8 +162,11 @@ def replan_reference(
     head: NDArray[np.float64],
     nodes: NDArray[np.float64],
     heading: float,
-) -> Reference:
-    """What the controller follows after a re-plan.
+) -> Reference | None:
+    """What the controller follows after a re-plan; None when the graph lets the body turn
+    inside narrow passages (the scenario's first plan needed that) and the smoothed reference
+    does not keep the body clear (:func:`planner.smoothing.drivable.undrivable`): the robot
+    cannot drive that plan, as if there were none.
 
     Parameters
     ----------
@@ -193,7 +197,11 @@ def replan_reference(
         w = smooth(graph, polyline[len(head) - 1 :], cfg).waypoints
         pts = np.vstack([head[:-1], w])
         rounded = replace(cfg, shortcut=False)
-        return smooth(graph, pts, rounded, start_heading=heading).reference
+        sm = smooth(graph, pts, rounded, start_heading=heading)
+        fp = graph.problem.footprint
+        if fp is not None and fp.narrow_turns and undrivable(graph, sm):
+            return None
+        return sm.reference
     r = Reference.from_polyline(polyline, stop_angle=scenario.controller.corner_angle)
     if abs(float(wrap(r.heading[0] - heading))) <= 1e-6:
         return r
@@ -228,7 +236,7 @@ def run_scenario(
         if scenario.events:
             from antpath.scenarios.loop.online import Replanner
 
-            def make(g: Graph, hd: NDArray, w: NDArray, h: float) -> Reference:
+            def make(g: Graph, hd: NDArray, w: NDArray, h: float) -> Reference | None:
                 return replan_reference(scenario, g, hd, w, h)
 
             sup = Replanner(scenario, graph, result, replan_rngs(scenario.seed), make)

@@ -160,7 +160,7 @@ def unpin(
     dt: float,
     s_ref: float,
     ref: Reference,
-    make_reference: Callable[[Graph, NDArray, NDArray, float], Reference],
+    make_reference: Callable[[Graph, NDArray, NDArray, float], Reference | None],
     footprint: float = 0.0,
     noise: float = 0.0,
 ) -> tuple[Swap | None, bool]:
@@ -189,6 +189,8 @@ def unpin(
     if not link_leaves(world, here, pinned.nodes_xy[0], footprint):
         return None, True
     new = make_reference(pinned.graph, here[None, :], pinned.nodes_xy, pose[2])
+    if new is None:  # the body cannot drive it from here: stay stopped
+        return None, True
     x0, y0, _, _ = ref.pose_at(s_ref)
     gap = float(np.hypot(here[0] - x0, here[1] - y0))
     if gap > 1e-6:  # off the reference (past its stop point, or beside it): a bridge to here

@@ -72,6 +72,23 @@ def test_a_gap_beside_a_wall_is_driven_straight_along_the_side_it_can_turn_from(
     assert 4.96 - 0.37 - 0.03 <= in_gap[0, 1] <= 4.96 - 0.37  # where the body turns
 
 
+def test_a_re_plan_the_body_cannot_drive_through_a_slanted_door_is_a_safe_stop(
+    tmp_path: Path, capsys, slanted_door
+) -> None:
+    # a box dropped before the 30-degree door leaves the body no room to line up with it:
+    # the re-plan on the guide graph still zigzags through the door, and its reference does
+    # not keep the body clear; driving it touched the wall (10 contacts, exit 6) before
+    event = "[[events]]\ntime = 1.0\nblock = [2.9, 2.0, 3.1, 2.6]\n"
+    path = _scenario(tmp_path, slanted_door(30.0, 0.64), "[6.5, 2.5]", event)
+    out = tmp_path / "out"
+    code = main(["run", str(path), "--out", str(out), "--no-record"])
+    err = capsys.readouterr().err
+    assert code == 3, err
+    tr = json.loads((out / "floor.json").read_text())["tracking"]
+    assert tr["status"] == "blocked" and tr["contacts"] == 0
+    assert "no path the robot's body can drive remains" in tr["reason"]
+
+
 def test_a_bend_the_body_cannot_turn_in_exits_3_saying_what_was_tried(
     tmp_path: Path, capsys, bend
 ) -> None:
