@@ -334,13 +334,20 @@ class Replanner:
         taken in place. The stub is :data:`STUB_TURN_RADII` turn radii long (at least one
         cell), shortened to a half and a quarter unless the robot's footprint along it stays
         clear of blocked cells and walls, outside the safety radii and above ``R``
-        (:class:`planner.smoothing.free_space.FreeSpace`); shape (2, 2), or (1, 2)
-        without a stub."""
-        d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, self.world.problem.grid)
+        (:class:`planner.smoothing.free_space.FreeSpace`); on a graph that lets the body turn
+        inside narrow passages, also unless the body can turn in place at its end (a stub
+        into a passage would leave it no room to line up with the new plan); shape (2, 2),
+        or (1, 2) without a stub."""
+        p = self.world.problem
+        d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, p.grid)
         u = np.array([math.cos(heading), math.sin(heading)])
+        fp = p.footprint
         for f in (1.0, 0.5, 0.25):
+            end = join_xy + f * d * u
+            if fp is not None and fp.narrow_turns and not p.field().clear(end[None], fp.turning)[0]:
+                continue
             if self._straight_ok(join_xy, heading, f * d):
-                return np.vstack([join_xy, join_xy + f * d * u])
+                return np.vstack([join_xy, end])
         return join_xy[None, :]
 
     def _straight_ok(

@@ -18,6 +18,7 @@ from antpath.scenarios.loop import narrow_turns
 
 RES = 0.02  # the fixtures' floors (tests/conftest.py)
 GRID = 0.04  # planned at twice the resolution: the same passages, a quarter of the nodes
+EXACT = '[planner]\nalgorithm = "dijkstra"\n'  # the exact solver: quicker than a colony
 
 
 def _scenario(
@@ -79,7 +80,7 @@ def test_a_re_plan_the_body_cannot_drive_through_a_slanted_door_is_a_safe_stop(
     # the re-plan on the guide graph still zigzags through the door, and its reference does
     # not keep the body clear; driving it touched the wall (10 contacts, exit 6) before
     event = "[[events]]\ntime = 1.0\nblock = [2.9, 2.0, 3.1, 2.6]\n"
-    path = _scenario(tmp_path, slanted_door(30.0, 0.64), "[6.5, 2.5]", event)
+    path = _scenario(tmp_path, slanted_door(30.0, 0.64), "[6.5, 2.5]", EXACT, event)
     out = tmp_path / "out"
     code = main(["run", str(path), "--out", str(out), "--no-record"])
     err = capsys.readouterr().err
@@ -87,6 +88,21 @@ def test_a_re_plan_the_body_cannot_drive_through_a_slanted_door_is_a_safe_stop(
     tr = json.loads((out / "floor.json").read_text())["tracking"]
     assert tr["status"] == "blocked" and tr["contacts"] == 0
     assert "no path the robot's body can drive remains" in tr["reason"]
+
+
+def test_a_re_plan_through_a_slanted_door_is_driven_without_contact(
+    tmp_path: Path, slanted_door
+) -> None:
+    # a box dropped beyond the door: the re-plan's stub along the robot's heading ends where
+    # the body can turn in place (else it reached into the door's mouth, and the re-plan
+    # could not line up with the door: a safe stop short of it)
+    event = "[[events]]\ntime = 1.0\nblock = [5.6, 2.2, 5.8, 2.9]\n"
+    path = _scenario(tmp_path, slanted_door(30.0, 0.64), "[6.5, 2.5]", EXACT, event)
+    out = tmp_path / "out"
+    assert main(["run", str(path), "--out", str(out), "--no-record"]) == 0
+    data = json.loads((out / "floor.json").read_text())
+    assert data["tracking"]["status"] == "reached" and data["tracking"]["contacts"] == 0
+    assert len(data["events"]) == 1 and data["plan"]["extra"]["narrow_turns"] is True
 
 
 def test_a_bend_the_body_cannot_turn_in_exits_3_saying_what_was_tried(
