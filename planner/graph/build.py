@@ -129,6 +129,22 @@ class Graph:
                 )
         return None
 
+    def point_issue(self, point: tuple[float, float]) -> str | None:
+        """Why the robot's body cannot turn in place at a start or goal ``point`` (m) as given,
+        whichever node it snaps to (a coarse grid's node may lie farther from a wall than the
+        point: the verdict must not depend on ``G``); None when it can, or without a body."""
+        p = self.problem
+        fp = p.footprint
+        if fp is None or self.body is None:
+            return None
+        xy = np.asarray(point, dtype=np.float64).reshape(1, 2)
+        field = p.field()
+        if field.clear(xy, fp.turning)[0]:
+            return None
+        clear = float(field.distance(xy, fp.turning)[0])
+        where = f"({xy[0, 0]:g}, {xy[0, 1]:g})"
+        return where + " " + body_issue(p, max(clear, 0.0), self.body, xy[0])
+
     def edge_index(self, a: int, b: int) -> int:
         """Direction index of the usable edge a -> b, or -1 when there is none."""
         hits = np.flatnonzero(self.nbr[a] == b)
@@ -332,6 +348,9 @@ def build_graph(problem: Problem, r_critical: float = 0.0, check_ends: bool = Tr
         body=body,
     )
     for name, node in (("start", g.start), ("goal", g.goal)) if check_ends else ():
+        issue = g.point_issue(p.start if name == "start" else p.goal)
+        if issue is not None:  # the point as given first: the verdict must not depend on G
+            raise ConfigError(f"map.{name}", f"the {name} {issue}")
         issue = g.node_issue(node)
         if issue is not None:
             x, y = p.node_xy(node)

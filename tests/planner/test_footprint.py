@@ -137,3 +137,29 @@ def test_an_end_where_the_body_turns_snaps_to_a_node_where_it_turns_too() -> Non
     assert end(4.7) == pytest.approx((4.625, 2.625))
     p = Problem(0.125, 0.125, 0.25, nodes, np.zeros((0, 2)), (1.125, 2.625), (4.48, 2.625))
     assert tuple(p.node_xy(p.end_node(p.goal))) == pytest.approx((4.375, 2.625))
+
+
+def test_an_end_where_the_body_cannot_turn_is_refused_whatever_node_it_snaps_to() -> None:
+    # a wall over x = 3.9-4.1 m (0.05 m cells); a goal at x = 4.43 m is 0.33 m from it, short
+    # of the 0.37 m the body needs to turn; at G = 0.25 m its nearest node (4.375 m) is
+    # nearer the wall, at G = 0.1 m the node 4.45 m is too, but on a grid whose nearest node
+    # has room (x = 4.5 m at G = 0.5 m) the goal was accepted: the point itself decides
+    b = np.zeros((100, 160), dtype=bool)
+    b[:, 78:82] = True
+    field = clearance_field(b, 0.05, (0.0, 0.0))
+    assert 4.43 - 4.1 < FP.turning < 4.5 - 4.1
+    for grid, x0 in ((0.25, 0.125), (0.5, 0.0)):
+        n = round(8.0 / grid)
+        p = Problem(x0, x0, grid, np.zeros((n // 2, n), dtype=bool), np.zeros((0, 2)),
+                    (1.0, 2.0), (4.43, 2.0), footprint=FP, clearance=field)  # fmt: skip
+        with pytest.raises(ConfigError) as err:
+            build_graph(p)
+        assert err.value.field == "map.goal"
+        assert "the goal (4.43, 2) is 0.33 m from the nearest wall" in str(err.value)
+        assert "needs 0.37 m to turn in place" in str(err.value)
+    # a goal with room passes on the same grids
+    for grid, x0 in ((0.25, 0.125), (0.5, 0.0)):
+        n = round(8.0 / grid)
+        p = Problem(x0, x0, grid, np.zeros((n // 2, n), dtype=bool), np.zeros((0, 2)),
+                    (1.0, 2.0), (4.6, 2.0), footprint=FP, clearance=field)  # fmt: skip
+        assert build_graph(p).goal >= 0
