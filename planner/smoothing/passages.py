@@ -177,18 +177,19 @@ def _entries(
     graph: Graph,
     space: FreeSpace,
     wide: _WideNodes,
-    tree: tuple[NDArray[np.float64], NDArray[np.int32]],
+    tree: tuple[int, NDArray[np.float64]],
     spots: NDArray[np.float64],
 ) -> tuple[NDArray[np.float64], NDArray[np.int64]]:
-    """For each spot, the cheapest way in from a route tree's root: through wide nodes to a
-    wide node within ``2 G`` of the spot, then a straight that keeps the body clear. Its cost
-    (m; inf where there is none) and that wide node (-1)."""
+    """For each spot, the cheapest way in from a route tree's root (``tree``: the root and
+    the distances from it, m): a straight from the root itself, or through wide nodes to a
+    wide node within ``2 G`` of the spot and a straight from there, that keeps the body
+    clear. Its cost (m; inf where there is none) and the node the straight leaves (-1)."""
     p = graph.problem
-    dist = tree[0]
+    root, dist = tree
     cost = np.full(len(spots), np.inf)
     node = np.full(len(spots), -1, dtype=np.int64)
     for i, s in enumerate(spots):
-        near = _near_wide(graph, wide, s)
+        near = np.unique(np.append(_near_wide(graph, wide, s), root))
         near = near[np.isfinite(dist[near])]
         total = dist[near] + np.hypot(*(p.node_xy(near) - s).T)
         for j in np.argsort(total, kind="stable"):
@@ -209,21 +210,24 @@ def _chain(
     """Straights from wide node ``a`` to wide node ``b`` (``ends``) that turn only at *spots*,
     points near the stretch's nodes where the body can turn in place (a coarse grid's narrow
     stretch may hold several passages and corners, with room to turn between them off the
-    nodes). The first straight starts at a wide node reached from ``a`` through wide nodes
-    (within ``limit``, m), the last ends at one from which ``b`` is reached so. The shortest
+    nodes). The first straight starts at ``a`` or at a wide node within ``2 G`` of its spot
+    reached from ``a`` through wide nodes (within ``limit``, m), the last ends likewise at
+    ``b``; a single straight from ``a`` to ``b`` is taken as it is. The shortest
     such chain by A* over at most :data:`MAX_SPOTS` spots, each straight checked by
     :meth:`FreeSpace.segment_ok` when first reached. None when there is none."""
     p = graph.problem
     fp = p.footprint
     assert fp is not None
     a, b = ends
+    if space.segment_ok(p.node_xy(a), p.node_xy(b)):
+        return np.empty((0, 2))  # one straight between the two wide nodes
     spots = centred(graph, evenly(inner, MAX_SPOTS))
     spots = spots[p.field().clear(spots, fp.turning)]
     if not len(spots):
         return None
     tree_a, tree_b = wide.tree(a, limit), wide.tree(b, limit)
-    enter, via_a = _entries(graph, space, wide, tree_a, spots)
-    leave, via_b = _entries(graph, space, wide, tree_b, spots)
+    enter, via_a = _entries(graph, space, wide, (a, tree_a[0]), spots)
+    leave, via_b = _entries(graph, space, wide, (b, tree_b[0]), spots)
     k = len(spots)
     h = np.append(np.hypot(*(spots - p.node_xy(b)).T), 0.0)  # index k: the goal
     best = np.append(enter, np.inf)

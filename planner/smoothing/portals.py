@@ -3,10 +3,12 @@ points, ended where the body can turn in place.
 
 Used by :mod:`planner.smoothing.passages`. Lines through a few *pivots* (points of the
 stretch, each moved to the clearest point within ``G / sqrt(2)``: :func:`centred`) are
-marched in :data:`RAY_DIRECTIONS` directions at the clearance field's lattice step, on its
-cheap lower bound (within a lattice diagonal of the truth); a line is kept where its centre
-line keeps ``inscribed`` from a point where the body can turn in place (``turning`` clear,
-decided exactly) on one side of the pivot to one on the other (:func:`candidates`).
+marched in :data:`RAY_DIRECTIONS` directions at the clearance field's lattice step (at most
+``G / 4``), on its cheap lower bound (within a lattice diagonal of the truth); a line is a
+candidate where, on that bound, its centre line is not surely short of ``inscribed`` between
+a point where the body can turn in place (``turning`` clear) on one side of the pivot and
+one on the other (:func:`candidates`). The caller checks candidates exactly
+(:meth:`planner.smoothing.free_space.FreeSpace.segment_ok`).
 """
 
 from __future__ import annotations
@@ -154,22 +156,25 @@ def _on_lines(
 def candidates(
     graph: Graph, pivots: NDArray[np.float64], reach: float
 ) -> list[tuple[NDArray[np.float64], NDArray[np.float64]]]:
-    """Segments ``(P, Q)`` through the pivots, or on lines beside them, whose samples keep
-    ``inscribed`` and whose ends are ``turning`` clear (module docstring).
+    """Candidate segments ``(P, Q)`` (m) through the pivots (m), or on lines beside them, at
+    most ``reach`` m from a pivot either way (module docstring).
 
     A pivot sits where the passage is clearest, but the band of centre lines whose ends can
     turn may lie to one side of it (a passage beside a wall, opening wider on one side); so
-    along each axis of the passage (no wall within ``G`` of the pivot's line) that found no
-    segment, parallel lines to either side are searched too: evenly spaced out to the
-    pivot's clearance less ``inscribed``, a lattice step apart or less (at most
-    :data:`MAX_OFFSETS` each side). Ends are decided exactly where the cheap bound cannot."""
+    along each axis of the passage (a direction whose line through the pivot is not surely
+    short of ``inscribed`` within ``G`` either way) that found no segment, parallel lines to
+    either side are searched too: evenly spaced out to the pivot's clearance less
+    ``inscribed``, at most :data:`MAX_OFFSETS` each side (a lattice step apart, or more where
+    that cap applies). An end is the nearest sample that is ``turning`` clear, decided exactly
+    for the :data:`EXACT_ENDS` nearest samples the cheap bound cannot decide."""
     p = graph.problem
     fp = p.footprint
     assert fp is not None
     field = p.field()
     step = field.lattice_step if field.lattice is not None else 0.25 * p.grid
     step = min(step, 0.25 * p.grid)
-    slack = math.sqrt(2.0) * step if field.lattice is not None else 0.0  # bound's shortfall
+    # the bound's shortfall: up to a lattice diagonal (not the marching step's)
+    slack = math.sqrt(2.0) * field.lattice_step if field.lattice is not None else 0.0
     theta = math.pi * np.arange(RAY_DIRECTIONS) / RAY_DIRECTIONS
     u = np.column_stack((np.cos(theta), np.sin(theta)))
     normal = np.column_stack((-u[:, 1], u[:, 0]))

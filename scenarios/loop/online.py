@@ -299,9 +299,10 @@ class Replanner:
         last.compute_s = t_update + (0.0 if res is None else res.time_s) + last.smooth_s
         if new_ref is None:
             last.plan = res
-            f.reason = ("no path the robot's body can drive remains to the goal: the re-plan "
-                        "turns inside a passage narrower than its turning disc where no "
-                        "straight keeps the body clear")  # fmt: skip
+            last.iterations = 0 if res is None else res.best_iteration
+            f.reason = ("the re-plan's smoothed reference does not keep the robot's body clear "
+                        "(a plan that turns inside passages narrower than its turning disc, "
+                        "or a turn at the join; not planned again)")  # fmt: skip
             return brake
         f.nodes_xy, f.new_ref, f.graph = polyline, new_ref, graph
         if res is not None:
@@ -335,17 +336,22 @@ class Replanner:
         cell), shortened to a half and a quarter unless the robot's footprint along it stays
         clear of blocked cells and walls, outside the safety radii and above ``R``
         (:class:`planner.smoothing.free_space.FreeSpace`); on a graph that lets the body turn
-        inside narrow passages, also unless the body can turn in place at its end (a stub
-        into a passage would leave it no room to line up with the new plan); shape (2, 2),
+        inside narrow passages, also unless the body can turn in place at its end and at the
+        node nearest it (a stub into a passage would leave it no room to line up with the
+        new plan); shape (2, 2),
         or (1, 2) without a stub."""
         p = self.world.problem
         d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, p.grid)
         u = np.array([math.cos(heading), math.sin(heading)])
-        fp = p.footprint
+        fp, body = p.footprint, self.world.body
         for f in (1.0, 0.5, 0.25):
             end = join_xy + f * d * u
-            if fp is not None and fp.narrow_turns and not p.field().clear(end[None], fp.turning)[0]:
-                continue
+            if fp is not None and fp.narrow_turns and body is not None:
+                # the body turns at the stub's end, and the passages of the new plan are
+                # found from its node (planner.smoothing.passages): both must allow turning
+                node = p.node_of((float(end[0]), float(end[1])))
+                if not (p.field().clear(end[None], fp.turning)[0] and body.wide[node]):
+                    continue
             if self._straight_ok(join_xy, heading, f * d):
                 return np.vstack([join_xy, end])
         return join_xy[None, :]

@@ -185,10 +185,10 @@ def replan_reference(
 
     Returns
     -------
-    Reference
+    Reference or None
         Smoothed (the plan shortcut from the stub's end, then the stub and that polyline with
         its corners rounded), or with ``corners = "stop-turn"`` the polyline with stop-turn
-        corners.
+        corners; None on a guide graph when the smoothed one does not keep the body clear.
     """
     polyline = np.vstack([head, nodes])
     if scenario.controller.corners == "smooth":

@@ -175,8 +175,10 @@ def unpin(
     Returns
     -------
     swap : Swap or None
+        None also when ``make_reference`` finds the escape from here not drivable by the body.
     done : bool
-        True when ``pinned`` needs no more watching (the robot got on, or it was unpinned).
+        True when ``pinned`` needs no more watching (the robot got on, or it was unpinned, or
+        the escape from here is not drivable).
     """
     here = np.array(pose[:2])
     away = float(np.hypot(*(here - pinned.join_xy)))
@@ -189,7 +191,7 @@ def unpin(
     if not link_leaves(world, here, pinned.nodes_xy[0], footprint):
         return None, True
     new = make_reference(pinned.graph, here[None, :], pinned.nodes_xy, pose[2])
-    if new is None:  # the body cannot drive it from here: stay stopped
+    if new is None:  # the body cannot drive the escape from here: no swap, stop watching
         return None, True
     x0, y0, _, _ = ref.pose_at(s_ref)
     gap = float(np.hypot(here[0] - x0, here[1] - y0))

@@ -59,8 +59,7 @@ def test_a_gap_beside_a_wall_is_driven_straight_along_the_side_it_can_turn_from(
     # 0.64 m beside the outer wall at G = 0.25 m: the body turns in place only within 0.02 m
     # of the gap's side away from the wall (off its middle, where the search's pivot sits),
     # and only the exact distance tells those points from the bound's
-    path = _scenario(tmp_path, wall_gap(0.64), "[6.5, 2.5]", '[planner]\nalgorithm = "dijkstra"\n',
-                     grid=0.25)  # fmt: skip
+    path = _scenario(tmp_path, wall_gap(0.64), "[6.5, 2.5]", EXACT, grid=0.25)
     out = tmp_path / "out"
     code = main(["run", str(path), "--out", str(out), "--no-record"])
     err = capsys.readouterr().err
@@ -87,7 +86,7 @@ def test_a_re_plan_the_body_cannot_drive_through_a_slanted_door_is_a_safe_stop(
     assert code == 3, err
     tr = json.loads((out / "floor.json").read_text())["tracking"]
     assert tr["status"] == "blocked" and tr["contacts"] == 0
-    assert "no path the robot's body can drive remains" in tr["reason"]
+    assert "smoothed reference does not keep the robot's body clear" in tr["reason"]
 
 
 def test_a_re_plan_through_a_slanted_door_is_driven_without_contact(
