@@ -41,23 +41,25 @@ from antpath.planner.cost import point_segment_distance
 from antpath.planner.replan import (
     cells_under,
     escape_node,
-    link_leaves,
     map_pheromone,
     snap_start,
     with_start,
 )
-from antpath.planner.smoothing.free_space import FreeSpace
 from antpath.planner.warmup import warm_up_replan
 from antpath.scenarios.config.events import EventConfig, detection_distance
 from antpath.scenarios.config.loader import Scenario
 from antpath.scenarios.loop.event_record import EventRecord, fill_outcomes
 from antpath.scenarios.loop.safe_stop import Pinned, brake_reference, stop_reference, unpin
+from antpath.scenarios.loop.stub import straight_ok, stub_head
 from antpath.scenarios.loop.supervisor import Swap
 from antpath.scenarios.loop.world import apply_event
 
-#: Length of the straight stub a re-planned reference starts with, in turn radii
-#: (``controller.min_turn_radius``): room to round the turn onto the new plan.
-STUB_TURN_RADII = 1.5
+#: Why a re-plan on a guide graph is a safe stop (``make_reference`` returned None).
+NOT_DRIVABLE = (
+    "the re-plan's smoothed reference does not keep the robot's body clear (a plan that "
+    "turns inside passages narrower than its turning disc, or a turn at the join; not "
+    "planned again)"
+)
 
 
 @dataclass
@@ -240,13 +242,13 @@ class Replanner:
         s_join = min(s_ref + max(v, 0.0) * latency, ref.length)
         x, y, heading, _ = ref.pose_at(s_join)
         join_xy = np.array([x, y])
-        head = self._head(join_xy, heading)
+        head = stub_head(self.world, self.scenario, self.footprint, join_xy, heading)
         node, clear = snap_start(self.world, (head[-1, 0], head[-1, 1], heading))
         if clear and len(head) == 1:  # no stub: the new plan turns at the join point, which
             # the robot reaches at speed v; its braking run on from there must be clear too
             ctrl = self.scenario.controller
             run = max(v, 0.0) ** 2 / (2.0 * ctrl.decel)
-            clear = run <= 1e-9 or self._straight_ok(join_xy, heading, run, disc=False)
+            clear = run <= 1e-9 or straight_ok(self.world, 0.0, join_xy, heading, run, disc=False)
         brake = None
         if not clear:  # inside a safety zone, boxed in or sliding into one: stop now, way out
             stop = brake_reference(self.scenario, ref, s_ref, v, self.world.problem.threats)
@@ -298,11 +300,8 @@ class Replanner:
         last.smooth_s = time.perf_counter() - t1
         last.compute_s = t_update + (0.0 if res is None else res.time_s) + last.smooth_s
         if new_ref is None:
-            last.plan = res
-            last.iterations = 0 if res is None else res.best_iteration
-            f.reason = ("the re-plan's smoothed reference does not keep the robot's body clear "
-                        "(a plan that turns inside passages narrower than its turning disc, "
-                        "or a turn at the join; not planned again)")  # fmt: skip
+            last.plan, last.iterations = res, 0 if res is None else res.best_iteration
+            f.reason = NOT_DRIVABLE
             return brake
         f.nodes_xy, f.new_ref, f.graph = polyline, new_ref, graph
         if res is not None:
@@ -328,48 +327,6 @@ class Replanner:
             self.notes.append(f"event {last.index} ({last.event.kind} at t = "
                               f"{last.event.time:g} s): {last.escape}")  # fmt: skip
         return brake
-
-    def _head(self, join_xy: NDArray[np.float64], heading: float) -> NDArray[np.float64]:
-        """The join point, then a straight stub along the robot's heading there: the new plan
-        starts at the stub's end, so the turn onto it is rounded ahead of the join instead of
-        taken in place. The stub is :data:`STUB_TURN_RADII` turn radii long (at least one
-        cell), shortened to a half and a quarter unless the robot's footprint along it stays
-        clear of blocked cells and walls, outside the safety radii and above ``R``
-        (:class:`planner.smoothing.free_space.FreeSpace`); on a graph that lets the body turn
-        inside narrow passages, also unless the body can turn in place at its end and at the
-        node nearest it (a stub into a passage would leave it no room to line up with the
-        new plan); shape (2, 2),
-        or (1, 2) without a stub."""
-        p = self.world.problem
-        d = max(STUB_TURN_RADII * self.scenario.controller.min_turn_radius, p.grid)
-        u = np.array([math.cos(heading), math.sin(heading)])
-        fp, body = p.footprint, self.world.body
-        for f in (1.0, 0.5, 0.25):
-            end = join_xy + f * d * u
-            if fp is not None and fp.narrow_turns and body is not None:
-                # the body turns at the stub's end, and the passages of the new plan are
-                # found from its node (planner.smoothing.passages): both must allow turning
-                node = p.node_of((float(end[0]), float(end[1])))
-                if not (p.field().clear(end[None], fp.turning)[0] and body.wide[node]):
-                    continue
-            if self._straight_ok(join_xy, heading, f * d):
-                return np.vstack([join_xy, end])
-        return join_xy[None, :]
-
-    def _straight_ok(
-        self, xy: NDArray[np.float64], heading: float, d: float, disc: bool = True
-    ) -> bool:
-        """True when the straight of ``d`` m from ``xy`` along ``heading`` ends inside the
-        bounds and the robot's footprint along it is usable (:class:`FreeSpace`); with
-        ``disc`` False its centre line only (:func:`link_leaves`, as the grid plan keeps it:
-        for a braking run, which near the walls of a fine grid the footprint rule refuses)."""
-        end = xy + d * np.array([math.cos(heading), math.sin(heading)])
-        xmin, ymin, xmax, ymax = self.world.problem.bounds
-        if not (xmin <= end[0] <= xmax and ymin <= end[1] <= ymax):
-            return False
-        if not disc:
-            return link_leaves(self.world, xy, end)
-        return FreeSpace(self.world, self.footprint, None).segment_ok(xy, end)
 
     def _swap(self, t: float, s_ref: float, ref: Reference) -> Swap:
         f = self.flight
