@@ -13,8 +13,9 @@ such stretch by a straight along the passage where it finds one
 (:mod:`planner.smoothing.passages`), and :func:`undrivable` checks the result: every
 straight of the reference keeps the body clear along its heading
 (:meth:`~planner.smoothing.free_space.FreeSpace.segment_ok`: the centre line at the
-inscribed clearance and the body at both ends) and every sharp corner left (a turn in place)
-has room for the body's sweep between its two headings. Curves are checked sample by sample
+inscribed clearance and the body at both ends) and every sharp corner left, and the turn
+onto the reference at its start when it has one (turns in place), has room for the body's
+sweep between its two headings. Curves are checked sample by sample
 while smoothing (:func:`planner.smoothing.smooth.smooth`).
 """
 
@@ -105,7 +106,7 @@ def undrivable(graph: Graph, smoothed: Smoothed) -> list[str]:
     ref = smoothed.reference
     for s in ref.stops:
         s = int(s)
-        if 0 < s < len(ref.x) - 1:  # a stop between two pieces: the heading changes there
+        if s < len(ref.x) - 1:  # the heading changes there (at 0: onto the reference)
             xy = np.array([ref.x[s], ref.y[s]])
             if not turn_clear(field, fp, xy, float(ref.heading[s]), float(ref.heading[s + 1])):
                 out.append(f"a turn in place at ({xy[0]:.3f}, {xy[1]:.3f})")

@@ -19,7 +19,7 @@ from numpy.typing import NDArray
 
 from antpath import planner
 from antpath.planner import Graph, PlanResult, Reference, Smoothed, SmoothingConfig, smooth
-from antpath.planner.smoothing.drivable import turn_clear, undrivable
+from antpath.planner.smoothing.drivable import undrivable
 from antpath.planner.smoothing.reference import wrap
 from antpath.scenarios.config.budget import MAX_SNAPSHOTS, check_budget
 from antpath.scenarios.config.events import EventConfig
@@ -199,7 +199,7 @@ def replan_reference(
         rounded = replace(cfg, shortcut=False)
         sm = smooth(graph, pts, rounded, start_heading=heading)
         fp = graph.problem.footprint
-        if fp is not None and fp.narrow_turns and not _drivable(graph, sm):
+        if fp is not None and fp.narrow_turns and undrivable(graph, sm):
             return None
         return sm.reference
     r = Reference.from_polyline(polyline, stop_angle=scenario.controller.corner_angle)
@@ -208,20 +208,6 @@ def replan_reference(
     hs = np.array(r.heading)
     hs[0] = heading  # the heading of arrival at the join; a turn in place onto the path
     return Reference(r.x, r.y, hs, r.curvature, r.s, np.append(0, r.stops))
-
-
-def _drivable(graph: Graph, sm: Smoothed) -> bool:
-    """Whether a re-plan's smoothed reference keeps the body clear: :func:`undrivable`, and
-    the turn in place at its start (the robot's heading onto the reference) when it has one."""
-    fp, ref = graph.problem.footprint, sm.reference
-    assert fp is not None
-    if undrivable(graph, sm):
-        return False
-    if len(ref.stops) and int(ref.stops[0]) == 0 and len(ref.x) > 1:
-        xy = np.array([ref.x[0], ref.y[0]])
-        h0, h1 = float(ref.heading[0]), float(ref.heading[1])
-        return turn_clear(graph.problem.field(), fp, xy, h0, h1)
-    return True
 
 
 def run_scenario(
