@@ -14,6 +14,7 @@ one on the other (:func:`candidates`). The caller checks candidates exactly
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
@@ -57,23 +58,33 @@ def centred(graph: Graph, pivots: NDArray[np.float64]) -> NDArray[np.float64]:
     return pts[np.arange(len(pivots)), np.argmax(lb, axis=1)]
 
 
+@dataclass(frozen=True)
+class _Search:
+    """What every line of one search is marched with: the field and the body, the marching
+    ``step`` (m), the samples ``n`` each way (the reach), ``near`` (samples within ``G``) and
+    the bound's ``slack`` (m)."""
+
+    field: ClearanceField
+    fp: Footprint
+    step: float
+    n: int
+    near: int
+    slack: float
+
+
 def _march(
-    field: ClearanceField,
-    base: NDArray[np.float64],
-    u: NDArray[np.float64],
-    steps: tuple[float, int, int],
-    slack: float,
-    fp: Footprint,
+    search: _Search, base: NDArray[np.float64], u: NDArray[np.float64]
 ) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
     """Half lines ``base[r] + k step u[r]`` (``k = 0 .. n``), marched outward in chunks of
     :data:`CHUNK` samples on the field's lower bound, each only until it is decided.
 
     Per line: the first ``k`` where the centre line surely falls short of ``inscribed``
-    (``n + 1`` if none is), known at least up to ``near`` (``steps = (step, n, near)``); and
-    up to :data:`EXACT_ENDS` + 1 ``k`` before it where the point may be ``turning`` clear,
-    nearest first (-1 padded; the last is surely clear, the others need the exact check).
+    (``n + 1`` if none is), known at least up to ``near``; and up to :data:`EXACT_ENDS` + 1
+    ``k`` before it where the point may be ``turning`` clear, nearest first (-1 padded; the
+    last is surely clear, the others need the exact check).
     """
-    step, n, near = steps
+    field, fp, step, n, near, slack = (search.field, search.fp, search.step, search.n,
+                                       search.near, search.slack)  # fmt: skip
     lines = len(u)
     first_low = np.full(lines, n + 1, dtype=np.int64)
     idx = np.full((lines, EXACT_ENDS + 1), -1, dtype=np.int64)
@@ -108,45 +119,36 @@ def _march(
 
 
 def _pick_ends(
-    field: ClearanceField,
-    base: NDArray[np.float64],
-    u: NDArray[np.float64],
-    step: float,
-    idx: NDArray[np.int64],
-    need: float,
+    search: _Search, base: NDArray[np.float64], u: NDArray[np.float64], idx: NDArray[np.int64]
 ) -> NDArray[np.int64]:
     """Per row, the first ``k`` of ``idx`` whose point ``base + k step u`` (m) is exactly
-    ``need`` clear; -1 where none is."""
+    ``turning`` clear; -1 where none is."""
     rows, cols = np.nonzero(idx[:, :-1] >= 0)
     ok = np.zeros(idx.shape, dtype=bool)
     ok[:, -1] = idx[:, -1] >= 0
     if len(rows):
         k = idx[rows, cols]
-        ok[rows, cols] = field.clear(base[rows] + (k * step)[:, None] * u[rows], need)
+        pts = base[rows] + (k * search.step)[:, None] * u[rows]
+        ok[rows, cols] = search.field.clear(pts, search.fp.turning)
     first = np.argmax(ok, axis=1)
     return np.where(ok.any(axis=1), idx[np.arange(len(idx)), first], -1)
 
 
 def _on_lines(
-    field: ClearanceField,
-    base: NDArray[np.float64],
-    u: NDArray[np.float64],
-    steps: tuple[float, int, int],
-    slack: float,
-    fp: Footprint,
+    search: _Search, base: NDArray[np.float64], u: NDArray[np.float64]
 ) -> tuple[NDArray[np.int64], list[tuple[int, NDArray[np.float64], NDArray[np.float64]]]]:
-    """The lines ``base[r] + k step u[r]`` (``|k| <= n``; ``steps`` as in :func:`_march`):
-    for each, how far (in samples) its centre line keeps ``inscribed`` the shorter way from
-    ``base`` (exact up to ``near``), and the segments ``(r, P, Q)`` between the nearest
-    exactly ``turning``-clear points either side with the centre line kept on the way."""
-    step = steps[0]
-    fwd_low, fwd_idx = _march(field, base, u, steps, slack, fp)
-    back_low, back_idx = _march(field, base, -u, steps, slack, fp)
+    """The lines ``base[r] + k step u[r]`` (``|k| <= n``): for each, how far (in samples)
+    its centre line keeps ``inscribed`` the shorter way from ``base`` (exact up to
+    ``near``), and the segments ``(r, P, Q)`` between the nearest exactly ``turning``-clear
+    points either side with the centre line kept on the way."""
+    step = search.step
+    fwd_low, fwd_idx = _march(search, base, u)
+    back_low, back_idx = _march(search, base, -u)
     sel = np.flatnonzero((fwd_idx.max(axis=1) >= 0) & (back_idx.max(axis=1) >= 0))
     out = []
     if len(sel):
-        fwd = _pick_ends(field, base[sel], u[sel], step, fwd_idx[sel], fp.turning)
-        back = _pick_ends(field, base[sel], -u[sel], step, back_idx[sel], fp.turning)
+        fwd = _pick_ends(search, base[sel], u[sel], fwd_idx[sel])
+        back = _pick_ends(search, base[sel], -u[sel], back_idx[sel])
         for i, f, b in zip(sel, fwd, back, strict=True):
             if f >= 0 and b >= 0:
                 out.append((int(i), base[i] + (b * step) * -u[i], base[i] + (f * step) * u[i]))
@@ -178,12 +180,13 @@ def candidates(
     theta = math.pi * np.arange(RAY_DIRECTIONS) / RAY_DIRECTIONS
     u = np.column_stack((np.cos(theta), np.sin(theta)))
     normal = np.column_stack((-u[:, 1], u[:, 0]))
-    steps = (step, math.ceil(reach / step), max(1, math.ceil(p.grid / step)))
+    search = _Search(field, fp, step, math.ceil(reach / step), max(1, math.ceil(p.grid / step)),
+                     slack)  # fmt: skip
     out = []
     for c in pivots:
-        keep, found = _on_lines(field, np.repeat(c[None, :], len(u), axis=0), u, steps, slack, fp)
+        keep, found = _on_lines(search, np.repeat(c[None, :], len(u), axis=0), u)
         out.extend((a, b) for _, a, b in found)
-        rows = np.flatnonzero(keep > steps[2])  # the passage's axes through the pivot
+        rows = np.flatnonzero(keep > search.near)  # the passage's axes through the pivot
         rows = np.setdiff1d(rows, [r for r, _, _ in found])
         spare = float(field.bound(c[None, :])[0]) + slack - fp.inscribed  # at most this
         k = min(MAX_OFFSETS, max(0, math.ceil(spare / step)))
@@ -191,7 +194,7 @@ def candidates(
             if not len(rows):
                 break
             base = c[None, :] + o * normal[rows]
-            _, found = _on_lines(field, base, u[rows], steps, slack, fp)
+            _, found = _on_lines(search, base, u[rows])
             out.extend((a, b) for _, a, b in found)
             rows = np.delete(rows, [r for r, _, _ in found])
     return out
