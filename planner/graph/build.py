@@ -138,10 +138,9 @@ class Graph:
         if fp is None or self.body is None:
             return None
         xy = np.asarray(point, dtype=np.float64).reshape(1, 2)
-        field = p.field()
-        if field.clear(xy, fp.turning)[0]:
+        clear = float(p.field().distance(xy, fp.turning)[0])  # exact up to the turning radius
+        if clear >= fp.turning:
             return None
-        clear = float(field.distance(xy, fp.turning)[0])
         where = f"({xy[0, 0]:g}, {xy[0, 1]:g})"
         return where + " " + body_issue(p, max(clear, 0.0), self.body, xy[0])
 
